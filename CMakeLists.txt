@@ -1,0 +1,70 @@
+cmake_minimum_required(VERSION 3.10)
+project(ice_ridge_dem)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra)
+
+find_package(catkin REQUIRED)
+find_package(Eigen3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ridge_engine ridge_config
+)
+
+# ---------------------------------------------------------------------------------------------
+# Engine library: Eigen and the standard library only. A ROS include in it fails the build.
+file(GLOB ENGINE_SOURCES CONFIGURE_DEPENDS src/engine/*.cpp)
+file(GLOB ENGINE_HEADERS CONFIGURE_DEPENDS include/ice_ridge_dem/engine/*.h)
+foreach(engine_file ${ENGINE_SOURCES} ${ENGINE_HEADERS})
+  file(STRINGS ${engine_file} ros_includes
+       REGEX "#include *[<\"](ros|roscpp|tf2|tf2_ros|std_msgs|geometry_msgs|visualization_msgs|sensor_msgs|rosbag|yaml-cpp)/")
+  if(ros_includes)
+    message(FATAL_ERROR "The engine library must not include ROS or yaml-cpp: ${engine_file}: ${ros_includes}")
+  endif()
+endforeach()
+
+add_library(ridge_engine ${ENGINE_SOURCES})
+target_include_directories(ridge_engine PUBLIC include)
+target_link_libraries(ridge_engine PUBLIC Eigen3::Eigen)
+
+# Configuration loader: the only place that reads YAML.
+file(GLOB CONFIG_SOURCES CONFIGURE_DEPENDS src/config/*.cpp)
+add_library(ridge_config ${CONFIG_SOURCES})
+target_link_libraries(ridge_config PUBLIC ridge_engine yaml-cpp)
+
+# Headless CLI.
+file(GLOB CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
+add_executable(ridge_dem ${CLI_SOURCES})
+target_link_libraries(ridge_dem ridge_config nlohmann_json::nlohmann_json)
+set_target_properties(ridge_dem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+
+install(TARGETS ridge_engine ridge_config ridge_dem
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+install(DIRECTORY config examples DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---------------------------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  set(RIDGE_TEST_DEFS
+      RIDGE_DEM_BINARY="$<TARGET_FILE:ridge_dem>"
+      RIDGE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data"
+      RIDGE_EXAMPLES="${CMAKE_CURRENT_SOURCE_DIR}/examples")
+  file(GLOB UNIT_TESTS CONFIGURE_DEPENDS test/unit/test_*.cpp)
+  foreach(test_source ${UNIT_TESTS})
+    get_filename_component(test_name ${test_source} NAME_WE)
+    catkin_add_gtest(${test_name} ${test_source} test/support/test_support.cpp)
+    target_link_libraries(${test_name} ridge_config gtest_main)
+    target_include_directories(${test_name} PRIVATE test/support)
+    target_compile_definitions(${test_name} PRIVATE ${RIDGE_TEST_DEFS})
+    add_dependencies(${test_name} ridge_dem)
+  endforeach()
+endif()

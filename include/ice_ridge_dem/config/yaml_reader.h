@@ -1,0 +1,90 @@
+#pragma once
+
+#include <initializer_list>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "ice_ridge_dem/engine/vector.h"
+
+namespace ice_ridge_dem
+{
+/// A configuration error: "FILE: KEY: what is wrong". The CLI prints it and exits 2.
+class ConfigError : public std::runtime_error
+{
+public:
+  ConfigError(const std::string& file, const std::string& key, const std::string& what);
+};
+
+/// An allowed interval of a number, printed as the user reads it, e.g. "[0, 0.5)".
+struct Range
+{
+  double lo = -1e308;
+  double hi = 1e308;
+  bool lo_open = false;
+  bool hi_open = false;
+  bool allow_infinity = false;  ///< +inf accepted (a perfectly rigid wall's modulus)
+
+  static Range closed(double lo, double hi) { return { lo, hi, false, false, false }; }
+  static Range positive() { return { 0.0, 1e308, true, false, false }; }
+  static Range nonNegative() { return { 0.0, 1e308, false, false, false }; }
+  static Range any() { return {}; }
+  bool contains(double v) const;
+  std::string describe() const;
+};
+
+/// Strict reader of one YAML mapping: every read names its dotted key in errors, and finish()
+/// rejects keys nobody read (a misspelt key is an error, never silently ignored).
+class YamlMap
+{
+public:
+  YamlMap(const YAML::Node& node, std::string file, std::string path);
+
+  bool has(const std::string& key) const;
+  std::string keyPath(const std::string& key) const;
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+
+  double number(const std::string& key, const Range& range) const;
+  double number(const std::string& key, const Range& range, double fallback) const;
+  long integer(const std::string& key, long lo, long hi) const;
+  long integer(const std::string& key, long lo, long hi, long fallback) const;
+  bool boolean(const std::string& key, bool fallback) const;
+  std::string text(const std::string& key, const std::string& fallback) const;
+  std::string choice(const std::string& key, const std::vector<std::string>& allowed,
+                     const std::string& fallback) const;
+  Vec3 vector3(const std::string& key, const Range& component_range) const;
+  Vec3 vector3(const std::string& key, const Range& component_range, const Vec3& fallback) const;
+  /// A non-zero vector, returned normalised.
+  Vec3 direction(const std::string& key, const Vec3& fallback) const;
+  YamlMap map(const std::string& key) const;
+  /// Elements of a sequence; an absent key gives an empty list.
+  std::vector<YAML::Node> sequence(const std::string& key) const;
+  /// Marks a key as known without reading it (for optional sections read elsewhere).
+  void accept(const std::string& key) const;
+  /// Rejects every key that was not read, suggesting the closest known one.
+  void finish() const;
+
+  const std::string& file() const { return file_; }
+  const std::string& path() const { return path_; }
+
+private:
+  YAML::Node required(const std::string& key) const;
+  double toNumber(const std::string& key, const YAML::Node& node) const;
+
+  YAML::Node node_;
+  std::string file_;
+  std::string path_;
+  mutable std::set<std::string> read_;
+};
+
+/// Applies "dotted.key=value" overrides (the CLI's --set) to a YAML tree; sequence elements are
+/// addressed by index ("particles.0.radius_m"). Throws ConfigError on a malformed override.
+void applyOverrides(YAML::Node& root, const std::vector<std::string>& overrides, const std::string& file);
+
+/// Loads a YAML file; a missing file or a syntax error is a ConfigError.
+YAML::Node loadYamlFile(const std::string& file);
+}  // namespace ice_ridge_dem

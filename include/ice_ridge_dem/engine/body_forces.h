@@ -1,0 +1,27 @@
+#pragma once
+
+#include "ice_ridge_dem/engine/vector.h"
+
+namespace ice_ridge_dem
+{
+/// Still water: a horizontal free surface with optional quadratic drag on submerged spheres.
+struct Water
+{
+  double level_m = 0.0;
+  double density_kgpm3 = 1028.0;
+  double drag_coefficient = 0.0;  ///< C_d; 0 disables drag (the paper names only buoyancy)
+};
+
+/// Submerged depth h = clamp(z_w - (z_c - R), 0, 2R) of a sphere, m.
+double submergedDepthM(double water_level_m, double centre_z_m, double radius_m);
+/// Spherical-cap volume pi h^2 (3R - h) / 3, m^3.
+double sphericalCapVolumeM3(double radius_m, double depth_m);
+/// Buoyancy rho_w g V_s (upward, acting at the centre: no torque), N. `gravity_mps2` > 0.
+double buoyancyForceN(const Water& water, double gravity_mps2, double centre_z_m, double radius_m);
+/// Potential of the buoyancy force, rho_w g * integral of V_s dh, so that F_b = -dU/dz, J.
+double buoyancyPotentialJ(const Water& water, double gravity_mps2, double centre_z_m, double radius_m);
+/// Quadratic drag -1/2 rho_w C_d (pi R^2 V_s/V) |v| v on the submerged fraction, N.
+Vec3 dragForceN(const Water& water, double centre_z_m, double radius_m, const Vec3& velocity_mps);
+/// Rotational analogue -1/2 rho_w C_d (V_s/V) R^5 |omega| omega, N m (a documented choice).
+Vec3 dragTorqueNm(const Water& water, double centre_z_m, double radius_m, const Vec3& angular_velocity_radps);
+}  // namespace ice_ridge_dem

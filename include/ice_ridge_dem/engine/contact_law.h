@@ -1,0 +1,86 @@
+#pragma once
+
+#include "ice_ridge_dem/engine/material.h"
+#include "ice_ridge_dem/engine/vector.h"
+
+namespace ice_ridge_dem
+{
+/// Hertz-Mindlin (no slip) contact law, as documented by EDEM and implemented by LIGGGHTS
+/// (normal_model_hertz.h, tangential_model_history.h). Every function is pure; the contact
+/// loops in World call hertzMindlinContact() and nothing else of the law.
+
+/// Parameters of one material pair, computed once at setup.
+struct HertzMindlinParams
+{
+  double youngs_modulus_eff_pa = 0.0;  ///< E*
+  double shear_modulus_eff_pa = 0.0;   ///< G*
+  double damping_factor = 0.0;         ///< -2 sqrt(5/6) beta_e, >= 0
+  double friction = 0.0;               ///< mu_s
+  double rolling_friction = 0.0;       ///< mu_r
+  bool clamp_normal_force = false;     ///< true: the total normal force is never attractive
+};
+
+/// E*: 1/E* = (1 - nu_a^2)/E_a + (1 - nu_b^2)/E_b. An infinite modulus contributes nothing.
+double effectiveYoungsModulusPa(const Material& a, const Material& b);
+/// G*: 1/G* = 2 (2 - nu_a)(1 + nu_a)/E_a + 2 (2 - nu_b)(1 + nu_b)/E_b (LIGGGHTS global_properties).
+double effectiveShearModulusPa(const Material& a, const Material& b);
+/// R* = (1/R_i + 1/R_j)^-1.
+double effectiveRadiusM(double radius_i_m, double radius_j_m);
+/// m* = (1/m_i + 1/m_j)^-1.
+double effectiveMassKg(double mass_i_kg, double mass_j_kg);
+/// beta_e = ln(e) / sqrt(ln(e)^2 + pi^2); zero for e = 1.
+double dampingRatio(double restitution);
+
+/// Interaction of `particle` with `other`: moduli from both, restitution and friction
+/// coefficients from `other` (for particle pairs both are the same material).
+HertzMindlinParams makeHertzMindlinParams(const Material& particle, const Material& other,
+                                          bool clamp_normal_force);
+
+/// F_n = 4/3 E* sqrt(R*) delta^1.5, N.
+double hertzNormalForceN(double youngs_modulus_eff_pa, double radius_eff_m, double overlap_m);
+/// S_n = 2 E* sqrt(R* delta), N/m.
+double hertzNormalStiffnessNpm(double youngs_modulus_eff_pa, double radius_eff_m, double overlap_m);
+/// S_t = 8 G* sqrt(R* delta), N/m.
+double mindlinTangentialStiffnessNpm(double shear_modulus_eff_pa, double radius_eff_m, double overlap_m);
+/// c = -2 sqrt(5/6) beta_e sqrt(S m*), N s/m.
+double dampingCoefficientNspm(double damping_factor, double stiffness_npm, double mass_eff_kg);
+/// Elastic energy stored in a Hertz contact: 2/5 F_n delta, J.
+double hertzElasticEnergyJ(double normal_force_n, double overlap_m);
+
+/// Rotates a tangential history rigidly into the plane normal to `normal`, keeping its magnitude.
+Vec3 rotateIntoTangentPlane(const Vec3& history_m, const Vec3& normal);
+
+/// EDEM type A rolling friction torque on a particle: -mu_r F_n r omega/|omega|.
+Vec3 rollingFrictionTorqueNm(double rolling_friction, double elastic_normal_force_n, double lever_arm_m,
+                             const Vec3& angular_velocity_radps);
+
+/// Rayleigh time step pi R sqrt(rho/G) / (0.1631 nu + 0.8766), s.
+double rayleighTimeStepS(double radius_m, const Material& material);
+
+/// Kinematics of one contact as the contact loops see it.
+struct ContactInput
+{
+  Vec3 normal;                  ///< unit normal from j (or the wall) to i
+  double overlap_m = 0.0;       ///< delta_n > 0
+  Vec3 relative_velocity_mps;   ///< velocity of i relative to j at the contact point
+  double radius_eff_m = 0.0;    ///< R*
+  double mass_eff_kg = 0.0;     ///< m*
+};
+
+/// Result of one contact evaluation; forces act on i (j receives the opposite).
+struct ContactOutput
+{
+  double normal_force_n = 0.0;          ///< F_N, elastic plus damping, along normal
+  double elastic_normal_force_n = 0.0;  ///< F_n, used by rolling friction
+  Vec3 tangential_force_n = Vec3::Zero();
+  double elastic_energy_j = 0.0;        ///< normal plus tangential spring energy
+  double damping_power_w = 0.0;         ///< dissipated by the viscous dampers, >= 0
+  double friction_power_w = 0.0;        ///< dissipated by Coulomb sliding, >= 0
+  bool sliding = false;
+};
+
+/// Evaluates the Hertz-Mindlin (no slip) law for one contact and advances the tangential history
+/// (total form: rotated into the tangent plane, then incremented by v_t dt, capped by Coulomb).
+ContactOutput hertzMindlinContact(const HertzMindlinParams& params, const ContactInput& input,
+                                  Vec3& tangential_history_m, double time_step_s);
+}  // namespace ice_ridge_dem

@@ -1,0 +1,52 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "ice_ridge_dem/engine/neighbor_search.h"
+#include "ice_ridge_dem/engine/particles.h"
+
+namespace ice_ridge_dem
+{
+/// Candidate particle pairs with their per-pair constants and tangential history. A pair's
+/// history exists while it touches: created on first touch and erased when it separates.
+struct PairContacts
+{
+  std::vector<int> i, j;                   ///< particle indices, i < j, sorted
+  std::vector<double> radius_eff_m;        ///< R*
+  std::vector<double> mass_eff_kg;         ///< m* (a kinematic partner counts as infinitely heavy)
+  std::vector<Vec3> tangential_history_m;  ///< Mindlin spring xi
+  std::vector<std::uint8_t> touching;
+
+  std::size_t size() const { return i.size(); }
+};
+
+/// Candidate particle-wall contacts, the same bookkeeping with R* = R_i and m* = m_i.
+struct WallContacts
+{
+  std::vector<int> particle, wall;
+  std::vector<Vec3> tangential_history_m;
+  std::vector<std::uint8_t> touching;
+
+  std::size_t size() const { return particle.size(); }
+};
+
+/// Owns every contact's state across neighbour rebuilds.
+class ContactTable
+{
+public:
+  PairContacts pairs;
+  WallContacts walls;
+
+  /// Replaces the candidate pairs with `proposed` (sorted), keeping the history of pairs in both.
+  void replacePairs(const std::vector<ParticlePair>& proposed, const ParticleStore& particles);
+  /// Replaces the wall candidates with `proposed` (sorted by particle, then wall), keeping history.
+  void replaceWallCandidates(const std::vector<ParticlePair>& proposed);
+  /// Number of pairs and wall contacts touching now.
+  std::size_t touchingCount() const;
+
+private:
+  PairContacts next_pairs_;
+  WallContacts next_walls_;
+};
+}  // namespace ice_ridge_dem

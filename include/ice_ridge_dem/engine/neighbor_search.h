@@ -1,0 +1,36 @@
+#pragma once
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "ice_ridge_dem/engine/particles.h"
+
+namespace ice_ridge_dem
+{
+/// Index pair (i < j) of particles that may touch before the next rebuild.
+using ParticlePair = std::pair<int, int>;
+
+/// Cell list with a Verlet skin. It only proposes pairs: those whose surfaces are closer than the
+/// skin. The list stays valid while no particle has moved more than half the skin since the build
+/// (walls count their travel against the same budget).
+class NeighborSearch
+{
+public:
+  explicit NeighborSearch(double skin_m);
+
+  double skinM() const { return skin_m_; }
+  /// True when the last proposal may have missed a contact.
+  bool needsRebuild(const ParticleStore& particles, double max_wall_travel_m) const;
+  /// Proposes all candidate pairs, sorted by (i, j), and records positions at the build.
+  void proposePairs(const ParticleStore& particles, std::vector<ParticlePair>& pairs);
+  std::uint64_t buildCount() const { return build_count_; }
+
+private:
+  double skin_m_;
+  std::vector<Vec3> x_at_build_m_;
+  std::vector<int> cell_of_particle_, cell_start_, cell_members_;
+  std::vector<int> scratch_;
+  std::uint64_t build_count_ = 0;
+};
+}  // namespace ice_ridge_dem

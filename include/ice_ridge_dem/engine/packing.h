@@ -1,0 +1,49 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "ice_ridge_dem/engine/body_forces.h"
+#include "ice_ridge_dem/engine/material.h"
+#include "ice_ridge_dem/engine/particles.h"
+#include "ice_ridge_dem/engine/walls.h"
+
+namespace ice_ridge_dem
+{
+/// A buoyant packing: polydisperse ice blocks seeded on a loose lattice below a horizontal lid
+/// inside a vertical cylinder, then left to rise and pack against the lid under buoyancy.
+struct BuoyantPackingSpec
+{
+  int count = 500;
+  double radius_min_m = 0.2275;
+  double radius_max_m = 0.4725;
+  std::uint64_t seed = 1;
+  double domain_radius_m = 10.0;   ///< cylinder about the z axis
+  double lid_z_m = 0.0;            ///< underside of the lid; blocks pack below it
+  Material material;
+  Water water;
+  /// The packing runs with E divided by this factor (a larger stable step); the packed
+  /// geometry barely depends on it because overlaps stay tiny either way.
+  double modulus_softening = 100.0;
+  double drag_coefficient = 1.0;   ///< water drag while packing, to settle quickly
+  double settle_speed_mps = 0.01;  ///< packed when every block is slower than this
+  double max_time_s = 60.0;        ///< simulated time limit of the packing
+};
+
+struct BuoyantPacking
+{
+  std::vector<ParticleSpec> particles;  ///< ids 0..count-1, at rest
+  double sim_time_s = 0.0;
+  std::uint64_t steps = 0;
+  bool settled = false;
+};
+
+/// Uniform radius in [lo, hi] from a 64-bit generator, independent of the standard library.
+double uniformFromBits(std::uint64_t bits, double lo, double hi);
+
+/// The lid (a plane facing down) and the domain cylinder of a packing, of `material`.
+std::vector<WallSpec> packingWalls(const BuoyantPackingSpec& spec, const Material& material);
+
+/// Seeds the blocks on a lattice (radii from `seed`), packs them, and returns them at rest.
+BuoyantPacking packUnderLid(const BuoyantPackingSpec& spec);
+}  // namespace ice_ridge_dem

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "ice_ridge_dem/engine/vector.h"
+#include "ice_ridge_dem/engine/velocity_schedule.h"
+
+namespace ice_ridge_dem
+{
+/// Definition of one spherical particle (an ice block).
+struct ParticleSpec
+{
+  int id = 0;  ///< stable user id, unique
+  double radius_m = 0.35;
+  Vec3 position_m = Vec3::Zero();
+  Vec3 velocity_mps = Vec3::Zero();
+  Vec3 angular_velocity_radps = Vec3::Zero();
+  Vec3 external_force_n = Vec3::Zero();  ///< constant, applied at the centre
+  bool kinematic = false;                ///< moves with `schedule`, ignores forces
+  VelocitySchedule schedule;             ///< used only when kinematic; initial_mps = velocity_mps
+};
+
+/// Particles in structure-of-arrays form. Index i is an array slot; id[i] is the stable id.
+/// force/torque hold contact plus bond loads (what particles.csv reports); body loads are separate.
+struct ParticleStore
+{
+  std::vector<int> id;
+  std::vector<double> radius_m, mass_kg, inv_mass_per_kg, inertia_kgm2, inv_inertia_per_kgm2;
+  std::vector<Vec3> x_m, v_mps, omega_radps;
+  std::vector<Vec3> force_n, torque_nm;    ///< contact + bond
+  std::vector<Vec3> rolling_torque_nm;     ///< rolling friction, limited before it joins torque_nm
+  std::vector<Vec3> body_force_n, body_torque_nm;  ///< gravity, buoyancy, drag, external
+  std::vector<Vec3> external_force_n;
+  std::vector<std::uint8_t> kinematic;
+  std::vector<int> schedule_index;  ///< into schedules, -1 for dynamic particles
+  std::vector<VelocitySchedule> schedules;
+
+  std::size_t size() const { return id.size(); }
+  /// Appends a particle of uniform density; returns its index.
+  std::size_t add(const ParticleSpec& spec, double density_kgpm3);
+};
+}  // namespace ice_ridge_dem

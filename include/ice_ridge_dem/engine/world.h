@@ -1,0 +1,98 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "ice_ridge_dem/engine/body_forces.h"
+#include "ice_ridge_dem/engine/contact_law.h"
+#include "ice_ridge_dem/engine/contact_table.h"
+#include "ice_ridge_dem/engine/energy.h"
+#include "ice_ridge_dem/engine/neighbor_search.h"
+#include "ice_ridge_dem/engine/particles.h"
+#include "ice_ridge_dem/engine/walls.h"
+
+namespace ice_ridge_dem
+{
+/// Everything a World needs that is not a particle or a wall.
+struct WorldSettings
+{
+  double time_step_s = 0.0;                ///< required, > 0 (see recommendedTimeStepS)
+  Vec3 gravity_mps2 = Vec3(0.0, 0.0, -9.81);
+  std::optional<Water> water;              ///< none: no buoyancy and no drag
+  Material particle_material;
+  double skin_m = 0.05;                    ///< Verlet skin of the neighbour search
+  bool clamp_normal_force = false;         ///< false: LIGGGHTS default, F_N may turn attractive
+  double max_speed_mps = 100.0;            ///< a faster particle means the run went unstable
+};
+
+/// Thrown when a run becomes unstable (a non-finite state or a runaway speed).
+class InstabilityError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Default time step: `fraction` of the Rayleigh step of the smallest particle, s.
+double recommendedTimeStepS(const ParticleStore& particles, const Material& material, double fraction);
+
+/// The DEM world: particles, walls, contacts, and the velocity Verlet step.
+class World
+{
+public:
+  explicit World(const WorldSettings& settings);
+
+  std::size_t addParticle(const ParticleSpec& spec);
+  std::size_t addWall(const WallSpec& spec);
+
+  /// Advances the world by one time step.
+  void step();
+
+  double timeS() const { return time_s_; }
+  std::uint64_t stepCount() const { return step_count_; }
+  double timeStepS() const { return settings_.time_step_s; }
+  const WorldSettings& settings() const { return settings_; }
+  const ParticleStore& particles() const { return particles_; }
+  const ContactTable& contacts() const { return contacts_; }
+  const NeighborSearch& neighborSearch() const { return neighbors_; }
+  const std::vector<WallSpec>& walls() const { return walls_; }
+  /// Current displacement of wall k from its spec position, m.
+  const Vec3& wallOffsetM(std::size_t k) const { return wall_offset_m_[k]; }
+  /// Resultant force the particles exert on wall k at the last force evaluation, N.
+  const Vec3& wallForceN(std::size_t k) const { return wall_force_n_[k]; }
+  /// Resultant torque about the wall's current reference point, N m.
+  const Vec3& wallTorqueNm(std::size_t k) const { return wall_torque_nm_[k]; }
+  EnergyReport energy() const;
+
+private:
+  // Stages of a step, in order.
+  void kickHalf();
+  void drift();
+  void computeForces();
+  void updateNeighbors();
+  void clearForces();
+  void addPairContactForces();
+  void addWallContactForces();
+  void limitRollingTorques();
+  void addBodyForces();
+  void checkStability() const;
+
+  WorldSettings settings_;
+  HertzMindlinParams pair_params_;
+  std::vector<HertzMindlinParams> wall_params_;
+  ParticleStore particles_;
+  std::vector<WallSpec> walls_;
+  std::vector<Vec3> wall_offset_m_, wall_velocity_mps_, wall_force_n_, wall_torque_nm_;
+  double wall_travel_since_build_m_ = 0.0;
+  NeighborSearch neighbors_;
+  ContactTable contacts_;
+  std::vector<ParticlePair> proposed_;
+  bool forces_current_ = false;
+  double time_s_ = 0.0;
+  std::uint64_t step_count_ = 0;
+  double elastic_energy_j_ = 0.0;
+  EnergyReport accumulated_;  ///< only the dissipated and work terms are used
+};
+}  // namespace ice_ridge_dem

@@ -1,0 +1,18 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>ice_ridge_dem</name>
+  <version>0.1.0</version>
+  <description>
+    Cohesive 3D discrete element simulation of sea-ice ridge keel punch-through tests
+    (Hertz-Mindlin contacts, rolling friction, buoyancy and freeze bonds), as a ROS-free
+    engine library, a headless CLI (ridge_dem) and a ROS 1 node (ridge_sim_node).
+  </description>
+  <maintainer email="dev@ice-ridge-dem.invalid">ice_ridge_dem developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <depend>eigen</depend>
+  <depend>yaml-cpp</depend>
+  <build_depend>nlohmann-json-dev</build_depend>
+  <test_depend>gtest</test_depend>
+</package>

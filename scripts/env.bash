@@ -1,0 +1,10 @@
+# source scripts/env.bash  (after a build): Debian's ROS and the built package in this shell,
+# so that rosrun ice_ridge_dem ... and roslaunch ice_ridge_dem ... work.
+export PATH="/usr/bin:/bin:/usr/sbin:/sbin:${PATH}"
+_ridge_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+if [ -f "${_ridge_root}/build/ws/devel/setup.bash" ]; then
+  source "${_ridge_root}/build/ws/devel/setup.bash"
+else
+  echo "env.bash: no build yet; run scripts/test or scripts/demo first" >&2
+fi
+unset _ridge_root

@@ -1,0 +1,51 @@
+# Shared by scripts/test, scripts/demo and scripts/ridge_dem: Debian packages and the catkin build.
+# Debian's ROS lives under /usr; a pyenv python3 earlier on PATH lacks the ROS Python modules.
+export PATH="/usr/bin:/bin:/usr/sbin:/sbin:${PATH}"
+REPO_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+WORKSPACE="${REPO_ROOT}/build/ws"
+DEVEL_SETUP="${WORKSPACE}/devel/setup.bash"
+
+RIDGE_PACKAGES=(
+  build-essential cmake catkin ros-base-dev libroscpp-dev librosbag-dev python3-rosbag
+  python3-rostest librostest-dev python3-roslaunch python3-rostopic
+  libeigen3-dev libyaml-cpp-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev
+  python3-matplotlib python3-yaml python3-numpy
+)
+
+# Installs whichever of RIDGE_PACKAGES (and any extra arguments) is missing.
+ensure_packages() {
+  local missing=()
+  local pkg
+  for pkg in "${RIDGE_PACKAGES[@]}" "$@"; do
+    dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q 'install ok installed' || missing+=("$pkg")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "Installing Debian packages: ${missing[*]}" >&2
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "error: packages are missing and this is not root: apt-get install ${missing[*]}" >&2
+    return 1
+  fi
+  DEBIAN_FRONTEND=noninteractive apt-get update -qq >&2
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+}
+
+# Builds the package in build/ws (a catkin workspace whose src links to the repository).
+build_workspace() {
+  mkdir -p "${WORKSPACE}/src"
+  [ -L "${WORKSPACE}/src/ice_ridge_dem" ] || ln -sfn "${REPO_ROOT}" "${WORKSPACE}/src/ice_ridge_dem"
+  local log="${REPO_ROOT}/build/build.log"
+  if ! (cd "${WORKSPACE}" && catkin_make -j2 -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release "$@") \
+      >"${log}" 2>&1; then
+    tail -n 60 "${log}" >&2
+    echo "error: the build failed; full log in ${log}" >&2
+    return 1
+  fi
+}
+
+# Sets up ROS and the built package in this shell.
+source_workspace() {
+  set +u
+  # shellcheck disable=SC1090
+  source "${DEVEL_SETUP}"
+  set -u
+}

@@ -1,0 +1,87 @@
+// ridge_dem bench: cost of the DEM step on a dense buoyant packing of polydisperse blocks.
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+#include "commands.h"
+#include "ice_ridge_dem/engine/packing.h"
+#include "ice_ridge_dem/engine/world.h"
+
+namespace ice_ridge_dem
+{
+namespace
+{
+bool parseCount(const std::vector<std::string>& args, std::size_t& k, const char* flag, long& value)
+{
+  if (args[k] != flag || k + 1 >= args.size())
+    return false;
+  value = std::stol(args[++k]);
+  return value > 0;
+}
+}  // namespace
+
+int runBenchCommand(const std::vector<std::string>& args)
+{
+  long particles = 5000, steps = 2000, seed = 1;
+  for (std::size_t k = 0; k < args.size(); ++k)
+  {
+    if (!parseCount(args, k, "--particles", particles) && !parseCount(args, k, "--steps", steps) &&
+        !parseCount(args, k, "--seed", seed))
+    {
+      std::fprintf(stderr, "ridge_dem bench: unknown or invalid argument '%s' "
+                           "(allowed: --particles N, --steps N, --seed N, all > 0)\n",
+                   args[k].c_str());
+      return kExitBadInput;
+    }
+  }
+
+  BuoyantPackingSpec spec;
+  spec.count = static_cast<int>(particles);
+  spec.seed = static_cast<std::uint64_t>(seed);
+  std::fprintf(stderr, "ridge_dem bench: packing %ld blocks (radius %.4f-%.4f m) in a %.0f m cylinder...\n", particles,
+               spec.radius_min_m, spec.radius_max_m, spec.domain_radius_m);
+  const auto pack_start = std::chrono::steady_clock::now();
+  const BuoyantPacking packing = packUnderLid(spec);
+  const double pack_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - pack_start).count();
+
+  WorldSettings settings;
+  settings.particle_material = spec.material;
+  settings.water = spec.water;
+  ParticleStore store;
+  for (const ParticleSpec& p : packing.particles)
+    store.add(p, spec.material.density_kgpm3);
+  settings.time_step_s = recommendedTimeStepS(store, spec.material, 0.2);
+  World world(settings);
+  for (const WallSpec& wall : packingWalls(spec, spec.material))
+    world.addWall(wall);
+  for (const ParticleSpec& p : packing.particles)
+    world.addParticle(p);
+  for (int s = 0; s < 200; ++s)  // let the real stiffness take over from the soft packing
+    world.step();
+
+  const std::uint64_t builds_before = world.neighborSearch().buildCount();
+  const auto start = std::chrono::steady_clock::now();
+  for (long s = 0; s < steps; ++s)
+    world.step();
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  const double n = static_cast<double>(world.particles().size());
+  const double ns_per_particle_step = 1e9 * wall_s / (n * static_cast<double>(steps));
+  const double contacts_per_particle = 2.0 * static_cast<double>(world.contacts().touchingCount()) / n;
+  std::printf("particles               %ld\n", particles);
+  std::printf("packing                 %.1f s wall, %.1f s simulated, %s\n", pack_s, packing.sim_time_s,
+              packing.settled ? "settled" : "NOT settled (time limit)");
+  std::printf("time step               %.4g s (0.2 Rayleigh)\n", settings.time_step_s);
+  std::printf("steps timed             %ld\n", steps);
+  std::printf("neighbour rebuilds      %llu\n",
+              static_cast<unsigned long long>(world.neighborSearch().buildCount() - builds_before));
+  std::printf("contacts per particle   %.2f (pair contacts count for both, wall contacts once)\n",
+              contacts_per_particle);
+  std::printf("candidate pairs         %zu\n", world.contacts().pairs.size());
+  std::printf("threads                 1\n");
+  std::printf("ns per particle-step    %.1f\n", ns_per_particle_step);
+  std::printf("us per step             %.1f\n", 1e6 * wall_s / static_cast<double>(steps));
+  std::printf("real-time factor        %.3f\n", static_cast<double>(steps) * settings.time_step_s / wall_s);
+  return kExitOk;
+}
+}  // namespace ice_ridge_dem

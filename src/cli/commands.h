@@ -1,0 +1,27 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace ice_ridge_dem
+{
+/// Parsed command line of one ridge_dem subcommand.
+struct CommandLine
+{
+  std::string input;                   ///< the YAML file
+  std::string out_dir;                 ///< --out
+  std::vector<std::string> overrides;  ///< --set key=value, in order
+};
+
+/// Exit codes shared by all subcommands.
+enum ExitCode
+{
+  kExitOk = 0,
+  kExitFailure = 1,    ///< an I/O error or another runtime failure
+  kExitBadInput = 2,   ///< a bad command line or configuration
+  kExitUnstable = 3,   ///< the simulation went unstable and was stopped
+};
+
+int runSceneCommand(const CommandLine& cmd);
+int runBenchCommand(const std::vector<std::string>& args);
+}  // namespace ice_ridge_dem

@@ -1,0 +1,68 @@
+#include "csv_writers.h"
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+namespace ice_ridge_dem
+{
+OutputFile::OutputFile(const std::string& path) : file_(std::fopen(path.c_str(), "w"))
+{
+  if (!file_)
+    throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+}
+
+OutputFile::~OutputFile()
+{
+  std::fclose(file_);
+}
+
+void writeParticlesHeader(std::FILE* out)
+{
+  std::fputs("time_s,id,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,wx_radps,wy_radps,wz_radps,fx_n,fy_n,fz_n,tx_nm,ty_nm,tz_nm\n",
+             out);
+}
+
+void writeParticlesRows(std::FILE* out, const World& world)
+{
+  const ParticleStore& p = world.particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+  {
+    const Vec3 &x = p.x_m[i], &v = p.v_mps[i], &w = p.omega_radps[i], &f = p.force_n[i], &t = p.torque_nm[i];
+    std::fprintf(out,
+                 "%.9g,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
+                 world.timeS(), p.id[i], x.x(), x.y(), x.z(), v.x(), v.y(), v.z(), w.x(), w.y(), w.z(), f.x(), f.y(),
+                 f.z(), t.x(), t.y(), t.z());
+  }
+}
+
+void writeWallsHeader(std::FILE* out)
+{
+  std::fputs("time_s,wall,name,dx_m,dy_m,dz_m,fx_n,fy_n,fz_n,tx_nm,ty_nm,tz_nm\n", out);
+}
+
+void writeWallsRows(std::FILE* out, const World& world)
+{
+  for (std::size_t k = 0; k < world.walls().size(); ++k)
+  {
+    const Vec3 &d = world.wallOffsetM(k), &f = world.wallForceN(k), &t = world.wallTorqueNm(k);
+    std::fprintf(out, "%.9g,%zu,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", world.timeS(), k,
+                 world.walls()[k].name.c_str(), d.x(), d.y(), d.z(), f.x(), f.y(), f.z(), t.x(), t.y(), t.z());
+  }
+}
+
+void writeEnergyHeader(std::FILE* out)
+{
+  std::fputs("time_s,kinetic_j,potential_j,elastic_j,damping_dissipated_j,friction_dissipated_j,"
+             "rolling_dissipated_j,drag_dissipated_j,boundary_work_j,balance_j\n",
+             out);
+}
+
+void writeEnergyRow(std::FILE* out, const World& world)
+{
+  const EnergyReport e = world.energy();
+  std::fprintf(out, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", world.timeS(), e.kinetic_j, e.potential_j,
+               e.elastic_j, e.damping_dissipated_j, e.friction_dissipated_j, e.rolling_dissipated_j,
+               e.drag_dissipated_j, e.boundary_work_j, e.balanceJ());
+}
+}  // namespace ice_ridge_dem

@@ -1,0 +1,33 @@
+#pragma once
+
+#include <cstdio>
+#include <string>
+
+#include "ice_ridge_dem/engine/world.h"
+
+namespace ice_ridge_dem
+{
+/// A file opened for writing; throws std::runtime_error naming the path when it cannot be.
+class OutputFile
+{
+public:
+  explicit OutputFile(const std::string& path);
+  ~OutputFile();
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+  std::FILE* get() const { return file_; }
+
+private:
+  std::FILE* file_;
+};
+
+/// particles.csv rows: one per particle, contact-plus-bond force and torque (body loads excluded).
+void writeParticlesHeader(std::FILE* out);
+void writeParticlesRows(std::FILE* out, const World& world);
+/// walls.csv rows: one per wall, its displacement and the resultant load the particles exert on it.
+void writeWallsHeader(std::FILE* out);
+void writeWallsRows(std::FILE* out, const World& world);
+/// energy.csv rows: the energy ledger (see EnergyReport).
+void writeEnergyHeader(std::FILE* out);
+void writeEnergyRow(std::FILE* out, const World& world);
+}  // namespace ice_ridge_dem

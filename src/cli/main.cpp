@@ -1,0 +1,54 @@
+// ridge_dem: headless CLI of ice_ridge_dem (scenes, punch runs, benchmarks).
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+
+namespace
+{
+const char* const kUsage =
+    "usage: ridge_dem scene SCENE.yaml --out DIR [--set key=value]...\n"
+    "       ridge_dem bench [--particles N] [--steps N]\n";
+
+bool parseCommandLine(const std::vector<std::string>& args, ice_ridge_dem::CommandLine& cmd)
+{
+  for (std::size_t k = 0; k < args.size(); ++k)
+  {
+    if ((args[k] == "--out" || args[k] == "--set") && k + 1 >= args.size())
+      return false;
+    if (args[k] == "--out")
+      cmd.out_dir = args[++k];
+    else if (args[k] == "--set")
+      cmd.overrides.push_back(args[++k]);
+    else if (cmd.input.empty() && args[k].rfind("--", 0) != 0)
+      cmd.input = args[k];
+    else
+      return false;
+  }
+  return !cmd.input.empty() && !cmd.out_dir.empty();
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  const std::vector<std::string> args(argv + std::min(argc, 2), argv + argc);
+  const std::string sub = argc >= 2 ? argv[1] : "";
+  try
+  {
+    if (sub == "bench")
+      return ice_ridge_dem::runBenchCommand(args);
+    ice_ridge_dem::CommandLine cmd;
+    if (sub == "scene" && parseCommandLine(args, cmd))
+      return ice_ridge_dem::runSceneCommand(cmd);
+  }
+  catch (const std::exception& e)
+  {
+    std::fprintf(stderr, "ridge_dem: %s\n", e.what());
+    return ice_ridge_dem::kExitFailure;
+  }
+  std::fputs(kUsage, stderr);
+  return ice_ridge_dem::kExitBadInput;
+}

@@ -1,0 +1,108 @@
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "csv_writers.h"
+#include "ice_ridge_dem/config/scene_config.h"
+#include "ice_ridge_dem/config/yaml_reader.h"
+#include "progress.h"
+
+namespace ice_ridge_dem
+{
+namespace
+{
+nlohmann::json energyJson(const EnergyReport& e)
+{
+  return { { "kinetic_j", e.kinetic_j },
+           { "potential_j", e.potential_j },
+           { "elastic_j", e.elastic_j },
+           { "damping_dissipated_j", e.damping_dissipated_j },
+           { "friction_dissipated_j", e.friction_dissipated_j },
+           { "rolling_dissipated_j", e.rolling_dissipated_j },
+           { "drag_dissipated_j", e.drag_dissipated_j },
+           { "boundary_work_j", e.boundary_work_j },
+           { "balance_j", e.balanceJ() } };
+}
+}  // namespace
+
+int runSceneCommand(const CommandLine& cmd)
+{
+  SceneConfig scene;
+  try
+  {
+    scene = loadSceneFile(cmd.input, cmd.overrides);
+  }
+  catch (const ConfigError& e)
+  {
+    std::fprintf(stderr, "ridge_dem scene: %s\n", e.what());
+    return kExitBadInput;
+  }
+  std::filesystem::create_directories(cmd.out_dir);
+  World world = buildWorld(scene);
+  const double dt = world.timeStepS();
+  const auto total_steps = static_cast<std::uint64_t>(std::ceil(scene.duration_s / dt - 1e-9));
+  const auto output_every = std::max<std::uint64_t>(1, std::llround(scene.output_interval_s / dt));
+
+  OutputFile particles_csv(cmd.out_dir + "/particles.csv");
+  OutputFile walls_csv(cmd.out_dir + "/walls.csv");
+  OutputFile energy_csv(cmd.out_dir + "/energy.csv");
+  writeParticlesHeader(particles_csv.get());
+  writeWallsHeader(walls_csv.get());
+  writeEnergyHeader(energy_csv.get());
+  const auto write_outputs = [&] {
+    writeParticlesRows(particles_csv.get(), world);
+    writeWallsRows(walls_csv.get(), world);
+    writeEnergyRow(energy_csv.get(), world);
+  };
+
+  nlohmann::json summary;
+  summary["status"] = "ok";
+  Progress progress("ridge_dem scene");
+  const auto start = std::chrono::steady_clock::now();
+  int exit_code = kExitOk;
+  try
+  {
+    world.step();  // computes the t = 0 forces too; the first row is written after it
+    write_outputs();
+    for (std::uint64_t s = 1; s < total_steps; ++s)
+    {
+      world.step();
+      if (world.stepCount() % output_every == 0)
+        write_outputs();
+      progress.update(static_cast<double>(s) / total_steps,
+                      "t = " + std::to_string(world.timeS()) + " s");
+    }
+  }
+  catch (const InstabilityError& e)
+  {
+    std::fprintf(stderr, "ridge_dem scene: %s: stopped: %s\n", cmd.input.c_str(), e.what());
+    summary["status"] = "unstable";
+    summary["message"] = e.what();
+    exit_code = kExitUnstable;
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double particle_steps = static_cast<double>(world.stepCount()) * world.particles().size();
+
+  summary["steps"] = world.stepCount();
+  summary["time_step_s"] = dt;
+  summary["time_step_explicit"] = scene.time_step_explicit;
+  summary["sim_time_s"] = world.timeS();
+  summary["wall_s"] = wall_s;
+  summary["real_time_factor"] = wall_s > 0.0 ? world.timeS() / wall_s : 0.0;
+  summary["ns_per_particle_step"] = particle_steps > 0.0 ? 1e9 * wall_s / particle_steps : 0.0;
+  summary["particle_count"] = world.particles().size();
+  summary["wall_count"] = world.walls().size();
+  summary["bond_count"] = 0;
+  summary["contacts_touching"] = world.contacts().touchingCount();
+  summary["neighbor_builds"] = world.neighborSearch().buildCount();
+  summary["energy"] = energyJson(world.energy());
+  std::ofstream(cmd.out_dir + "/summary.json") << summary.dump(2) << "\n";
+  progress.finish(std::to_string(world.stepCount()) + " steps");
+  return exit_code;
+}
+}  // namespace ice_ridge_dem

@@ -1,0 +1,340 @@
+#include "ice_ridge_dem/config/yaml_reader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace ice_ridge_dem
+{
+namespace
+{
+std::string formatNumber(double v)
+{
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+std::size_t editDistance(const std::string& a, const std::string& b)
+{
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j)
+    row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
+  {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+    {
+      const std::size_t up = row[j];
+      row[j] = std::min({ row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1) });
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string describeNode(const YAML::Node& node)
+{
+  if (node.IsScalar())
+    return "'" + node.Scalar() + "'";
+  if (node.IsSequence())
+    return "a list";
+  if (node.IsMap())
+    return "a mapping";
+  return "nothing";
+}
+}  // namespace
+
+ConfigError::ConfigError(const std::string& file, const std::string& key, const std::string& what)
+  : std::runtime_error(file + ": " + (key.empty() ? std::string() : key + ": ") + what)
+{
+}
+
+bool Range::contains(double v) const
+{
+  if (std::isinf(v))
+    return allow_infinity && v > 0.0;
+  const bool above_lo = lo_open ? v > lo : v >= lo;
+  const bool below_hi = hi_open ? v < hi : v <= hi;
+  return above_lo && below_hi;
+}
+
+std::string Range::describe() const
+{
+  if (lo <= -1e308 && hi >= 1e308)
+    return "any finite number";
+  if (hi >= 1e308)
+    return lo_open ? "> " + formatNumber(lo) : ">= " + formatNumber(lo);
+  if (lo <= -1e308)
+    return hi_open ? "< " + formatNumber(hi) : "<= " + formatNumber(hi);
+  return std::string(lo_open ? "(" : "[") + formatNumber(lo) + ", " + formatNumber(hi) + (hi_open ? ")" : "]");
+}
+
+YamlMap::YamlMap(const YAML::Node& node, std::string file, std::string path)
+  : node_(node), file_(std::move(file)), path_(std::move(path))
+{
+  if (!node_.IsMap())
+    throw ConfigError(file_, path_.empty() ? std::string("(top level)") : path_,
+                      "expected a mapping of keys, found " + describeNode(node_));
+}
+
+std::string YamlMap::keyPath(const std::string& key) const
+{
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+void YamlMap::fail(const std::string& key, const std::string& what) const
+{
+  throw ConfigError(file_, keyPath(key), what);
+}
+
+bool YamlMap::has(const std::string& key) const
+{
+  return static_cast<bool>(node_[key]);
+}
+
+void YamlMap::accept(const std::string& key) const
+{
+  read_.insert(key);
+}
+
+YAML::Node YamlMap::required(const std::string& key) const
+{
+  read_.insert(key);
+  const YAML::Node n = node_[key];
+  if (!n)
+    fail(key, "missing required key");
+  return n;
+}
+
+double YamlMap::toNumber(const std::string& key, const YAML::Node& n) const
+{
+  if (!n.IsScalar())
+    fail(key, "expected a number, found " + describeNode(n));
+  double v = 0.0;
+  if (!YAML::convert<double>::decode(n, v))
+    fail(key, "expected a number, found " + describeNode(n));
+  if (std::isnan(v))
+    fail(key, "NaN is not allowed");
+  return v;
+}
+
+double YamlMap::number(const std::string& key, const Range& range) const
+{
+  const double v = toNumber(key, required(key));
+  if (!range.contains(v))
+    fail(key, formatNumber(v) + " is outside the allowed range " + range.describe());
+  return v;
+}
+
+double YamlMap::number(const std::string& key, const Range& range, double fallback) const
+{
+  read_.insert(key);
+  return has(key) ? number(key, range) : fallback;
+}
+
+long YamlMap::integer(const std::string& key, long lo, long hi) const
+{
+  const YAML::Node n = required(key);
+  long v = 0;
+  if (!n.IsScalar() || !YAML::convert<long>::decode(n, v))
+    fail(key, "expected an integer, found " + describeNode(n));
+  if (v < lo || v > hi)
+    fail(key, std::to_string(v) + " is outside the allowed range [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                  "]");
+  return v;
+}
+
+long YamlMap::integer(const std::string& key, long lo, long hi, long fallback) const
+{
+  read_.insert(key);
+  return has(key) ? integer(key, lo, hi) : fallback;
+}
+
+bool YamlMap::boolean(const std::string& key, bool fallback) const
+{
+  read_.insert(key);
+  if (!has(key))
+    return fallback;
+  const YAML::Node n = node_[key];
+  bool v = false;
+  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v))
+    fail(key, "expected true or false, found " + describeNode(n));
+  return v;
+}
+
+std::string YamlMap::text(const std::string& key, const std::string& fallback) const
+{
+  read_.insert(key);
+  if (!has(key))
+    return fallback;
+  const YAML::Node n = node_[key];
+  if (!n.IsScalar())
+    fail(key, "expected a string, found " + describeNode(n));
+  return n.Scalar();
+}
+
+std::string YamlMap::choice(const std::string& key, const std::vector<std::string>& allowed,
+                            const std::string& fallback) const
+{
+  read_.insert(key);
+  if (!has(key))
+    return fallback;
+  const YAML::Node n = node_[key];
+  std::string list;
+  for (const std::string& a : allowed)
+    list += (list.empty() ? "" : " | ") + a;
+  if (!n.IsScalar() || std::find(allowed.begin(), allowed.end(), n.Scalar()) == allowed.end())
+    fail(key, describeNode(n) + " is not one of " + list);
+  return n.Scalar();
+}
+
+Vec3 YamlMap::vector3(const std::string& key, const Range& component_range) const
+{
+  const YAML::Node n = required(key);
+  if (!n.IsSequence() || n.size() != 3)
+    fail(key, "expected a list of three numbers [x, y, z], found " + describeNode(n));
+  Vec3 v;
+  for (int d = 0; d < 3; ++d)
+  {
+    v[d] = toNumber(key, n[d]);
+    if (!component_range.contains(v[d]))
+      fail(key, "component " + formatNumber(v[d]) + " is outside the allowed range " + component_range.describe());
+  }
+  return v;
+}
+
+Vec3 YamlMap::vector3(const std::string& key, const Range& component_range, const Vec3& fallback) const
+{
+  read_.insert(key);
+  return has(key) ? vector3(key, component_range) : fallback;
+}
+
+Vec3 YamlMap::direction(const std::string& key, const Vec3& fallback) const
+{
+  const Vec3 v = vector3(key, Range::any(), fallback);
+  if (!(v.norm() > 0.0))
+    fail(key, "a direction must be a non-zero vector");
+  return v.normalized();
+}
+
+YamlMap YamlMap::map(const std::string& key) const
+{
+  return YamlMap(required(key), file_, keyPath(key));
+}
+
+std::vector<YAML::Node> YamlMap::sequence(const std::string& key) const
+{
+  read_.insert(key);
+  std::vector<YAML::Node> out;
+  if (!has(key))
+    return out;
+  const YAML::Node n = node_[key];
+  if (!n.IsSequence())
+    fail(key, "expected a list, found " + describeNode(n));
+  for (const YAML::Node& element : n)
+    out.push_back(element);
+  return out;
+}
+
+void YamlMap::finish() const
+{
+  for (const auto& entry : node_)
+  {
+    const std::string key = entry.first.as<std::string>();
+    if (read_.count(key))
+      continue;
+    std::string best;
+    std::size_t best_distance = 4;
+    for (const std::string& known : read_)
+    {
+      const std::size_t d = editDistance(key, known);
+      if (d < best_distance)
+      {
+        best_distance = d;
+        best = known;
+      }
+    }
+    std::string allowed;
+    for (const std::string& known : read_)
+      allowed += (allowed.empty() ? "" : ", ") + known;
+    fail(key, "unknown key" + (best.empty() ? std::string() : " (did you mean '" + best + "'?)") +
+                  "; allowed here: " + allowed);
+  }
+}
+
+void applyOverrides(YAML::Node& root, const std::vector<std::string>& overrides, const std::string& file)
+{
+  for (const std::string& item : overrides)
+  {
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw ConfigError(file, item, "an override must look like key.path=value");
+    const std::string path = item.substr(0, eq);
+    YAML::Node value;
+    try
+    {
+      value = YAML::Load(item.substr(eq + 1));
+    }
+    catch (const YAML::Exception& e)
+    {
+      throw ConfigError(file, path, "cannot parse the override value: " + e.msg);
+    }
+    std::vector<std::string> keys;
+    std::stringstream ss(path);
+    for (std::string k; std::getline(ss, k, '.');)
+      keys.push_back(k);
+    // Walk with explicit node copies: yaml-cpp nodes are handles, so assignments land in root.
+    std::vector<YAML::Node> chain{ root };
+    for (std::size_t d = 0; d + 1 < keys.size(); ++d)
+    {
+      YAML::Node parent = chain.back();
+      const std::string& k = keys[d];
+      if (parent.IsSequence())
+      {
+        const bool digits = !k.empty() && std::all_of(k.begin(), k.end(), ::isdigit);
+        if (!digits || std::stoul(k) >= parent.size())
+          throw ConfigError(file, path, "'" + k + "' is not an index of the list (size " +
+                                            std::to_string(parent.size()) + ")");
+        chain.push_back(parent[std::stoul(k)]);
+      }
+      else
+      {
+        if (!parent[k])
+          parent[k] = YAML::Node(YAML::NodeType::Map);
+        chain.push_back(parent[k]);
+      }
+    }
+    YAML::Node parent = chain.back();
+    if (parent.IsSequence())
+    {
+      const std::string& k = keys.back();
+      const bool digits = !k.empty() && std::all_of(k.begin(), k.end(), ::isdigit);
+      if (!digits || std::stoul(k) >= parent.size())
+        throw ConfigError(file, path, "'" + k + "' is not an index of the list");
+      parent[std::stoul(k)] = value;
+    }
+    else
+    {
+      parent[keys.back()] = value;
+    }
+  }
+}
+
+YAML::Node loadYamlFile(const std::string& file)
+{
+  try
+  {
+    return YAML::LoadFile(file);
+  }
+  catch (const YAML::BadFile&)
+  {
+    throw ConfigError(file, "", "cannot open the file");
+  }
+  catch (const YAML::Exception& e)
+  {
+    throw ConfigError(file, "", "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+}
+}  // namespace ice_ridge_dem

@@ -1,0 +1,63 @@
+#include "ice_ridge_dem/engine/body_forces.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ice_ridge_dem
+{
+namespace
+{
+constexpr double kPi = 3.14159265358979323846;
+
+double submergedFraction(const Water& water, double centre_z_m, double radius_m)
+{
+  const double depth = submergedDepthM(water.level_m, centre_z_m, radius_m);
+  return sphericalCapVolumeM3(radius_m, depth) / (4.0 / 3.0 * kPi * radius_m * radius_m * radius_m);
+}
+}  // namespace
+
+double submergedDepthM(double water_level_m, double centre_z_m, double radius_m)
+{
+  return std::clamp(water_level_m - (centre_z_m - radius_m), 0.0, 2.0 * radius_m);
+}
+
+double sphericalCapVolumeM3(double radius_m, double depth_m)
+{
+  return kPi * depth_m * depth_m * (3.0 * radius_m - depth_m) / 3.0;
+}
+
+double buoyancyForceN(const Water& water, double gravity_mps2, double centre_z_m, double radius_m)
+{
+  const double depth = submergedDepthM(water.level_m, centre_z_m, radius_m);
+  return water.density_kgpm3 * gravity_mps2 * sphericalCapVolumeM3(radius_m, depth);
+}
+
+double buoyancyPotentialJ(const Water& water, double gravity_mps2, double centre_z_m, double radius_m)
+{
+  // Integral of V_s(h) dh = pi (R h^3 / 3 - h^4 / 12) up to h = 2R; beyond it V_s = V.
+  const double unclamped = water.level_m - (centre_z_m - radius_m);
+  const double h = std::clamp(unclamped, 0.0, 2.0 * radius_m);
+  double integral = kPi * (radius_m * h * h * h / 3.0 - h * h * h * h / 12.0);
+  if (unclamped > 2.0 * radius_m)
+    integral += 4.0 / 3.0 * kPi * radius_m * radius_m * radius_m * (unclamped - 2.0 * radius_m);
+  return water.density_kgpm3 * gravity_mps2 * integral;
+}
+
+Vec3 dragForceN(const Water& water, double centre_z_m, double radius_m, const Vec3& velocity_mps)
+{
+  if (water.drag_coefficient == 0.0)
+    return Vec3::Zero();
+  const double area = kPi * radius_m * radius_m * submergedFraction(water, centre_z_m, radius_m);
+  return (-0.5 * water.density_kgpm3 * water.drag_coefficient * area * velocity_mps.norm()) * velocity_mps;
+}
+
+Vec3 dragTorqueNm(const Water& water, double centre_z_m, double radius_m, const Vec3& angular_velocity_radps)
+{
+  if (water.drag_coefficient == 0.0)
+    return Vec3::Zero();
+  const double r5 = std::pow(radius_m, 5);
+  return (-0.5 * water.density_kgpm3 * water.drag_coefficient * submergedFraction(water, centre_z_m, radius_m) *
+          r5 * angular_velocity_radps.norm()) *
+         angular_velocity_radps;
+}
+}  // namespace ice_ridge_dem

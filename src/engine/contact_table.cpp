@@ -1,0 +1,81 @@
+#include "ice_ridge_dem/engine/contact_table.h"
+
+#include <algorithm>
+
+namespace ice_ridge_dem
+{
+namespace
+{
+/// Walks two lists sorted by key and calls carry(old_index, new_index) for keys in both.
+template <typename OldKey, typename NewKey, typename Carry>
+void mergeSorted(std::size_t old_size, OldKey old_key, std::size_t new_size, NewKey new_key, Carry carry)
+{
+  std::size_t a = 0;
+  for (std::size_t b = 0; b < new_size && a < old_size; ++b)
+  {
+    while (a < old_size && old_key(a) < new_key(b))
+      ++a;
+    if (a < old_size && old_key(a) == new_key(b))
+      carry(a, b);
+  }
+}
+}  // namespace
+
+void ContactTable::replacePairs(const std::vector<ParticlePair>& proposed, const ParticleStore& particles)
+{
+  PairContacts& next = next_pairs_;
+  const std::size_t n = proposed.size();
+  next.i.resize(n);
+  next.j.resize(n);
+  next.radius_eff_m.resize(n);
+  next.mass_eff_kg.resize(n);
+  next.tangential_history_m.assign(n, Vec3::Zero());
+  next.touching.assign(n, 0);
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    const int a = proposed[k].first, b = proposed[k].second;
+    next.i[k] = a;
+    next.j[k] = b;
+    const double ra = particles.radius_m[a], rb = particles.radius_m[b];
+    next.radius_eff_m[k] = ra * rb / (ra + rb);
+    next.mass_eff_kg[k] = 1.0 / (particles.inv_mass_per_kg[a] + particles.inv_mass_per_kg[b]);
+  }
+  mergeSorted(
+      pairs.size(), [&](std::size_t k) { return ParticlePair(pairs.i[k], pairs.j[k]); }, n,
+      [&](std::size_t k) { return proposed[k]; },
+      [&](std::size_t from, std::size_t to) {
+        next.tangential_history_m[to] = pairs.tangential_history_m[from];
+        next.touching[to] = pairs.touching[from];
+      });
+  std::swap(pairs, next);
+}
+
+void ContactTable::replaceWallCandidates(const std::vector<ParticlePair>& proposed)
+{
+  WallContacts& next = next_walls_;
+  const std::size_t n = proposed.size();
+  next.particle.resize(n);
+  next.wall.resize(n);
+  next.tangential_history_m.assign(n, Vec3::Zero());
+  next.touching.assign(n, 0);
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    next.particle[k] = proposed[k].first;
+    next.wall[k] = proposed[k].second;
+  }
+  mergeSorted(
+      walls.size(), [&](std::size_t k) { return ParticlePair(walls.particle[k], walls.wall[k]); }, n,
+      [&](std::size_t k) { return proposed[k]; },
+      [&](std::size_t from, std::size_t to) {
+        next.tangential_history_m[to] = walls.tangential_history_m[from];
+        next.touching[to] = walls.touching[from];
+      });
+  std::swap(walls, next);
+}
+
+std::size_t ContactTable::touchingCount() const
+{
+  return static_cast<std::size_t>(std::count(pairs.touching.begin(), pairs.touching.end(), 1) +
+                                  std::count(walls.touching.begin(), walls.touching.end(), 1));
+}
+}  // namespace ice_ridge_dem

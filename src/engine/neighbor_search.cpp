@@ -1,0 +1,101 @@
+#include "ice_ridge_dem/engine/neighbor_search.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace ice_ridge_dem
+{
+NeighborSearch::NeighborSearch(double skin_m) : skin_m_(skin_m) {}
+
+bool NeighborSearch::needsRebuild(const ParticleStore& particles, double max_wall_travel_m) const
+{
+  if (x_at_build_m_.size() != particles.size())
+    return true;
+  double max_sq = 0.0;
+  for (std::size_t i = 0; i < particles.size(); ++i)
+    max_sq = std::max(max_sq, (particles.x_m[i] - x_at_build_m_[i]).squaredNorm());
+  const double budget = 0.5 * skin_m_ - max_wall_travel_m;
+  return budget <= 0.0 || max_sq > budget * budget;
+}
+
+void NeighborSearch::proposePairs(const ParticleStore& particles, std::vector<ParticlePair>& pairs)
+{
+  pairs.clear();
+  const std::size_t n = particles.size();
+  x_at_build_m_ = particles.x_m;
+  ++build_count_;
+  if (n == 0)
+    return;
+
+  Vec3 lo = particles.x_m[0], hi = particles.x_m[0];
+  double r_max = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    lo = lo.cwiseMin(particles.x_m[i]);
+    hi = hi.cwiseMax(particles.x_m[i]);
+    r_max = std::max(r_max, particles.radius_m[i]);
+  }
+  // A cell is at least one interaction range wide, so neighbours lie in the 27 surrounding cells.
+  // Enlarge cells when the particles are sparse in a big box, to bound the grid's memory.
+  double cell = 2.0 * r_max + skin_m_;
+  std::array<int, 3> dims{};
+  for (;;)
+  {
+    for (int d = 0; d < 3; ++d)
+      dims[d] = static_cast<int>(std::floor((hi[d] - lo[d]) / cell)) + 1;
+    const double cells = static_cast<double>(dims[0]) * dims[1] * dims[2];
+    if (cells <= 8.0 * static_cast<double>(n) + 64.0)
+      break;
+    cell *= 1.5;
+  }
+  const int cell_count = dims[0] * dims[1] * dims[2];
+  const auto coord = [&](const Vec3& x, int d) {
+    return std::min(dims[d] - 1, static_cast<int>((x[d] - lo[d]) / cell));
+  };
+
+  // Counting sort of particles into cells (members of a cell in ascending index order).
+  cell_of_particle_.resize(n);
+  cell_start_.assign(cell_count + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const Vec3& x = particles.x_m[i];
+    const int c = (coord(x, 2) * dims[1] + coord(x, 1)) * dims[0] + coord(x, 0);
+    cell_of_particle_[i] = c;
+    ++cell_start_[c + 1];
+  }
+  for (int c = 0; c < cell_count; ++c)
+    cell_start_[c + 1] += cell_start_[c];
+  cell_members_.resize(n);
+  scratch_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    cell_members_[scratch_[cell_of_particle_[i]]++] = static_cast<int>(i);
+
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const Vec3& xi = particles.x_m[i];
+    const int cx = coord(xi, 0), cy = coord(xi, 1), cz = coord(xi, 2);
+    scratch_.clear();
+    for (int z = std::max(0, cz - 1); z <= std::min(dims[2] - 1, cz + 1); ++z)
+      for (int y = std::max(0, cy - 1); y <= std::min(dims[1] - 1, cy + 1); ++y)
+        for (int x = std::max(0, cx - 1); x <= std::min(dims[0] - 1, cx + 1); ++x)
+        {
+          const int c = (z * dims[1] + y) * dims[0] + x;
+          for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k)
+          {
+            const int j = cell_members_[k];
+            if (j <= static_cast<int>(i))
+              continue;
+            if (particles.kinematic[i] && particles.kinematic[j])
+              continue;
+            const double reach = particles.radius_m[i] + particles.radius_m[j] + skin_m_;
+            if ((particles.x_m[j] - xi).squaredNorm() < reach * reach)
+              scratch_.push_back(j);
+          }
+        }
+    std::sort(scratch_.begin(), scratch_.end());
+    for (int j : scratch_)
+      pairs.emplace_back(static_cast<int>(i), j);
+  }
+}
+}  // namespace ice_ridge_dem

@@ -1,0 +1,101 @@
+#include "ice_ridge_dem/engine/packing.h"
+
+#include <cmath>
+#include <random>
+
+#include "ice_ridge_dem/engine/world.h"
+
+namespace ice_ridge_dem
+{
+double uniformFromBits(std::uint64_t bits, double lo, double hi)
+{
+  return lo + (hi - lo) * static_cast<double>(bits >> 11) * 0x1.0p-53;
+}
+
+std::vector<WallSpec> packingWalls(const BuoyantPackingSpec& spec, const Material& material)
+{
+  WallSpec lid;
+  lid.name = "lid";
+  lid.type = WallType::Plane;
+  lid.point_m = Vec3(0.0, 0.0, spec.lid_z_m);
+  lid.axis = -Vec3::UnitZ();
+  lid.material = material;
+  WallSpec side;
+  side.name = "domain";
+  side.type = WallType::Cylinder;
+  side.radius_m = spec.domain_radius_m;
+  side.inside = true;
+  side.material = material;
+  return { lid, side };
+}
+
+BuoyantPacking packUnderLid(const BuoyantPackingSpec& spec)
+{
+  std::mt19937_64 rng(spec.seed);
+  WorldSettings settings;
+  settings.particle_material = spec.material;
+  settings.particle_material.youngs_modulus_pa /= spec.modulus_softening;
+  settings.water = spec.water;
+  settings.water->drag_coefficient = spec.drag_coefficient;
+  settings.skin_m = 0.1 * spec.radius_min_m;
+
+  // Square lattice rows below the lid, cut to the cylinder, filled until `count` blocks.
+  const double spacing = 2.02 * spec.radius_max_m;
+  const double reach = spec.domain_radius_m - spec.radius_max_m;
+  std::vector<ParticleSpec> seeded;
+  for (int layer = 0; static_cast<int>(seeded.size()) < spec.count; ++layer)
+  {
+    const double z = spec.lid_z_m - spec.radius_max_m - layer * spacing;
+    const int n = static_cast<int>(reach / spacing);
+    for (int a = -n; a <= n && static_cast<int>(seeded.size()) < spec.count; ++a)
+      for (int b = -n; b <= n && static_cast<int>(seeded.size()) < spec.count; ++b)
+      {
+        const double x = a * spacing + (layer % 2) * 0.25 * spacing, y = b * spacing;
+        if (x * x + y * y > reach * reach)
+          continue;
+        ParticleSpec p;
+        p.id = static_cast<int>(seeded.size());
+        p.radius_m = uniformFromBits(rng(), spec.radius_min_m, spec.radius_max_m);
+        p.position_m = Vec3(x, y, z);
+        seeded.push_back(p);
+      }
+  }
+  ParticleStore store;
+  for (const ParticleSpec& p : seeded)
+    store.add(p, settings.particle_material.density_kgpm3);
+  settings.time_step_s = recommendedTimeStepS(store, settings.particle_material, 0.2);
+
+  World world(settings);
+  for (const WallSpec& wall : packingWalls(spec, settings.particle_material))
+    world.addWall(wall);
+  for (const ParticleSpec& p : seeded)
+    world.addParticle(p);
+
+  BuoyantPacking out;
+  const double check_interval_s = 0.25;
+  const auto steps_per_check = static_cast<std::uint64_t>(std::ceil(check_interval_s / settings.time_step_s));
+  while (world.timeS() < spec.max_time_s)
+  {
+    for (std::uint64_t s = 0; s < steps_per_check; ++s)
+      world.step();
+    double max_speed_sq = 0.0;
+    for (const Vec3& v : world.particles().v_mps)
+      max_speed_sq = std::max(max_speed_sq, v.squaredNorm());
+    if (world.timeS() > 1.0 && max_speed_sq < spec.settle_speed_mps * spec.settle_speed_mps)
+    {
+      out.settled = true;
+      break;
+    }
+  }
+  const ParticleStore& p = world.particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+  {
+    ParticleSpec s = seeded[i];
+    s.position_m = p.x_m[i];
+    out.particles.push_back(s);
+  }
+  out.sim_time_s = world.timeS();
+  out.steps = world.stepCount();
+  return out;
+}
+}  // namespace ice_ridge_dem

@@ -1,0 +1,136 @@
+#include "test_support.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <sys/wait.h>
+
+namespace ice_ridge_dem::test
+{
+namespace fs = std::filesystem;
+
+std::size_t CsvTable::column(const std::string& name) const
+{
+  for (std::size_t k = 0; k < header.size(); ++k)
+    if (header[k] == name)
+      return k;
+  throw std::runtime_error("no column " + name);
+}
+
+CsvTable CsvTable::where(const std::string& key, double value) const
+{
+  CsvTable out;
+  out.header = header;
+  const std::size_t c = column(key);
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    if (rows[r][c] == value)
+    {
+      out.rows.push_back(rows[r]);
+      out.text.push_back(text[r]);
+    }
+  return out;
+}
+
+CsvTable readCsv(const std::string& path)
+{
+  std::ifstream in(path);
+  if (!in)
+    throw std::runtime_error("cannot read " + path);
+  CsvTable table;
+  std::string line;
+  bool first = true;
+  while (std::getline(in, line))
+  {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');)
+      cells.push_back(cell);
+    if (first)
+    {
+      table.header = cells;
+      first = false;
+      continue;
+    }
+    std::vector<double> values;
+    for (const std::string& cell : cells)
+    {
+      char* end = nullptr;
+      const double v = std::strtod(cell.c_str(), &end);
+      values.push_back(end != cell.c_str() && *end == '\0' ? v : std::nan(""));
+    }
+    table.rows.push_back(values);
+    table.text.push_back(cells);
+  }
+  return table;
+}
+
+nlohmann::json CliRun::summary() const
+{
+  std::ifstream in(out_dir + "/summary.json");
+  return nlohmann::json::parse(in);
+}
+
+std::string freshDirectory(const std::string& name)
+{
+  const fs::path dir = fs::temp_directory_path() / "ice_ridge_dem_tests" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir.string();
+}
+
+std::string writeTempFile(const std::string& name, const std::string& text)
+{
+  const std::string dir = freshDirectory("files_" + name);
+  const std::string path = dir + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+namespace
+{
+std::string shellQuote(const std::string& s)
+{
+  std::string out = "'";
+  for (char c : s)
+    out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+}  // namespace
+
+CliRun runCli(const std::string& subcommand, const std::string& input, const std::vector<std::string>& overrides,
+              const std::string& run_name)
+{
+  CliRun run;
+  run.out_dir = freshDirectory(run_name);
+  std::string cmd = shellQuote(RIDGE_DEM_BINARY) + " " + subcommand + " " + shellQuote(input) + " --out " +
+                    shellQuote(run.out_dir);
+  for (const std::string& o : overrides)
+    cmd += " --set " + shellQuote(o);
+  const std::string err_path = run.out_dir + "/stderr.txt";
+  cmd += " 2>" + shellQuote(err_path) + " >/dev/null";
+  const int status = std::system(cmd.c_str());
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.stderr_text = readText(err_path);
+  return run;
+}
+
+std::string testData(const std::string& name)
+{
+  return std::string(RIDGE_TEST_DATA) + "/" + name;
+}
+
+std::string example(const std::string& name)
+{
+  return std::string(RIDGE_EXAMPLES) + "/" + name;
+}
+
+std::string readText(const std::string& path)
+{
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+}  // namespace ice_ridge_dem::test

@@ -1,0 +1,49 @@
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace ice_ridge_dem::test
+{
+/// A CSV file read as columns of numbers (non-numeric cells read as NaN).
+struct CsvTable
+{
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  std::vector<std::vector<std::string>> text;
+
+  std::size_t column(const std::string& name) const;
+  /// Rows whose `key` column equals `value`.
+  CsvTable where(const std::string& key, double value) const;
+  double at(std::size_t row, const std::string& name) const { return rows.at(row).at(column(name)); }
+  const std::vector<double>& last() const { return rows.back(); }
+};
+
+CsvTable readCsv(const std::string& path);
+
+/// Result of running the real ridge_dem binary.
+struct CliRun
+{
+  int exit_code = -1;
+  std::string out_dir;
+  std::string stderr_text;
+  CsvTable csv(const std::string& name) const { return readCsv(out_dir + "/" + name); }
+  nlohmann::json summary() const;
+};
+
+/// A fresh, empty directory under the build's temporary area.
+std::string freshDirectory(const std::string& name);
+/// Writes `text` to a file in a fresh directory and returns its path.
+std::string writeTempFile(const std::string& name, const std::string& text);
+/// Runs `ridge_dem SUBCOMMAND INPUT --out DIR [--set ...]` with the given overrides.
+CliRun runCli(const std::string& subcommand, const std::string& input, const std::vector<std::string>& overrides,
+              const std::string& run_name);
+/// Path of a file in test/data.
+std::string testData(const std::string& name);
+/// Path of a file in examples/.
+std::string example(const std::string& name);
+std::string readText(const std::string& path);
+}  // namespace ice_ridge_dem::test

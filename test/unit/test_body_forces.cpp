@@ -1,0 +1,67 @@
+// Closed-form checks of buoyancy and drag (physics.md section 3).
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "ice_ridge_dem/engine/body_forces.h"
+
+namespace ice_ridge_dem
+{
+namespace
+{
+constexpr double kPi = 3.14159265358979323846;
+
+TEST(Buoyancy, SubmergedDepthIsClamped)
+{
+  EXPECT_DOUBLE_EQ(submergedDepthM(0.0, 1.0, 0.5), 0.0);   // above water
+  EXPECT_DOUBLE_EQ(submergedDepthM(0.0, -1.0, 0.5), 1.0);  // fully submerged: 2R
+  EXPECT_DOUBLE_EQ(submergedDepthM(0.0, 0.1, 0.5), 0.4);
+}
+
+TEST(Buoyancy, CapVolumeLimits)
+{
+  const double r = 0.35;
+  EXPECT_NEAR(sphericalCapVolumeM3(r, 2 * r), 4.0 / 3.0 * kPi * r * r * r, 1e-15);
+  EXPECT_NEAR(sphericalCapVolumeM3(r, r), 2.0 / 3.0 * kPi * r * r * r, 1e-15);
+  EXPECT_DOUBLE_EQ(sphericalCapVolumeM3(r, 0.0), 0.0);
+}
+
+TEST(Buoyancy, FloatingIceSphereDraft)
+{
+  // Equilibrium: rho_w V_s = rho_i V, i.e. x^2 (3 - x) / 4 = 920/1028 with x = h/R.
+  const Water water;
+  const double r = 0.35, g = 9.81;
+  const double weight = 920.0 * 4.0 / 3.0 * kPi * r * r * r * g;
+  const double z_float = r - 1.5978 * r;  // centre height when h = 1.5978 R
+  EXPECT_NEAR(buoyancyForceN(water, g, z_float, r) / weight, 1.0, 1e-4);
+  const double fully = buoyancyForceN(water, g, -5.0, r);
+  EXPECT_NEAR(fully - weight, (1028.0 - 920.0) * g * 4.0 / 3.0 * kPi * r * r * r, 1e-9);
+}
+
+TEST(Buoyancy, PotentialIsConsistentWithForce)
+{
+  const Water water;
+  const double r = 0.3, g = 9.81, h = 1e-6;
+  for (double z : { 0.5, 0.2, 0.0, -0.25, -0.31, -2.0 })
+  {
+    const double numeric = -(buoyancyPotentialJ(water, g, z + h, r) - buoyancyPotentialJ(water, g, z - h, r)) / (2 * h);
+    EXPECT_NEAR(numeric, buoyancyForceN(water, g, z, r), 1e-4) << "z = " << z;
+  }
+}
+
+TEST(Drag, QuadraticOnTheSubmergedFraction)
+{
+  Water water;
+  water.drag_coefficient = 0.8;
+  const double r = 0.4;
+  const Vec3 v(0.0, 0.3, -0.4);  // |v| = 0.5
+  const Vec3 f = dragForceN(water, -3.0, r, v);
+  EXPECT_NEAR(f.z(), -0.5 * 1028.0 * 0.8 * kPi * r * r * 0.5 * -0.4, 1e-9);
+  // Half submerged: half the area.
+  EXPECT_NEAR(dragForceN(water, 0.0, r, v).z(), 0.5 * f.z(), 1e-9);
+  EXPECT_EQ(dragForceN(water, 3.0, r, v), Vec3::Zero());
+  water.drag_coefficient = 0.0;
+  EXPECT_EQ(dragForceN(water, -3.0, r, v), Vec3::Zero());
+}
+}  // namespace
+}  // namespace ice_ridge_dem
