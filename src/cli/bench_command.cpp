@@ -1,10 +1,13 @@
 // ridge_dem bench: cost of the DEM step on a dense buoyant packing of polydisperse blocks.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <string>
 
 #include "commands.h"
 #include "ice_ridge_dem/engine/packing.h"
+#include "packing_io.h"
 #include "ice_ridge_dem/engine/world.h"
 
 namespace ice_ridge_dem
@@ -23,13 +26,19 @@ bool parseCount(const std::vector<std::string>& args, std::size_t& k, const char
 int runBenchCommand(const std::vector<std::string>& args)
 {
   long particles = 5000, steps = 2000, seed = 1;
+  std::string packing_file;
   for (std::size_t k = 0; k < args.size(); ++k)
   {
+    if (args[k] == "--packing" && k + 1 < args.size())
+    {
+      packing_file = args[++k];
+      continue;
+    }
     if (!parseCount(args, k, "--particles", particles) && !parseCount(args, k, "--steps", steps) &&
         !parseCount(args, k, "--seed", seed))
     {
       std::fprintf(stderr, "ridge_dem bench: unknown or invalid argument '%s' "
-                           "(allowed: --particles N, --steps N, --seed N, all > 0)\n",
+                           "(allowed: --particles N, --steps N, --seed N, all > 0; --packing FILE)\n",
                    args[k].c_str());
       return kExitBadInput;
     }
@@ -41,7 +50,20 @@ int runBenchCommand(const std::vector<std::string>& args)
   std::fprintf(stderr, "ridge_dem bench: packing %ld blocks (radius %.4f-%.4f m) in a %.0f m cylinder...\n", particles,
                spec.radius_min_m, spec.radius_max_m, spec.domain_radius_m);
   const auto pack_start = std::chrono::steady_clock::now();
-  const BuoyantPacking packing = packUnderLid(spec);
+  // --packing FILE reuses a packing saved by an earlier run (written when the file is absent).
+  BuoyantPacking packing;
+  std::ifstream cached(packing_file);
+  if (!packing_file.empty() && cached)
+  {
+    packing.particles = readPackingCsv(packing_file);
+    packing.settled = true;
+  }
+  else
+  {
+    packing = packUnderLid(spec);
+    if (!packing_file.empty())
+      writePackingCsv(packing_file, packing.particles);
+  }
   const double pack_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - pack_start).count();
 
   WorldSettings settings;
@@ -67,8 +89,12 @@ int runBenchCommand(const std::vector<std::string>& args)
 
   const double n = static_cast<double>(world.particles().size());
   const double ns_per_particle_step = 1e9 * wall_s / (n * static_cast<double>(steps));
-  const double contacts_per_particle = 2.0 * static_cast<double>(world.contacts().touchingCount()) / n;
-  std::printf("particles               %ld\n", particles);
+  const ContactTable& contacts = world.contacts();
+  const auto touching = [](const std::vector<std::uint8_t>& flags) {
+    return static_cast<double>(std::count(flags.begin(), flags.end(), 1));
+  };
+  const double contacts_per_particle = (2.0 * touching(contacts.pairs.touching) + touching(contacts.walls.touching)) / n;
+  std::printf("particles               %zu\n", world.particles().size());
   std::printf("packing                 %.1f s wall, %.1f s simulated, %s\n", pack_s, packing.sim_time_s,
               packing.settled ? "settled" : "NOT settled (time limit)");
   std::printf("time step               %.4g s (0.2 Rayleigh)\n", settings.time_step_s);

@@ -77,6 +77,8 @@ int runSceneCommand(const CommandLine& cmd)
       progress.update(static_cast<double>(s) / total_steps,
                       "t = " + std::to_string(world.timeS()) + " s");
     }
+    if (world.stepCount() % output_every != 0)
+      write_outputs();  // the final state is always in the outputs
   }
   catch (const InstabilityError& e)
   {

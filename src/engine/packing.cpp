@@ -29,16 +29,57 @@ std::vector<WallSpec> packingWalls(const BuoyantPackingSpec& spec, const Materia
   return { lid, side };
 }
 
-BuoyantPacking packUnderLid(const BuoyantPackingSpec& spec)
+namespace
 {
-  std::mt19937_64 rng(spec.seed);
+/// Runs one settling stage with the modulus divided by `softening`; updates the positions and
+/// returns true when every block got slower than the settle speed (after `min_time_s`).
+bool settleStage(const BuoyantPackingSpec& spec, double softening, double min_time_s, double max_time_s,
+                 std::vector<ParticleSpec>& particles, BuoyantPacking& out)
+{
   WorldSettings settings;
   settings.particle_material = spec.material;
-  settings.particle_material.youngs_modulus_pa /= spec.modulus_softening;
+  settings.particle_material.youngs_modulus_pa /= softening;
   settings.water = spec.water;
   settings.water->drag_coefficient = spec.drag_coefficient;
   settings.skin_m = 0.1 * spec.radius_min_m;
+  ParticleStore store;
+  for (const ParticleSpec& p : particles)
+    store.add(p, settings.particle_material.density_kgpm3);
+  settings.time_step_s = recommendedTimeStepS(store, settings.particle_material, 0.2);
 
+  World world(settings);
+  for (const WallSpec& wall : packingWalls(spec, settings.particle_material))
+    world.addWall(wall);
+  for (const ParticleSpec& p : particles)
+    world.addParticle(p);
+
+  const double check_interval_s = 0.25;
+  const auto steps_per_check = static_cast<std::uint64_t>(std::ceil(check_interval_s / settings.time_step_s));
+  bool settled = false;
+  while (!settled && world.timeS() < max_time_s)
+  {
+    for (std::uint64_t s = 0; s < steps_per_check; ++s)
+      world.step();
+    double max_speed_sq = 0.0;
+    for (const Vec3& v : world.particles().v_mps)
+      max_speed_sq = std::max(max_speed_sq, v.squaredNorm());
+    settled = world.timeS() >= min_time_s && max_speed_sq < spec.settle_speed_mps * spec.settle_speed_mps;
+  }
+  for (std::size_t i = 0; i < particles.size(); ++i)
+  {
+    particles[i].position_m = world.particles().x_m[i];
+    particles[i].velocity_mps = Vec3::Zero();
+    particles[i].angular_velocity_radps = Vec3::Zero();
+  }
+  out.sim_time_s += world.timeS();
+  out.steps += world.stepCount();
+  return settled;
+}
+}  // namespace
+
+BuoyantPacking packUnderLid(const BuoyantPackingSpec& spec)
+{
+  std::mt19937_64 rng(spec.seed);
   // Square lattice rows below the lid, cut to the cylinder, filled until `count` blocks.
   const double spacing = 2.02 * spec.radius_max_m;
   const double reach = spec.domain_radius_m - spec.radius_max_m;
@@ -60,42 +101,13 @@ BuoyantPacking packUnderLid(const BuoyantPackingSpec& spec)
         seeded.push_back(p);
       }
   }
-  ParticleStore store;
-  for (const ParticleSpec& p : seeded)
-    store.add(p, settings.particle_material.density_kgpm3);
-  settings.time_step_s = recommendedTimeStepS(store, settings.particle_material, 0.2);
-
-  World world(settings);
-  for (const WallSpec& wall : packingWalls(spec, settings.particle_material))
-    world.addWall(wall);
-  for (const ParticleSpec& p : seeded)
-    world.addParticle(p);
-
   BuoyantPacking out;
-  const double check_interval_s = 0.25;
-  const auto steps_per_check = static_cast<std::uint64_t>(std::ceil(check_interval_s / settings.time_step_s));
-  while (world.timeS() < spec.max_time_s)
-  {
-    for (std::uint64_t s = 0; s < steps_per_check; ++s)
-      world.step();
-    double max_speed_sq = 0.0;
-    for (const Vec3& v : world.particles().v_mps)
-      max_speed_sq = std::max(max_speed_sq, v.squaredNorm());
-    if (world.timeS() > 1.0 && max_speed_sq < spec.settle_speed_mps * spec.settle_speed_mps)
-    {
-      out.settled = true;
-      break;
-    }
-  }
-  const ParticleStore& p = world.particles();
-  for (std::size_t i = 0; i < p.size(); ++i)
-  {
-    ParticleSpec s = seeded[i];
-    s.position_m = p.x_m[i];
-    out.particles.push_back(s);
-  }
-  out.sim_time_s = world.timeS();
-  out.steps = world.stepCount();
+  // Soft stage: rise and pack with a large step. Stiff stage: the real modulus takes over and
+  // the small rebound from the shrinking overlaps settles again.
+  const bool soft_settled = settleStage(spec, spec.modulus_softening, 1.0, spec.max_time_s, seeded, out);
+  const bool stiff_settled = settleStage(spec, 1.0, 0.5, 5.0, seeded, out);
+  out.settled = soft_settled && stiff_settled;
+  out.particles = seeded;
   return out;
 }
 }  // namespace ice_ridge_dem

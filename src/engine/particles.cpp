@@ -19,7 +19,7 @@ std::size_t ParticleStore::add(const ParticleSpec& spec, double density_kgpm3)
   omega_radps.push_back(spec.angular_velocity_radps);
   force_n.push_back(Vec3::Zero());
   torque_nm.push_back(Vec3::Zero());
-  rolling_torque_nm.push_back(Vec3::Zero());
+  rolling_resistance_nm.push_back(0.0);
   body_force_n.push_back(Vec3::Zero());
   body_torque_nm.push_back(Vec3::Zero());
   external_force_n.push_back(spec.external_force_n);

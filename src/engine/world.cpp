@@ -134,7 +134,7 @@ void World::clearForces()
   ParticleStore& p = particles_;
   std::fill(p.force_n.begin(), p.force_n.end(), Vec3::Zero());
   std::fill(p.torque_nm.begin(), p.torque_nm.end(), Vec3::Zero());
-  std::fill(p.rolling_torque_nm.begin(), p.rolling_torque_nm.end(), Vec3::Zero());
+  std::fill(p.rolling_resistance_nm.begin(), p.rolling_resistance_nm.end(), 0.0);
   std::fill(wall_force_n_.begin(), wall_force_n_.end(), Vec3::Zero());
   std::fill(wall_torque_nm_.begin(), wall_torque_nm_.end(), Vec3::Zero());
   elastic_energy_j_ = 0.0;
@@ -146,7 +146,8 @@ void World::addPairContactForces()
   PairContacts& c = contacts_.pairs;
   const double dt = settings_.time_step_s;
   double damping_power = 0.0, friction_power = 0.0, boundary_power = 0.0;
-  for (std::size_t k = 0; k < c.size(); ++k)
+  const std::size_t pair_count = c.size();
+  for (std::size_t k = 0; k < pair_count; ++k)
   {
     const int i = c.i[k], j = c.j[k];
     const Vec3 d = p.x_m[i] - p.x_m[j];
@@ -164,7 +165,7 @@ void World::addPairContactForces()
     c.touching[k] = 1;
     const double dist = std::sqrt(dist_sq);
     ContactInput in;
-    in.normal = d / dist;
+    in.normal = d * (1.0 / dist);
     in.overlap_m = r_sum - dist;
     const double arm_i = p.radius_m[i] - 0.5 * in.overlap_m;
     const double arm_j = p.radius_m[j] - 0.5 * in.overlap_m;
@@ -181,8 +182,8 @@ void World::addPairContactForces()
     p.torque_nm[i] += arm_i * torque_per_arm;
     p.torque_nm[j] += arm_j * torque_per_arm;
     const double mu_r = pair_params_.rolling_friction;
-    p.rolling_torque_nm[i] += rollingFrictionTorqueNm(mu_r, out.elastic_normal_force_n, arm_i, p.omega_radps[i]);
-    p.rolling_torque_nm[j] += rollingFrictionTorqueNm(mu_r, out.elastic_normal_force_n, arm_j, p.omega_radps[j]);
+    p.rolling_resistance_nm[i] += rollingResistanceNm(mu_r, out.elastic_normal_force_n, arm_i);
+    p.rolling_resistance_nm[j] += rollingResistanceNm(mu_r, out.elastic_normal_force_n, arm_j);
 
     elastic_energy_j_ += out.elastic_energy_j;
     damping_power += out.damping_power_w;
@@ -231,8 +232,7 @@ void World::addWallContactForces()
     const Vec3 force = out.normal_force_n * in.normal + out.tangential_force_n;
     p.force_n[i] += force;
     p.torque_nm[i] += arm * out.tangential_force_n.cross(in.normal);
-    p.rolling_torque_nm[i] +=
-        rollingFrictionTorqueNm(wall_params_[w].rolling_friction, out.elastic_normal_force_n, arm, p.omega_radps[i]);
+    p.rolling_resistance_nm[i] += rollingResistanceNm(wall_params_[w].rolling_friction, out.elastic_normal_force_n, arm);
     const Vec3 contact_point = p.x_m[i] - arm * in.normal;
     wall_force_n_[w] -= force;
     wall_torque_nm_[w] -= (contact_point - (walls_[w].point_m + wall_offset_m_[w])).cross(force);
@@ -247,8 +247,6 @@ void World::addWallContactForces()
   accumulated_.boundary_work_j += boundary_power * dt;
 }
 
-// Rolling friction opposes spin but must never reverse it within a step (anti-chatter guard):
-// |tau| dt / I <= |omega|.
 void World::limitRollingTorques()
 {
   ParticleStore& p = particles_;
@@ -256,17 +254,11 @@ void World::limitRollingTorques()
   double power = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i)
   {
-    Vec3 tau = p.rolling_torque_nm[i];
-    const double tau_norm = tau.norm();
-    if (tau_norm == 0.0)
+    if (p.rolling_resistance_nm[i] == 0.0 || p.kinematic[i])
       continue;
-    const double limit = p.inertia_kgm2[i] * p.omega_radps[i].norm() / dt;
-    if (tau_norm > limit)
-      tau *= limit / tau_norm;
-    p.rolling_torque_nm[i] = tau;
+    const Vec3 tau = rollingFrictionTorqueNm(p.rolling_resistance_nm[i], p.omega_radps[i], p.inertia_kgm2[i], dt);
     p.torque_nm[i] += tau;
-    if (!p.kinematic[i])
-      power -= tau.dot(p.omega_radps[i]);
+    power -= tau.dot(p.omega_radps[i]);
   }
   accumulated_.rolling_dissipated_j += power * dt;
 }

@@ -157,11 +157,22 @@ TEST(TangentialHistory, RotationKeepsMagnitudeAndLiesInTangentPlane)
 
 TEST(RollingFriction, TypeATorqueOpposesSpin)
 {
+  EXPECT_NEAR(rollingResistanceNm(0.001, 1e4, 0.3), 0.001 * 1e4 * 0.3, 1e-15);
+  EXPECT_EQ(rollingResistanceNm(0.001, -5.0, 0.3), 0.0);  // no elastic load, no resistance
   const Vec3 omega(0.0, 2.0, 0.0);
-  const Vec3 tau = rollingFrictionTorqueNm(0.001, 1e4, 0.3, omega);
-  EXPECT_NEAR(tau.y(), -0.001 * 1e4 * 0.3, 1e-12);
+  const Vec3 tau = rollingFrictionTorqueNm(3.0, omega, 100.0, 1e-4);
+  EXPECT_NEAR(tau.y(), -3.0, 1e-12);
   EXPECT_NEAR(tau.x(), 0.0, 1e-15);
-  EXPECT_EQ(rollingFrictionTorqueNm(0.001, 1e4, 0.3, Vec3::Zero()), Vec3::Zero());
+  EXPECT_EQ(rollingFrictionTorqueNm(3.0, Vec3::Zero(), 100.0, 1e-4), Vec3::Zero());
+}
+
+TEST(RollingFriction, AntiChatterGuardNeverReversesSpinInOneStep)
+{
+  const Vec3 omega(0.0, 0.0, 1e-4);
+  const double inertia = 2.0, dt = 1e-4;
+  const Vec3 tau = rollingFrictionTorqueNm(50.0, omega, inertia, dt);
+  EXPECT_NEAR(tau.z(), -inertia * 1e-4 / dt, 1e-12);  // brings omega exactly to zero
+  EXPECT_GE((omega + tau * dt / inertia).z(), -1e-18);
 }
 
 TEST(TimeStep, RayleighStepOfTheSmallestBlock)

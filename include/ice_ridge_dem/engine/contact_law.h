@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cmath>
+
 #include "ice_ridge_dem/engine/material.h"
 #include "ice_ridge_dem/engine/vector.h"
 
@@ -18,6 +20,7 @@ struct HertzMindlinParams
   double friction = 0.0;               ///< mu_s
   double rolling_friction = 0.0;       ///< mu_r
   bool clamp_normal_force = false;     ///< true: the total normal force is never attractive
+  double tangential_damping_ratio = 0.0;  ///< c_t / c_n = sqrt(S_t / S_n) = sqrt(4 G* / E*)
 };
 
 /// E*: 1/E* = (1 - nu_a^2)/E_a + (1 - nu_b^2)/E_b. An infinite modulus contributes nothing.
@@ -48,11 +51,19 @@ double dampingCoefficientNspm(double damping_factor, double stiffness_npm, doubl
 double hertzElasticEnergyJ(double normal_force_n, double overlap_m);
 
 /// Rotates a tangential history rigidly into the plane normal to `normal`, keeping its magnitude.
-Vec3 rotateIntoTangentPlane(const Vec3& history_m, const Vec3& normal);
+inline Vec3 rotateIntoTangentPlane(const Vec3& history_m, const Vec3& normal);
 
-/// EDEM type A rolling friction torque on a particle: -mu_r F_n r omega/|omega|.
-Vec3 rollingFrictionTorqueNm(double rolling_friction, double elastic_normal_force_n, double lever_arm_m,
-                             const Vec3& angular_velocity_radps);
+/// EDEM type A rolling friction of one contact on one particle is -mu_r F_n r omega/|omega|
+/// (F_n elastic, r the centre-to-contact distance). All contacts of a particle push along the
+/// same -omega/|omega|, so the loops sum the magnitudes mu_r F_n r ...
+inline double rollingResistanceNm(double rolling_friction, double elastic_normal_force_n, double lever_arm_m)
+{
+  return elastic_normal_force_n > 0.0 ? rolling_friction * elastic_normal_force_n * lever_arm_m : 0.0;
+}
+/// ... and this gives the particle's torque from the sum: -M omega/|omega|, limited so that it
+/// cannot reverse omega within one step (anti-chatter guard: |tau| dt / I <= |omega|).
+Vec3 rollingFrictionTorqueNm(double resistance_nm, const Vec3& angular_velocity_radps, double inertia_kgm2,
+                             double time_step_s);
 
 /// Rayleigh time step pi R sqrt(rho/G) / (0.1631 nu + 0.8766), s.
 double rayleighTimeStepS(double radius_m, const Material& material);
@@ -81,6 +92,66 @@ struct ContactOutput
 
 /// Evaluates the Hertz-Mindlin (no slip) law for one contact and advances the tangential history
 /// (total form: rotated into the tangent plane, then incremented by v_t dt, capped by Coulomb).
-ContactOutput hertzMindlinContact(const HertzMindlinParams& params, const ContactInput& input,
-                                  Vec3& tangential_history_m, double time_step_s);
+[[gnu::always_inline]] inline ContactOutput hertzMindlinContact(const HertzMindlinParams& params, const ContactInput& input,
+                                         Vec3& tangential_history_m, double time_step_s);
+
+// The two functions of the contact loops are defined here so that they inline into them.
+inline Vec3 rotateIntoTangentPlane(const Vec3& history_m, const Vec3& normal)
+{
+  const double magnitude_sq = history_m.squaredNorm();
+  if (magnitude_sq == 0.0)
+    return history_m;
+  const Vec3 projected = history_m - history_m.dot(normal) * normal;
+  const double projected_sq = projected.squaredNorm();
+  if (projected_sq == 0.0)
+    return Vec3::Zero();
+  return projected * std::sqrt(magnitude_sq / projected_sq);
+}
+
+[[gnu::always_inline]] inline ContactOutput hertzMindlinContact(const HertzMindlinParams& params, const ContactInput& input,
+                                  Vec3& tangential_history_m, double time_step_s)
+{
+  ContactOutput out;
+  const double delta = input.overlap_m;
+  const double sqrt_r_delta = std::sqrt(input.radius_eff_m * delta);
+  const double s_n = 2.0 * params.youngs_modulus_eff_pa * sqrt_r_delta;
+  const double s_t = 8.0 * params.shear_modulus_eff_pa * sqrt_r_delta;
+  const double c_n = params.damping_factor * std::sqrt(s_n * input.mass_eff_kg);
+  const double c_t = c_n * params.tangential_damping_ratio;  // sqrt(S_t / S_n) = sqrt(4 G* / E*)
+
+  const double v_n = input.relative_velocity_mps.dot(input.normal);
+  const Vec3 v_t = input.relative_velocity_mps - v_n * input.normal;
+
+  out.elastic_normal_force_n = (2.0 / 3.0) * s_n * delta;  // = 4/3 E* sqrt(R*) delta^1.5
+  out.normal_force_n = out.elastic_normal_force_n - c_n * v_n;
+  double damping_power = c_n * v_n * v_n;
+  if (params.clamp_normal_force && out.normal_force_n < 0.0)
+  {
+    out.normal_force_n = 0.0;
+    damping_power = out.elastic_normal_force_n * v_n;  // the damper absorbs what the spring returns
+  }
+
+  tangential_history_m = rotateIntoTangentPlane(tangential_history_m, input.normal) + v_t * time_step_s;
+  Vec3 f_t = -s_t * tangential_history_m;
+  const double f_cap = params.friction * std::abs(out.normal_force_n);
+  const double f_spring_sq = f_t.squaredNorm();
+  if (f_spring_sq > f_cap * f_cap)
+  {
+    // Coulomb: cap the spring force, reset the history to match, no tangential damping.
+    f_t *= f_cap / std::sqrt(f_spring_sq);
+    tangential_history_m = -f_t / s_t;
+    out.sliding = true;
+    out.damping_power_w = damping_power;
+    out.friction_power_w = -f_t.dot(v_t);
+    out.elastic_energy_j = hertzElasticEnergyJ(out.elastic_normal_force_n, delta) + 0.5 * s_t * tangential_history_m.squaredNorm();
+  }
+  else
+  {
+    out.elastic_energy_j = hertzElasticEnergyJ(out.elastic_normal_force_n, delta) + 0.5 * s_t * tangential_history_m.squaredNorm();
+    f_t -= c_t * v_t;
+    out.damping_power_w = damping_power + c_t * v_t.squaredNorm();
+  }
+  out.tangential_force_n = f_t;
+  return out;
+}
 }  // namespace ice_ridge_dem

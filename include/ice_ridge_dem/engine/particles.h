@@ -29,7 +29,7 @@ struct ParticleStore
   std::vector<double> radius_m, mass_kg, inv_mass_per_kg, inertia_kgm2, inv_inertia_per_kgm2;
   std::vector<Vec3> x_m, v_mps, omega_radps;
   std::vector<Vec3> force_n, torque_nm;    ///< contact + bond
-  std::vector<Vec3> rolling_torque_nm;     ///< rolling friction, limited before it joins torque_nm
+  std::vector<double> rolling_resistance_nm;  ///< summed mu_r F_n r; becomes a torque in torque_nm
   std::vector<Vec3> body_force_n, body_torque_nm;  ///< gravity, buoyancy, drag, external
   std::vector<Vec3> external_force_n;
   std::vector<std::uint8_t> kinematic;
