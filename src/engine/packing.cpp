@@ -60,10 +60,12 @@ bool settleStage(const BuoyantPackingSpec& spec, double softening, double min_ti
   {
     for (std::uint64_t s = 0; s < steps_per_check; ++s)
       world.step();
-    double max_speed_sq = 0.0;
+    double sum_sq = 0.0;
     for (const Vec3& v : world.particles().v_mps)
-      max_speed_sq = std::max(max_speed_sq, v.squaredNorm());
-    settled = world.timeS() >= min_time_s && max_speed_sq < spec.settle_speed_mps * spec.settle_speed_mps;
+      sum_sq += v.squaredNorm();
+    const double rms_speed = std::sqrt(sum_sq / static_cast<double>(particles.size()));
+    settled = world.timeS() >= min_time_s && rms_speed < spec.settle_speed_mps;
+    out.final_rms_speed_mps = rms_speed;
   }
   for (std::size_t i = 0; i < particles.size(); ++i)
   {
@@ -102,11 +104,12 @@ BuoyantPacking packUnderLid(const BuoyantPackingSpec& spec)
       }
   }
   BuoyantPacking out;
-  // Soft stage: rise and pack with a large step. Stiff stage: the real modulus takes over and
-  // the small rebound from the shrinking overlaps settles again.
-  const bool soft_settled = settleStage(spec, spec.modulus_softening, 1.0, spec.max_time_s, seeded, out);
-  const bool stiff_settled = settleStage(spec, 1.0, 0.5, 5.0, seeded, out);
-  out.settled = soft_settled && stiff_settled;
+  // Soft stage: rise and pack with a large step. Then the modulus steps up to the real one in
+  // factors of about ten, so that the energy the shrinking overlaps release each time is small.
+  out.settled = settleStage(spec, spec.modulus_softening, 1.0, spec.max_time_s, seeded, out);
+  for (double softening = spec.modulus_softening / 10.0; softening > 1.0; softening /= 10.0)
+    out.settled = settleStage(spec, softening, 0.5, 5.0, seeded, out) && out.settled;
+  out.settled = settleStage(spec, 1.0, 0.5, 5.0, seeded, out) && out.settled;
   out.particles = seeded;
   return out;
 }

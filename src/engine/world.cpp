@@ -50,7 +50,11 @@ std::size_t World::addWall(const WallSpec& spec)
 void World::step()
 {
   if (!forces_current_)
+  {
     computeForces();
+    if (!initial_energy_ && settings_.energy_check_interval > 0)
+      initial_energy_ = energy();
+  }
   kickHalf();
   drift();
   computeForces();
@@ -291,7 +295,7 @@ void World::addBodyForces()
   accumulated_.drag_dissipated_j += drag_power * settings_.time_step_s;
 }
 
-void World::checkStability() const
+void World::checkStability()
 {
   const ParticleStore& p = particles_;
   const double max_sq = settings_.max_speed_mps * settings_.max_speed_mps;
@@ -310,6 +314,35 @@ void World::checkStability() const
     msg << "; the time step " << settings_.time_step_s << " s is probably too large for the stiffness";
     throw InstabilityError(msg.str());
   }
+  if (settings_.energy_check_interval > 0 && step_count_ % settings_.energy_check_interval == 0)
+    checkEnergyGrowth();
+}
+
+// An integrator that has gone unstable creates energy. The guard allows the ledger's balance to
+// grow by at most every legitimate energy flow together (initial kinetic energy, potential energy
+// released, energy dissipated, boundary work) plus 1 J: far beyond integration error and the
+// small non-conservation of the total-form Mindlin spring, far below a blow-up.
+void World::checkEnergyGrowth()
+{
+  const EnergyReport now = energy();
+  if (!initial_energy_)
+  {
+    initial_energy_ = now;
+    return;
+  }
+  const EnergyReport& e0 = *initial_energy_;
+  const double created = now.balanceJ() - e0.balanceJ();
+  const double dissipated = now.damping_dissipated_j + now.friction_dissipated_j + now.rolling_dissipated_j +
+                            now.drag_dissipated_j;
+  const double allowance =
+      1.0 + e0.kinetic_j + std::abs(now.potential_j - e0.potential_j) + dissipated + std::abs(now.boundary_work_j);
+  if (std::isfinite(created) && created <= allowance)
+    return;
+  std::ostringstream msg;
+  msg << "unstable run at t = " << time_s_ << " s (step " << step_count_ << "): the energy grew by " << created
+      << " J, more than the " << allowance << " J that entered or was released; the time step "
+      << settings_.time_step_s << " s is probably too large for the stiffness";
+  throw InstabilityError(msg.str());
 }
 
 EnergyReport World::energy() const

@@ -26,7 +26,7 @@ struct BuoyantPackingSpec
   /// geometry barely depends on it because overlaps stay tiny either way.
   double modulus_softening = 100.0;
   double drag_coefficient = 1.0;   ///< water drag while packing, to settle quickly
-  double settle_speed_mps = 0.01;  ///< packed when every block is slower than this
+  double settle_speed_mps = 0.01;  ///< packed when the RMS block speed is below this
   double max_time_s = 60.0;        ///< simulated time limit of the packing
 };
 
@@ -36,6 +36,7 @@ struct BuoyantPacking
   double sim_time_s = 0.0;
   std::uint64_t steps = 0;
   bool settled = false;
+  double final_rms_speed_mps = 0.0;  ///< root-mean-square block speed at the end
 };
 
 /// Uniform radius in [lo, hi] from a 64-bit generator, independent of the standard library.

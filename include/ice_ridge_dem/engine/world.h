@@ -26,9 +26,11 @@ struct WorldSettings
   double skin_m = 0.05;                    ///< Verlet skin of the neighbour search
   bool clamp_normal_force = false;         ///< false: LIGGGHTS default, F_N may turn attractive
   double max_speed_mps = 100.0;            ///< a faster particle means the run went unstable
+  int energy_check_interval = 64;          ///< steps between checks of the energy ledger (0: off)
 };
 
-/// Thrown when a run becomes unstable (a non-finite state or a runaway speed).
+/// Thrown when a run becomes unstable: a non-finite state, a runaway speed, or energy created
+/// beyond every legitimate flow of the ledger (see World::checkEnergyGrowth).
 class InstabilityError : public std::runtime_error
 {
 public:
@@ -77,7 +79,8 @@ private:
   void addWallContactForces();
   void limitRollingTorques();
   void addBodyForces();
-  void checkStability() const;
+  void checkStability();
+  void checkEnergyGrowth();
 
   WorldSettings settings_;
   HertzMindlinParams pair_params_;
@@ -94,5 +97,6 @@ private:
   std::uint64_t step_count_ = 0;
   double elastic_energy_j_ = 0.0;
   EnergyReport accumulated_;  ///< only the dissipated and work terms are used
+  std::optional<EnergyReport> initial_energy_;  ///< at the first step, for the blow-up guard
 };
 }  // namespace ice_ridge_dem

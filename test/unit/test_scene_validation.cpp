@@ -1,0 +1,117 @@
+// Bad scenes are rejected by the real CLI with exit 2 and one line naming the file, the key and
+// what is allowed; nothing is run.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+
+namespace ice_ridge_dem::test
+{
+namespace
+{
+struct BadScene
+{
+  std::vector<std::string> overrides;
+  std::string key;       ///< must appear in the message
+  std::string allowed;   ///< must appear too (the allowed range or what is wrong)
+};
+
+void expectRejected(const CliRun& run, const std::string& file, const BadScene& bad)
+{
+  EXPECT_EQ(run.exit_code, 2) << run.stderr_text;
+  std::string text = run.stderr_text;
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.find('\n'), text.size() - 1) << "expected one line, got: " << text;
+  EXPECT_NE(text.find(file), std::string::npos) << text;
+  EXPECT_NE(text.find(bad.key), std::string::npos) << "key " << bad.key << " not named in: " << text;
+  EXPECT_NE(text.find(bad.allowed), std::string::npos) << "'" << bad.allowed << "' not in: " << text;
+  EXPECT_FALSE(std::filesystem::exists(run.out_dir + "/particles.csv")) << "a rejected scene must not run";
+}
+
+TEST(SceneValidation, BadValuesAreRejectedWithTheirKeyAndRange)
+{
+  const std::vector<BadScene> cases = {
+    { { "material.poisson_ratio=0.5" }, "material.poisson_ratio", "[0, 0.5)" },
+    { { "material.poisson_ratio=-0.1" }, "material.poisson_ratio", "[0, 0.5)" },
+    { { "material.restitution=0" }, "material.restitution", "(0, 1]" },
+    { { "material.restitution=1.2" }, "material.restitution", "(0, 1]" },
+    { { "material.density_kgpm3=-920" }, "material.density_kgpm3", "(0, 100000]" },
+    { { "material.youngs_modulus_pa=-2.7e9" }, "material.youngs_modulus_pa", "> 0" },
+    { { "material.youngs_modulus_pa=.nan" }, "material.youngs_modulus_pa", "NaN" },
+    { { "material.youngs_modulus_pa=.inf" }, "material.youngs_modulus_pa", "> 0" },  // only walls may be rigid
+    { { "material.friction=-0.5" }, "material.friction", "[0, 10]" },
+    { { "particles.0.radius_m=-0.35" }, "particles.0.radius_m", "(0, 100]" },
+    { { "particles.1.radius_m=0" }, "particles.1.radius_m", "(0, 100]" },
+    { { "particles.0.position_m=[0, .nan, 0]" }, "particles.0.position_m", "NaN" },
+    { { "particles.0.position_m=[0, 0]" }, "particles.0.position_m", "three numbers" },
+    { { "duration_s=abc" }, "duration_s", "expected a number" },
+    { { "duration_s=-1" }, "duration_s", "> 0" },
+    { { "time_step_s=0" }, "time_step_s", "(0, 1]" },
+    { { "time_step_fraction=1.5" }, "time_step_fraction", "(0, 1]" },
+    { { "output_interval_s=1e-9" }, "output_interval_s", "at least the time step" },
+    { { "water.density_kgpm3=0" }, "water.density_kgpm3", "(0, 100000]" },
+    { { "water.drag_coefficient=-1" }, "water.drag_coefficient", "[0, 100]" },
+    { { "material.densty_kgpm3=900" }, "material.densty_kgpm3", "did you mean 'density_kgpm3'" },
+    { { "duration=0.1" }, "duration", "did you mean 'duration_s'" },
+    { { "particles.0.radius=0.3" }, "particles.0.radius", "unknown key" },
+    { { "particles.1.id=0" }, "particles.1.id", "already used" },
+    { { "particles.0.id=-3" }, "particles.0.id", "[0, 2147483647]" },
+    { { "particles.0.kinematic=yes please" }, "particles.0.kinematic", "true or false" },
+    { { "particles.0.velocity_schedule=[{until_s: 1, velocity_mps: [0, 0, 0]}]" },
+      "particles.0.velocity_schedule", "only a kinematic particle" },
+    { { "particles.0.kinematic=true", "particles.0.velocity_schedule=[{until_s: 0.02, velocity_mps: [0, 0, 0]}, "
+                                      "{until_s: 0.01, velocity_mps: [0, 0, 0]}]" },
+      "particles.0.velocity_schedule.1.until_s", "> 0.02" },
+    { { "particles.0.kinematic=true", "particles.1.kinematic=true", "particles.1.position_m=[0.2, 0, 0]" },
+      "particles.1.position_m", "kinematic bodies must not overlap" },
+    { { "particles.1.position_m=[-0.1, 0, 0]" }, "particles.1.position_m", "at most 10 %" },
+    { { "walls=[{type: sphere}]" }, "walls.0.type", "plane | cylinder" },
+    { { "walls=[{type: plane, point_m: [0, 0, 0], normal: [0, 0, 0]}]" }, "walls.0.normal", "non-zero" },
+    { { "walls=[{type: cylinder, axis_point_m: [0, 0, 0], radius_m: -2}]" }, "walls.0.radius_m", "> 0" },
+    { { "walls=[{type: plane, point_m: [0, 0, -1], material: {restitution: 2}}]" },
+      "walls.0.material.restitution", "(0, 1]" },
+    { { "solver.skin_m=-0.01" }, "solver.skin_m", "> 0" },
+    { { "particles=[]" }, "particles", "at least one particle" },
+    { { "gravity_mps2=down" }, "gravity_mps2", "three numbers" },
+  };
+  const std::string file = testData("pair_collision.yaml");
+  for (std::size_t k = 0; k < cases.size(); ++k)
+  {
+    SCOPED_TRACE("case " + std::to_string(k) + ": " + cases[k].overrides.back());
+    expectRejected(runCli("scene", file, cases[k].overrides, "bad_" + std::to_string(k)), file, cases[k]);
+  }
+}
+
+TEST(SceneValidation, BrokenFilesAreRejected)
+{
+  const std::string missing_key = writeTempFile("no_duration.yaml", "output_interval_s: 0.01\nparticles:\n"
+                                                                    "  - {id: 0, radius_m: 0.3, position_m: [0, 0, 0]}\n");
+  expectRejected(runCli("scene", missing_key, {}, "bad_missing"), missing_key,
+                 { {}, "duration_s", "missing required key" });
+  const std::string syntax = writeTempFile("syntax.yaml", "duration_s: [0.1\nparticles: {\n");
+  expectRejected(runCli("scene", syntax, {}, "bad_syntax"), syntax, { {}, "syntax.yaml", "YAML syntax error" });
+  const std::string nowhere = "/nonexistent/scene.yaml";
+  expectRejected(runCli("scene", nowhere, {}, "bad_nofile"), nowhere, { {}, "scene.yaml", "cannot open" });
+  const std::string list = writeTempFile("list.yaml", "- 1\n- 2\n");
+  expectRejected(runCli("scene", list, {}, "bad_list"), list, { {}, "(top level)", "expected a mapping" });
+}
+
+TEST(SceneValidation, MalformedOverridesAreRejected)
+{
+  const std::string file = testData("pair_collision.yaml");
+  expectRejected(runCli("scene", file, { "no_equals_sign" }, "bad_set1"), file,
+                 { {}, "no_equals_sign", "key.path=value" });
+  expectRejected(runCli("scene", file, { "particles.5.radius_m=0.3" }, "bad_set2"), file,
+                 { {}, "particles.5.radius_m", "not an index" });
+}
+
+TEST(SceneValidation, ARigidWallIsAllowed)
+{
+  const CliRun run = runCli("scene", testData("resting_on_wall.yaml"), { "duration_s=0.01" }, "rigid_ok");
+  EXPECT_EQ(run.exit_code, 0) << run.stderr_text;
+}
+}  // namespace
+}  // namespace ice_ridge_dem::test

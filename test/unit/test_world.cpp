@@ -1,0 +1,159 @@
+// The engine through its C++ API: contact bookkeeping, neighbour search, stability guard.
+#include <cmath>
+#include <random>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "ice_ridge_dem/engine/packing.h"
+#include "ice_ridge_dem/engine/world.h"
+
+namespace ice_ridge_dem
+{
+namespace
+{
+WorldSettings noGravity()
+{
+  WorldSettings s;
+  s.gravity_mps2 = Vec3::Zero();
+  s.time_step_s = 2e-5;
+  return s;
+}
+
+ParticleSpec sphere(int id, double r, const Vec3& x, const Vec3& v = Vec3::Zero())
+{
+  ParticleSpec p;
+  p.id = id;
+  p.radius_m = r;
+  p.position_m = x;
+  p.velocity_mps = v;
+  return p;
+}
+
+TEST(ContactHistory, CreatedOnTouchAndErasedOnSeparation)
+{
+  // Sphere 1 grazes sphere 0: it approaches obliquely, slides past, and leaves.
+  World world(noGravity());
+  world.addParticle(sphere(0, 0.3, Vec3(0.0, 0.0, 0.0)));
+  world.addParticle(sphere(1, 0.3, Vec3(-0.3, 0.5995, 0.0), Vec3(1.0, 0.0, 0.0)));
+  bool saw_history = false, separated_after_touch = false;
+  for (int s = 0; s < 40000 && !separated_after_touch; ++s)
+  {
+    world.step();
+    const PairContacts& c = world.contacts().pairs;
+    if (c.size() == 0)
+      continue;
+    if (c.touching[0])
+    {
+      saw_history = saw_history || c.tangential_history_m[0].norm() > 0.0;
+      EXPECT_NEAR(c.tangential_history_m[0].dot((world.particles().x_m[1] - world.particles().x_m[0]).normalized()),
+                  0.0, 1e-9);
+    }
+    else if (saw_history)
+    {
+      separated_after_touch = true;
+      EXPECT_EQ(c.tangential_history_m[0], Vec3::Zero());
+    }
+  }
+  EXPECT_TRUE(saw_history);
+  EXPECT_TRUE(separated_after_touch);
+}
+
+TEST(ContactHistory, SurvivesANeighbourRebuild)
+{
+  World world(noGravity());
+  world.addParticle(sphere(0, 0.3, Vec3(0.0, 0.0, 0.0)));
+  world.addParticle(sphere(1, 0.3, Vec3(0.0, 0.5999, 0.0), Vec3(0.05, 0.0, 0.0)));
+  world.addParticle(sphere(2, 0.3, Vec3(5.0, 0.0, 0.0), Vec3(-40.0, 0.0, 0.0)));  // forces rebuilds
+  world.step();
+  const auto builds = world.neighborSearch().buildCount();
+  Vec3 before = Vec3::Zero();
+  for (int s = 0; s < 200; ++s)
+  {
+    before = world.contacts().pairs.tangential_history_m[0];
+    world.step();
+  }
+  EXPECT_GT(world.neighborSearch().buildCount(), builds);
+  const PairContacts& c = world.contacts().pairs;
+  ASSERT_GE(c.size(), 1u);
+  EXPECT_EQ(c.i[0], 0);
+  EXPECT_EQ(c.j[0], 1);
+  EXPECT_TRUE(c.touching[0]);
+  // Continuous: the last step added about v_t dt to the history, it did not restart from zero.
+  EXPECT_GT(c.tangential_history_m[0].norm(), before.norm());
+  EXPECT_LT(c.tangential_history_m[0].norm() - before.norm(), 2.0 * 0.05 * 2e-5);
+}
+
+TEST(NeighborSearch, ProposesEveryPairWithinTheSkin)
+{
+  std::mt19937_64 rng(3);
+  ParticleStore store;
+  for (int k = 0; k < 600; ++k)
+  {
+    const double r = uniformFromBits(rng(), 0.2, 0.5);
+    const Vec3 x(uniformFromBits(rng(), -4, 4), uniformFromBits(rng(), -4, 4), uniformFromBits(rng(), -2, 2));
+    store.add(sphere(k, r, x), 920.0);
+  }
+  const double skin = 0.07;
+  NeighborSearch search(skin);
+  std::vector<ParticlePair> pairs;
+  search.proposePairs(store, pairs);
+  std::set<ParticlePair> expected;
+  for (int i = 0; i < 600; ++i)
+    for (int j = i + 1; j < 600; ++j)
+      if ((store.x_m[i] - store.x_m[j]).norm() < store.radius_m[i] + store.radius_m[j] + skin)
+        expected.insert({ i, j });
+  EXPECT_EQ(std::set<ParticlePair>(pairs.begin(), pairs.end()), expected);
+  EXPECT_TRUE(std::is_sorted(pairs.begin(), pairs.end()));
+  EXPECT_FALSE(search.needsRebuild(store, 0.0));
+  store.x_m[5].x() += 0.3 * skin;
+  EXPECT_FALSE(search.needsRebuild(store, 0.0));
+  store.x_m[5].x() += 0.3 * skin;
+  EXPECT_TRUE(search.needsRebuild(store, 0.0));
+}
+
+TEST(Stability, ATooLargeStepIsDetectedAndNamed)
+{
+  WorldSettings s = noGravity();
+  s.time_step_s = 5e-3;  // about 7 Rayleigh steps
+  World world(s);
+  world.addParticle(sphere(0, 0.3, Vec3(0.0, 0.0, 0.0), Vec3(2.0, 0.0, 0.0)));
+  world.addParticle(sphere(1, 0.3, Vec3(0.61, 0.0, 0.0), Vec3(-2.0, 0.0, 0.0)));
+  try
+  {
+    for (int k = 0; k < 1000; ++k)
+      world.step();
+    FAIL() << "the run should have been stopped";
+  }
+  catch (const InstabilityError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("unstable"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("time step"), std::string::npos);
+  }
+}
+
+TEST(Packing, BuoyantBlocksPackAgainstTheLidDeterministically)
+{
+  BuoyantPackingSpec spec;
+  spec.count = 120;
+  spec.domain_radius_m = 2.5;
+  spec.seed = 11;
+  const BuoyantPacking a = packUnderLid(spec);
+  const BuoyantPacking b = packUnderLid(spec);
+  ASSERT_EQ(a.particles.size(), 120u);
+  EXPECT_TRUE(a.settled);
+  double top = -1e9;
+  for (std::size_t k = 0; k < a.particles.size(); ++k)
+  {
+    const ParticleSpec& p = a.particles[k];
+    EXPECT_EQ(p.position_m, b.particles[k].position_m);  // deterministic for a seed
+    EXPECT_GE(p.radius_m, spec.radius_min_m);
+    EXPECT_LE(p.radius_m, spec.radius_max_m);
+    EXPECT_LT(p.position_m.z() + p.radius_m, spec.lid_z_m + 0.01 * p.radius_m);  // below the lid
+    EXPECT_LT(std::hypot(p.position_m.x(), p.position_m.y()) + p.radius_m, spec.domain_radius_m + 0.01);
+    top = std::max(top, p.position_m.z() + p.radius_m);
+  }
+  EXPECT_GT(top, spec.lid_z_m - 0.01);  // the top layer touches the lid
+}
+}  // namespace
+}  // namespace ice_ridge_dem
