@@ -36,6 +36,14 @@ void writeParticlesRows(std::FILE* out, const World& world)
   }
 }
 
+void writeParticleProperties(std::FILE* out, const World& world)
+{
+  std::fputs("id,radius_m,mass_kg,kinematic\n", out);
+  const ParticleStore& p = world.particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    std::fprintf(out, "%d,%.9g,%.9g,%d\n", p.id[i], p.radius_m[i], p.mass_kg[i], p.kinematic[i] ? 1 : 0);
+}
+
 void writeWallsHeader(std::FILE* out)
 {
   std::fputs("time_s,wall,name,dx_m,dy_m,dz_m,fx_n,fy_n,fz_n,tx_nm,ty_nm,tz_nm\n", out);

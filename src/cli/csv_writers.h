@@ -24,6 +24,8 @@ private:
 /// particles.csv rows: one per particle, contact-plus-bond force and torque (body loads excluded).
 void writeParticlesHeader(std::FILE* out);
 void writeParticlesRows(std::FILE* out, const World& world);
+/// particle_properties.csv: id,radius_m,mass_kg,kinematic, written once.
+void writeParticleProperties(std::FILE* out, const World& world);
 /// walls.csv rows: one per wall, its displacement and the resultant load the particles exert on it.
 void writeWallsHeader(std::FILE* out);
 void writeWallsRows(std::FILE* out, const World& world);

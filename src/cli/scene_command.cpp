@@ -48,6 +48,7 @@ int runSceneCommand(const CommandLine& cmd)
   const auto total_steps = static_cast<std::uint64_t>(std::ceil(scene.duration_s / dt - 1e-9));
   const auto output_every = std::max<std::uint64_t>(1, std::llround(scene.output_interval_s / dt));
 
+  writeParticleProperties(OutputFile(cmd.out_dir + "/particle_properties.csv").get(), world);
   OutputFile particles_csv(cmd.out_dir + "/particles.csv");
   OutputFile walls_csv(cmd.out_dir + "/walls.csv");
   OutputFile energy_csv(cmd.out_dir + "/energy.csv");
