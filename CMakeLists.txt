@@ -12,6 +12,7 @@ find_package(catkin REQUIRED)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(OpenMP REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -32,7 +33,7 @@ endforeach()
 
 add_library(ridge_engine ${ENGINE_SOURCES})
 target_include_directories(ridge_engine PUBLIC include)
-target_link_libraries(ridge_engine PUBLIC Eigen3::Eigen)
+target_link_libraries(ridge_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 
 # Configuration loader: the only place that reads YAML.
 file(GLOB CONFIG_SOURCES CONFIGURE_DEPENDS src/config/*.cpp)

@@ -25,7 +25,7 @@ bool parseCount(const std::vector<std::string>& args, std::size_t& k, const char
 
 int runBenchCommand(const std::vector<std::string>& args)
 {
-  long particles = 5000, steps = 2000, seed = 1;
+  long particles = 5000, steps = 2000, seed = 1, threads = 1;
   std::string packing_file;
   for (std::size_t k = 0; k < args.size(); ++k)
   {
@@ -35,10 +35,11 @@ int runBenchCommand(const std::vector<std::string>& args)
       continue;
     }
     if (!parseCount(args, k, "--particles", particles) && !parseCount(args, k, "--steps", steps) &&
-        !parseCount(args, k, "--seed", seed))
+        !parseCount(args, k, "--seed", seed) &&
+        !parseCount(args, k, "--threads", threads))
     {
       std::fprintf(stderr, "ridge_dem bench: unknown or invalid argument '%s' "
-                           "(allowed: --particles N, --steps N, --seed N, all > 0; --packing FILE)\n",
+                           "(allowed: --particles N, --steps N, --seed N, --threads N, all > 0; --packing FILE)\n",
                    args[k].c_str());
       return kExitBadInput;
     }
@@ -73,6 +74,7 @@ int runBenchCommand(const std::vector<std::string>& args)
   for (const ParticleSpec& p : packing.particles)
     store.add(p, spec.material.density_kgpm3);
   settings.time_step_s = recommendedTimeStepS(store, spec.material, 0.2);
+  settings.threads = static_cast<int>(threads);
   World world(settings);
   for (const WallSpec& wall : packingWalls(spec, spec.material))
     world.addWall(wall);
@@ -104,7 +106,7 @@ int runBenchCommand(const std::vector<std::string>& args)
   std::printf("contacts per particle   %.2f (pair contacts count for both, wall contacts once)\n",
               contacts_per_particle);
   std::printf("candidate pairs         %zu\n", world.contacts().pairs.size());
-  std::printf("threads                 1\n");
+  std::printf("threads                 %ld\n", threads);
   std::printf("ns per particle-step    %.1f\n", ns_per_particle_step);
   std::printf("us per step             %.1f\n", 1e6 * wall_s / static_cast<double>(steps));
   std::printf("real-time factor        %.3f\n", static_cast<double>(steps) * settings.time_step_s / wall_s);

@@ -89,21 +89,6 @@ double dampingCoefficientNspm(double damping_factor, double stiffness_npm, doubl
   return damping_factor * std::sqrt(stiffness_npm * mass_eff_kg);
 }
 
-double hertzElasticEnergyJ(double normal_force_n, double overlap_m)
-{
-  return 0.4 * normal_force_n * overlap_m;
-}
-
-Vec3 rollingFrictionTorqueNm(double resistance_nm, const Vec3& angular_velocity_radps, double inertia_kgm2,
-                             double time_step_s)
-{
-  const double omega = angular_velocity_radps.norm();
-  if (omega == 0.0 || resistance_nm <= 0.0)
-    return Vec3::Zero();
-  const double magnitude = std::min(resistance_nm, inertia_kgm2 * omega / time_step_s);
-  return (-magnitude / omega) * angular_velocity_radps;
-}
-
 double rayleighTimeStepS(double radius_m, const Material& material)
 {
   return kPi * radius_m * std::sqrt(material.density_kgpm3 / shearModulusPa(material)) /

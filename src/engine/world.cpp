@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "ice_ridge_dem/engine/parallel.h"
+
 namespace ice_ridge_dem
 {
 double recommendedTimeStepS(const ParticleStore& particles, const Material& material, double fraction)
@@ -46,47 +48,41 @@ std::size_t World::addWall(const WallSpec& spec)
   return walls_.size() - 1;
 }
 
-// Velocity Verlet: half kick, drift, forces at the new positions, half kick.
+// Velocity Verlet: half kick and drift, forces at the new positions, half kick.
 void World::step()
 {
   if (!forces_current_)
   {
-    computeForces();
+    computeForces(false);
     if (!initial_energy_ && settings_.energy_check_interval > 0)
       initial_energy_ = energy();
   }
-  kickHalf();
-  drift();
-  computeForces();
-  kickHalf();
+  kickAndDrift();
+  computeForces(true);
   checkStability();
   ++step_count_;
 }
 
-void World::kickHalf()
+void World::kickAndDrift()
 {
-  const double h = 0.5 * settings_.time_step_s;
+  const double dt = settings_.time_step_s, h = 0.5 * dt;
+  const double t_mid = time_s_ + h;
   ParticleStore& p = particles_;
-  for (std::size_t i = 0; i < p.size(); ++i)
-  {
-    if (p.kinematic[i])
-      continue;
-    p.v_mps[i] += (h * p.inv_mass_per_kg[i]) * (p.force_n[i] + p.body_force_n[i]);
-    p.omega_radps[i] += (h * p.inv_inertia_per_kgm2[i]) * (p.torque_nm[i] + p.body_torque_nm[i]);
-  }
-}
-
-void World::drift()
-{
-  const double dt = settings_.time_step_s;
-  const double t_mid = time_s_ + 0.5 * dt;
-  ParticleStore& p = particles_;
-  for (std::size_t i = 0; i < p.size(); ++i)
-  {
-    if (p.kinematic[i])
-      p.v_mps[i] = p.schedules[p.schedule_index[i]].velocityAt(t_mid);
-    p.x_m[i] += dt * p.v_mps[i];
-  }
+  forEachChunk(p.size(), settings_.threads, [&](int, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i)
+    {
+      if (p.kinematic[i])
+      {
+        p.v_mps[i] = p.schedules[p.schedule_index[i]].velocityAt(t_mid);
+      }
+      else
+      {
+        p.v_mps[i] += (h * p.inv_mass_per_kg[i]) * (p.force_n[i] + p.body_force_n[i]);
+        p.omega_radps[i] += (h * p.inv_inertia_per_kgm2[i]) * (p.torque_nm[i] + p.body_torque_nm[i]);
+      }
+      p.x_m[i] += dt * p.v_mps[i];
+    }
+  });
   double max_travel = 0.0;
   for (std::size_t k = 0; k < walls_.size(); ++k)
   {
@@ -98,15 +94,29 @@ void World::drift()
   time_s_ += dt;
 }
 
-void World::computeForces()
+void World::computeForces(bool then_kick)
 {
   updateNeighbors();
-  clearForces();
-  addPairContactForces();
-  addWallContactForces();
-  limitRollingTorques();
-  addBodyForces();
+  const std::size_t n = particles_.size();
+  const std::size_t split[3] = { 0, pair_split_, contacts_.pairs.size() };
+  forEachChunk(kWorkChunks, settings_.threads, [&](int c, std::size_t, std::size_t) {
+    loads_[c].reset(c == 0 ? 0 : (pair_split_ < split[2] ? static_cast<std::size_t>(contacts_.pairs.i[pair_split_]) : n),
+                    n);
+    addPairContacts(split[c], split[c + 1], loads_[c]);
+  });
+  addWallContacts();
+  gatherLoadsAndKick(then_kick);
   forces_current_ = true;
+}
+
+void World::LoadBuffer::reset(std::size_t first_particle, std::size_t particle_count)
+{
+  first = first_particle;
+  const std::size_t n = particle_count - first_particle;
+  force_n.assign(n, Vec3::Zero());
+  torque_nm.assign(n, Vec3::Zero());
+  rolling_resistance_nm.assign(n, 0.0);
+  elastic_energy_j = damping_power_w = friction_power_w = 0.0;
 }
 
 void World::updateNeighbors()
@@ -115,6 +125,19 @@ void World::updateNeighbors()
     return;
   neighbors_.proposePairs(particles_, proposed_);
   contacts_.replacePairs(proposed_, particles_);
+  // Chunk 1 starts at the first pair of a particle, so that its pairs (i < j, sorted by i) touch
+  // only particles from that one on. The split halves the expected work: a touching pair costs
+  // about four untouched ones. It depends only on the state, so results stay deterministic.
+  const PairContacts& pairs = contacts_.pairs;
+  double total = 0.0;
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    total += pairs.touching[k] ? 4.0 : 1.0;
+  double acc = 0.0;
+  pair_split_ = 0;
+  while (pair_split_ < pairs.size() && acc < 0.5 * total)
+    acc += pairs.touching[pair_split_++] ? 4.0 : 1.0;
+  while (pair_split_ > 0 && pair_split_ < pairs.size() && pairs.i[pair_split_] == pairs.i[pair_split_ - 1])
+    ++pair_split_;
 
   proposed_.clear();
   const double reach_extra = settings_.skin_m;
@@ -133,25 +156,15 @@ void World::updateNeighbors()
   wall_travel_since_build_m_ = 0.0;
 }
 
-void World::clearForces()
+void World::addPairContacts(std::size_t begin, std::size_t end, LoadBuffer& out)
 {
-  ParticleStore& p = particles_;
-  std::fill(p.force_n.begin(), p.force_n.end(), Vec3::Zero());
-  std::fill(p.torque_nm.begin(), p.torque_nm.end(), Vec3::Zero());
-  std::fill(p.rolling_resistance_nm.begin(), p.rolling_resistance_nm.end(), 0.0);
-  std::fill(wall_force_n_.begin(), wall_force_n_.end(), Vec3::Zero());
-  std::fill(wall_torque_nm_.begin(), wall_torque_nm_.end(), Vec3::Zero());
-  elastic_energy_j_ = 0.0;
-}
-
-void World::addPairContactForces()
-{
-  ParticleStore& p = particles_;
+  const ParticleStore& p = particles_;
   PairContacts& c = contacts_.pairs;
   const double dt = settings_.time_step_s;
-  double damping_power = 0.0, friction_power = 0.0, boundary_power = 0.0;
-  const std::size_t pair_count = c.size();
-  for (std::size_t k = 0; k < pair_count; ++k)
+  const double mu_r = pair_params_.rolling_friction;
+  const std::size_t first = out.first;
+  double elastic = 0.0, damping_power = 0.0, friction_power = 0.0;
+  for (std::size_t k = begin; k < end; ++k)
   {
     const int i = c.i[k], j = c.j[k];
     const Vec3 d = p.x_m[i] - p.x_m[j];
@@ -177,38 +190,35 @@ void World::addPairContactForces()
         p.v_mps[i] - p.v_mps[j] - (arm_i * p.omega_radps[i] + arm_j * p.omega_radps[j]).cross(in.normal);
     in.radius_eff_m = c.radius_eff_m[k];
     in.mass_eff_kg = c.mass_eff_kg[k];
-    const ContactOutput out = hertzMindlinContact(pair_params_, in, c.tangential_history_m[k], dt);
+    const ContactOutput contact = hertzMindlinContact(pair_params_, in, c.tangential_history_m[k], dt);
 
-    const Vec3 force = out.normal_force_n * in.normal + out.tangential_force_n;
-    const Vec3 torque_per_arm = out.tangential_force_n.cross(in.normal);  // = -n x F_t
-    p.force_n[i] += force;
-    p.force_n[j] -= force;
-    p.torque_nm[i] += arm_i * torque_per_arm;
-    p.torque_nm[j] += arm_j * torque_per_arm;
-    const double mu_r = pair_params_.rolling_friction;
-    p.rolling_resistance_nm[i] += rollingResistanceNm(mu_r, out.elastic_normal_force_n, arm_i);
-    p.rolling_resistance_nm[j] += rollingResistanceNm(mu_r, out.elastic_normal_force_n, arm_j);
-
-    elastic_energy_j_ += out.elastic_energy_j;
-    damping_power += out.damping_power_w;
-    friction_power += out.friction_power_w;
-    // A kinematic partner does work on the dynamic one: power = -(force on it) . its velocity.
-    if (p.kinematic[i])
-      boundary_power -= force.dot(p.v_mps[i]);
-    if (p.kinematic[j])
-      boundary_power += force.dot(p.v_mps[j]);
+    const Vec3 force = contact.normal_force_n * in.normal + contact.tangential_force_n;
+    const Vec3 torque_per_arm = contact.tangential_force_n.cross(in.normal);  // = -n x F_t
+    const std::size_t a = static_cast<std::size_t>(i) - first, b = static_cast<std::size_t>(j) - first;
+    out.force_n[a] += force;
+    out.force_n[b] -= force;
+    out.torque_nm[a] += arm_i * torque_per_arm;
+    out.torque_nm[b] += arm_j * torque_per_arm;
+    out.rolling_resistance_nm[a] += rollingResistanceNm(mu_r, contact.elastic_normal_force_n, arm_i);
+    out.rolling_resistance_nm[b] += rollingResistanceNm(mu_r, contact.elastic_normal_force_n, arm_j);
+    elastic += contact.elastic_energy_j;
+    damping_power += contact.damping_power_w;
+    friction_power += contact.friction_power_w;
   }
-  accumulated_.damping_dissipated_j += damping_power * dt;
-  accumulated_.friction_dissipated_j += friction_power * dt;
-  accumulated_.boundary_work_j += boundary_power * dt;
+  out.elastic_energy_j = elastic;
+  out.damping_power_w = damping_power;
+  out.friction_power_w = friction_power;
 }
 
-void World::addWallContactForces()
+// Few particles touch walls, so this stage runs serially into chunk 0's buffer.
+void World::addWallContacts()
 {
-  ParticleStore& p = particles_;
+  const ParticleStore& p = particles_;
   WallContacts& c = contacts_.walls;
+  LoadBuffer& out = loads_[0];
   const double dt = settings_.time_step_s;
-  double damping_power = 0.0, friction_power = 0.0, boundary_power = 0.0;
+  std::fill(wall_force_n_.begin(), wall_force_n_.end(), Vec3::Zero());
+  std::fill(wall_torque_nm_.begin(), wall_torque_nm_.end(), Vec3::Zero());
   for (std::size_t k = 0; k < c.size(); ++k)
   {
     const int i = c.particle[k], w = c.wall[k];
@@ -231,75 +241,119 @@ void World::addWallContactForces()
     in.relative_velocity_mps = p.v_mps[i] - wall_velocity_mps_[w] - arm * p.omega_radps[i].cross(in.normal);
     in.radius_eff_m = p.radius_m[i];
     in.mass_eff_kg = p.mass_kg[i];
-    const ContactOutput out = hertzMindlinContact(wall_params_[w], in, c.tangential_history_m[k], dt);
+    const ContactOutput contact = hertzMindlinContact(wall_params_[w], in, c.tangential_history_m[k], dt);
 
-    const Vec3 force = out.normal_force_n * in.normal + out.tangential_force_n;
-    p.force_n[i] += force;
-    p.torque_nm[i] += arm * out.tangential_force_n.cross(in.normal);
-    p.rolling_resistance_nm[i] += rollingResistanceNm(wall_params_[w].rolling_friction, out.elastic_normal_force_n, arm);
+    const Vec3 force = contact.normal_force_n * in.normal + contact.tangential_force_n;
+    out.force_n[i] += force;
+    out.torque_nm[i] += arm * contact.tangential_force_n.cross(in.normal);
+    out.rolling_resistance_nm[i] +=
+        rollingResistanceNm(wall_params_[w].rolling_friction, contact.elastic_normal_force_n, arm);
     const Vec3 contact_point = p.x_m[i] - arm * in.normal;
     wall_force_n_[w] -= force;
     wall_torque_nm_[w] -= (contact_point - (walls_[w].point_m + wall_offset_m_[w])).cross(force);
-
-    elastic_energy_j_ += out.elastic_energy_j;
-    damping_power += out.damping_power_w;
-    friction_power += out.friction_power_w;
-    boundary_power += force.dot(wall_velocity_mps_[w]);
+    out.elastic_energy_j += contact.elastic_energy_j;
+    out.damping_power_w += contact.damping_power_w;
+    out.friction_power_w += contact.friction_power_w;
   }
+}
+
+// One pass per particle: sums the chunks' loads in chunk order, turns the rolling resistance into
+// a torque that cannot reverse the spin within a step (anti-chatter guard), adds the body loads
+// (gravity, buoyancy, drag, external force), and gives the closing half kick.
+void World::gatherLoadsAndKick(bool kick)
+{
+  ParticleStore& p = particles_;
+  const double dt = settings_.time_step_s, h = 0.5 * dt;
+  const Vec3 g = settings_.gravity_mps2;
+  const double g_down = -g.z();
+  const LoadBuffer& second = loads_[1];
+  forEachChunk(p.size(), settings_.threads, [&](int chunk, std::size_t begin, std::size_t end) {
+    PassResult result;
+    for (std::size_t i = begin; i < end; ++i)
+    {
+      Vec3 force = loads_[0].force_n[i], torque = loads_[0].torque_nm[i];
+      double rolling = loads_[0].rolling_resistance_nm[i];
+      if (i >= second.first)
+      {
+        force += second.force_n[i - second.first];
+        torque += second.torque_nm[i - second.first];
+        rolling += second.rolling_resistance_nm[i - second.first];
+      }
+      if (rolling > 0.0 && !p.kinematic[i])
+      {
+        const Vec3 tau = rollingFrictionTorqueNm(rolling, p.omega_radps[i], p.inertia_kgm2[i], dt);
+        torque += tau;
+        result.rolling_power_w -= tau.dot(p.omega_radps[i]);
+      }
+      p.force_n[i] = force;
+      p.torque_nm[i] = torque;
+      p.rolling_resistance_nm[i] = rolling;
+
+      Vec3 body_force = p.mass_kg[i] * g + p.external_force_n[i];
+      Vec3 body_torque = Vec3::Zero();
+      if (settings_.water)
+      {
+        const Water& water = *settings_.water;
+        const double z = p.x_m[i].z(), r = p.radius_m[i];
+        body_force.z() += buoyancyForceN(water, g_down, z, r);
+        if (water.drag_coefficient > 0.0)
+        {
+          const Vec3 drag = dragForceN(water, z, r, p.v_mps[i]);
+          body_torque = dragTorqueNm(water, z, r, p.omega_radps[i]);
+          body_force += drag;
+          if (!p.kinematic[i])
+            result.drag_power_w -= drag.dot(p.v_mps[i]) + body_torque.dot(p.omega_radps[i]);
+        }
+      }
+      p.body_force_n[i] = body_force;
+      p.body_torque_nm[i] = body_torque;
+
+      if (p.kinematic[i])
+      {
+        result.boundary_power_w -= force.dot(p.v_mps[i]);  // the work a kinematic body does
+        continue;
+      }
+      if (kick)
+      {
+        p.v_mps[i] += (h * p.inv_mass_per_kg[i]) * (force + body_force);
+        p.omega_radps[i] += (h * p.inv_inertia_per_kgm2[i]) * (torque + body_torque);
+      }
+      const double speed_sq = p.v_mps[i].squaredNorm();
+      result.finite = result.finite && std::isfinite(speed_sq) && p.x_m[i].allFinite() && p.omega_radps[i].allFinite();
+      result.max_speed_sq = std::max(result.max_speed_sq, speed_sq);
+    }
+    passes_[chunk] = result;
+  });
+
+  double drag_power = 0.0, rolling_power = 0.0, boundary_power = 0.0;
+  elastic_energy_j_ = 0.0;
+  double damping_power = 0.0, friction_power = 0.0;
+  for (int c = 0; c < kWorkChunks; ++c)
+  {
+    drag_power += passes_[c].drag_power_w;
+    rolling_power += passes_[c].rolling_power_w;
+    boundary_power += passes_[c].boundary_power_w;
+    elastic_energy_j_ += loads_[c].elastic_energy_j;
+    damping_power += loads_[c].damping_power_w;
+    friction_power += loads_[c].friction_power_w;
+  }
+  // A moving wall does work on the particles: power = -(load on the wall) . its velocity.
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    boundary_power -= wall_force_n_[w].dot(wall_velocity_mps_[w]);
   accumulated_.damping_dissipated_j += damping_power * dt;
   accumulated_.friction_dissipated_j += friction_power * dt;
+  accumulated_.rolling_dissipated_j += rolling_power * dt;
+  accumulated_.drag_dissipated_j += drag_power * dt;
   accumulated_.boundary_work_j += boundary_power * dt;
-}
-
-void World::limitRollingTorques()
-{
-  ParticleStore& p = particles_;
-  const double dt = settings_.time_step_s;
-  double power = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-  {
-    if (p.rolling_resistance_nm[i] == 0.0 || p.kinematic[i])
-      continue;
-    const Vec3 tau = rollingFrictionTorqueNm(p.rolling_resistance_nm[i], p.omega_radps[i], p.inertia_kgm2[i], dt);
-    p.torque_nm[i] += tau;
-    power -= tau.dot(p.omega_radps[i]);
-  }
-  accumulated_.rolling_dissipated_j += power * dt;
-}
-
-void World::addBodyForces()
-{
-  ParticleStore& p = particles_;
-  const Vec3& g = settings_.gravity_mps2;
-  const double g_down = -g.z();
-  double drag_power = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-  {
-    Vec3 f = p.mass_kg[i] * g + p.external_force_n[i];
-    Vec3 t = Vec3::Zero();
-    if (settings_.water)
-    {
-      const Water& water = *settings_.water;
-      const double z = p.x_m[i].z(), r = p.radius_m[i];
-      f.z() += buoyancyForceN(water, g_down, z, r);
-      const Vec3 drag = dragForceN(water, z, r, p.v_mps[i]);
-      const Vec3 drag_torque = dragTorqueNm(water, z, r, p.omega_radps[i]);
-      f += drag;
-      t += drag_torque;
-      if (!p.kinematic[i])
-        drag_power -= drag.dot(p.v_mps[i]) + drag_torque.dot(p.omega_radps[i]);
-    }
-    p.body_force_n[i] = f;
-    p.body_torque_nm[i] = t;
-  }
-  accumulated_.drag_dissipated_j += drag_power * settings_.time_step_s;
 }
 
 void World::checkStability()
 {
   const ParticleStore& p = particles_;
   const double max_sq = settings_.max_speed_mps * settings_.max_speed_mps;
-  for (std::size_t i = 0; i < p.size(); ++i)
+  const bool ok = passes_[0].finite && passes_[1].finite && passes_[0].max_speed_sq <= max_sq &&
+                  passes_[1].max_speed_sq <= max_sq;
+  for (std::size_t i = 0; !ok && i < p.size(); ++i)
   {
     const double speed_sq = p.v_mps[i].squaredNorm();
     const bool finite = p.x_m[i].allFinite() && std::isfinite(speed_sq) && p.omega_radps[i].allFinite();

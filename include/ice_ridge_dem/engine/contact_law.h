@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "ice_ridge_dem/engine/material.h"
@@ -48,7 +49,10 @@ double mindlinTangentialStiffnessNpm(double shear_modulus_eff_pa, double radius_
 /// c = -2 sqrt(5/6) beta_e sqrt(S m*), N s/m.
 double dampingCoefficientNspm(double damping_factor, double stiffness_npm, double mass_eff_kg);
 /// Elastic energy stored in a Hertz contact: 2/5 F_n delta, J.
-double hertzElasticEnergyJ(double normal_force_n, double overlap_m);
+inline double hertzElasticEnergyJ(double normal_force_n, double overlap_m)
+{
+  return 0.4 * normal_force_n * overlap_m;
+}
 
 /// Rotates a tangential history rigidly into the plane normal to `normal`, keeping its magnitude.
 inline Vec3 rotateIntoTangentPlane(const Vec3& history_m, const Vec3& normal);
@@ -62,8 +66,16 @@ inline double rollingResistanceNm(double rolling_friction, double elastic_normal
 }
 /// ... and this gives the particle's torque from the sum: -M omega/|omega|, limited so that it
 /// cannot reverse omega within one step (anti-chatter guard: |tau| dt / I <= |omega|).
-Vec3 rollingFrictionTorqueNm(double resistance_nm, const Vec3& angular_velocity_radps, double inertia_kgm2,
-                             double time_step_s);
+inline Vec3 rollingFrictionTorqueNm(double resistance_nm, const Vec3& angular_velocity_radps, double inertia_kgm2,
+                                    double time_step_s)
+{
+  const double omega_sq = angular_velocity_radps.squaredNorm();
+  if (omega_sq == 0.0 || resistance_nm <= 0.0)
+    return Vec3::Zero();
+  const double omega = std::sqrt(omega_sq);
+  const double magnitude = std::min(resistance_nm, inertia_kgm2 * omega / time_step_s);
+  return (-magnitude / omega) * angular_velocity_radps;
+}
 
 /// Rayleigh time step pi R sqrt(rho/G) / (0.1631 nu + 0.8766), s.
 double rayleighTimeStepS(double radius_m, const Material& material);

@@ -27,6 +27,7 @@ struct WorldSettings
   bool clamp_normal_force = false;         ///< false: LIGGGHTS default, F_N may turn attractive
   double max_speed_mps = 100.0;            ///< a faster particle means the run went unstable
   int energy_check_interval = 64;          ///< steps between checks of the energy ledger (0: off)
+  int threads = 2;                         ///< OpenMP threads of the step; results do not depend on it
 };
 
 /// Thrown when a run becomes unstable: a non-finite state, a runaway speed, or energy created
@@ -69,16 +70,30 @@ public:
   EnergyReport energy() const;
 
 private:
+  /// Loads one chunk of pair interactions adds up: particles [first, N) of the store.
+  struct LoadBuffer
+  {
+    std::size_t first = 0;
+    std::vector<Vec3> force_n, torque_nm;
+    std::vector<double> rolling_resistance_nm;
+    double elastic_energy_j = 0.0, damping_power_w = 0.0, friction_power_w = 0.0;
+    void reset(std::size_t first_particle, std::size_t particle_count);
+  };
+  /// Per-chunk results of the particle passes.
+  struct PassResult
+  {
+    double max_speed_sq = 0.0;
+    double drag_power_w = 0.0, rolling_power_w = 0.0, boundary_power_w = 0.0;
+    bool finite = true;
+  };
+
   // Stages of a step, in order.
-  void kickHalf();
-  void drift();
-  void computeForces();
+  void kickAndDrift();
+  void computeForces(bool then_kick);
   void updateNeighbors();
-  void clearForces();
-  void addPairContactForces();
-  void addWallContactForces();
-  void limitRollingTorques();
-  void addBodyForces();
+  void addPairContacts(std::size_t begin, std::size_t end, LoadBuffer& out);
+  void addWallContacts();
+  void gatherLoadsAndKick(bool kick);
   void checkStability();
   void checkEnergyGrowth();
 
@@ -91,11 +106,15 @@ private:
   double wall_travel_since_build_m_ = 0.0;
   NeighborSearch neighbors_;
   ContactTable contacts_;
+  std::size_t pair_split_ = 0;  ///< first pair of chunk 1; its pairs touch only particles >= loads_[1].first
+  LoadBuffer loads_[2];
+  PassResult passes_[2];
   std::vector<ParticlePair> proposed_;
   bool forces_current_ = false;
   double time_s_ = 0.0;
   std::uint64_t step_count_ = 0;
   double elastic_energy_j_ = 0.0;
+  double rolling_power_w_ = 0.0;
   EnergyReport accumulated_;  ///< only the dissipated and work terms are used
   std::optional<EnergyReport> initial_energy_;  ///< at the first step, for the blow-up guard
 };
