@@ -1,6 +1,7 @@
 #include "csv_writers.h"
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -59,18 +60,43 @@ void writeWallsRows(std::FILE* out, const World& world)
   }
 }
 
+void writeBondsHeader(std::FILE* out)
+{
+  std::fputs("time_s,id_a,id_b,state,damage,normal_force_n,shear_force_n,normal_moment_nm,shear_moment_nm\n", out);
+}
+
+void writeBondsRows(std::FILE* out, const World& world)
+{
+  const ParticleStore& p = world.particles();
+  const auto rows = [&](const BondTable& table, bool pairs) {
+    for (std::size_t k = 0; k < table.size(); ++k)
+    {
+      const BondTrial& t = table.trial[k];
+      const double intact = 1.0 - table.damage[k].damage;
+      std::fprintf(out, "%.9g,%d,%d,%s,%.9g,%.9g,%.9g,%.9g,%.9g\n", world.timeS(), p.id[table.i[k]],
+                   pairs ? p.id[table.j[k]] : -1, bondStateName(table.damage[k].state), table.damage[k].damage,
+                   intact * t.normal_force_n, intact * t.shear_force_n.norm(), intact * std::abs(t.twist_moment_nm),
+                   intact * t.bending_moment_nm.norm());
+    }
+  };
+  rows(world.pairBonds(), true);
+  rows(world.wallBonds(), false);
+  for (const BrokenBond& b : world.brokenBonds())
+    std::fprintf(out, "%.9g,%d,%d,broken,1,0,0,0,0\n", world.timeS(), b.id_a, b.id_b);
+}
+
 void writeEnergyHeader(std::FILE* out)
 {
-  std::fputs("time_s,kinetic_j,potential_j,elastic_j,damping_dissipated_j,friction_dissipated_j,"
-             "rolling_dissipated_j,drag_dissipated_j,boundary_work_j,balance_j\n",
+  std::fputs("time_s,kinetic_j,potential_j,elastic_j,bond_elastic_j,bond_dissipated_j,damping_dissipated_j,"
+             "friction_dissipated_j,rolling_dissipated_j,drag_dissipated_j,boundary_work_j,balance_j\n",
              out);
 }
 
 void writeEnergyRow(std::FILE* out, const World& world)
 {
   const EnergyReport e = world.energy();
-  std::fprintf(out, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", world.timeS(), e.kinetic_j, e.potential_j,
-               e.elastic_j, e.damping_dissipated_j, e.friction_dissipated_j, e.rolling_dissipated_j,
+  std::fprintf(out, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", world.timeS(), e.kinetic_j,
+               e.potential_j, e.elastic_j, e.bond_elastic_j, e.bond_dissipated_j, e.damping_dissipated_j, e.friction_dissipated_j, e.rolling_dissipated_j,
                e.drag_dissipated_j, e.boundary_work_j, e.balanceJ());
 }
 }  // namespace ice_ridge_dem

@@ -29,6 +29,10 @@ void writeParticleProperties(std::FILE* out, const World& world);
 /// walls.csv rows: one per wall, its displacement and the resultant load the particles exert on it.
 void writeWallsHeader(std::FILE* out);
 void writeWallsRows(std::FILE* out, const World& world);
+/// bonds.csv rows: every bond formed, with its state and the loads it transmits now (normal force
+/// tension positive, the others magnitudes); broken bonds as `broken` with zero loads.
+void writeBondsHeader(std::FILE* out);
+void writeBondsRows(std::FILE* out, const World& world);
 /// energy.csv rows: the energy ledger (see EnergyReport).
 void writeEnergyHeader(std::FILE* out);
 void writeEnergyRow(std::FILE* out, const World& world);

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -26,6 +27,8 @@ nlohmann::json energyJson(const EnergyReport& e)
            { "rolling_dissipated_j", e.rolling_dissipated_j },
            { "drag_dissipated_j", e.drag_dissipated_j },
            { "boundary_work_j", e.boundary_work_j },
+           { "bond_elastic_j", e.bond_elastic_j },
+           { "bond_dissipated_j", e.bond_dissipated_j },
            { "balance_j", e.balanceJ() } };
 }
 }  // namespace
@@ -33,17 +36,22 @@ nlohmann::json energyJson(const EnergyReport& e)
 int runSceneCommand(const CommandLine& cmd)
 {
   SceneConfig scene;
+  std::optional<World> built;
+  std::string warning;
   try
   {
     scene = loadSceneFile(cmd.input, cmd.overrides);
+    built.emplace(buildWorld(scene, &warning));
   }
   catch (const ConfigError& e)
   {
     std::fprintf(stderr, "ridge_dem scene: %s\n", e.what());
     return kExitBadInput;
   }
+  if (!warning.empty())
+    std::fprintf(stderr, "ridge_dem scene: %s: %s\n", cmd.input.c_str(), warning.c_str());
+  World& world = *built;
   std::filesystem::create_directories(cmd.out_dir);
-  World world = buildWorld(scene);
   const double dt = world.timeStepS();
   const auto total_steps = static_cast<std::uint64_t>(std::ceil(scene.duration_s / dt - 1e-9));
   const auto output_every = std::max<std::uint64_t>(1, std::llround(scene.output_interval_s / dt));
@@ -52,6 +60,8 @@ int runSceneCommand(const CommandLine& cmd)
   OutputFile particles_csv(cmd.out_dir + "/particles.csv");
   OutputFile walls_csv(cmd.out_dir + "/walls.csv");
   OutputFile energy_csv(cmd.out_dir + "/energy.csv");
+  OutputFile bonds_csv(cmd.out_dir + "/bonds.csv");
+  writeBondsHeader(bonds_csv.get());
   writeParticlesHeader(particles_csv.get());
   writeWallsHeader(walls_csv.get());
   writeEnergyHeader(energy_csv.get());
@@ -59,6 +69,7 @@ int runSceneCommand(const CommandLine& cmd)
     writeParticlesRows(particles_csv.get(), world);
     writeWallsRows(walls_csv.get(), world);
     writeEnergyRow(energy_csv.get(), world);
+    writeBondsRows(bonds_csv.get(), world);
   };
 
   nlohmann::json summary;
@@ -100,7 +111,13 @@ int runSceneCommand(const CommandLine& cmd)
   summary["ns_per_particle_step"] = particle_steps > 0.0 ? 1e9 * wall_s / particle_steps : 0.0;
   summary["particle_count"] = world.particles().size();
   summary["wall_count"] = world.walls().size();
-  summary["bond_count"] = 0;
+  const std::size_t bonds_initial = world.pairBonds().size() + world.wallBonds().size() + world.brokenBonds().size();
+  const BondCounts bonds = world.bondCounts();
+  summary["bond_count"] = bonds_initial;
+  summary["bonds_intact"] = bonds.intact;
+  summary["bonds_softening"] = bonds.softening;
+  summary["bonds_broken"] = bonds.broken;
+  summary["bond_stable_time_step_s"] = std::isfinite(world.bondStableTimeStepS()) ? world.bondStableTimeStepS() : 0.0;
   summary["contacts_touching"] = world.contacts().touchingCount();
   summary["neighbor_builds"] = world.neighborSearch().buildCount();
   summary["energy"] = energyJson(world.energy());

@@ -89,15 +89,12 @@ void checkParticles(const std::vector<ParticleSpec>& particles, const std::strin
                         "id " + std::to_string(particles[k].id) + " is already used by particles." +
                             std::to_string(it->second));
   }
-  ParticleStore store;  // all dynamic here, so that kinematic pairs are proposed too
-  for (ParticleSpec p : particles)
-  {
-    p.kinematic = false;
+  ParticleStore store;
+  for (const ParticleSpec& p : particles)
     store.add(p, 1.0);
-  }
   NeighborSearch search(0.0);
   std::vector<ParticlePair> pairs;
-  search.proposePairs(store, pairs);
+  search.proposePairs(store, pairs, true);
   for (const ParticlePair& pair : pairs)
   {
     const ParticleSpec& a = particles[pair.first];
@@ -121,6 +118,7 @@ SceneConfig loadSceneFile(const std::string& file, const std::vector<std::string
   applyOverrides(root, overrides, file);
   const YamlMap top(root, file, "");
   SceneConfig scene;
+  scene.file = file;
   WorldSettings& world = scene.world;
 
   scene.duration_s = top.number("duration_s", Range::positive());
@@ -144,6 +142,19 @@ SceneConfig loadSceneFile(const std::string& file, const std::vector<std::string
     solver.finish();
   }
   top.accept("solver");
+
+  if (top.has("bond"))
+  {
+    const YamlMap bond = top.map("bond");
+    scene.form_bonds = bond.choice("create", { "touching", "none" }, "touching") == "touching";
+    scene.bond_gap_m = bond.number("gap_m", Range::nonNegative(), 0.0);
+    scene.bond = readBondParams(bond, BondParams());
+    bond.finish();
+  }
+  top.accept("bond");
+  scene.time_step_bond_fraction =
+      top.number("time_step_bond_fraction", Range{ 0.0, 1.0, true, false, false }, scene.time_step_bond_fraction);
+  scene.accept_unstable_time_step = top.boolean("accept_unstable_time_step", false);
 
   const std::vector<YAML::Node> walls = top.sequence("walls");
   for (std::size_t k = 0; k < walls.size(); ++k)
@@ -169,13 +180,32 @@ SceneConfig loadSceneFile(const std::string& file, const std::vector<std::string
   return scene;
 }
 
-World buildWorld(const SceneConfig& scene)
+World buildWorld(const SceneConfig& scene, std::string* warning)
 {
   World world(scene.world);
   for (const WallSpec& wall : scene.walls)
     world.addWall(wall);
   for (const ParticleSpec& particle : scene.particles)
     world.addParticle(particle);
+  if (!scene.form_bonds)
+    return world;
+  world.formBonds(scene.bond, scene.bond_gap_m);
+  const double bound = world.bondStableTimeStepS();
+  if (!scene.time_step_explicit)
+  {
+    world.setTimeStepS(std::min(scene.world.time_step_s, scene.time_step_bond_fraction * bound));
+    return world;
+  }
+  if (scene.world.time_step_s <= bound)
+    return world;
+  std::ostringstream what;
+  what << scene.world.time_step_s << " s is above the stability bound of the bonds, " << bound
+       << " s (2/omega_max, physics.md section 2)";
+  if (!scene.accept_unstable_time_step)
+    throw ConfigError(scene.file, "time_step_s",
+                      what.str() + "; use a smaller step or set accept_unstable_time_step: true");
+  if (warning)
+    *warning = "warning: time_step_s: " + what.str() + "; accepted (accept_unstable_time_step: true)";
   return world;
 }
 }  // namespace ice_ridge_dem

@@ -19,7 +19,8 @@ bool NeighborSearch::needsRebuild(const ParticleStore& particles, double max_wal
   return budget <= 0.0 || max_sq > budget * budget;
 }
 
-void NeighborSearch::proposePairs(const ParticleStore& particles, std::vector<ParticlePair>& pairs)
+void NeighborSearch::proposePairs(const ParticleStore& particles, std::vector<ParticlePair>& pairs,
+                                  bool include_kinematic_pairs)
 {
   pairs.clear();
   const std::size_t n = particles.size();
@@ -86,7 +87,7 @@ void NeighborSearch::proposePairs(const ParticleStore& particles, std::vector<Pa
             const int j = cell_members_[k];
             if (j <= static_cast<int>(i))
               continue;
-            if (particles.kinematic[i] && particles.kinematic[j])
+            if (!include_kinematic_pairs && particles.kinematic[i] && particles.kinematic[j])
               continue;
             const double reach = particles.radius_m[i] + particles.radius_m[j] + skin_m_;
             if ((particles.x_m[j] - xi).squaredNorm() < reach * reach)

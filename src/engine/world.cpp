@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "ice_ridge_dem/engine/parallel.h"
@@ -60,6 +61,7 @@ void World::step()
   kickAndDrift();
   computeForces(true);
   checkStability();
+  removeBrokenBonds();
   ++step_count_;
 }
 
@@ -98,13 +100,24 @@ void World::computeForces(bool then_kick)
 {
   updateNeighbors();
   const std::size_t n = particles_.size();
-  const std::size_t split[3] = { 0, pair_split_, contacts_.pairs.size() };
+  const PairContacts& pairs = contacts_.pairs;
+  // Chunk 1 covers particles from `first` on: its contact pairs and bonds have i (< j) there.
+  const std::size_t first = pair_split_ < pairs.size() ? static_cast<std::size_t>(pairs.i[pair_split_]) : n;
+  const std::size_t contact_split[3] = { 0, pair_split_, pairs.size() };
+  const std::size_t bond_split[3] = {
+    0, static_cast<std::size_t>(std::lower_bound(pair_bonds_.i.begin(), pair_bonds_.i.end(), static_cast<int>(first)) -
+                                pair_bonds_.i.begin()),
+    pair_bonds_.size()
+  };
+  // The first evaluation (t = 0) adds no bond increment: nothing has moved yet.
+  const double increment_dt = then_kick ? settings_.time_step_s : 0.0;
   forEachChunk(kWorkChunks, settings_.threads, [&](int c, std::size_t, std::size_t) {
-    loads_[c].reset(c == 0 ? 0 : (pair_split_ < split[2] ? static_cast<std::size_t>(contacts_.pairs.i[pair_split_]) : n),
-                    n);
-    addPairContacts(split[c], split[c + 1], loads_[c]);
+    loads_[c].reset(c == 0 ? 0 : first, n);
+    addPairContacts(contact_split[c], contact_split[c + 1], loads_[c]);
+    addPairBonds(bond_split[c], bond_split[c + 1], loads_[c], increment_dt);
   });
   addWallContacts();
+  addWallBonds(increment_dt);
   gatherLoadsAndKick(then_kick);
   forces_current_ = true;
 }
@@ -117,6 +130,7 @@ void World::LoadBuffer::reset(std::size_t first_particle, std::size_t particle_c
   torque_nm.assign(n, Vec3::Zero());
   rolling_resistance_nm.assign(n, 0.0);
   elastic_energy_j = damping_power_w = friction_power_w = 0.0;
+  bond_elastic_j = bond_dissipated_j = 0.0;
 }
 
 void World::updateNeighbors()
@@ -310,7 +324,8 @@ void World::gatherLoadsAndKick(bool kick)
 
       if (p.kinematic[i])
       {
-        result.boundary_power_w -= force.dot(p.v_mps[i]);  // the work a kinematic body does
+        // The work a kinematic body does on the rest, through its motion and its spin.
+        result.boundary_power_w -= force.dot(p.v_mps[i]) + torque.dot(p.omega_radps[i]);
         continue;
       }
       if (kick)
@@ -327,9 +342,12 @@ void World::gatherLoadsAndKick(bool kick)
 
   double drag_power = 0.0, rolling_power = 0.0, boundary_power = 0.0;
   elastic_energy_j_ = 0.0;
-  double damping_power = 0.0, friction_power = 0.0;
+  bond_elastic_j_ = 0.0;
+  double damping_power = 0.0, friction_power = 0.0, bond_dissipated = 0.0;
   for (int c = 0; c < kWorkChunks; ++c)
   {
+    bond_elastic_j_ += loads_[c].bond_elastic_j;
+    bond_dissipated += loads_[c].bond_dissipated_j;
     drag_power += passes_[c].drag_power_w;
     rolling_power += passes_[c].rolling_power_w;
     boundary_power += passes_[c].boundary_power_w;
@@ -340,6 +358,9 @@ void World::gatherLoadsAndKick(bool kick)
   // A moving wall does work on the particles: power = -(load on the wall) . its velocity.
   for (std::size_t w = 0; w < walls_.size(); ++w)
     boundary_power -= wall_force_n_[w].dot(wall_velocity_mps_[w]);
+  if (!kick)
+    return;  // the t = 0 evaluation: no step has passed, no energy has flowed
+  accumulated_.bond_dissipated_j += bond_dissipated;
   accumulated_.damping_dissipated_j += damping_power * dt;
   accumulated_.friction_dissipated_j += friction_power * dt;
   accumulated_.rolling_dissipated_j += rolling_power * dt;
@@ -399,6 +420,199 @@ void World::checkEnergyGrowth()
   throw InstabilityError(msg.str());
 }
 
+namespace
+{
+/// Loads one bond transmits to particle i after this step's update.
+struct BondLoads
+{
+  Vec3 force_n = Vec3::Zero();   ///< on i, at the bond centre
+  Vec3 moment_nm = Vec3::Zero(); ///< pure moment on i (twist and bending)
+  double elastic_j = 0.0;
+  double dissipated_j = 0.0;     ///< released by this step's damage (all that was left on failure)
+  bool broken = false;
+};
+
+/// The bond pipeline of one bond: rotate the stored loads with the contact, add this step's
+/// increment, effective stress, cohesive damage, and the damaged loads it transmits.
+BondLoads updateBond(BondTable& table, std::size_t k, const BondParams& params, const Vec3& normal,
+                     const Vec3& relative_velocity_mps, const Vec3& relative_angular_velocity_radps, double increment_dt)
+{
+  BondLoads out;
+  BondTrial& trial = table.trial[k];
+  const BondSection& section = table.section[k];
+  const double s_n = params.normal_stiffness_npm3, s_t = params.shear_factor * params.normal_stiffness_npm3;
+  rotateBondTrial(trial, table.normal[k], normal);
+  table.normal[k] = normal;
+  incrementBondTrial(trial, section, s_n, s_t, normal, relative_velocity_mps, relative_angular_velocity_radps,
+                     increment_dt);
+  const double stress = bondEffectiveStressPa(trial, section, params.shear_factor, params.compression_counts);
+  const double damage_before = table.damage[k].damage;
+  table.damage[k] = updateBondDamage(table.damage[k], stress, s_n, table.strength_pa[k], params.dissipation_distance_m);
+  // Secant damage at fixed deformation releases (D_new - D_old) of the undamaged energy.
+  const double undamaged_j = bondElasticEnergyJ(trial, section, s_n, s_t, 0.0);
+  out.dissipated_j = (table.damage[k].damage - damage_before) * undamaged_j;
+  if (table.damage[k].state == BondState::Broken)
+  {
+    out.broken = true;
+    return out;
+  }
+  const double intact = 1.0 - table.damage[k].damage;
+  out.force_n = intact * (trial.shear_force_n - trial.normal_force_n * normal);
+  out.moment_nm = intact * (trial.twist_moment_nm * normal + trial.bending_moment_nm);
+  out.elastic_j = intact * undamaged_j;
+  return out;
+}
+}  // namespace
+
+std::size_t World::formBonds(const BondParams& params, double gap_m)
+{
+  bond_params_ = params;
+  pair_bonds_ = BondTable();
+  wall_bonds_ = BondTable();
+  const double tolerance_m = 1e-9;  // pairs placed exactly touching still bond despite round-off
+  const ParticleStore& p = particles_;
+  NeighborSearch search(gap_m + tolerance_m);
+  std::vector<ParticlePair> pairs;
+  search.proposePairs(p, pairs, true);
+  for (const ParticlePair& pair : pairs)
+  {
+    const Vec3 d = p.x_m[pair.first] - p.x_m[pair.second];
+    const double r_min = std::min(p.radius_m[pair.first], p.radius_m[pair.second]);
+    pair_bonds_.add(pair.first, pair.second, bondSection(params.disk_scale * r_min), params.strength_pa, d.normalized());
+  }
+  for (std::size_t i = 0; i < p.size(); ++i)
+  {
+    for (std::size_t w = 0; w < walls_.size(); ++w)
+    {
+      if (!walls_[w].bonded)
+        continue;
+      const WallProximity prox = wallProximity(walls_[w], wall_offset_m_[w], p.x_m[i]);
+      if (prox.distance_m - p.radius_m[i] <= gap_m + tolerance_m)
+        wall_bonds_.add(static_cast<int>(i), static_cast<int>(w), bondSection(params.disk_scale * p.radius_m[i]),
+                        params.geometry_strength_factor * params.strength_pa, prox.normal);
+    }
+  }
+  forces_current_ = false;
+  return pair_bonds_.size() + wall_bonds_.size();
+}
+
+double World::bondStableTimeStepS() const
+{
+  const ParticleStore& p = particles_;
+  const double s_n = bond_params_.normal_stiffness_npm3, s_t = bond_params_.shear_factor * s_n;
+  std::vector<double> stiffness(p.size(), 0.0);
+  const auto add = [&](const BondTable& table, bool pairs) {
+    for (std::size_t k = 0; k < table.size(); ++k)
+    {
+      const double k_sum = (s_n + 3.5 * s_t) * table.section[k].area_m2;
+      stiffness[table.i[k]] += k_sum;
+      if (pairs)
+        stiffness[table.j[k]] += k_sum;
+    }
+  };
+  add(pair_bonds_, true);
+  add(wall_bonds_, false);
+  double omega_sq_max = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    omega_sq_max = std::max(omega_sq_max, 2.0 * p.inv_mass_per_kg[i] * stiffness[i]);
+  return omega_sq_max > 0.0 ? 2.0 / std::sqrt(omega_sq_max) : std::numeric_limits<double>::infinity();
+}
+
+void World::setTimeStepS(double time_step_s)
+{
+  if (!(time_step_s > 0.0))
+    throw std::invalid_argument("World: time_step_s must be > 0");
+  settings_.time_step_s = time_step_s;
+}
+
+void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt)
+{
+  const ParticleStore& p = particles_;
+  BondTable& b = pair_bonds_;
+  for (std::size_t k = begin; k < end; ++k)
+  {
+    const int i = b.i[k], j = b.j[k];
+    const Vec3 d = p.x_m[i] - p.x_m[j];
+    const double dist = d.norm();
+    const Vec3 normal = d / dist;
+    const double overlap = p.radius_m[i] + p.radius_m[j] - dist;  // negative across a gap
+    const double arm_i = p.radius_m[i] - 0.5 * overlap, arm_j = p.radius_m[j] - 0.5 * overlap;
+    const Vec3 v_rel = p.v_mps[i] - p.v_mps[j] - (arm_i * p.omega_radps[i] + arm_j * p.omega_radps[j]).cross(normal);
+    const BondLoads loads =
+        updateBond(b, k, bond_params_, normal, v_rel, p.omega_radps[i] - p.omega_radps[j], increment_dt);
+    out.bond_dissipated_j += loads.dissipated_j;
+    if (loads.broken)
+      continue;
+    const std::size_t a = static_cast<std::size_t>(i) - out.first, c = static_cast<std::size_t>(j) - out.first;
+    const Vec3 lever_torque = loads.force_n.cross(normal);  // (-arm_i n) x F = arm_i F x n, and so for j
+    out.force_n[a] += loads.force_n;
+    out.force_n[c] -= loads.force_n;
+    out.torque_nm[a] += loads.moment_nm + arm_i * lever_torque;
+    out.torque_nm[c] += -loads.moment_nm + arm_j * lever_torque;
+    out.bond_elastic_j += loads.elastic_j;
+  }
+}
+
+void World::addWallBonds(double increment_dt)
+{
+  const ParticleStore& p = particles_;
+  BondTable& b = wall_bonds_;
+  LoadBuffer& out = loads_[0];
+  for (std::size_t k = 0; k < b.size(); ++k)
+  {
+    const int i = b.i[k], w = b.j[k];
+    const WallProximity prox = wallProximity(walls_[w], wall_offset_m_[w], p.x_m[i]);
+    const double overlap = p.radius_m[i] - prox.distance_m;
+    const double arm = p.radius_m[i] - 0.5 * overlap;
+    const Vec3 v_rel = p.v_mps[i] - wall_velocity_mps_[w] - arm * p.omega_radps[i].cross(prox.normal);
+    const BondLoads loads = updateBond(b, k, bond_params_, prox.normal, v_rel, p.omega_radps[i], increment_dt);
+    out.bond_dissipated_j += loads.dissipated_j;
+    if (loads.broken)
+      continue;
+    out.force_n[i] += loads.force_n;
+    out.torque_nm[i] += loads.moment_nm + arm * loads.force_n.cross(prox.normal);
+    const Vec3 centre = p.x_m[i] - arm * prox.normal;
+    wall_force_n_[w] -= loads.force_n;
+    wall_torque_nm_[w] -= (centre - (walls_[w].point_m + wall_offset_m_[w])).cross(loads.force_n) + loads.moment_nm;
+    out.bond_elastic_j += loads.elastic_j;
+  }
+}
+
+// Bonds that failed in this step leave the tables here, at the end of the step, and only here.
+void World::removeBrokenBonds()
+{
+  const auto record = [&](const BondTable& table, bool pairs) {
+    for (std::size_t k = 0; k < table.size(); ++k)
+    {
+      if (table.damage[k].state != BondState::Broken)
+        continue;
+      BrokenBond broken;
+      broken.id_a = particles_.id[table.i[k]];
+      broken.id_b = pairs ? particles_.id[table.j[k]] : -1;
+      broken.wall = pairs ? -1 : table.j[k];
+      broken.time_s = time_s_;
+      broken_bonds_.push_back(broken);
+    }
+  };
+  const std::size_t before = broken_bonds_.size();
+  record(pair_bonds_, true);
+  record(wall_bonds_, false);
+  if (broken_bonds_.size() == before)
+    return;
+  pair_bonds_.removeBroken();
+  wall_bonds_.removeBroken();
+}
+
+BondCounts World::bondCounts() const
+{
+  BondCounts counts;
+  for (const BondTable* table : { &pair_bonds_, &wall_bonds_ })
+    for (const BondDamage& d : table->damage)
+      (d.state == BondState::Softening ? counts.softening : counts.intact) += 1;
+  counts.broken = broken_bonds_.size();
+  return counts;
+}
+
 EnergyReport World::energy() const
 {
   EnergyReport e = accumulated_;
@@ -416,6 +630,8 @@ EnergyReport World::energy() const
       e.potential_j += buoyancyPotentialJ(*settings_.water, -g.z(), p.x_m[i].z(), p.radius_m[i]);
   }
   e.elastic_j = elastic_energy_j_;
+  e.bond_elastic_j = bond_elastic_j_;
+
   return e;
 }
 }  // namespace ice_ridge_dem

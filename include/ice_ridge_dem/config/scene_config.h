@@ -12,6 +12,12 @@ namespace ice_ridge_dem
 /// A scene file (interface.md, "Scene file"), validated and resolved.
 struct SceneConfig
 {
+  std::string file;                ///< where it was read, for errors found when building
+  bool form_bonds = false;         ///< bond.create: touching
+  double bond_gap_m = 0.0;
+  BondParams bond;
+  double time_step_bond_fraction = 0.5;  ///< default step: this fraction of the bonded bound
+  bool accept_unstable_time_step = false;
   WorldSettings world;             ///< world.time_step_s resolved (explicit or default)
   bool time_step_explicit = false;
   double time_step_fraction = 0.2;  ///< of the Rayleigh step of the smallest particle
@@ -25,6 +31,8 @@ struct SceneConfig
 /// Throws ConfigError naming the file, the key and the allowed range.
 SceneConfig loadSceneFile(const std::string& file, const std::vector<std::string>& overrides = {});
 
-/// Builds the world a scene describes.
-World buildWorld(const SceneConfig& scene);
+/// Builds the world a scene describes, forms its bonds, and settles the time step: the default
+/// also respects the bonded stability bound; an explicit step above it is a ConfigError unless
+/// accept_unstable_time_step is set (then `warning` receives a message).
+World buildWorld(const SceneConfig& scene, std::string* warning = nullptr);
 }  // namespace ice_ridge_dem

@@ -22,8 +22,10 @@ public:
   double skinM() const { return skin_m_; }
   /// True when the last proposal may have missed a contact.
   bool needsRebuild(const ParticleStore& particles, double max_wall_travel_m) const;
-  /// Proposes all candidate pairs, sorted by (i, j), and records positions at the build.
-  void proposePairs(const ParticleStore& particles, std::vector<ParticlePair>& pairs);
+  /// Proposes all candidate pairs, sorted by (i, j), and records positions at the build. Pairs of
+  /// two kinematic particles never touch dynamically and are left out unless asked for.
+  void proposePairs(const ParticleStore& particles, std::vector<ParticlePair>& pairs,
+                    bool include_kinematic_pairs = false);
   std::uint64_t buildCount() const { return build_count_; }
 
 private:

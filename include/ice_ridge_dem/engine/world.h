@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ice_ridge_dem/engine/body_forces.h"
+#include "ice_ridge_dem/engine/bond_table.h"
 #include "ice_ridge_dem/engine/contact_law.h"
 #include "ice_ridge_dem/engine/contact_table.h"
 #include "ice_ridge_dem/engine/energy.h"
@@ -41,7 +42,13 @@ public:
 /// Default time step: `fraction` of the Rayleigh step of the smallest particle, s.
 double recommendedTimeStepS(const ParticleStore& particles, const Material& material, double fraction);
 
-/// The DEM world: particles, walls, contacts, and the velocity Verlet step.
+/// Numbers of bonds by state.
+struct BondCounts
+{
+  std::size_t intact = 0, softening = 0, broken = 0;
+};
+
+/// The DEM world: particles, walls, contacts, freeze bonds, and the velocity Verlet step.
 class World
 {
 public:
@@ -49,6 +56,15 @@ public:
 
   std::size_t addParticle(const ParticleSpec& spec);
   std::size_t addWall(const WallSpec& spec);
+
+  /// Forms freeze bonds now (the formation instant): between particles whose surfaces are at most
+  /// `gap_m` apart and from particles to walls marked `bonded`. Returns the number formed.
+  std::size_t formBonds(const BondParams& params, double gap_m);
+  /// Largest stable step of the bonded system, 2 / omega_max with omega_max^2 = max_i (2/m_i)
+  /// sum_bonds (k_n + 3.5 k_t), k = S A (physics.md section 2); infinite without bonds.
+  double bondStableTimeStepS() const;
+  /// Changes the time step (before the first step, e.g. once bonds bound it).
+  void setTimeStepS(double time_step_s);
 
   /// Advances the world by one time step.
   void step();
@@ -68,6 +84,11 @@ public:
   /// Resultant torque about the wall's current reference point, N m.
   const Vec3& wallTorqueNm(std::size_t k) const { return wall_torque_nm_[k]; }
   EnergyReport energy() const;
+  const BondParams& bondParams() const { return bond_params_; }
+  const BondTable& pairBonds() const { return pair_bonds_; }   ///< i < j particle indices
+  const BondTable& wallBonds() const { return wall_bonds_; }   ///< j is the wall index
+  const std::vector<BrokenBond>& brokenBonds() const { return broken_bonds_; }
+  BondCounts bondCounts() const;
 
 private:
   /// Loads one chunk of pair interactions adds up: particles [first, N) of the store.
@@ -77,6 +98,7 @@ private:
     std::vector<Vec3> force_n, torque_nm;
     std::vector<double> rolling_resistance_nm;
     double elastic_energy_j = 0.0, damping_power_w = 0.0, friction_power_w = 0.0;
+    double bond_elastic_j = 0.0, bond_dissipated_j = 0.0;
     void reset(std::size_t first_particle, std::size_t particle_count);
   };
   /// Per-chunk results of the particle passes.
@@ -93,6 +115,9 @@ private:
   void updateNeighbors();
   void addPairContacts(std::size_t begin, std::size_t end, LoadBuffer& out);
   void addWallContacts();
+  void addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt);
+  void addWallBonds(double increment_dt);
+  void removeBrokenBonds();
   void gatherLoadsAndKick(bool kick);
   void checkStability();
   void checkEnergyGrowth();
@@ -117,5 +142,9 @@ private:
   double rolling_power_w_ = 0.0;
   EnergyReport accumulated_;  ///< only the dissipated and work terms are used
   std::optional<EnergyReport> initial_energy_;  ///< at the first step, for the blow-up guard
+  BondParams bond_params_;
+  BondTable pair_bonds_, wall_bonds_;
+  std::vector<BrokenBond> broken_bonds_;
+  double bond_elastic_j_ = 0.0;
 };
 }  // namespace ice_ridge_dem
