@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.h"
+#include "ice_ridge_dem/engine/bond_law.h"
 #include "ice_ridge_dem/engine/packing.h"
 #include "packing_io.h"
 #include "ice_ridge_dem/engine/world.h"
@@ -75,19 +76,34 @@ int runBenchCommand(const std::vector<std::string>& args)
     store.add(p, spec.material.density_kgpm3);
   settings.time_step_s = recommendedTimeStepS(store, spec.material, 0.2);
   settings.threads = static_cast<int>(threads);
-  World world(settings);
-  for (const WallSpec& wall : packingWalls(spec, spec.material))
-    world.addWall(wall);
-  for (const ParticleSpec& p : packing.particles)
-    world.addParticle(p);
-  for (int s = 0; s < 200; ++s)  // let the real stiffness take over from the soft packing
-    world.step();
+  const auto make_world = [&] {
+    World world(settings);
+    for (const WallSpec& wall : packingWalls(spec, spec.material))
+      world.addWall(wall);
+    for (const ParticleSpec& p : packing.particles)
+      world.addParticle(p);
+    for (int s = 0; s < 200; ++s)  // let the real stiffness take over from the soft packing
+      world.step();
+    return world;
+  };
+  const auto time_steps = [&](World& world) {
+    const auto start = std::chrono::steady_clock::now();
+    for (long s = 0; s < steps; ++s)
+      world.step();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
 
+  World world = make_world();
   const std::uint64_t builds_before = world.neighborSearch().buildCount();
-  const auto start = std::chrono::steady_clock::now();
-  for (long s = 0; s < steps; ++s)
-    world.step();
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall_s = time_steps(world);
+
+  // The same packing fully bonded: every pair closer than 2 cm, and the blocks to the lid and wall.
+  World bonded = make_world();
+  BondParams bond;
+  const double bond_gap_m = 0.02;
+  bonded.formBonds(bond, bond_gap_m);
+  const double bonds = static_cast<double>(bonded.pairBonds().size());
+  const double bonded_wall_s = time_steps(bonded);
 
   const double n = static_cast<double>(world.particles().size());
   const double ns_per_particle_step = 1e9 * wall_s / (n * static_cast<double>(steps));
@@ -95,21 +111,28 @@ int runBenchCommand(const std::vector<std::string>& args)
   const auto touching = [](const std::vector<std::uint8_t>& flags) {
     return static_cast<double>(std::count(flags.begin(), flags.end(), 1));
   };
-  const double contacts_per_particle = (2.0 * touching(contacts.pairs.touching) + touching(contacts.walls.touching)) / n;
+  const double pair_contacts = touching(contacts.pairs.touching);
+  const double contacts_per_particle = (2.0 * pair_contacts + touching(contacts.walls.touching)) / n;
   std::printf("particles               %zu\n", world.particles().size());
   std::printf("packing                 %.1f s wall, %.1f s simulated, %s\n", pack_s, packing.sim_time_s,
               packing.settled ? "settled" : "NOT settled (time limit)");
   std::printf("time step               %.4g s (0.2 Rayleigh)\n", settings.time_step_s);
   std::printf("steps timed             %ld\n", steps);
+  std::printf("threads                 %ld\n", threads);
   std::printf("neighbour rebuilds      %llu\n",
               static_cast<unsigned long long>(world.neighborSearch().buildCount() - builds_before));
-  std::printf("contacts per particle   %.2f (pair contacts count for both, wall contacts once)\n",
+  std::printf("contacts per particle   %.2f (a pair contact counts for both, a wall contact once)\n",
               contacts_per_particle);
-  std::printf("candidate pairs         %zu\n", world.contacts().pairs.size());
-  std::printf("threads                 %ld\n", threads);
+  std::printf("candidate pairs         %zu (%.0f touching)\n", contacts.pairs.size(), pair_contacts);
   std::printf("ns per particle-step    %.1f\n", ns_per_particle_step);
   std::printf("us per step             %.1f\n", 1e6 * wall_s / static_cast<double>(steps));
   std::printf("real-time factor        %.3f\n", static_cast<double>(steps) * settings.time_step_s / wall_s);
+  std::printf("bonded: bonds           %.0f (%.2f per particle, gap %.3f m)\n", bonds, 2.0 * bonds / n, bond_gap_m);
+  std::printf("bonded: ns per particle-step %.1f\n", 1e9 * bonded_wall_s / (n * static_cast<double>(steps)));
+  std::printf("bonded: ns per bond-step     %.1f (extra time over the unbonded run, per bond)\n",
+              1e9 * (bonded_wall_s - wall_s) / (bonds * static_cast<double>(steps)));
+  std::printf("unbonded: ns per touching contact-step %.1f (whole step time over pair contacts, an upper bound)\n",
+              1e9 * wall_s / (pair_contacts * static_cast<double>(steps)));
   return kExitOk;
 }
 }  // namespace ice_ridge_dem

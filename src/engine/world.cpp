@@ -130,7 +130,7 @@ void World::LoadBuffer::reset(std::size_t first_particle, std::size_t particle_c
   torque_nm.assign(n, Vec3::Zero());
   rolling_resistance_nm.assign(n, 0.0);
   elastic_energy_j = damping_power_w = friction_power_w = 0.0;
-  bond_elastic_j = bond_dissipated_j = 0.0;
+  bond_dissipated_j = 0.0;
 }
 
 void World::updateNeighbors()
@@ -342,11 +342,9 @@ void World::gatherLoadsAndKick(bool kick)
 
   double drag_power = 0.0, rolling_power = 0.0, boundary_power = 0.0;
   elastic_energy_j_ = 0.0;
-  bond_elastic_j_ = 0.0;
   double damping_power = 0.0, friction_power = 0.0, bond_dissipated = 0.0;
   for (int c = 0; c < kWorkChunks; ++c)
   {
-    bond_elastic_j_ += loads_[c].bond_elastic_j;
     bond_dissipated += loads_[c].bond_dissipated_j;
     drag_power += passes_[c].drag_power_w;
     rolling_power += passes_[c].rolling_power_w;
@@ -427,7 +425,6 @@ struct BondLoads
 {
   Vec3 force_n = Vec3::Zero();   ///< on i, at the bond centre
   Vec3 moment_nm = Vec3::Zero(); ///< pure moment on i (twist and bending)
-  double elastic_j = 0.0;
   double dissipated_j = 0.0;     ///< released by this step's damage (all that was left on failure)
   bool broken = false;
 };
@@ -449,8 +446,8 @@ BondLoads updateBond(BondTable& table, std::size_t k, const BondParams& params, 
   const double damage_before = table.damage[k].damage;
   table.damage[k] = updateBondDamage(table.damage[k], stress, s_n, table.strength_pa[k], params.dissipation_distance_m);
   // Secant damage at fixed deformation releases (D_new - D_old) of the undamaged energy.
-  const double undamaged_j = bondElasticEnergyJ(trial, section, s_n, s_t, 0.0);
-  out.dissipated_j = (table.damage[k].damage - damage_before) * undamaged_j;
+  if (table.damage[k].damage != damage_before)
+    out.dissipated_j = (table.damage[k].damage - damage_before) * bondElasticEnergyJ(trial, section, s_n, s_t, 0.0);
   if (table.damage[k].state == BondState::Broken)
   {
     out.broken = true;
@@ -459,7 +456,6 @@ BondLoads updateBond(BondTable& table, std::size_t k, const BondParams& params, 
   const double intact = 1.0 - table.damage[k].damage;
   out.force_n = intact * (trial.shear_force_n - trial.normal_force_n * normal);
   out.moment_nm = intact * (trial.twist_moment_nm * normal + trial.bending_moment_nm);
-  out.elastic_j = intact * undamaged_j;
   return out;
 }
 }  // namespace
@@ -534,7 +530,7 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
     const int i = b.i[k], j = b.j[k];
     const Vec3 d = p.x_m[i] - p.x_m[j];
     const double dist = d.norm();
-    const Vec3 normal = d / dist;
+    const Vec3 normal = d * (1.0 / dist);
     const double overlap = p.radius_m[i] + p.radius_m[j] - dist;  // negative across a gap
     const double arm_i = p.radius_m[i] - 0.5 * overlap, arm_j = p.radius_m[j] - 0.5 * overlap;
     const Vec3 v_rel = p.v_mps[i] - p.v_mps[j] - (arm_i * p.omega_radps[i] + arm_j * p.omega_radps[j]).cross(normal);
@@ -549,7 +545,6 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
     out.force_n[c] -= loads.force_n;
     out.torque_nm[a] += loads.moment_nm + arm_i * lever_torque;
     out.torque_nm[c] += -loads.moment_nm + arm_j * lever_torque;
-    out.bond_elastic_j += loads.elastic_j;
   }
 }
 
@@ -574,7 +569,6 @@ void World::addWallBonds(double increment_dt)
     const Vec3 centre = p.x_m[i] - arm * prox.normal;
     wall_force_n_[w] -= loads.force_n;
     wall_torque_nm_[w] -= (centre - (walls_[w].point_m + wall_offset_m_[w])).cross(loads.force_n) + loads.moment_nm;
-    out.bond_elastic_j += loads.elastic_j;
   }
 }
 
@@ -630,7 +624,11 @@ EnergyReport World::energy() const
       e.potential_j += buoyancyPotentialJ(*settings_.water, -g.z(), p.x_m[i].z(), p.radius_m[i]);
   }
   e.elastic_j = elastic_energy_j_;
-  e.bond_elastic_j = bond_elastic_j_;
+  const double s_n = bond_params_.normal_stiffness_npm3, s_t = bond_params_.shear_factor * s_n;
+  e.bond_elastic_j = 0.0;
+  for (const BondTable* table : { &pair_bonds_, &wall_bonds_ })
+    for (std::size_t k = 0; k < table->size(); ++k)
+      e.bond_elastic_j += bondElasticEnergyJ(table->trial[k], table->section[k], s_n, s_t, table->damage[k].damage);
 
   return e;
 }

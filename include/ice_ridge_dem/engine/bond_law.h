@@ -52,18 +52,18 @@ struct BondTrial
 
 /// Rotates the stored shear force and bending moment rigidly (the smallest rotation taking
 /// `old_normal` to `new_normal`), keeping their magnitudes; scalars along n stay as they are.
-void rotateBondTrial(BondTrial& trial, const Vec3& old_normal, const Vec3& new_normal);
+inline void rotateBondTrial(BondTrial& trial, const Vec3& old_normal, const Vec3& new_normal);
 
 /// Potyondy-Cundall increment over one step: v_rel is the velocity of i relative to j at the bond
 /// centre, w_rel = omega_i - omega_j; the bond resists both.
-void incrementBondTrial(BondTrial& trial, const BondSection& section, double normal_stiffness_npm3,
+inline void incrementBondTrial(BondTrial& trial, const BondSection& section, double normal_stiffness_npm3,
                         double shear_stiffness_npm3, const Vec3& normal, const Vec3& relative_velocity_mps,
                         const Vec3& relative_angular_velocity_radps, double time_step_s);
 
 /// Effective stress sigma* = sqrt(sigma^2 + tau^2 / beta^2) of the trial loads (paper eqs. 2-4);
 /// sigma = |F_n|/A + |M_t| r/J_tt, tau = |F_t|/A + |M_n| r/J_nn. With beta = 0, sigma* = sigma.
 /// Without `compression_counts`, a compressive normal force adds no stress.
-double bondEffectiveStressPa(const BondTrial& trial, const BondSection& section, double shear_factor,
+inline double bondEffectiveStressPa(const BondTrial& trial, const BondSection& section, double shear_factor,
                              bool compression_counts);
 
 /// State of the cohesive law of one bond: the largest effective separation reached and damage.
@@ -76,10 +76,78 @@ struct BondDamage
 
 /// Linear cohesive softening with secant unloading: delta* = sigma*/S_Bn, onset delta0 =
 /// sigma_cr/S_Bn, failure at delta0 + delta_diss; D = 1 - sigma_env/(S_Bn delta_max).
-BondDamage updateBondDamage(const BondDamage& previous, double effective_stress_pa, double normal_stiffness_npm3,
+inline BondDamage updateBondDamage(const BondDamage& previous, double effective_stress_pa, double normal_stiffness_npm3,
                             double strength_pa, double dissipation_distance_m);
 
 /// Energy stored in a bond with damage D: (1 - D)/2 times the trial loads over their stiffnesses.
 double bondElasticEnergyJ(const BondTrial& trial, const BondSection& section, double normal_stiffness_npm3,
                           double shear_stiffness_npm3, double damage);
+
+// The bond pipeline of the step loops is defined here so that it inlines into them.
+inline void rotateBondTrial(BondTrial& trial, const Vec3& old_normal, const Vec3& new_normal)
+{
+  // Rodrigues for unit vectors a -> b without a square root: with w = a x b and c = a.b,
+  // v' = c v + w x v + w (w.v) / (1 + c).
+  const Vec3 w = old_normal.cross(new_normal);
+  const double c = old_normal.dot(new_normal);
+  if (w.squaredNorm() == 0.0 || c <= -1.0)
+    return;  // unchanged (antiparallel normals cannot occur between two steps)
+  const double f = 1.0 / (1.0 + c);
+  trial.shear_force_n = c * trial.shear_force_n + w.cross(trial.shear_force_n) + (f * w.dot(trial.shear_force_n)) * w;
+  trial.bending_moment_nm =
+      c * trial.bending_moment_nm + w.cross(trial.bending_moment_nm) + (f * w.dot(trial.bending_moment_nm)) * w;
+}
+
+inline void incrementBondTrial(BondTrial& trial, const BondSection& section, double normal_stiffness_npm3,
+                               double shear_stiffness_npm3, const Vec3& normal, const Vec3& relative_velocity_mps,
+                               const Vec3& relative_angular_velocity_radps, double time_step_s)
+{
+  const double v_n = relative_velocity_mps.dot(normal);
+  const Vec3 v_t = relative_velocity_mps - v_n * normal;
+  const double w_n = relative_angular_velocity_radps.dot(normal);
+  const Vec3 w_t = relative_angular_velocity_radps - w_n * normal;
+  trial.normal_force_n += normal_stiffness_npm3 * section.area_m2 * v_n * time_step_s;  // tension > 0
+  trial.shear_force_n -= (shear_stiffness_npm3 * section.area_m2 * time_step_s) * v_t;
+  trial.twist_moment_nm -= shear_stiffness_npm3 * section.polar_inertia_m4 * w_n * time_step_s;
+  trial.bending_moment_nm -= (normal_stiffness_npm3 * section.bending_inertia_m4 * time_step_s) * w_t;
+}
+
+inline double bondEffectiveStressPa(const BondTrial& trial, const BondSection& section, double shear_factor,
+                                    bool compression_counts)
+{
+  const double normal = compression_counts ? std::abs(trial.normal_force_n) : std::max(trial.normal_force_n, 0.0);
+  // J_tt = A r^2 / 4 and J_nn = A r^2 / 2, so r/J_tt = 4/(A r) and r/J_nn = 2/(A r).
+  const double per_area = 1.0 / section.area_m2;
+  const double per_area_radius = per_area / section.radius_m;
+  const double sigma = per_area * normal + 4.0 * per_area_radius * trial.bending_moment_nm.norm();
+  if (shear_factor == 0.0)
+    return sigma;  // S_Bt = 0: no shear load and no division
+  const double tau = per_area * trial.shear_force_n.norm() + 2.0 * per_area_radius * std::abs(trial.twist_moment_nm);
+  const double tau_over_beta = tau / shear_factor;
+  return std::sqrt(sigma * sigma + tau_over_beta * tau_over_beta);
+}
+
+inline BondDamage updateBondDamage(const BondDamage& previous, double effective_stress_pa,
+                                   double normal_stiffness_npm3, double strength_pa, double dissipation_distance_m)
+{
+  const double separation = effective_stress_pa / normal_stiffness_npm3;  // delta* (paper eq. 5)
+  if (separation <= previous.max_separation_m)
+    return previous;  // unloading or reloading below the maximum: the secant, damage unchanged
+  BondDamage next = previous;
+  const double onset = strength_pa / normal_stiffness_npm3;  // delta0
+  next.max_separation_m = separation;
+  if (separation >= onset + dissipation_distance_m)
+  {
+    next.state = BondState::Broken;
+    next.damage = 1.0;
+    return next;
+  }
+  if (separation > onset)
+  {
+    const double envelope = strength_pa * (1.0 - (separation - onset) / dissipation_distance_m);
+    next.damage = std::max(previous.damage, 1.0 - envelope / (normal_stiffness_npm3 * separation));
+  }
+  next.state = next.damage > 0.0 ? BondState::Softening : BondState::Intact;
+  return next;
+}
 }  // namespace ice_ridge_dem

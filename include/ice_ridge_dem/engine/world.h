@@ -98,7 +98,7 @@ private:
     std::vector<Vec3> force_n, torque_nm;
     std::vector<double> rolling_resistance_nm;
     double elastic_energy_j = 0.0, damping_power_w = 0.0, friction_power_w = 0.0;
-    double bond_elastic_j = 0.0, bond_dissipated_j = 0.0;
+    double bond_dissipated_j = 0.0;
     void reset(std::size_t first_particle, std::size_t particle_count);
   };
   /// Per-chunk results of the particle passes.
@@ -145,6 +145,5 @@ private:
   BondParams bond_params_;
   BondTable pair_bonds_, wall_bonds_;
   std::vector<BrokenBond> broken_bonds_;
-  double bond_elastic_j_ = 0.0;
 };
 }  // namespace ice_ridge_dem
