@@ -241,7 +241,8 @@ TEST(Determinism, SameSceneTwiceGivesIdenticalOutput)
 
 TEST(Examples, EveryExampleSceneRuns)
 {
-  for (const char* name : { "head_on_collision.yaml", "floating_block.yaml", "kinematic_push.yaml", "buoyant_rise.yaml" })
+  for (const char* name :
+       { "head_on_collision.yaml", "floating_block.yaml", "kinematic_push.yaml", "buoyant_rise.yaml", "bonded_raft.yaml" })
   {
     const CliRun run = runCli("scene", example(name), { "duration_s=0.05" }, std::string("example_") + name);
     EXPECT_EQ(run.exit_code, 0) << name << ": " << run.stderr_text;
@@ -268,6 +269,24 @@ TEST(Stability, AnUnstableSceneStopsWithAClearMessage)
   EXPECT_EQ(run.summary()["status"], "unstable");
   // Nothing non-finite reaches the outputs.
   EXPECT_EQ(readText(run.out_dir + "/particles.csv").find("nan"), std::string::npos);
+}
+}  // namespace
+}  // namespace ice_ridge_dem::test
+
+namespace ice_ridge_dem::test
+{
+namespace
+{
+TEST(Examples, BondedRaftBreaksAtTheImpact)
+{
+  const CliRun run = runCli("scene", example("bonded_raft.yaml"), { "duration_s=0.6" }, "example_raft");
+  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+  EXPECT_EQ(run.summary()["bond_count"], 6);
+  EXPECT_EQ(run.summary()["bonds_broken"], 2);  // the two bonds of the struck block
+  const CsvTable b = run.csv("bonds.csv");
+  for (std::size_t r = 0; r < b.rows.size(); ++r)
+    if (b.text[r][b.column("state")] == "broken")
+      EXPECT_TRUE(b.at(r, "id_a") == 3 || b.at(r, "id_b") == 3) << b.at(r, "id_a") << "-" << b.at(r, "id_b");
 }
 }  // namespace
 }  // namespace ice_ridge_dem::test

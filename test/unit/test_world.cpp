@@ -157,3 +157,40 @@ TEST(Packing, BuoyantBlocksPackAgainstTheLidDeterministically)
 }
 }  // namespace
 }  // namespace ice_ridge_dem
+
+namespace ice_ridge_dem
+{
+namespace
+{
+TEST(Determinism, OneThreadAndTwoThreadsGiveBitwiseIdenticalStates)
+{
+  BuoyantPackingSpec spec;
+  spec.count = 150;
+  spec.domain_radius_m = 2.5;
+  spec.seed = 5;
+  const BuoyantPacking packing = packUnderLid(spec);
+  std::vector<Vec3> final_positions[2];
+  for (int threads : { 1, 2 })
+  {
+    WorldSettings s;
+    s.water = Water();
+    s.time_step_s = 1.2e-4;
+    s.threads = threads;
+    World world(s);
+    for (const WallSpec& wall : packingWalls(spec, s.particle_material))
+      world.addWall(wall);
+    for (const ParticleSpec& p : packing.particles)
+      world.addParticle(p);
+    BondParams bonds;
+    bonds.strength_pa = 2e3;  // weak: some break while the packing shifts
+    ASSERT_GT(world.formBonds(bonds, 0.01), 100u);
+    for (int k = 0; k < 3000; ++k)
+      world.step();
+    final_positions[threads - 1] = world.particles().x_m;
+  }
+  ASSERT_EQ(final_positions[0].size(), 150u);
+  for (std::size_t i = 0; i < 150; ++i)
+    EXPECT_EQ(final_positions[0][i], final_positions[1][i]) << "particle " << i;
+}
+}  // namespace
+}  // namespace ice_ridge_dem
