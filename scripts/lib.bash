@@ -9,7 +9,7 @@ RIDGE_PACKAGES=(
   build-essential cmake catkin ros-base-dev libroscpp-dev librosbag-dev python3-rosbag
   python3-rostest librostest-dev python3-roslaunch python3-rostopic
   libeigen3-dev libyaml-cpp-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev
-  python3-matplotlib python3-yaml python3-numpy
+  python3-matplotlib python3-yaml python3-numpy gnuplot-nox
 )
 
 # Installs whichever of RIDGE_PACKAGES (and any extra arguments) is missing.

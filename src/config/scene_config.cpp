@@ -33,9 +33,9 @@ VelocitySchedule readSchedule(const YamlMap& owner, const std::string& key, cons
 WallSpec readWall(const YamlMap& w, const Material& scene_material)
 {
   WallSpec wall;
-  const std::string type = w.choice("type", { "plane", "cylinder" }, "");
+  const std::string type = w.choice("type", { "plane", "cylinder", "ring" }, "");
   if (type.empty())
-    w.fail("type", "missing required key (plane | cylinder)");
+    w.fail("type", "missing required key (plane | cylinder | ring)");
   wall.name = w.text("name", type);
   if (type == "plane")
   {
@@ -43,13 +43,23 @@ WallSpec readWall(const YamlMap& w, const Material& scene_material)
     wall.point_m = w.vector3("point_m", Range::any());
     wall.axis = w.direction("normal", Vec3::UnitZ());
   }
-  else
+  else if (type == "cylinder")
   {
     wall.type = WallType::Cylinder;
     wall.point_m = w.vector3("axis_point_m", Range::any());
     wall.axis = w.direction("axis", Vec3::UnitZ());
     wall.radius_m = w.number("radius_m", Range::positive());
     wall.inside = w.boolean("inside", true);
+  }
+  else
+  {
+    wall.type = WallType::Ring;
+    wall.point_m = w.vector3("axis_point_m", Range::any());
+    wall.axis = w.direction("axis", Vec3::UnitZ());
+    wall.inner_radius_m = w.number("inner_radius_m", Range::nonNegative(), 0.0);
+    wall.radius_m = w.number("outer_radius_m", Range{ wall.inner_radius_m, 1e308, true, false, false });
+    wall.bottom_m = w.number("bottom_m", Range::any());
+    wall.top_m = w.number("top_m", Range{ wall.bottom_m, 1e308, true, false, false });
   }
   wall.bonded = w.boolean("bonded", false);
   wall.material = w.has("material") ? readMaterial(w.map("material"), scene_material, true) : scene_material;

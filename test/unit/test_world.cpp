@@ -194,3 +194,45 @@ TEST(Determinism, OneThreadAndTwoThreadsGiveBitwiseIdenticalStates)
 }
 }  // namespace
 }  // namespace ice_ridge_dem
+
+namespace ice_ridge_dem
+{
+namespace
+{
+TEST(Walls, RingProximityIsTheDistanceToTheAnnularSolid)
+{
+  WallSpec slab;
+  slab.type = WallType::Ring;
+  slab.point_m = Vec3(0.0, 0.0, 0.0);
+  slab.axis = Vec3::UnitZ();
+  slab.inner_radius_m = 1.5;
+  slab.radius_m = 10.0;
+  slab.bottom_m = -0.761;
+  slab.top_m = 0.089;
+  const Vec3 none = Vec3::Zero();
+  // Below the underside.
+  WallProximity p = wallProximity(slab, none, Vec3(3.0, 4.0, -1.0));
+  EXPECT_NEAR(p.distance_m, 0.239, 1e-12);
+  EXPECT_NEAR((p.normal - Vec3(0, 0, -1)).norm(), 0.0, 1e-12);
+  // In the hole, level with the slab: the hole's face is 0.5 m away, facing the axis.
+  p = wallProximity(slab, none, Vec3(0.0, 1.0, -0.3));
+  EXPECT_NEAR(p.distance_m, 0.5, 1e-12);
+  EXPECT_NEAR((p.normal - Vec3(0, -1, 0)).norm(), 0.0, 1e-12);
+  // Below the hole's lower edge: the distance to the edge circle.
+  p = wallProximity(slab, none, Vec3(1.2, 0.0, -1.161));
+  EXPECT_NEAR(p.distance_m, 0.5, 1e-12);
+  EXPECT_NEAR((p.normal - Vec3(-0.6, 0.0, -0.8)).norm(), 0.0, 1e-12);
+  // Just inside the solid under the underside: negative distance, out through the bottom face.
+  p = wallProximity(slab, none, Vec3(5.0, 0.0, -0.75));
+  EXPECT_NEAR(p.distance_m, -0.011, 1e-12);
+  EXPECT_NEAR((p.normal - Vec3(0, 0, -1)).norm(), 0.0, 1e-12);
+  // A disk (the indenter) moved down by 0.2 m.
+  WallSpec plug = slab;
+  plug.inner_radius_m = 0.0;
+  plug.radius_m = 1.5;
+  p = wallProximity(plug, Vec3(0.0, 0.0, -0.2), Vec3(0.3, 0.0, -1.5));
+  EXPECT_NEAR(p.distance_m, 1.5 - 0.961, 1e-12);
+  EXPECT_NEAR((p.normal - Vec3(0, 0, -1)).norm(), 0.0, 1e-12);
+}
+}  // namespace
+}  // namespace ice_ridge_dem

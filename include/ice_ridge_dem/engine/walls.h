@@ -12,6 +12,8 @@ enum class WallType
 {
   Plane,     ///< infinite plane; particles live on the side `axis` points to
   Cylinder,  ///< infinite circular cylinder about `axis`; particles inside or outside
+  Ring,      ///< solid annular cylinder (a slab with a hole, or a disk when inner radius is 0);
+             ///< particles outside it
 };
 
 /// A rigid wall. It moves rigidly with `motion` (translation only) and reports the resultant
@@ -22,8 +24,11 @@ struct WallSpec
   WallType type = WallType::Plane;
   Vec3 point_m = Vec3::Zero();  ///< a point on the plane, or on the cylinder axis; torque reference
   Vec3 axis = Vec3::UnitZ();    ///< plane normal or cylinder axis (normalised on add)
-  double radius_m = 0.0;        ///< cylinder only
+  double radius_m = 0.0;        ///< cylinder radius, or ring outer radius
   bool inside = true;           ///< cylinder only: particles inside
+  double inner_radius_m = 0.0;  ///< ring only: radius of the hole (0: a full disk)
+  double bottom_m = 0.0;        ///< ring only: extent along `axis` from `point_m`, bottom < top
+  double top_m = 0.0;
   bool bonded = false;          ///< freeze bonds may form to this wall
   Material material;
   VelocitySchedule motion;      ///< prescribed velocity; zero for a fixed wall
