@@ -58,7 +58,8 @@ if(CATKIN_ENABLE_TESTING)
   set(RIDGE_TEST_DEFS
       RIDGE_DEM_BINARY="$<TARGET_FILE:ridge_dem>"
       RIDGE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data"
-      RIDGE_EXAMPLES="${CMAKE_CURRENT_SOURCE_DIR}/examples")
+      RIDGE_EXAMPLES="${CMAKE_CURRENT_SOURCE_DIR}/examples"
+      RIDGE_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
   file(GLOB UNIT_TESTS CONFIGURE_DEPENDS test/unit/test_*.cpp)
   foreach(test_source ${UNIT_TESTS})
     get_filename_component(test_name ${test_source} NAME_WE)

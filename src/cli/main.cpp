@@ -11,6 +11,7 @@ namespace
 {
 const char* const kUsage =
     "usage: ridge_dem scene SCENE.yaml --out DIR [--set key=value]...\n"
+    "       ridge_dem punch CONFIG.yaml --out DIR [--set key=value]...\n"
     "       ridge_dem bench [--particles N] [--steps N]\n";
 
 bool parseCommandLine(const std::vector<std::string>& args, ice_ridge_dem::CommandLine& cmd)
@@ -43,6 +44,8 @@ int main(int argc, char** argv)
     ice_ridge_dem::CommandLine cmd;
     if (sub == "scene" && parseCommandLine(args, cmd))
       return ice_ridge_dem::runSceneCommand(cmd);
+    if (sub == "punch" && parseCommandLine(args, cmd))
+      return ice_ridge_dem::runPunchCommand(cmd);
   }
   catch (const std::exception& e)
   {

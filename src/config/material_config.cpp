@@ -26,15 +26,27 @@ Water readWater(const YamlMap& map)
   map.finish();
   return w;
 }
-BondParams readBondParams(const YamlMap& map, const BondParams& base)
+BondRanges BondRanges::paper()
+{
+  BondRanges r;
+  r.normal_stiffness_npm3 = Range::closed(1e3, 1e9);
+  r.strength_pa = Range::closed(1e3, 1e9);
+  r.disk_scale = Range::closed(0.1, 1.0);
+  r.dissipation_distance_m = Range{ 0.0, 1e-3, true, false, false };
+  return r;
+}
+
+BondParams readBondParams(const YamlMap& map, const BondParams& base, const BondRanges& ranges)
 {
   BondParams b;
-  b.normal_stiffness_npm3 = map.number("normal_stiffness_npm3", Range::positive(), base.normal_stiffness_npm3);
+  b.normal_stiffness_npm3 =
+      map.number("normal_stiffness_npm3", ranges.normal_stiffness_npm3, base.normal_stiffness_npm3);
   b.shear_factor = map.number("shear_factor", Range::closed(0.0, 5.0), base.shear_factor);
-  b.strength_pa = map.number("strength_pa", Range::positive(), base.strength_pa);
+  b.strength_pa = map.number("strength_pa", ranges.strength_pa, base.strength_pa);
   b.geometry_strength_factor = map.number("geometry_strength_factor", Range::positive(), base.geometry_strength_factor);
-  b.disk_scale = map.number("disk_scale", Range{ 0.0, 1.0, true, false, false }, base.disk_scale);
-  b.dissipation_distance_m = map.number("dissipation_distance_m", Range::positive(), base.dissipation_distance_m);
+  b.disk_scale = map.number("disk_scale", ranges.disk_scale, base.disk_scale);
+  b.dissipation_distance_m =
+      map.number("dissipation_distance_m", ranges.dissipation_distance_m, base.dissipation_distance_m);
   b.compression_counts = map.boolean("compression_counts", base.compression_counts);
   return b;
 }

@@ -33,12 +33,13 @@ namespace
 {
 /// Runs one settling stage with the modulus divided by `softening`; updates the positions and
 /// returns true when every block got slower than the settle speed (after `min_time_s`).
-bool settleStage(const BuoyantPackingSpec& spec, double softening, double min_time_s, double max_time_s,
-                 std::vector<ParticleSpec>& particles, BuoyantPacking& out)
+bool settleStage(const BuoyantPackingSpec& spec, double softening, double friction, double min_time_s,
+                 double max_time_s, std::vector<ParticleSpec>& particles, BuoyantPacking& out)
 {
   WorldSettings settings;
   settings.particle_material = spec.material;
   settings.particle_material.youngs_modulus_pa /= softening;
+  settings.particle_material.friction = friction;
   settings.water = spec.water;
   settings.water->drag_coefficient = spec.drag_coefficient;
   settings.skin_m = 0.1 * spec.radius_min_m;
@@ -106,10 +107,12 @@ BuoyantPacking packUnderLid(const BuoyantPackingSpec& spec)
   BuoyantPacking out;
   // Soft stage: rise and pack with a large step. Then the modulus steps up to the real one in
   // factors of about ten, so that the energy the shrinking overlaps release each time is small.
-  out.settled = settleStage(spec, spec.modulus_softening, 1.0, spec.max_time_s, seeded, out);
+  // The soft stages slide with spec.friction (dense when low); the last one has the material's.
+  // Packed means at rest at the real stiffness, in the final stage.
+  settleStage(spec, spec.modulus_softening, spec.friction, 1.0, spec.max_time_s, seeded, out);
   for (double softening = spec.modulus_softening / 10.0; softening > 1.0; softening /= 10.0)
-    out.settled = settleStage(spec, softening, 0.5, 5.0, seeded, out) && out.settled;
-  out.settled = settleStage(spec, 1.0, 0.5, 5.0, seeded, out) && out.settled;
+    settleStage(spec, softening, spec.friction, 0.5, 5.0, seeded, out);
+  out.settled = settleStage(spec, 1.0, spec.material.friction, 0.5, 5.0, seeded, out);
   out.particles = seeded;
   return out;
 }

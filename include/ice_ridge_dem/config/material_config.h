@@ -12,7 +12,19 @@ namespace ice_ridge_dem
 Material readMaterial(const YamlMap& map, const Material& base, bool rigid_allowed);
 /// Reads a water mapping (level, density, drag coefficient).
 Water readWater(const YamlMap& map);
+/// Allowed ranges of the freeze-bond keys.
+struct BondRanges
+{
+  Range normal_stiffness_npm3 = Range::positive();
+  Range strength_pa = Range::positive();
+  Range disk_scale = Range{ 0.0, 1.0, true, false, false };
+  Range dissipation_distance_m = Range::positive();
+
+  /// The paper's ranges (Table 1), for punch runs.
+  static BondRanges paper();
+};
+
 /// Reads the freeze-bond keys (stiffness, shear factor, strengths, disk scale, dissipation
-/// distance, compression switch) against physical sense; `base` gives the defaults.
-BondParams readBondParams(const YamlMap& map, const BondParams& base);
+/// distance, compression switch); the default ranges are physical sense, `base` gives defaults.
+BondParams readBondParams(const YamlMap& map, const BondParams& base, const BondRanges& ranges = BondRanges());
 }  // namespace ice_ridge_dem

@@ -26,6 +26,8 @@ struct BuoyantPackingSpec
   /// geometry barely depends on it because overlaps stay tiny either way.
   double modulus_softening = 100.0;
   double drag_coefficient = 1.0;   ///< water drag while packing, to settle quickly
+  double friction = 0.0;           ///< sliding friction of the soft stages (0: a dense random packing);
+                                   ///< the final stage at the real stiffness has the material's
   double settle_speed_mps = 0.01;  ///< packed when the RMS block speed is below this
   double max_time_s = 60.0;        ///< simulated time limit of the packing
 };

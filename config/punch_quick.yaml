@@ -1,0 +1,38 @@
+# A small punch-through test for tests and a first look (well under a minute): a 4 m domain,
+# a 1.2 m indenter and a 1.5 m keel under the 0.85 m layer, with the paper's material and
+# bond values (about 220 blocks). For the experiment itself use punch_paper.yaml.
+material: {density_kgpm3: 920, youngs_modulus_pa: 2.7e9, poisson_ratio: 0.35,
+           restitution: 0.8, friction: 0.5, rolling_friction: 0.001}
+water: {level_m: 0.0, density_kgpm3: 1028, drag_coefficient: 0.0}   # the paper names only buoyancy
+geometry:
+  domain_radius_m: 4.0
+  keel: {thickness_m: 1.5, radius_min_m: 0.2275, radius_max_m: 0.4725}
+  consolidated_layer: {thickness_m: 0.85}    # floats at its freeboard, 0.089 m
+  indenter: {diameter_m: 1.2}
+packing:
+  porosity_guess: 0.4
+  drag_coefficient: 1.0      # water drag while packing only, to settle quickly
+  friction: 0.0              # sliding friction while packing only: 0 packs densely
+  max_time_s: 30.0
+  file: ""                   # a keel.csv of an earlier run to reuse the same packing
+bond:
+  create: touching           # touching | none (the cohesionless case)
+  gap_m: 0.005               # pairs closer than this freeze together
+  normal_stiffness_npm3: 1.0e8   # S_Bn, paper range [1e3, 1e9]
+  shear_factor: 1.0              # beta, [0, 5]
+  strength_pa: 1.0e5             # sigma_cr,pp, [1e3, 1e9]
+  geometry_strength_factor: 2.0  # sigma_cr,pg = 2 sigma_cr,pp
+  disk_scale: 0.5                # BDS, [0.1, 1]
+  dissipation_distance_m: 2.0e-5 # 20 um
+  compression_counts: true
+  bond_to_layer: true
+  bond_to_indenter: true
+  bond_to_wall: true
+run:
+  time_step_fraction: 0.2        # of the Rayleigh step of the smallest block
+  time_step_bond_fraction: 0.5   # of the bonded stability bound
+  indenter_velocity_mps: 0.03
+  final_displacement_m: 0.3
+  seed: 1
+  output_interval_s: 0.05        # force.csv sampling; the peak is taken from every step
+  threads: 2

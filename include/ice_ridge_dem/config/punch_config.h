@@ -1,0 +1,25 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "ice_ridge_dem/engine/punch.h"
+
+namespace ice_ridge_dem
+{
+/// A punch config (interface.md, "Punch config"), validated against the paper's ranges.
+struct PunchConfig
+{
+  PunchSpec spec;
+  std::string packing_file;  ///< a saved keel.csv to reuse instead of packing ("" packs anew)
+};
+
+/// Reads and validates a punch config, with "key.path=value" overrides applied first. Throws
+/// ConfigError naming the file, the key and the allowed range.
+PunchConfig loadPunchFile(const std::string& file, const std::vector<std::string>& overrides = {});
+
+/// The fully resolved config (every key, defaults included) in the file's own layout.
+YAML::Node punchConfigToYaml(const PunchConfig& config);
+}  // namespace ice_ridge_dem

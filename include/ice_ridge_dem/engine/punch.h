@@ -1,0 +1,140 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ice_ridge_dem/engine/bond_law.h"
+#include "ice_ridge_dem/engine/body_forces.h"
+#include "ice_ridge_dem/engine/material.h"
+#include "ice_ridge_dem/engine/particles.h"
+#include "ice_ridge_dem/engine/world.h"
+
+namespace ice_ridge_dem
+{
+/// The punch-through test of physics.md section 4 (paper Table 1 defaults).
+struct PunchGeometry
+{
+  double domain_radius_m = 10.0;
+  double keel_thickness_m = 4.6;        ///< target effective keel thickness below the layer
+  double block_radius_min_m = 0.2275;
+  double block_radius_max_m = 0.4725;
+  double layer_thickness_m = 0.85;      ///< consolidated layer, floating at its freeboard
+  double indenter_diameter_m = 3.0;     ///< the cut plug filling the layer's central hole
+};
+
+struct PunchSpec
+{
+  Material material;
+  Water water;                          ///< drag during the punch: water.drag_coefficient
+  PunchGeometry geometry;
+  double porosity_guess = 0.4;          ///< sets the block count from the target thickness
+  double packing_drag_coefficient = 1.0;
+  double packing_friction = 0.0;        ///< friction while packing; 0 packs densely (field keels: 0.3-0.4)
+  double packing_max_time_s = 60.0;
+  bool form_bonds = true;
+  double bond_gap_m = 0.005;
+  BondParams bond;
+  bool bond_to_layer = true, bond_to_indenter = true, bond_to_wall = true;
+  double time_step_fraction = 0.2;      ///< of the Rayleigh step of the smallest block
+  double time_step_bond_fraction = 0.5; ///< of the bonded stability bound
+  double indenter_velocity_mps = 0.03;  ///< downward
+  double final_displacement_m = 1.0;
+  std::uint64_t seed = 1;
+  double output_interval_s = 0.05;      ///< force history sampling
+  int threads = 2;
+  double skin_m = 0.05;
+};
+
+/// Freeboard of a floating slab: t (1 - rho_i / rho_w), m.
+double layerFreeboardM(const PunchSpec& spec);
+/// z of the layer's underside (the keel packs up against it), m.
+double layerUndersideZM(const PunchSpec& spec);
+/// Blocks needed for the target thickness at the guessed porosity.
+int keelBlockCount(const PunchSpec& spec);
+int keelBlockCount(const PunchSpec& spec, double porosity);
+
+/// A packed keel: the blocks at rest under the layer, and what they achieved.
+struct Keel
+{
+  std::vector<ParticleSpec> blocks;
+  double thickness_m = 0.0;  ///< from the layer's underside to the block bottoms (the deepest 2 % left out)
+  double porosity = 0.0;     ///< 1 - block volume / (pi R^2 thickness)
+  double pack_sim_time_s = 0.0;
+  bool settled = false;
+};
+
+/// Seeds and packs the keel by buoyancy against the layer (plug in place), from spec.seed; when
+/// the thickness misses the target by more than 5 %, packs once more with the count corrected.
+Keel packKeel(const PunchSpec& spec);
+/// Thickness and porosity of given blocks (a loaded packing) in the spec's geometry.
+Keel describeKeel(const PunchSpec& spec, std::vector<ParticleSpec> blocks);
+
+/// One sample of the punch history.
+struct PunchSample
+{
+  double time_s = 0.0;
+  double displacement_m = 0.0;  ///< of the indenter, downward positive
+  double force_n = 0.0;         ///< vertical resultant of contact and bond loads of the blocks on it, up positive
+  BondCounts bonds;
+};
+
+enum class FailureMode
+{
+  Continuous,  ///< bonds break steadily; the force stays near the cohesionless level
+  Critical,    ///< the force rises until many bonds break at once: a sudden drop
+  Minimal,     ///< few bonds break; the force rises quasi-linearly
+};
+const char* failureModeName(FailureMode mode);
+
+/// Thresholds of the failure-mode rule (see classifyFailure).
+struct FailureRule
+{
+  double drop_fraction = 0.3;        ///< a sudden drop loses at least this share of the peak ...
+  double drop_window_fraction = 0.05;  ///< ... within this share of the final displacement (at least 2 cm)
+  double burst_fraction = 0.03;      ///< ... while at least this share of the bonds break,
+  double burst_rate_factor = 3.0;    ///< ... at least this many times the run's mean breaking rate
+  double minimal_broken_fraction = 0.1;  ///< fewer broken bonds than this share: minimal breakage
+};
+
+/// Classifies a punch history (paper Figure 3): critical when, after the peak, the force falls by
+/// drop_fraction of the peak within the drop window while a burst of bonds breaks (a share of all
+/// bonds, and a multiple of the run's mean breaking rate over the window); otherwise
+/// minimal when fewer than minimal_broken_fraction of the bonds broke; otherwise continuous.
+/// A run without bonds is continuous (the cohesionless level).
+FailureMode classifyFailure(const std::vector<PunchSample>& history, std::size_t bonds_formed,
+                            const FailureRule& rule = FailureRule());
+
+/// A punch run on a packed keel: the world with the layer, the indenter and the domain wall,
+/// bonds formed, the indenter driven down at constant velocity.
+class PunchRun
+{
+public:
+  PunchRun(const PunchSpec& spec, const Keel& keel);
+
+  /// One time step; records the peak from every step and a sample every output interval.
+  void step();
+  bool finished() const;
+  double displacementM() const;
+  /// Current indenter force, N (up positive).
+  double forceN() const;
+  double peakForceN() const { return peak_force_n_; }
+  double displacementAtPeakM() const { return displacement_at_peak_m_; }
+  std::size_t bondsFormed() const { return bonds_formed_; }
+  const std::vector<PunchSample>& history() const { return history_; }
+  const World& world() const { return world_; }
+  std::size_t indenterWall() const { return indenter_; }
+
+private:
+  void sample();
+
+  PunchSpec spec_;
+  std::size_t indenter_ = 0;      // declared before world_: buildPunchWorld sets both
+  std::size_t bonds_formed_ = 0;
+  World world_;
+  std::uint64_t steps_per_sample_ = 1;
+  double peak_force_n_ = 0.0, displacement_at_peak_m_ = 0.0;
+  std::vector<PunchSample> history_;
+};
+}  // namespace ice_ridge_dem

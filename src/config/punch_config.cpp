@@ -1,0 +1,115 @@
+#include "ice_ridge_dem/config/punch_config.h"
+
+#include "ice_ridge_dem/config/material_config.h"
+#include "ice_ridge_dem/config/yaml_reader.h"
+
+namespace ice_ridge_dem
+{
+PunchConfig loadPunchFile(const std::string& file, const std::vector<std::string>& overrides)
+{
+  YAML::Node root = loadYamlFile(file);
+  applyOverrides(root, overrides, file);
+  const YamlMap top(root, file, "");
+  PunchConfig config;
+  PunchSpec& s = config.spec;
+
+  s.material = readMaterial(top.map("material"), Material(), false);
+  s.water = readWater(top.map("water"));
+
+  const YamlMap geometry = top.map("geometry");
+  PunchGeometry& g = s.geometry;
+  g.domain_radius_m = geometry.number("domain_radius_m", Range{ 0.5, 100.0, false, false, false });
+  const YamlMap keel = geometry.map("keel");
+  g.keel_thickness_m = keel.number("thickness_m", Range{ 0.0, 50.0, true, false, false });
+  g.block_radius_min_m = keel.number("radius_min_m", Range{ 0.0, 10.0, true, false, false });
+  g.block_radius_max_m = keel.number("radius_max_m", Range{ g.block_radius_min_m, 10.0, false, false, false });
+  keel.finish();
+  const YamlMap layer = geometry.map("consolidated_layer");
+  g.layer_thickness_m = layer.number("thickness_m", Range{ 0.0, 20.0, true, false, false });
+  layer.finish();
+  const YamlMap indenter = geometry.map("indenter");
+  g.indenter_diameter_m =
+      indenter.number("diameter_m", Range{ 0.0, 2.0 * g.domain_radius_m - 2.0 * g.block_radius_max_m, true, true, false });
+  indenter.finish();
+  geometry.finish();
+
+  const YamlMap packing = top.map("packing");
+  s.porosity_guess = packing.number("porosity_guess", Range{ 0.05, 0.95, false, false, false }, s.porosity_guess);
+  s.packing_drag_coefficient = packing.number("drag_coefficient", Range::closed(0.0, 100.0), s.packing_drag_coefficient);
+  s.packing_friction = packing.number("friction", Range::closed(0.0, 10.0), s.packing_friction);
+  s.packing_max_time_s = packing.number("max_time_s", Range{ 0.0, 1e4, true, false, false }, s.packing_max_time_s);
+  config.packing_file = packing.text("file", "");
+  packing.finish();
+
+  const YamlMap bond = top.map("bond");
+  s.form_bonds = bond.choice("create", { "touching", "none" }, "touching") == "touching";
+  s.bond_gap_m = bond.number("gap_m", Range::closed(0.0, 0.5), s.bond_gap_m);
+  s.bond = readBondParams(bond, BondParams(), BondRanges::paper());
+  s.bond_to_layer = bond.boolean("bond_to_layer", s.bond_to_layer);
+  s.bond_to_indenter = bond.boolean("bond_to_indenter", s.bond_to_indenter);
+  s.bond_to_wall = bond.boolean("bond_to_wall", s.bond_to_wall);
+  bond.finish();
+
+  const YamlMap run = top.map("run");
+  s.time_step_fraction = run.number("time_step_fraction", Range{ 0.0, 1.0, true, false, false }, s.time_step_fraction);
+  s.time_step_bond_fraction =
+      run.number("time_step_bond_fraction", Range{ 0.0, 1.0, true, false, false }, s.time_step_bond_fraction);
+  s.indenter_velocity_mps = run.number("indenter_velocity_mps", Range{ 0.0, 1.0, true, false, false });
+  s.final_displacement_m =
+      run.number("final_displacement_m", Range{ 0.0, g.keel_thickness_m + g.layer_thickness_m, true, false, false });
+  s.seed = static_cast<std::uint64_t>(run.integer("seed", 0, 2147483647L));
+  s.output_interval_s = run.number("output_interval_s", Range{ 0.0, 10.0, true, false, false });
+  s.threads = static_cast<int>(run.integer("threads", 1, 64, s.threads));
+  s.skin_m = run.number("skin_m", Range{ 0.0, 1.0, true, false, false }, s.skin_m);
+  run.finish();
+  top.finish();
+  return config;
+}
+
+YAML::Node punchConfigToYaml(const PunchConfig& config)
+{
+  const PunchSpec& s = config.spec;
+  YAML::Node n;
+  n["material"]["density_kgpm3"] = s.material.density_kgpm3;
+  n["material"]["youngs_modulus_pa"] = s.material.youngs_modulus_pa;
+  n["material"]["poisson_ratio"] = s.material.poisson_ratio;
+  n["material"]["restitution"] = s.material.restitution;
+  n["material"]["friction"] = s.material.friction;
+  n["material"]["rolling_friction"] = s.material.rolling_friction;
+  n["water"]["level_m"] = s.water.level_m;
+  n["water"]["density_kgpm3"] = s.water.density_kgpm3;
+  n["water"]["drag_coefficient"] = s.water.drag_coefficient;
+  n["geometry"]["domain_radius_m"] = s.geometry.domain_radius_m;
+  n["geometry"]["keel"]["thickness_m"] = s.geometry.keel_thickness_m;
+  n["geometry"]["keel"]["radius_min_m"] = s.geometry.block_radius_min_m;
+  n["geometry"]["keel"]["radius_max_m"] = s.geometry.block_radius_max_m;
+  n["geometry"]["consolidated_layer"]["thickness_m"] = s.geometry.layer_thickness_m;
+  n["geometry"]["indenter"]["diameter_m"] = s.geometry.indenter_diameter_m;
+  n["packing"]["porosity_guess"] = s.porosity_guess;
+  n["packing"]["drag_coefficient"] = s.packing_drag_coefficient;
+  n["packing"]["friction"] = s.packing_friction;
+  n["packing"]["max_time_s"] = s.packing_max_time_s;
+  n["packing"]["file"] = config.packing_file;
+  n["bond"]["create"] = s.form_bonds ? "touching" : "none";
+  n["bond"]["gap_m"] = s.bond_gap_m;
+  n["bond"]["normal_stiffness_npm3"] = s.bond.normal_stiffness_npm3;
+  n["bond"]["shear_factor"] = s.bond.shear_factor;
+  n["bond"]["strength_pa"] = s.bond.strength_pa;
+  n["bond"]["geometry_strength_factor"] = s.bond.geometry_strength_factor;
+  n["bond"]["disk_scale"] = s.bond.disk_scale;
+  n["bond"]["dissipation_distance_m"] = s.bond.dissipation_distance_m;
+  n["bond"]["compression_counts"] = s.bond.compression_counts;
+  n["bond"]["bond_to_layer"] = s.bond_to_layer;
+  n["bond"]["bond_to_indenter"] = s.bond_to_indenter;
+  n["bond"]["bond_to_wall"] = s.bond_to_wall;
+  n["run"]["time_step_fraction"] = s.time_step_fraction;
+  n["run"]["time_step_bond_fraction"] = s.time_step_bond_fraction;
+  n["run"]["indenter_velocity_mps"] = s.indenter_velocity_mps;
+  n["run"]["final_displacement_m"] = s.final_displacement_m;
+  n["run"]["seed"] = s.seed;
+  n["run"]["output_interval_s"] = s.output_interval_s;
+  n["run"]["threads"] = s.threads;
+  n["run"]["skin_m"] = s.skin_m;
+  return n;
+}
+}  // namespace ice_ridge_dem

@@ -1,0 +1,261 @@
+#include "ice_ridge_dem/engine/punch.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ice_ridge_dem/engine/packing.h"
+
+namespace ice_ridge_dem
+{
+namespace
+{
+constexpr double kPi = 3.14159265358979323846;
+
+double sphereVolume(double r)
+{
+  return 4.0 / 3.0 * kPi * r * r * r;
+}
+
+/// Mean volume of a sphere with radius uniform in [a, b]: 4/3 pi (b^4 - a^4) / (4 (b - a)).
+double meanBlockVolume(const PunchGeometry& g)
+{
+  const double a = g.block_radius_min_m, b = g.block_radius_max_m;
+  if (b <= a)
+    return sphereVolume(a);
+  return 4.0 / 3.0 * kPi * (std::pow(b, 4) - std::pow(a, 4)) / (4.0 * (b - a));
+}
+
+WallSpec ring(const std::string& name, double inner, double outer, double bottom, double top, const Material& m)
+{
+  WallSpec w;
+  w.name = name;
+  w.type = WallType::Ring;
+  w.point_m = Vec3::Zero();
+  w.axis = Vec3::UnitZ();
+  w.inner_radius_m = inner;
+  w.radius_m = outer;
+  w.bottom_m = bottom;
+  w.top_m = top;
+  w.material = m;
+  return w;
+}
+
+World buildPunchWorld(const PunchSpec& spec, const Keel& keel, std::size_t& indenter, std::size_t& bonds_formed)
+{
+  WorldSettings settings;
+  settings.particle_material = spec.material;
+  settings.water = spec.water;
+  settings.skin_m = spec.skin_m;
+  settings.threads = spec.threads;
+  ParticleStore store;
+  for (const ParticleSpec& p : keel.blocks)
+    store.add(p, spec.material.density_kgpm3);
+  settings.time_step_s = recommendedTimeStepS(store, spec.material, spec.time_step_fraction);
+  World world(settings);
+
+  const PunchGeometry& g = spec.geometry;
+  const double bottom = layerUndersideZM(spec), top = layerFreeboardM(spec);
+  WallSpec domain;
+  domain.name = "domain";
+  domain.type = WallType::Cylinder;
+  domain.radius_m = g.domain_radius_m;
+  domain.inside = true;
+  domain.bonded = spec.bond_to_wall;
+  domain.material = spec.material;
+  world.addWall(domain);
+  WallSpec layer = ring("consolidated_layer", 0.5 * g.indenter_diameter_m, g.domain_radius_m + 1.0, bottom, top,
+                        spec.material);
+  layer.bonded = spec.bond_to_layer;
+  world.addWall(layer);
+  WallSpec plug = ring("indenter", 0.0, 0.5 * g.indenter_diameter_m, bottom, top, spec.material);
+  plug.bonded = spec.bond_to_indenter;
+  plug.motion.initial_mps = Vec3(0.0, 0.0, -spec.indenter_velocity_mps);
+  indenter = world.addWall(plug);
+
+  for (const ParticleSpec& p : keel.blocks)
+    world.addParticle(p);
+  bonds_formed = 0;
+  if (spec.form_bonds)
+  {
+    bonds_formed = world.formBonds(spec.bond, spec.bond_gap_m);
+    world.setTimeStepS(std::min(world.timeStepS(), spec.time_step_bond_fraction * world.bondStableTimeStepS()));
+  }
+  return world;
+}
+}  // namespace
+
+double layerFreeboardM(const PunchSpec& spec)
+{
+  return spec.water.level_m +
+         spec.geometry.layer_thickness_m * (1.0 - spec.material.density_kgpm3 / spec.water.density_kgpm3);
+}
+
+double layerUndersideZM(const PunchSpec& spec)
+{
+  return layerFreeboardM(spec) - spec.geometry.layer_thickness_m;
+}
+
+int keelBlockCount(const PunchSpec& spec, double porosity)
+{
+  const PunchGeometry& g = spec.geometry;
+  const double volume = kPi * g.domain_radius_m * g.domain_radius_m * g.keel_thickness_m;
+  return std::max(1, static_cast<int>(std::lround((1.0 - porosity) * volume / meanBlockVolume(g))));
+}
+
+int keelBlockCount(const PunchSpec& spec)
+{
+  return keelBlockCount(spec, spec.porosity_guess);
+}
+
+Keel describeKeel(const PunchSpec& spec, std::vector<ParticleSpec> blocks)
+{
+  Keel keel;
+  keel.blocks = std::move(blocks);
+  const double underside = layerUndersideZM(spec);
+  double solid = 0.0;
+  std::vector<double> bottoms;
+  for (const ParticleSpec& p : keel.blocks)
+  {
+    bottoms.push_back(p.position_m.z() - p.radius_m);
+    solid += sphereVolume(p.radius_m);
+  }
+  // The deepest 2 % of the blocks are left out: a few stragglers do not make a keel deeper.
+  double lowest = underside;
+  if (!bottoms.empty())
+  {
+    const std::size_t k = bottoms.size() / 50;
+    std::nth_element(bottoms.begin(), bottoms.begin() + static_cast<long>(k), bottoms.end());
+    lowest = std::min(underside, bottoms[k]);
+  }
+  keel.thickness_m = underside - lowest;
+  const double r = spec.geometry.domain_radius_m;
+  keel.porosity = keel.thickness_m > 0.0 ? 1.0 - solid / (kPi * r * r * keel.thickness_m) : 0.0;
+  return keel;
+}
+
+namespace
+{
+Keel packKeelOnce(const PunchSpec& spec, int count)
+{
+  BuoyantPackingSpec packing;
+  packing.count = count;
+  packing.radius_min_m = spec.geometry.block_radius_min_m;
+  packing.radius_max_m = spec.geometry.block_radius_max_m;
+  packing.seed = spec.seed;
+  packing.domain_radius_m = spec.geometry.domain_radius_m;
+  packing.lid_z_m = layerUndersideZM(spec);  // the layer with the plug in place: a flat underside
+  packing.material = spec.material;
+  packing.water = spec.water;
+  packing.drag_coefficient = spec.packing_drag_coefficient;
+  packing.friction = spec.packing_friction;
+  packing.max_time_s = spec.packing_max_time_s;
+  const BuoyantPacking packed = packUnderLid(packing);
+  Keel keel = describeKeel(spec, packed.particles);
+  keel.pack_sim_time_s = packed.sim_time_s;
+  keel.settled = packed.settled;
+  return keel;
+}
+}  // namespace
+
+Keel packKeel(const PunchSpec& spec)
+{
+  Keel keel = packKeelOnce(spec, keelBlockCount(spec));
+  const double target = spec.geometry.keel_thickness_m;
+  if (std::abs(keel.thickness_m - target) <= 0.05 * target || keel.porosity <= 0.0 || keel.porosity >= 1.0)
+    return keel;
+  const double first_time = keel.pack_sim_time_s;
+  keel = packKeelOnce(spec, keelBlockCount(spec, keel.porosity));
+  keel.pack_sim_time_s += first_time;
+  return keel;
+}
+
+const char* failureModeName(FailureMode mode)
+{
+  switch (mode)
+  {
+    case FailureMode::Continuous:
+      return "continuous";
+    case FailureMode::Critical:
+      return "critical";
+    case FailureMode::Minimal:
+      return "minimal";
+  }
+  return "unknown";
+}
+
+FailureMode classifyFailure(const std::vector<PunchSample>& history, std::size_t bonds_formed, const FailureRule& rule)
+{
+  if (bonds_formed == 0 || history.empty())
+    return FailureMode::Continuous;
+  std::size_t peak = 0;
+  for (std::size_t k = 0; k < history.size(); ++k)
+    if (history[k].force_n > history[peak].force_n)
+      peak = k;
+  const double f_peak = history[peak].force_n;
+  const double window = std::max(0.02, rule.drop_window_fraction * history.back().displacement_m);
+  // A burst: within the window after the peak, at least burst_fraction of the bonds break, and at
+  // least burst_rate_factor times as many as the run's mean breaking rate would give.
+  const double mean_rate = history.back().displacement_m > 0.0
+                               ? static_cast<double>(history.back().bonds.broken) / history.back().displacement_m
+                               : 0.0;
+  for (std::size_t k = peak + 1; k < history.size() && f_peak > 0.0; ++k)
+  {
+    const double span = history[k].displacement_m - history[peak].displacement_m;
+    if (span > window)
+      break;
+    const double drop = (f_peak - history[k].force_n) / f_peak;
+    const double broken = static_cast<double>(history[k].bonds.broken - history[peak].bonds.broken);
+    const bool burst = broken >= rule.burst_fraction * static_cast<double>(bonds_formed) &&
+                       broken >= rule.burst_rate_factor * mean_rate * window;
+    if (drop >= rule.drop_fraction && burst)
+      return FailureMode::Critical;
+  }
+  const double broken = static_cast<double>(history.back().bonds.broken) / static_cast<double>(bonds_formed);
+  return broken < rule.minimal_broken_fraction ? FailureMode::Minimal : FailureMode::Continuous;
+}
+
+PunchRun::PunchRun(const PunchSpec& spec, const Keel& keel)
+  : spec_(spec), world_(buildPunchWorld(spec, keel, indenter_, bonds_formed_))
+{
+  steps_per_sample_ = std::max<std::uint64_t>(1, std::llround(spec.output_interval_s / world_.timeStepS()));
+  sample();
+}
+
+double PunchRun::displacementM() const
+{
+  return -world_.wallOffsetM(indenter_).z();
+}
+
+double PunchRun::forceN() const
+{
+  return world_.wallForceN(indenter_).z();
+}
+
+bool PunchRun::finished() const
+{
+  return displacementM() >= spec_.final_displacement_m - 1e-12;
+}
+
+void PunchRun::step()
+{
+  world_.step();
+  const double force = forceN();
+  if (force > peak_force_n_)
+  {
+    peak_force_n_ = force;
+    displacement_at_peak_m_ = displacementM();
+  }
+  if (world_.stepCount() % steps_per_sample_ == 0 || finished())
+    sample();
+}
+
+void PunchRun::sample()
+{
+  PunchSample s;
+  s.time_s = world_.timeS();
+  s.displacement_m = displacementM();
+  s.force_n = forceN();
+  s.bonds = world_.bondCounts();
+  history_.push_back(s);
+}
+}  // namespace ice_ridge_dem

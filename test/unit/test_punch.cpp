@@ -1,0 +1,197 @@
+// The punch-through scenario: failure-mode rule on synthetic histories, geometry closed forms,
+// and the quick config end to end through the real `ridge_dem punch`.
+#include <cmath>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "ice_ridge_dem/engine/punch.h"
+#include "test_support.h"
+
+namespace ice_ridge_dem
+{
+namespace
+{
+constexpr double kPi = 3.14159265358979323846;
+
+/// A synthetic history: force(d) and broken(d) sampled every millimetre up to 0.5 m.
+template <typename Force, typename Broken>
+std::vector<PunchSample> history(Force force, Broken broken)
+{
+  std::vector<PunchSample> h;
+  for (int k = 0; k <= 500; ++k)
+  {
+    PunchSample s;
+    s.displacement_m = 1e-3 * k;
+    s.time_s = s.displacement_m / 0.03;
+    s.force_n = force(s.displacement_m);
+    s.bonds.broken = static_cast<std::size_t>(broken(s.displacement_m));
+    h.push_back(s);
+  }
+  return h;
+}
+
+TEST(FailureMode, SuddenDropWithABurstOfBreaksIsCritical)
+{
+  // Rises to 800 kN at 0.2 m, then loses 60 % within 1 cm while 300 of 1000 bonds break.
+  const auto h = history([](double d) { return d < 0.2 ? 4e6 * d : (d < 0.21 ? 8e5 - 4.8e7 * (d - 0.2) : 3.2e5); },
+                         [](double d) { return d < 0.2 ? 50 * d : (d < 0.21 ? 10 + 3e4 * (d - 0.2) : 310); });
+  EXPECT_EQ(classifyFailure(h, 1000), FailureMode::Critical);
+}
+
+TEST(FailureMode, QuasiLinearRiseWithFewBreaksIsMinimal)
+{
+  const auto h = history([](double d) { return 2e6 * d; }, [](double d) { return 100 * d; });
+  EXPECT_EQ(classifyFailure(h, 1000), FailureMode::Minimal);
+}
+
+TEST(FailureMode, SteadyBreakageNearTheBuoyancyLevelIsContinuous)
+{
+  // A noisy plateau near 100 kN while bonds break steadily: 80 % by the end.
+  const auto h = history([](double d) { return 1e5 * (1.0 - std::exp(-d / 0.02)) + 5e3 * std::sin(300 * d); },
+                         [](double d) { return 1600 * d; });
+  EXPECT_EQ(classifyFailure(h, 1000), FailureMode::Continuous);
+}
+
+TEST(FailureMode, ADropWithoutABurstIsNotCritical)
+{
+  const auto h = history([](double d) { return d < 0.2 ? 4e6 * d : 3e5; }, [](double d) { return 1600 * d; });
+  EXPECT_EQ(classifyFailure(h, 1000), FailureMode::Continuous);
+}
+
+TEST(FailureMode, CohesionlessRunIsContinuous)
+{
+  const auto h = history([](double d) { return 1e5 * d; }, [](double) { return 0; });
+  EXPECT_EQ(classifyFailure(h, 0), FailureMode::Continuous);
+}
+
+TEST(PunchGeometry, LayerFloatsAtItsFreeboardAndTheBlockCountFillsTheKeel)
+{
+  PunchSpec spec;
+  EXPECT_NEAR(layerFreeboardM(spec), 0.85 * (1.0 - 920.0 / 1028.0), 1e-12);
+  EXPECT_NEAR(layerFreeboardM(spec), 0.089, 5e-4);
+  EXPECT_NEAR(layerUndersideZM(spec), 0.089 - 0.85, 5e-4);
+  // Mean volume of a sphere with radius uniform in [a, b] is pi (b^4 - a^4) / (3 (b - a)).
+  const double a = 0.2275, b = 0.4725;
+  const double mean_volume = kPi * (std::pow(b, 4) - std::pow(a, 4)) / (3.0 * (b - a));
+  EXPECT_EQ(keelBlockCount(spec), std::lround(0.6 * kPi * 100.0 * 4.6 / mean_volume));
+}
+}  // namespace
+}  // namespace ice_ridge_dem
+
+namespace ice_ridge_dem::test
+{
+namespace
+{
+std::string quickConfig()
+{
+  return std::string(RIDGE_CONFIG_DIR) + "/punch_quick.yaml";
+}
+
+TEST(PunchQuick, RunsEndToEndWithSaneOutputs)
+{
+  const CliRun run = runCli("punch", quickConfig(), {}, "punch_quick");
+  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+  const nlohmann::json s = run.summary();
+  EXPECT_GT(s["peak_force_n"].get<double>(), 0.0);
+  const std::string mode = s["failure_mode"];
+  EXPECT_TRUE(mode == "continuous" || mode == "critical" || mode == "minimal") << mode;
+  EXPECT_GT(s["porosity"].get<double>(), 0.25);
+  EXPECT_LT(s["porosity"].get<double>(), 0.7);
+  EXPECT_NEAR(s["keel_thickness_m"].get<double>(), 1.5, 0.1 * 1.5);
+  EXPECT_GT(s["bond_count_initial"].get<int>(), s["particle_count"].get<int>());
+  for (const char* key : { "displacement_at_peak_m", "bonds_broken", "time_step_s", "steps", "wall_s",
+                           "real_time_factor", "seed", "config", "particle_count" })
+    EXPECT_TRUE(s.contains(key)) << key;
+  EXPECT_EQ(s["config"]["run"]["indenter_velocity_mps"], 0.03);
+  const CsvTable f = run.csv("force.csv");
+  EXPECT_EQ(f.header, (std::vector<std::string>{ "time_s", "displacement_m", "force_n", "bonds_intact",
+                                                 "bonds_softening", "bonds_broken" }));
+  EXPECT_NEAR(f.last()[f.column("displacement_m")], 0.3, 1e-3);
+  double previous = -1.0;
+  for (std::size_t r = 0; r < f.rows.size(); ++r)
+  {
+    EXPECT_GT(f.at(r, "displacement_m"), previous);  // the indenter moves steadily down
+    previous = f.at(r, "displacement_m");
+    EXPECT_LE(f.at(r, "force_n"), s["peak_force_n"].get<double>() + 1e-6);  // the peak is from every step
+  }
+  EXPECT_TRUE(std::filesystem::exists(run.out_dir + "/force.png"));
+  EXPECT_TRUE(std::filesystem::exists(run.out_dir + "/keel.csv"));
+}
+
+TEST(PunchQuick, SameSeedSameHistoryAndASavedKeelReproducesIt)
+{
+  const CliRun a = runCli("punch", quickConfig(), {}, "punch_det_a");
+  const CliRun b = runCli("punch", quickConfig(), {}, "punch_det_b");
+  ASSERT_EQ(a.exit_code, 0) << a.stderr_text;
+  ASSERT_EQ(b.exit_code, 0) << b.stderr_text;
+  const std::string history = readText(a.out_dir + "/force.csv");
+  EXPECT_GT(history.size(), 1000u);
+  EXPECT_EQ(history, readText(b.out_dir + "/force.csv"));
+  const CliRun reused = runCli("punch", quickConfig(), { "packing.file=" + a.out_dir + "/keel.csv" }, "punch_reuse");
+  ASSERT_EQ(reused.exit_code, 0) << reused.stderr_text;
+  EXPECT_EQ(history, readText(reused.out_dir + "/force.csv"));
+  const CliRun other_seed = runCli("punch", quickConfig(), { "run.seed=2" }, "punch_seed2");
+  ASSERT_EQ(other_seed.exit_code, 0) << other_seed.stderr_text;
+  EXPECT_NE(history, readText(other_seed.out_dir + "/force.csv"));
+}
+
+TEST(PunchQuick, CohesionlessRunIsContinuousAndBuoyancyBounded)
+{
+  const CliRun run = runCli("punch", quickConfig(), { "bond.create=none" }, "punch_cohesionless");
+  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+  const nlohmann::json s = run.summary();
+  EXPECT_EQ(s["bond_count_initial"], 0);
+  EXPECT_EQ(s["failure_mode"], "continuous");
+  // Without bonds the indenter can at most meet the net buoyancy of the whole keel.
+  const CsvTable keel = readCsv(run.out_dir + "/keel.csv");
+  double volume = 0.0;
+  for (std::size_t r = 0; r < keel.rows.size(); ++r)
+    volume += 4.0 / 3.0 * 3.14159265358979 * std::pow(keel.at(r, "radius_m"), 3);
+  const double net_buoyancy = (1028.0 - 920.0) * 9.81 * volume;
+  EXPECT_GT(s["peak_force_n"].get<double>(), 0.0);
+  EXPECT_LT(s["peak_force_n"].get<double>(), net_buoyancy);
+}
+
+TEST(PunchConfig, BadKeysAndValuesAreRejected)
+{
+  const std::vector<std::pair<std::string, std::string>> cases = {
+    { "bond.strength_pa=1e10", "[1000, 1e+09]" },
+    { "bond.normal_stiffness_npm3=10", "[1000, 1e+09]" },
+    { "bond.disk_scale=0.05", "[0.1, 1]" },
+    { "bond.shear_factor=7", "[0, 5]" },
+    { "bond.strenth_pa=1e5", "did you mean 'strength_pa'" },
+    { "run.indenter_velocity_mps=-0.03", "(0, 1]" },
+    { "run.final_displacement_m=.nan", "NaN" },
+    { "geometry.indenter.diameter_m=9", "(0, 7.055)" },
+    { "geometry.keel.radius_max_m=0.1", "[0.2275, 10]" },
+    { "packing.file=/nonexistent/keel.csv", "cannot read" },
+    { "run.threads=0", "[1, 64]" },
+    { "material.poisson_ratio=0.5", "[0, 0.5)" },
+  };
+  for (std::size_t k = 0; k < cases.size(); ++k)
+  {
+    const CliRun run = runCli("punch", quickConfig(), { cases[k].first }, "punch_bad_" + std::to_string(k));
+    const std::string key = cases[k].first.substr(0, cases[k].first.find('='));
+    EXPECT_EQ(run.exit_code, 2) << cases[k].first << ": " << run.stderr_text;
+    EXPECT_NE(run.stderr_text.find(key), std::string::npos) << run.stderr_text;
+    EXPECT_NE(run.stderr_text.find(cases[k].second), std::string::npos) << run.stderr_text;
+    EXPECT_FALSE(std::filesystem::exists(run.out_dir + "/force.csv"));
+  }
+}
+
+TEST(PunchConfig, EveryShippedConfigLoads)
+{
+  for (const auto& entry : std::filesystem::directory_iterator(RIDGE_CONFIG_DIR))
+  {
+    if (entry.path().extension() != ".yaml" || entry.path().filename().string().rfind("punch", 0) != 0)
+      continue;
+    const CliRun run =
+        runCli("punch", entry.path().string(), { "geometry.domain_radius_m=2", "geometry.keel.thickness_m=0.8",
+                                                 "geometry.indenter.diameter_m=0.8", "run.final_displacement_m=0.01" },
+               "config_" + entry.path().stem().string());
+    EXPECT_EQ(run.exit_code, 0) << entry.path() << ": " << run.stderr_text;
+  }
+}
+}  // namespace
+}  // namespace ice_ridge_dem::test
