@@ -8,15 +8,21 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED)
+set(RIDGE_ROS_COMPONENTS roscpp roslib std_msgs geometry_msgs visualization_msgs tf2_ros rosgraph_msgs std_srvs)
+find_package(catkin REQUIRED COMPONENTS ${RIDGE_ROS_COMPONENTS} message_generation)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(OpenMP REQUIRED)
 
+add_message_files(FILES IndenterForce.msg BondState.msg SimStatus.msg)
+add_service_files(FILES SetBondParams.srv GetBondParams.srv StartPunch.srv)
+generate_messages(DEPENDENCIES std_msgs)
+
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ridge_engine ridge_config
+  CATKIN_DEPENDS message_runtime std_msgs
 )
 
 # ---------------------------------------------------------------------------------------------
@@ -46,12 +52,20 @@ add_executable(ridge_dem ${CLI_SOURCES})
 target_link_libraries(ridge_dem ridge_config nlohmann_json::nlohmann_json)
 set_target_properties(ridge_dem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS ridge_engine ridge_config ridge_dem
+# ROS node: a thin layer over the engine (the only target that includes ROS).
+add_executable(ridge_sim_node src/node/ridge_sim_node.cpp src/node/sim_node.cpp src/node/conversions.cpp)
+target_include_directories(ridge_sim_node PRIVATE ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
+target_link_libraries(ridge_sim_node ridge_config ${catkin_LIBRARIES})
+add_dependencies(ridge_sim_node ${PROJECT_NAME}_generate_messages_cpp)
+
+catkin_install_python(PROGRAMS scripts/force_plot DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+install(TARGETS ridge_engine ridge_config ridge_dem ridge_sim_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-install(DIRECTORY config examples DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config examples launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # ---------------------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
@@ -69,4 +83,6 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(${test_name} PRIVATE ${RIDGE_TEST_DEFS})
     add_dependencies(${test_name} ridge_dem)
   endforeach()
+  find_package(rostest REQUIRED)
+  add_rostest(test/ros/node.test DEPENDENCIES ridge_sim_node)
 endif()

@@ -7,7 +7,9 @@ DEVEL_SETUP="${WORKSPACE}/devel/setup.bash"
 
 RIDGE_PACKAGES=(
   build-essential cmake catkin ros-base-dev libroscpp-dev librosbag-dev python3-rosbag
-  python3-rostest librostest-dev python3-roslaunch python3-rostopic
+  python3-rostest librostest-dev python3-roslaunch python3-rostopic python3-rosservice python3-rospy
+  libvisualization-msgs-dev libtf2-ros-dev libstd-srvs-dev libgeometry-msgs-dev libros-rosgraph-msgs-dev
+  python3-std-srvs python3-visualization-msgs ros-message-generation
   libeigen3-dev libyaml-cpp-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev
   python3-matplotlib python3-yaml python3-numpy gnuplot-nox
 )
@@ -29,12 +31,14 @@ ensure_packages() {
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 }
 
-# Builds the package in build/ws (a catkin workspace whose src links to the repository).
+# Builds the package in build/ws, a catkin workspace whose source space is the repository itself.
 build_workspace() {
-  mkdir -p "${WORKSPACE}/src"
-  [ -L "${WORKSPACE}/src/ice_ridge_dem" ] || ln -sfn "${REPO_ROOT}" "${WORKSPACE}/src/ice_ridge_dem"
+  mkdir -p "${WORKSPACE}"
+  # An older layout linked build/ws/src to the repository, a loop for ROS's crawlers.
+  [ -L "${WORKSPACE}/src/ice_ridge_dem" ] && rm -rf "${WORKSPACE}"/{src,build,devel} && mkdir -p "${WORKSPACE}"
   local log="${REPO_ROOT}/build/build.log"
-  if ! (cd "${WORKSPACE}" && catkin_make -j2 -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release "$@") \
+  if ! (cd "${WORKSPACE}" && catkin_make -j2 --source "${REPO_ROOT}" -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+        -DCMAKE_BUILD_TYPE=Release "$@") \
       >"${log}" 2>&1; then
     tail -n 60 "${log}" >&2
     echo "error: the build failed; full log in ${log}" >&2

@@ -18,15 +18,15 @@ BondSection bondSection(double bond_radius_m)
   return s;
 }
 
-const char* bondStateName(BondState state)
+const char* bondStatusName(BondStatus status)
 {
-  switch (state)
+  switch (status)
   {
-    case BondState::Intact:
+    case BondStatus::Intact:
       return "intact";
-    case BondState::Softening:
+    case BondStatus::Softening:
       return "softening";
-    case BondState::Broken:
+    case BondStatus::Broken:
       return "broken";
   }
   return "unknown";

@@ -19,7 +19,7 @@ std::size_t BondTable::removeBroken()
   std::size_t kept = 0;
   for (std::size_t k = 0; k < size(); ++k)
   {
-    if (damage[k].state == BondState::Broken)
+    if (damage[k].state == BondStatus::Broken)
       continue;
     if (kept != k)
     {

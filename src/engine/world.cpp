@@ -448,7 +448,7 @@ BondLoads updateBond(BondTable& table, std::size_t k, const BondParams& params, 
   // Secant damage at fixed deformation releases (D_new - D_old) of the undamaged energy.
   if (table.damage[k].damage != damage_before)
     out.dissipated_j = (table.damage[k].damage - damage_before) * bondElasticEnergyJ(trial, section, s_n, s_t, 0.0);
-  if (table.damage[k].state == BondState::Broken)
+  if (table.damage[k].state == BondStatus::Broken)
   {
     out.broken = true;
     return out;
@@ -578,7 +578,7 @@ void World::removeBrokenBonds()
   const auto record = [&](const BondTable& table, bool pairs) {
     for (std::size_t k = 0; k < table.size(); ++k)
     {
-      if (table.damage[k].state != BondState::Broken)
+      if (table.damage[k].state != BondStatus::Broken)
         continue;
       BrokenBond broken;
       broken.id_a = particles_.id[table.i[k]];
@@ -602,7 +602,7 @@ BondCounts World::bondCounts() const
   BondCounts counts;
   for (const BondTable* table : { &pair_bonds_, &wall_bonds_ })
     for (const BondDamage& d : table->damage)
-      (d.state == BondState::Softening ? counts.softening : counts.intact) += 1;
+      (d.state == BondStatus::Softening ? counts.softening : counts.intact) += 1;
   counts.broken = broken_bonds_.size();
   return counts;
 }

@@ -94,17 +94,17 @@ TEST(BondDamage, LinearSofteningEnvelopeAndFailure)
   const double onset = kSigma / kS;  // 1 mm
   BondDamage d;
   d = updateBondDamage(d, kS * 0.5 * onset, kS, kSigma, kDiss);
-  EXPECT_EQ(d.state, BondState::Intact);
+  EXPECT_EQ(d.state, BondStatus::Intact);
   EXPECT_EQ(d.damage, 0.0);
   d = updateBondDamage(d, kS * onset, kS, kSigma, kDiss);
-  EXPECT_EQ(d.state, BondState::Intact);  // at the peak, not past it
+  EXPECT_EQ(d.state, BondStatus::Intact);  // at the peak, not past it
   const double delta = onset + 0.25 * kDiss;
   d = updateBondDamage(d, kS * delta, kS, kSigma, kDiss);
-  EXPECT_EQ(d.state, BondState::Softening);
+  EXPECT_EQ(d.state, BondStatus::Softening);
   // Transmitted stress (1 - D) S delta lies on the envelope sigma_cr (1 - (delta - delta0)/delta_diss).
   EXPECT_NEAR((1.0 - d.damage) * kS * delta, 0.75 * kSigma, 1e-6);
   d = updateBondDamage(d, kS * (onset + kDiss), kS, kSigma, kDiss);
-  EXPECT_EQ(d.state, BondState::Broken);
+  EXPECT_EQ(d.state, BondStatus::Broken);
 }
 
 TEST(BondDamage, UnloadingKeepsDamageAndMaximumSeparation)
@@ -118,7 +118,7 @@ TEST(BondDamage, UnloadingKeepsDamageAndMaximumSeparation)
     d = updateBondDamage(d, kS * fraction * onset, kS, kSigma, kDiss);
     EXPECT_EQ(d.damage, damage);
     EXPECT_EQ(d.max_separation_m, max_sep);
-    EXPECT_EQ(d.state, BondState::Softening);
+    EXPECT_EQ(d.state, BondStatus::Softening);
   }
 }
 

@@ -31,14 +31,14 @@ struct BondSection
 
 BondSection bondSection(double bond_radius_m);
 
-enum class BondState : std::uint8_t
+enum class BondStatus : std::uint8_t
 {
   Intact,     ///< elastic, no damage
   Softening,  ///< past the peak, damaged (1 - D scales the transmitted loads)
   Broken,     ///< failed; the pair interacts by Hertz-Mindlin alone
 };
 
-const char* bondStateName(BondState state);
+const char* bondStatusName(BondStatus state);
 
 /// Undamaged ("trial") loads of a bond on particle i, in the current contact frame: the normal
 /// force as a scalar (tension positive; the force on i is -normal_force_n * n), the rest vectors.
@@ -71,7 +71,7 @@ struct BondDamage
 {
   double max_separation_m = 0.0;  ///< delta_max, never decreases
   double damage = 0.0;            ///< D in [0, 1), never decreases
-  BondState state = BondState::Intact;
+  BondStatus state = BondStatus::Intact;
 };
 
 /// Linear cohesive softening with secant unloading: delta* = sigma*/S_Bn, onset delta0 =
@@ -138,7 +138,7 @@ inline BondDamage updateBondDamage(const BondDamage& previous, double effective_
   next.max_separation_m = separation;
   if (separation >= onset + dissipation_distance_m)
   {
-    next.state = BondState::Broken;
+    next.state = BondStatus::Broken;
     next.damage = 1.0;
     return next;
   }
@@ -147,7 +147,7 @@ inline BondDamage updateBondDamage(const BondDamage& previous, double effective_
     const double envelope = strength_pa * (1.0 - (separation - onset) / dissipation_distance_m);
     next.damage = std::max(previous.damage, 1.0 - envelope / (normal_stiffness_npm3 * separation));
   }
-  next.state = next.damage > 0.0 ? BondState::Softening : BondState::Intact;
+  next.state = next.damage > 0.0 ? BondStatus::Softening : BondStatus::Intact;
   return next;
 }
 }  // namespace ice_ridge_dem

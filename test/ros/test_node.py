@@ -1,0 +1,125 @@
+#!/usr/bin/env python3
+"""rostest of ridge_sim_node: topics and types, services in every state, force messages."""
+import time
+import unittest
+
+import rospy
+import rostest
+from std_srvs.srv import SetBool, Trigger
+
+from ice_ridge_dem.msg import BondState, IndenterForce, SimStatus
+from ice_ridge_dem.srv import GetBondParams, SetBondParams, StartPunch
+
+NS = "/ridge_sim/"
+
+
+class NodeTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("test_ridge_sim", anonymous=True)
+        cls.forces, cls.statuses = [], []
+        rospy.Subscriber(NS + "indenter/force", IndenterForce, cls.forces.append, queue_size=1000)
+        rospy.Subscriber(NS + "status", SimStatus, cls.statuses.append, queue_size=100)
+        for name in ("set_bond_params", "get_bond_params", "start_punch", "stop_punch", "reset", "pause"):
+            rospy.wait_for_service(NS + name, timeout=60)
+        cls.set_bonds = rospy.ServiceProxy(NS + "set_bond_params", SetBondParams)
+        cls.get_bonds = rospy.ServiceProxy(NS + "get_bond_params", GetBondParams)
+        cls.start = rospy.ServiceProxy(NS + "start_punch", StartPunch)
+        cls.stop = rospy.ServiceProxy(NS + "stop_punch", Trigger)
+        cls.reset = rospy.ServiceProxy(NS + "reset", Trigger)
+        cls.pause = rospy.ServiceProxy(NS + "pause", SetBool)
+
+    def wait_phase(self, phase, timeout=90.0):
+        deadline = time.time() + timeout
+        while time.time() < deadline:
+            if self.statuses and self.statuses[-1].phase == phase:
+                return
+            time.sleep(0.1)
+        self.fail("phase %s not reached (last: %s)" % (phase, self.statuses[-1].phase if self.statuses else None))
+
+    def test_1_topics_are_advertised_with_their_types(self):
+        self.wait_phase("ready")
+        topics = dict(rospy.get_published_topics())
+        expected = {
+            NS + "indenter/force": "ice_ridge_dem/IndenterForce",
+            NS + "indenter/wrench": "geometry_msgs/WrenchStamped",
+            NS + "bonds/state": "ice_ridge_dem/BondState",
+            NS + "markers": "visualization_msgs/MarkerArray",
+            NS + "status": "ice_ridge_dem/SimStatus",
+            NS + "run_info": "std_msgs/String",
+            "/clock": "rosgraph_msgs/Clock",
+            "/tf": "tf2_msgs/TFMessage",
+        }
+        for topic, kind in expected.items():
+            self.assertEqual(topics.get(topic), kind, topic)
+
+    def test_2_bad_bond_params_are_rejected_and_nothing_changes(self):
+        self.wait_phase("ready")
+        before = self.get_bonds()
+        for fields, name in [((-1e8, 1.0, 1.3e5, 0.5, 2e-5), "normal_stiffness_npm3"),
+                             ((1e8, 7.0, 1.3e5, 0.5, 2e-5), "shear_factor"),
+                             ((1e8, 1.0, float("nan"), 0.5, 2e-5), "strength_pa"),
+                             ((1e8, 1.0, 1.3e5, 0.05, 2e-5), "disk_scale"),
+                             ((1e8, 1.0, 1.3e5, 0.5, 0.0), "dissipation_distance_m")]:
+            res = self.set_bonds(*fields)
+            self.assertFalse(res.success, name)
+            self.assertIn(name, res.message)
+        after = self.get_bonds()
+        self.assertEqual((before.strength_pa, before.disk_scale), (after.strength_pa, after.disk_scale))
+        good = self.set_bonds(1e8, 1.0, 1.2e5, 0.5, 2e-5)
+        self.assertTrue(good.success, good.message)
+        self.assertEqual(self.get_bonds().strength_pa, 1.2e5)
+
+    def test_3_wrong_state_calls_say_why(self):
+        self.wait_phase("ready")
+        res = self.stop()
+        self.assertFalse(res.success)
+        self.assertIn("no punch is running", res.message)
+        self.assertFalse(self.pause(False).success)
+        bad = self.start(-0.03, 0.0)
+        self.assertFalse(bad.success)
+        self.assertIn("velocity_mps", bad.message)
+
+    def test_4_force_flows_after_start_and_stop_and_reset_work(self):
+        self.wait_phase("ready")
+        del self.forces[:]
+        started = self.start(0.0, 0.0)
+        self.assertTrue(started.success, started.message)
+        again = self.start(0.0, 0.0)
+        self.assertFalse(again.success)
+        self.assertIn("already running", again.message)
+        refused = self.set_bonds(1e8, 1.0, 1.3e5, 0.5, 2e-5)
+        self.assertFalse(refused.success)
+        self.assertIn("running", refused.message)
+        deadline = time.time() + 120
+        while time.time() < deadline and len([m for m in self.forces if m.run_id == started.run_id]) < 5:
+            time.sleep(0.1)
+        run = [m for m in self.forces if m.run_id == started.run_id]
+        self.assertGreaterEqual(len(run), 5)
+        stamps = [m.header.stamp.to_sec() for m in run]
+        self.assertEqual(stamps, sorted(stamps))
+        self.assertGreater(run[-1].displacement_m, run[0].displacement_m)
+        for m in run:
+            self.assertGreaterEqual(m.peak_force_n, m.force_n)
+            self.assertEqual(m.force_n, m.force_n)  # no NaN
+        stopped = self.stop()
+        if stopped.success:
+            self.wait_phase("stopped", 10)
+        else:
+            self.wait_phase("done", 10)
+        clock_before = rospy.get_time()
+        res = self.reset()
+        self.assertTrue(res.success, res.message)
+        self.wait_phase("ready")
+        self.assertGreaterEqual(rospy.get_time(), clock_before)  # the clock stays monotonic
+        second = self.start(0.0, 0.0)
+        self.assertTrue(second.success, second.message)
+        self.assertGreater(second.run_id, started.run_id)
+        self.assertTrue(self.pause(True).success)
+        self.assertFalse(self.pause(True).success)
+        self.assertTrue(self.pause(False).success)
+        self.stop()
+
+
+if __name__ == "__main__":
+    rostest.rosrun("ice_ridge_dem", "test_ridge_sim_node", NodeTest)
