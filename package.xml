@@ -16,6 +16,7 @@
   <build_depend>nlohmann-json-dev</build_depend>
   <depend>roscpp</depend>
   <depend>roslib</depend>
+  <depend>rosbag</depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>visualization_msgs</depend>
@@ -25,7 +26,6 @@
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rospy</exec_depend>
-  <exec_depend>rosbag</exec_depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
 </package>

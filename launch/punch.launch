@@ -12,8 +12,10 @@
     <param name="config" value="$(arg config)"/>
     <param name="autostart" value="$(arg autostart)"/>
     <param name="seed" value="$(arg seed)"/>
+    <param name="record" value="$(arg record)"/>
+    <param name="bag_dir" value="$(arg bag_dir)"/>
   </node>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find ice_ridge_dem)/config/ridge_sim.rviz"/>
-  <node if="$(arg record)" pkg="rosbag" type="record" name="ridge_sim_record"
-        args="-o $(arg bag_dir)/ridge_sim /ridge_sim/indenter/force /ridge_sim/bonds/state /ridge_sim/status /ridge_sim/run_info"/>
+  <!-- record:=true: the node writes one bag per punch run (bag_dir/ridge_sim_run<N>_<date>.bag) of the
+       force, bond, status and run_info topics. -->
 </launch>

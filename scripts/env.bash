@@ -2,8 +2,8 @@
 # so that rosrun ice_ridge_dem ... and roslaunch ice_ridge_dem ... work.
 export PATH="/usr/bin:/bin:/usr/sbin:/sbin:${PATH}"
 _ridge_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-if [ -f "${_ridge_root}/build/ws/devel/setup.bash" ]; then
-  source "${_ridge_root}/build/ws/devel/setup.bash"
+if [ -f "${_ridge_root}/.catkin_ws/devel/setup.bash" ]; then
+  source "${_ridge_root}/.catkin_ws/devel/setup.bash"
 else
   echo "env.bash: no build yet; run scripts/test or scripts/demo first" >&2
 fi

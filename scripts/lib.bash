@@ -2,7 +2,7 @@
 # Debian's ROS lives under /usr; a pyenv python3 earlier on PATH lacks the ROS Python modules.
 export PATH="/usr/bin:/bin:/usr/sbin:/sbin:${PATH}"
 REPO_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-WORKSPACE="${REPO_ROOT}/build/ws"
+WORKSPACE="${REPO_ROOT}/.catkin_ws"  # not under build/: rosrun skips a package's build/
 DEVEL_SETUP="${WORKSPACE}/devel/setup.bash"
 
 RIDGE_PACKAGES=(
@@ -31,13 +31,12 @@ ensure_packages() {
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 }
 
-# Builds the package in build/ws, a catkin workspace whose source space is the repository itself.
+# Builds the package in .catkin_ws, a catkin workspace whose source space is the repository itself.
 build_workspace() {
-  mkdir -p "${WORKSPACE}"
-  # An older layout linked build/ws/src to the repository, a loop for ROS's crawlers.
-  [ -L "${WORKSPACE}/src/ice_ridge_dem" ] && rm -rf "${WORKSPACE}"/{src,build,devel} && mkdir -p "${WORKSPACE}"
+  mkdir -p "${WORKSPACE}" "${REPO_ROOT}/build"
   local log="${REPO_ROOT}/build/build.log"
   if ! (cd "${WORKSPACE}" && catkin_make -j2 --source "${REPO_ROOT}" -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+        -DPython3_EXECUTABLE=/usr/bin/python3 \
         -DCMAKE_BUILD_TYPE=Release "$@") \
       >"${log}" 2>&1; then
     tail -n 60 "${log}" >&2

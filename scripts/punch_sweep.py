@@ -9,7 +9,7 @@ import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CONFIG = os.path.join(ROOT, "config", "punch_paper.yaml")
-BINARY = os.path.join(ROOT, "build", "ws", "devel", "lib", "ice_ridge_dem", "ridge_dem")
+BINARY = os.path.join(ROOT, ".catkin_ws", "devel", "lib", "ice_ridge_dem", "ridge_dem")
 
 # (name, overrides): the calibration, then one parameter at a time around it (paper Figure 4).
 RUNS = [

@@ -13,6 +13,8 @@ int main(int argc, char** argv)
   nh.param<std::string>("config", options.config_file, ros::package::getPath("ice_ridge_dem") + "/config/punch_quick.yaml");
   nh.param("autostart", options.autostart, false);
   nh.param("marker_rate_hz", options.marker_rate_hz, 10.0);
+  nh.param("record", options.record, false);
+  nh.param<std::string>("bag_dir", options.bag_dir, ".");
   int seed = -1;
   nh.param("seed", seed, -1);
   std::vector<std::string> overrides;

@@ -1,6 +1,7 @@
 #include "sim_node.h"
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <sstream>
 
@@ -75,6 +76,48 @@ SimNode::~SimNode()
   shutdown_ = true;
   if (engine_.joinable())
     engine_.join();
+  closeBag();  // a clean shutdown (SIGINT included) leaves a complete bag
+}
+
+void SimNode::openBag()
+{
+  closeBag();
+  if (!options_.record)
+    return;
+  char stamp[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+  uint32_t run_id = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    run_id = run_id_;
+  }
+  const std::string path = options_.bag_dir + "/ridge_sim_run" + std::to_string(run_id) + "_" + stamp + ".bag";
+  try
+  {
+    bag_ = std::make_unique<rosbag::Bag>(path, rosbag::bagmode::Write);
+    record(run_info_pub_, run_info_, simStamp());
+    ROS_INFO("ridge_sim: recording run %u to %s", run_id, path.c_str());
+  }
+  catch (const rosbag::BagException& e)
+  {
+    ROS_ERROR("ridge_sim: cannot record to %s: %s", path.c_str(), e.what());
+    bag_.reset();
+  }
+}
+
+void SimNode::closeBag()
+{
+  if (bag_)
+    bag_->close();
+  bag_.reset();
+}
+
+template <typename Message>
+void SimNode::record(const ros::Publisher& publisher, const Message& message, const ros::Time& stamp)
+{
+  if (bag_)
+    bag_->write(publisher.getTopic(), std::max(stamp, ros::TIME_MIN), message);
 }
 
 ros::Time SimNode::simStamp() const
@@ -108,6 +151,7 @@ void SimNode::prepareKeel()
     yaml << "  " << line << "\n";
   info.data = yaml.str();
   run_info_pub_.publish(info);
+  run_info_ = info;
 
   std::lock_guard<std::mutex> lock(mutex_);
   phase_ = Phase::Ready;
@@ -147,6 +191,8 @@ void SimNode::engineLoop()
     {
       clock_offset_s_ += run_ ? run_->world().timeS() : 0.0;
       run_ = std::make_unique<PunchRun>(spec, keel_);
+      if (start_now)
+        openBag();
       next_sample_s_ = spec.output_interval_s;
       next_clock_s_ = 0.0;
       peak_since_sample_ = 0.0;
@@ -156,6 +202,11 @@ void SimNode::engineLoop()
       advance();
     else
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (bag_ && !running && !start_now)
+    {
+      publishStatus(0.0);  // the bag ends with the final phase
+      closeBag();
+    }
 
     if (secondsSince(last_markers) >= 1.0 / options_.marker_rate_hz)
     {
@@ -240,6 +291,7 @@ void SimNode::publishSample(double peak_since_last)
   msg.peak_force_n = std::max(peak_since_last, force);
   msg.bonds_broken = counts.broken;
   force_pub_.publish(msg);
+  record(force_pub_, msg, stamp);
 
   geometry_msgs::WrenchStamped wrench;
   wrench.header = msg.header;
@@ -266,6 +318,7 @@ void SimNode::publishSample(double peak_since_last)
       max_damage = std::max(max_damage, d.damage);
   bonds.max_utilisation = max_damage;
   bonds_pub_.publish(bonds);
+  record(bonds_pub_, bonds, stamp);
 
   geometry_msgs::TransformStamped tf;
   tf.header.stamp = stamp;
@@ -307,6 +360,7 @@ void SimNode::publishStatus(double real_time_factor)
   }
   s.real_time_factor = std::isfinite(real_time_factor) ? real_time_factor : 0.0;
   status_pub_.publish(s);
+  record(status_pub_, s, s.header.stamp);
 }
 
 void SimNode::publishMarkers()

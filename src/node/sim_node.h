@@ -8,6 +8,8 @@
 #include <thread>
 
 #include <ros/ros.h>
+#include <rosbag/bag.h>
+#include <std_msgs/String.h>
 #include <std_srvs/SetBool.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/transform_broadcaster.h>
@@ -42,6 +44,8 @@ struct NodeOptions
   double marker_rate_hz = 10.0;
   double status_rate_hz = 1.0;
   double clock_interval_s = 0.01;  ///< simulation time between /clock messages
+  bool record = false;             ///< one bag per run of the force, bond, status and run_info topics
+  std::string bag_dir = ".";
 };
 
 /// ridge_sim_node: the punch-through test served live. The engine runs in its own thread; the
@@ -61,6 +65,10 @@ private:
   void publishClock();
   void publishMarkers();
   ros::Time simStamp() const;
+  void openBag();
+  void closeBag();
+  template <typename Message>
+  void record(const ros::Publisher& publisher, const Message& message, const ros::Time& stamp);
 
   bool setBondParams(SetBondParams::Request& req, SetBondParams::Response& res);
   bool getBondParams(GetBondParams::Request& req, GetBondParams::Response& res);
@@ -88,6 +96,8 @@ private:
 
   ros::Publisher force_pub_, wrench_pub_, bonds_pub_, markers_pub_, status_pub_, run_info_pub_, clock_pub_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
+  std::unique_ptr<rosbag::Bag> bag_;  ///< engine thread only
+  std_msgs::String run_info_;
   std::vector<ros::ServiceServer> services_;
   std::atomic<bool> shutdown_{ false };
   std::thread engine_;

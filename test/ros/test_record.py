@@ -1,0 +1,64 @@
+#!/usr/bin/env python3
+"""rostest: record:=true writes one bag per run; SIGINT shuts the node down cleanly, bag intact."""
+import glob
+import os
+import signal
+import subprocess
+import tempfile
+import time
+import unittest
+
+import rosbag
+import rospkg
+import rospy
+import rostest
+
+from ice_ridge_dem.msg import SimStatus
+from ice_ridge_dem.srv import StartPunch
+
+NS = "/ridge_rec/"
+
+
+class RecordTest(unittest.TestCase):
+    def test_bag_per_run_and_clean_sigint(self):
+        bag_dir = tempfile.mkdtemp(prefix="ridge_bags_")
+        config = os.path.join(rospkg.RosPack().get_path("ice_ridge_dem"), "test", "data", "punch_tiny.yaml")
+        node = subprocess.Popen(["rosrun", "ice_ridge_dem", "ridge_sim_node", "__name:=ridge_rec",
+                                 "_config:=" + config, "_record:=true", "_bag_dir:=" + bag_dir])
+        try:
+            rospy.init_node("test_ridge_record", anonymous=True)
+            statuses = []
+            rospy.Subscriber(NS + "status", SimStatus, statuses.append, queue_size=100)
+            rospy.wait_for_service(NS + "start_punch", timeout=60)
+            start = rospy.ServiceProxy(NS + "start_punch", StartPunch)
+            deadline = time.time() + 90
+            while time.time() < deadline and not (statuses and statuses[-1].phase == "ready"):
+                time.sleep(0.1)
+            first = start(0.0, 0.02)
+            self.assertTrue(first.success, first.message)
+            while time.time() < deadline and not (statuses and statuses[-1].phase == "done"):
+                time.sleep(0.1)
+            self.assertEqual(statuses[-1].phase, "done")
+            second = start(0.0, 0.0)  # a second run, interrupted by SIGINT while it runs
+            self.assertTrue(second.success, second.message)
+            time.sleep(3.0)
+        finally:
+            node.send_signal(signal.SIGINT)
+            code = node.wait(timeout=30)
+        self.assertEqual(code, 0, "ridge_sim_node did not exit cleanly on SIGINT")
+        bags = sorted(glob.glob(os.path.join(bag_dir, "ridge_sim_run*.bag")))
+        self.assertEqual(len(bags), 2, bags)
+        for path in bags:
+            with rosbag.Bag(path) as bag:  # opens only if the bag was closed properly
+                topics = bag.get_type_and_topic_info().topics
+                for topic in ("indenter/force", "bonds/state", "status", "run_info"):
+                    self.assertIn(NS + topic, topics, path)
+                forces = [m for _, m, _ in bag.read_messages(topics=[NS + "indenter/force"])]
+                self.assertGreater(len(forces), 0)
+                self.assertEqual(len({m.run_id for m in forces}), 1)  # one run per bag
+                info = next(m for _, m, _ in bag.read_messages(topics=[NS + "run_info"]))
+                self.assertIn("seed:", info.data)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("ice_ridge_dem", "test_ridge_sim_record", RecordTest)
