@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Runs the paper's punch test for a list of freeze-bond variants on one saved keel and writes the
 table docs/punch_runs.md (peak force, displacement at peak, failure mode, bonds, timing), with the
-command of every run. Usage: scripts/punch_sweep.py KEEL_CSV OUT_DIR [TABLE_MD]"""
+command of every run. Usage: scripts/punch_sweep.py KEEL_CSV OUT_DIR [TABLE_MD]
+(the table in the repository: scripts/punch_sweep.py docs/punch_keel_seed1.csv runs/sweep)"""
 import json
 import os
 import subprocess
@@ -11,6 +12,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CONFIG = os.path.join(ROOT, "config", "punch_paper.yaml")
 BINARY = os.path.join(ROOT, ".catkin_ws", "devel", "lib", "ice_ridge_dem", "ridge_dem")
 
+# The table of docs/punch_runs.md: on docs/punch_keel_seed1.csv, around sigma_cr = 1.3e5 Pa.
+BASE = ["run.final_displacement_m=0.3", "bond.strength_pa=1.3e5"]
 # (name, overrides): the calibration, then one parameter at a time around it (paper Figure 4).
 RUNS = [
     ("defaults", []),
@@ -28,9 +31,8 @@ def main(keel, out_dir, table):
     rows = []
     for name, overrides in RUNS:
         run_dir = os.path.join(out_dir, name.replace(" ", "_"))
-        args = [BINARY, "punch", CONFIG, "--out", run_dir, "--set", "packing.file=" + keel,
-                "--set", "run.final_displacement_m=0.3"] + sum(
-            (["--set", o] for o in overrides), [])
+        args = [BINARY, "punch", CONFIG, "--out", run_dir, "--set", "packing.file=" + keel] + sum(
+            (["--set", o] for o in BASE + overrides), [])
         print("running", name, flush=True)
         subprocess.run(args, check=False, stderr=subprocess.DEVNULL)
         try:
@@ -43,7 +45,7 @@ def main(keel, out_dir, table):
             s["peak_force_n"] / 1e3, s["displacement_at_peak_m"], s["failure_mode"], s["bond_count_initial"],
             s["bonds_broken"], s["wall_s"], s["real_time_factor"],
             "scripts/ridge_dem punch config/punch_paper.yaml --out DIR --set packing.file=KEEL " +
-            " ".join("--set " + o for o in ["run.final_displacement_m=0.3"] + overrides)))
+            " ".join("--set " + o for o in BASE + overrides)))
         with open(table, "w") as f:
             f.write("# Punch runs of config/punch_paper.yaml\n\n")
             f.write("All runs reuse one keel (seed 1, %d blocks), written by the first run of\n" % s["particle_count"])

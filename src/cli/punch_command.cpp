@@ -98,6 +98,8 @@ int runPunchCommand(const CommandLine& cmd)
       {
         throw ConfigError(cmd.input, "packing.file", e.what());
       }
+      if (const std::string problem = checkKeelBlocks(config.spec, loaded); !problem.empty())
+        throw ConfigError(cmd.input, "packing.file", config.packing_file + ": " + problem);
     }
   }
   catch (const ConfigError& e)

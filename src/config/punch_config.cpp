@@ -15,6 +15,9 @@ PunchConfig loadPunchFile(const std::string& file, const std::vector<std::string
 
   s.material = readMaterial(top.map("material"), Material(), false);
   s.water = readWater(top.map("water"));
+  if (!(s.water.density_kgpm3 > s.material.density_kgpm3))
+    top.fail("water.density_kgpm3", std::to_string(s.water.density_kgpm3) + " must exceed the ice density " +
+                                        std::to_string(s.material.density_kgpm3) + " so that the keel floats up");
 
   const YamlMap geometry = top.map("geometry");
   PunchGeometry& g = s.geometry;
@@ -22,7 +25,8 @@ PunchConfig loadPunchFile(const std::string& file, const std::vector<std::string
   const YamlMap keel = geometry.map("keel");
   g.keel_thickness_m = keel.number("thickness_m", Range{ 0.0, 50.0, true, false, false });
   g.block_radius_min_m = keel.number("radius_min_m", Range{ 0.0, 10.0, true, false, false });
-  g.block_radius_max_m = keel.number("radius_max_m", Range{ g.block_radius_min_m, 10.0, false, false, false });
+  g.block_radius_max_m =
+      keel.number("radius_max_m", Range{ g.block_radius_min_m, 0.25 * g.domain_radius_m, false, false, false });
   keel.finish();
   const YamlMap layer = geometry.map("consolidated_layer");
   g.layer_thickness_m = layer.number("thickness_m", Range{ 0.0, 20.0, true, false, false });

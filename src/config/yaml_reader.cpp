@@ -299,6 +299,11 @@ void applyOverrides(YAML::Node& root, const std::vector<std::string>& overrides,
                                             std::to_string(parent.size()) + ")");
         chain.push_back(parent[std::stoul(k)]);
       }
+      else if (parent.IsScalar())
+      {
+        throw ConfigError(file, path, (d == 0 ? std::string("the top level") : "'" + keys[d - 1] + "'") +
+                                          " holds a value, not a mapping of keys");
+      }
       else
       {
         if (!parent[k])
@@ -307,6 +312,10 @@ void applyOverrides(YAML::Node& root, const std::vector<std::string>& overrides,
       }
     }
     YAML::Node parent = chain.back();
+    if (parent.IsScalar())
+      throw ConfigError(file, path,
+                        (keys.size() < 2 ? std::string("the top level") : "'" + keys[keys.size() - 2] + "'") +
+                            " holds a value, not a mapping of keys");
     if (parent.IsSequence())
     {
       const std::string& k = keys.back();

@@ -107,6 +107,28 @@ int keelBlockCount(const PunchSpec& spec)
   return keelBlockCount(spec, spec.porosity_guess);
 }
 
+std::string checkKeelBlocks(const PunchSpec& spec, const std::vector<ParticleSpec>& blocks)
+{
+  if (blocks.empty())
+    return "holds no blocks";
+  const PunchGeometry& g = spec.geometry;
+  const double tolerance = 1e-6;
+  std::vector<int> ids;
+  for (const ParticleSpec& p : blocks)
+  {
+    ids.push_back(p.id);
+    if (p.radius_m < g.block_radius_min_m - tolerance || p.radius_m > g.block_radius_max_m + tolerance)
+      return "block " + std::to_string(p.id) + " has a radius outside geometry.keel [radius_min_m, radius_max_m]";
+    if (std::hypot(p.position_m.x(), p.position_m.y()) + p.radius_m > g.domain_radius_m + 0.1 * p.radius_m ||
+        p.position_m.z() + p.radius_m > layerUndersideZM(spec) + 0.1 * p.radius_m)
+      return "block " + std::to_string(p.id) + " lies outside the domain or above the layer's underside";
+  }
+  std::sort(ids.begin(), ids.end());
+  if (std::adjacent_find(ids.begin(), ids.end()) != ids.end())
+    return "holds duplicate block ids";
+  return "";
+}
+
 Keel describeKeel(const PunchSpec& spec, std::vector<ParticleSpec> blocks)
 {
   Keel keel;

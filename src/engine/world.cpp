@@ -60,8 +60,8 @@ void World::step()
   }
   kickAndDrift();
   computeForces(true);
-  checkStability();
   removeBrokenBonds();
+  checkStability();
   ++step_count_;
 }
 
@@ -109,14 +109,14 @@ void World::computeForces(bool then_kick)
                                 pair_bonds_.i.begin()),
     pair_bonds_.size()
   };
-  // The first evaluation (t = 0) adds no bond increment: nothing has moved yet.
+  // The first evaluation (t = 0) adds no history or bond increment: nothing has moved yet.
   const double increment_dt = then_kick ? settings_.time_step_s : 0.0;
   forEachChunk(kWorkChunks, settings_.threads, [&](int c, std::size_t, std::size_t) {
     loads_[c].reset(c == 0 ? 0 : first, n);
-    addPairContacts(contact_split[c], contact_split[c + 1], loads_[c]);
+    addPairContacts(contact_split[c], contact_split[c + 1], loads_[c], increment_dt);
     addPairBonds(bond_split[c], bond_split[c + 1], loads_[c], increment_dt);
   });
-  addWallContacts();
+  addWallContacts(increment_dt);
   addWallBonds(increment_dt);
   gatherLoadsAndKick(then_kick);
   forces_current_ = true;
@@ -170,11 +170,11 @@ void World::updateNeighbors()
   wall_travel_since_build_m_ = 0.0;
 }
 
-void World::addPairContacts(std::size_t begin, std::size_t end, LoadBuffer& out)
+void World::addPairContacts(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt)
 {
   const ParticleStore& p = particles_;
   PairContacts& c = contacts_.pairs;
-  const double dt = settings_.time_step_s;
+  const double dt = increment_dt;
   const double mu_r = pair_params_.rolling_friction;
   const std::size_t first = out.first;
   double elastic = 0.0, damping_power = 0.0, friction_power = 0.0;
@@ -225,12 +225,12 @@ void World::addPairContacts(std::size_t begin, std::size_t end, LoadBuffer& out)
 }
 
 // Few particles touch walls, so this stage runs serially into chunk 0's buffer.
-void World::addWallContacts()
+void World::addWallContacts(double increment_dt)
 {
   const ParticleStore& p = particles_;
   WallContacts& c = contacts_.walls;
   LoadBuffer& out = loads_[0];
-  const double dt = settings_.time_step_s;
+  const double dt = increment_dt;
   std::fill(wall_force_n_.begin(), wall_force_n_.end(), Vec3::Zero());
   std::fill(wall_torque_nm_.begin(), wall_torque_nm_.end(), Vec3::Zero());
   for (std::size_t k = 0; k < c.size(); ++k)

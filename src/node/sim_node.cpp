@@ -140,18 +140,7 @@ void SimNode::prepareKeel()
   ROS_INFO("ridge_sim: keel ready: %zu blocks, thickness %.2f m, porosity %.3f, %zu bonds", keel_.blocks.size(),
            keel_.thickness_m, keel_.porosity, run_->bondsFormed());
 
-  std_msgs::String info;
-  std::ostringstream yaml;
-  yaml << "seed: " << spec.seed << "\nkeel: {blocks: " << keel_.blocks.size() << ", thickness_m: " << keel_.thickness_m
-       << ", porosity: " << keel_.porosity << "}\nconfig_file: " << options_.config_file << "\nconfig:\n";
-  YAML::Emitter emitter;
-  emitter << punchConfigToYaml(config_);
-  std::istringstream lines(emitter.c_str());
-  for (std::string line; std::getline(lines, line);)
-    yaml << "  " << line << "\n";
-  info.data = yaml.str();
-  run_info_pub_.publish(info);
-  run_info_ = info;
+  publishRunInfo(spec);
 
   std::lock_guard<std::mutex> lock(mutex_);
   phase_ = Phase::Ready;
@@ -164,6 +153,30 @@ void SimNode::prepareKeel()
   }
 }
 
+// run_info: the seed, the keel and the resolved config of the run to come (latched, and the first
+// message of every bag).
+void SimNode::publishRunInfo(const PunchSpec& spec)
+{
+  PunchConfig resolved;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    resolved = config_;
+  }
+  resolved.spec = spec;
+  std_msgs::String info;
+  std::ostringstream yaml;
+  yaml << "seed: " << spec.seed << "\nkeel: {blocks: " << keel_.blocks.size() << ", thickness_m: " << keel_.thickness_m
+       << ", porosity: " << keel_.porosity << "}\nconfig_file: " << options_.config_file << "\nconfig:\n";
+  YAML::Emitter emitter;
+  emitter << punchConfigToYaml(resolved);
+  std::istringstream lines(emitter.c_str());
+  for (std::string line; std::getline(lines, line);)
+    yaml << "  " << line << "\n";
+  info.data = yaml.str();
+  run_info_pub_.publish(info);
+  run_info_ = info;
+}
+
 void SimNode::engineLoop()
 {
   prepareKeel();
@@ -171,7 +184,7 @@ void SimNode::engineLoop()
   double sim_at_status = 0.0;
   while (!shutdown_ && ros::ok())
   {
-    bool reset_now = false, start_now = false, rebond_now = false, running = false;
+    bool reset_now = false, start_now = false, rebond_now = false, running = false, paused = false;
     PunchSpec spec;
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -180,6 +193,7 @@ void SimNode::engineLoop()
       std::swap(rebond_now, rebond_requested_);
       stop_requested_ = false;
       running = phase_ == Phase::Running;
+      paused = phase_ == Phase::Paused;
       spec = config_.spec;
     }
     if (reset_now)
@@ -191,6 +205,7 @@ void SimNode::engineLoop()
     {
       clock_offset_s_ += run_ ? run_->world().timeS() : 0.0;
       run_ = std::make_unique<PunchRun>(spec, keel_);
+      publishRunInfo(spec);
       if (start_now)
         openBag();
       next_sample_s_ = spec.output_interval_s;
@@ -202,7 +217,7 @@ void SimNode::engineLoop()
       advance();
     else
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    if (bag_ && !running && !start_now)
+    if (bag_ && !running && !paused && !start_now)  // the run has ended: done, stopped or failed
     {
       publishStatus(0.0);  // the bag ends with the final phase
       closeBag();
@@ -469,10 +484,10 @@ bool SimNode::stopPunch(std_srvs::Trigger::Request&, std_srvs::Trigger::Response
 bool SimNode::reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (phase_ == Phase::Packing)
+  if (phase_ == Phase::Packing || start_requested_)
   {
     res.success = false;
-    res.message = "already packing a keel";
+    res.message = phase_ == Phase::Packing ? "already packing a keel" : "a punch is starting; try again in a moment";
     return true;
   }
   reset_requested_ = true;

@@ -59,6 +59,7 @@ public:
 private:
   void engineLoop();
   void prepareKeel();
+  void publishRunInfo(const PunchSpec& spec);
   void advance();
   void publishSample(double peak_since_last);
   void publishStatus(double real_time_factor);

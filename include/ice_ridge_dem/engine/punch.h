@@ -68,6 +68,9 @@ struct Keel
 /// Seeds and packs the keel by buoyancy against the layer (plug in place), from spec.seed; when
 /// the thickness misses the target by more than 5 %, packs once more with the count corrected.
 Keel packKeel(const PunchSpec& spec);
+/// Why loaded blocks cannot be the keel of this spec ("" when they can): none, duplicate ids, a
+/// radius outside the keel's range, or a block outside the domain or above the layer's underside.
+std::string checkKeelBlocks(const PunchSpec& spec, const std::vector<ParticleSpec>& blocks);
 /// Thickness and porosity of given blocks (a loaded packing) in the spec's geometry.
 Keel describeKeel(const PunchSpec& spec, std::vector<ParticleSpec> blocks);
 

@@ -113,8 +113,8 @@ private:
   void kickAndDrift();
   void computeForces(bool then_kick);
   void updateNeighbors();
-  void addPairContacts(std::size_t begin, std::size_t end, LoadBuffer& out);
-  void addWallContacts();
+  void addPairContacts(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt);
+  void addWallContacts(double increment_dt);
   void addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt);
   void addWallBonds(double increment_dt);
   void removeBrokenBonds();
