@@ -236,3 +236,31 @@ TEST(Walls, RingProximityIsTheDistanceToTheAnnularSolid)
 }
 }  // namespace
 }  // namespace ice_ridge_dem
+
+namespace ice_ridge_dem
+{
+namespace
+{
+TEST(ContactHistory, TheFirstStepAddsOneIncrementNotTwo)
+{
+  // The t = 0 force evaluation must not advance the Mindlin spring: no time has passed yet.
+  WorldSettings s;
+  s.gravity_mps2 = Vec3::Zero();
+  s.time_step_s = 1e-5;
+  World world(s);
+  ParticleSpec a, b;
+  a.id = 0;
+  a.radius_m = b.radius_m = 0.3;
+  b.id = 1;
+  b.position_m = Vec3(0.5999, 0.0, 0.0);  // 0.1 mm overlap
+  b.velocity_mps = Vec3(0.0, 0.02, 0.0);  // sliding tangentially
+  b.kinematic = true;
+  world.addParticle(a);
+  world.addParticle(b);
+  world.step();
+  const PairContacts& c = world.contacts().pairs;
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_NEAR(c.tangential_history_m[0].norm(), 0.02 * 1e-5, 0.02 * 0.02 * 1e-5);
+}
+}  // namespace
+}  // namespace ice_ridge_dem
