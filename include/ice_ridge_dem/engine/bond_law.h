@@ -27,6 +27,8 @@ struct BondSection
   double area_m2 = 0.0;               ///< A_B = pi r_B^2
   double bending_inertia_m4 = 0.0;    ///< J_tt = pi r_B^4 / 4
   double polar_inertia_m4 = 0.0;      ///< J_nn = pi r_B^4 / 2
+  double inverse_area_per_m2 = 0.0;   ///< 1 / A_B, kept for the step's stress evaluation
+  double inverse_area_radius_per_m3 = 0.0;  ///< 1 / (A_B r_B)
 };
 
 BondSection bondSection(double bond_radius_m);
@@ -117,8 +119,8 @@ inline double bondEffectiveStressPa(const BondTrial& trial, const BondSection& s
 {
   const double normal = compression_counts ? std::abs(trial.normal_force_n) : std::max(trial.normal_force_n, 0.0);
   // J_tt = A r^2 / 4 and J_nn = A r^2 / 2, so r/J_tt = 4/(A r) and r/J_nn = 2/(A r).
-  const double per_area = 1.0 / section.area_m2;
-  const double per_area_radius = per_area / section.radius_m;
+  const double per_area = section.inverse_area_per_m2;
+  const double per_area_radius = section.inverse_area_radius_per_m3;
   const double sigma = per_area * normal + 4.0 * per_area_radius * trial.bending_moment_nm.norm();
   if (shear_factor == 0.0)
     return sigma;  // S_Bt = 0: no shear load and no division
@@ -130,9 +132,9 @@ inline double bondEffectiveStressPa(const BondTrial& trial, const BondSection& s
 inline BondDamage updateBondDamage(const BondDamage& previous, double effective_stress_pa,
                                    double normal_stiffness_npm3, double strength_pa, double dissipation_distance_m)
 {
-  const double separation = effective_stress_pa / normal_stiffness_npm3;  // delta* (paper eq. 5)
-  if (separation <= previous.max_separation_m)
+  if (effective_stress_pa <= normal_stiffness_npm3 * previous.max_separation_m)
     return previous;  // unloading or reloading below the maximum: the secant, damage unchanged
+  const double separation = effective_stress_pa / normal_stiffness_npm3;  // delta* (paper eq. 5)
   BondDamage next = previous;
   const double onset = strength_pa / normal_stiffness_npm3;  // delta0
   next.max_separation_m = separation;
