@@ -102,7 +102,7 @@ void World::computeForces(bool then_kick)
   const std::size_t n = particles_.size();
   const PairContacts& pairs = contacts_.pairs;
   // Chunk 1 covers particles from `first` on: its contact pairs and bonds have i (< j) there.
-  const std::size_t first = pair_split_ < pairs.size() ? static_cast<std::size_t>(pairs.i[pair_split_]) : n;
+  const std::size_t first = std::min(split_particle_, n);
   const std::size_t contact_split[3] = { 0, pair_split_, pairs.size() };
   const std::size_t bond_split[3] = {
     0, static_cast<std::size_t>(std::lower_bound(pair_bonds_.i.begin(), pair_bonds_.i.end(), static_cast<int>(first)) -
@@ -139,19 +139,25 @@ void World::updateNeighbors()
     return;
   neighbors_.proposePairs(particles_, proposed_);
   contacts_.replacePairs(proposed_, particles_);
-  // Chunk 1 starts at the first pair of a particle, so that its pairs (i < j, sorted by i) touch
-  // only particles from that one on. The split halves the expected work: a touching pair costs
-  // about four untouched ones. It depends only on the state, so results stay deterministic.
+  // Chunk 1 starts at the first pair of a particle, so that its pairs and bonds (i < j, sorted by
+  // i) touch only particles from that one on. The split halves the expected work: a touching pair
+  // or a bond costs about four untouched pairs. It depends only on the state: deterministic.
   const PairContacts& pairs = contacts_.pairs;
-  double total = 0.0;
+  std::vector<double>& work = split_work_;
+  work.assign(particles_.size() + 1, 0.0);
   for (std::size_t k = 0; k < pairs.size(); ++k)
-    total += pairs.touching[k] ? 4.0 : 1.0;
-  double acc = 0.0;
-  pair_split_ = 0;
-  while (pair_split_ < pairs.size() && acc < 0.5 * total)
-    acc += pairs.touching[pair_split_++] ? 4.0 : 1.0;
-  while (pair_split_ > 0 && pair_split_ < pairs.size() && pairs.i[pair_split_] == pairs.i[pair_split_ - 1])
-    ++pair_split_;
+    work[pairs.i[k]] += pairs.touching[k] ? 4.0 : 1.0;
+  for (int i : pair_bonds_.i)
+    work[i] += 4.0;
+  double total = 0.0;
+  for (double w : work)
+    total += w;
+  std::size_t split_particle = 0;
+  for (double acc = 0.0; split_particle < particles_.size() && acc + work[split_particle] < 0.5 * total;)
+    acc += work[split_particle++];
+  pair_split_ = static_cast<std::size_t>(
+      std::lower_bound(pairs.i.begin(), pairs.i.end(), static_cast<int>(split_particle)) - pairs.i.begin());
+  split_particle_ = split_particle;
 
   proposed_.clear();
   const double reach_extra = settings_.skin_m;
@@ -431,7 +437,7 @@ struct BondLoads
 
 /// The bond pipeline of one bond: rotate the stored loads with the contact, add this step's
 /// increment, effective stress, cohesive damage, and the damaged loads it transmits.
-BondLoads updateBond(BondTable& table, std::size_t k, const BondParams& params, const Vec3& normal,
+[[gnu::always_inline]] inline BondLoads updateBond(BondTable& table, std::size_t k, const BondParams& params, const Vec3& normal,
                      const Vec3& relative_velocity_mps, const Vec3& relative_angular_velocity_radps, double increment_dt)
 {
   BondLoads out;

@@ -131,7 +131,9 @@ private:
   double wall_travel_since_build_m_ = 0.0;
   NeighborSearch neighbors_;
   ContactTable contacts_;
-  std::size_t pair_split_ = 0;  ///< first pair of chunk 1; its pairs touch only particles >= loads_[1].first
+  std::size_t pair_split_ = 0;      ///< first pair of chunk 1
+  std::size_t split_particle_ = 0;  ///< chunk 1's pairs and bonds touch only particles from this one on
+  std::vector<double> split_work_;
   LoadBuffer loads_[2];
   PassResult passes_[2];
   std::vector<ParticlePair> proposed_;
