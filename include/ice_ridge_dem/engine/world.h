@@ -141,7 +141,6 @@ private:
   double time_s_ = 0.0;
   std::uint64_t step_count_ = 0;
   double elastic_energy_j_ = 0.0;
-  double rolling_power_w_ = 0.0;
   EnergyReport accumulated_;  ///< only the dissipated and work terms are used
   std::optional<EnergyReport> initial_energy_;  ///< at the first step, for the blow-up guard
   BondParams bond_params_;
