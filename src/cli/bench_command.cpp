@@ -71,10 +71,7 @@ int runBenchCommand(const std::vector<std::string>& args)
   WorldSettings settings;
   settings.particle_material = spec.material;
   settings.water = spec.water;
-  ParticleStore store;
-  for (const ParticleSpec& p : packing.particles)
-    store.add(p, spec.material.density_kgpm3);
-  settings.time_step_s = recommendedTimeStepS(store, spec.material, 0.2);
+  settings.time_step_s = recommendedTimeStepS(packing.particles, spec.material, 0.2);
   settings.threads = static_cast<int>(threads);
   const auto make_world = [&] {
     World world(settings);

@@ -180,10 +180,7 @@ SceneConfig loadSceneFile(const std::string& file, const std::vector<std::string
 
   if (!scene.time_step_explicit)
   {
-    ParticleStore store;
-    for (const ParticleSpec& p : scene.particles)
-      store.add(p, world.particle_material.density_kgpm3);
-    world.time_step_s = recommendedTimeStepS(store, world.particle_material, scene.time_step_fraction);
+    world.time_step_s = recommendedTimeStepS(scene.particles, world.particle_material, scene.time_step_fraction);
   }
   if (scene.output_interval_s < world.time_step_s)
     top.fail("output_interval_s", "must be at least the time step (" + std::to_string(world.time_step_s) + " s)");

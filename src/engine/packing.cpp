@@ -43,10 +43,7 @@ bool settleStage(const BuoyantPackingSpec& spec, double softening, double fricti
   settings.water = spec.water;
   settings.water->drag_coefficient = spec.drag_coefficient;
   settings.skin_m = 0.1 * spec.radius_min_m;
-  ParticleStore store;
-  for (const ParticleSpec& p : particles)
-    store.add(p, settings.particle_material.density_kgpm3);
-  settings.time_step_s = recommendedTimeStepS(store, settings.particle_material, 0.2);
+  settings.time_step_s = recommendedTimeStepS(particles, settings.particle_material, 0.2);
 
   World world(settings);
   for (const WallSpec& wall : packingWalls(spec, settings.particle_material))

@@ -47,10 +47,7 @@ World buildPunchWorld(const PunchSpec& spec, const Keel& keel, std::size_t& inde
   settings.water = spec.water;
   settings.skin_m = spec.skin_m;
   settings.threads = spec.threads;
-  ParticleStore store;
-  for (const ParticleSpec& p : keel.blocks)
-    store.add(p, spec.material.density_kgpm3);
-  settings.time_step_s = recommendedTimeStepS(store, spec.material, spec.time_step_fraction);
+  settings.time_step_s = recommendedTimeStepS(keel.blocks, spec.material, spec.time_step_fraction);
   World world(settings);
 
   const PunchGeometry& g = spec.geometry;

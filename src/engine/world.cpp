@@ -9,12 +9,13 @@
 
 namespace ice_ridge_dem
 {
-double recommendedTimeStepS(const ParticleStore& particles, const Material& material, double fraction)
+double recommendedTimeStepS(const std::vector<ParticleSpec>& particles, const Material& material, double fraction)
 {
-  if (particles.size() == 0)
+  if (particles.empty())
     return 0.0;
-  const double r_min = *std::min_element(particles.radius_m.begin(), particles.radius_m.end());
-  return fraction * rayleighTimeStepS(r_min, material);
+  const auto smallest = std::min_element(particles.begin(), particles.end(),
+                                         [](const ParticleSpec& a, const ParticleSpec& b) { return a.radius_m < b.radius_m; });
+  return fraction * rayleighTimeStepS(smallest->radius_m, material);
 }
 
 World::World(const WorldSettings& settings)
@@ -131,6 +132,7 @@ void World::LoadBuffer::reset(std::size_t first_particle, std::size_t particle_c
   rolling_resistance_nm.assign(n, 0.0);
   elastic_energy_j = damping_power_w = friction_power_w = 0.0;
   bond_dissipated_j = 0.0;
+  bonds_broken = 0;
 }
 
 void World::updateNeighbors()
@@ -544,7 +546,10 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
         updateBond(b, k, bond_params_, normal, v_rel, p.omega_radps[i] - p.omega_radps[j], increment_dt);
     out.bond_dissipated_j += loads.dissipated_j;
     if (loads.broken)
+    {
+      ++out.bonds_broken;
       continue;
+    }
     const std::size_t a = static_cast<std::size_t>(i) - out.first, c = static_cast<std::size_t>(j) - out.first;
     const Vec3 lever_torque = loads.force_n.cross(normal);  // (-arm_i n) x F = arm_i F x n, and so for j
     out.force_n[a] += loads.force_n;
@@ -569,7 +574,10 @@ void World::addWallBonds(double increment_dt)
     const BondLoads loads = updateBond(b, k, bond_params_, prox.normal, v_rel, p.omega_radps[i], increment_dt);
     out.bond_dissipated_j += loads.dissipated_j;
     if (loads.broken)
+    {
+      ++out.bonds_broken;
       continue;
+    }
     out.force_n[i] += loads.force_n;
     out.torque_nm[i] += loads.moment_nm + arm * loads.force_n.cross(prox.normal);
     const Vec3 centre = p.x_m[i] - arm * prox.normal;
@@ -581,6 +589,8 @@ void World::addWallBonds(double increment_dt)
 // Bonds that failed in this step leave the tables here, at the end of the step, and only here.
 void World::removeBrokenBonds()
 {
+  if (loads_[0].bonds_broken + loads_[1].bonds_broken == 0)
+    return;  // the bond loops count failures, so a step without one scans nothing
   const auto record = [&](const BondTable& table, bool pairs) {
     for (std::size_t k = 0; k < table.size(); ++k)
     {
@@ -594,11 +604,8 @@ void World::removeBrokenBonds()
       broken_bonds_.push_back(broken);
     }
   };
-  const std::size_t before = broken_bonds_.size();
   record(pair_bonds_, true);
   record(wall_bonds_, false);
-  if (broken_bonds_.size() == before)
-    return;
   pair_bonds_.removeBroken();
   wall_bonds_.removeBroken();
 }

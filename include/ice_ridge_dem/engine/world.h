@@ -40,7 +40,7 @@ public:
 };
 
 /// Default time step: `fraction` of the Rayleigh step of the smallest particle, s.
-double recommendedTimeStepS(const ParticleStore& particles, const Material& material, double fraction);
+double recommendedTimeStepS(const std::vector<ParticleSpec>& particles, const Material& material, double fraction);
 
 /// Numbers of bonds by state.
 struct BondCounts
@@ -99,6 +99,7 @@ private:
     std::vector<double> rolling_resistance_nm;
     double elastic_energy_j = 0.0, damping_power_w = 0.0, friction_power_w = 0.0;
     double bond_dissipated_j = 0.0;
+    std::size_t bonds_broken = 0;  ///< bonds that failed in this evaluation
     void reset(std::size_t first_particle, std::size_t particle_count);
   };
   /// Per-chunk results of the particle passes.
