@@ -40,6 +40,8 @@ endforeach()
 add_library(ridge_engine ${ENGINE_SOURCES})
 target_include_directories(ridge_engine PUBLIC include)
 target_link_libraries(ridge_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+# sqrt inlines as one instruction when it need not set errno; no result changes.
+target_compile_options(ridge_engine PRIVATE -fno-math-errno)
 
 # Configuration loader: the only place that reads YAML.
 file(GLOB CONFIG_SOURCES CONFIGURE_DEPENDS src/config/*.cpp)

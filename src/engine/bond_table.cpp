@@ -11,6 +11,7 @@ void BondTable::add(int a, int b, const BondSection& bond_section, double streng
   trial.emplace_back();
   normal.push_back(frame_normal);
   damage.emplace_back();
+  contact.push_back(-1);
 }
 
 std::size_t BondTable::removeBroken()
@@ -30,6 +31,7 @@ std::size_t BondTable::removeBroken()
       trial[kept] = trial[k];
       normal[kept] = normal[k];
       damage[kept] = damage[k];
+      contact[kept] = contact[k];
     }
     ++kept;
   }
@@ -40,6 +42,7 @@ std::size_t BondTable::removeBroken()
   trial.resize(kept);
   normal.resize(kept);
   damage.resize(kept);
+  contact.resize(kept);
   return before - kept;
 }
 }  // namespace ice_ridge_dem

@@ -1,6 +1,7 @@
 #include "ice_ridge_dem/engine/contact_table.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace ice_ridge_dem
 {
@@ -31,6 +32,7 @@ void ContactTable::replacePairs(const std::vector<ParticlePair>& proposed, const
   next.mass_eff_kg.resize(n);
   next.tangential_history_m.assign(n, Vec3::Zero());
   next.touching.assign(n, 0);
+  next.bonded.assign(n, 0);
   for (std::size_t k = 0; k < n; ++k)
   {
     const int a = proposed[k].first, b = proposed[k].second;
@@ -58,6 +60,7 @@ void ContactTable::replaceWallCandidates(const std::vector<ParticlePair>& propos
   next.wall.resize(n);
   next.tangential_history_m.assign(n, Vec3::Zero());
   next.touching.assign(n, 0);
+  next.bonded.assign(n, 0);
   for (std::size_t k = 0; k < n; ++k)
   {
     next.particle[k] = proposed[k].first;
@@ -71,6 +74,32 @@ void ContactTable::replaceWallCandidates(const std::vector<ParticlePair>& propos
         next.touching[to] = walls.touching[from];
       });
   std::swap(walls, next);
+}
+
+namespace
+{
+void linkTable(BondTable& bonds, const std::vector<int>& first, const std::vector<int>& second,
+               std::vector<std::uint8_t>& bonded)
+{
+  const auto bond_key = [&](std::size_t k) { return ParticlePair(bonds.i[k], bonds.j[k]); };
+  for (std::size_t k = 1; k < bonds.size(); ++k)
+    if (!(bond_key(k - 1) < bond_key(k)))
+      throw std::logic_error("ContactTable::linkBonds: bonds are not sorted by (i, j)");
+  std::fill(bonded.begin(), bonded.end(), 0);
+  std::fill(bonds.contact.begin(), bonds.contact.end(), -1);
+  mergeSorted(
+      first.size(), [&](std::size_t k) { return ParticlePair(first[k], second[k]); }, bonds.size(), bond_key,
+      [&](std::size_t candidate, std::size_t bond) {
+        bonds.contact[bond] = static_cast<int>(candidate);
+        bonded[candidate] = 1;
+      });
+}
+}  // namespace
+
+void ContactTable::linkBonds(BondTable& pair_bonds, BondTable& wall_bonds)
+{
+  linkTable(pair_bonds, pairs.i, pairs.j, pairs.bonded);
+  linkTable(wall_bonds, walls.particle, walls.wall, walls.bonded);
 }
 
 std::size_t ContactTable::touchingCount() const

@@ -1,6 +1,7 @@
 #include "ice_ridge_dem/engine/world.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -101,36 +102,45 @@ void World::computeForces(bool then_kick)
 {
   updateNeighbors();
   const std::size_t n = particles_.size();
-  const PairContacts& pairs = contacts_.pairs;
-  // Chunk 1 covers particles from `first` on: its contact pairs and bonds have i (< j) there.
+  // Chunk 1 covers particles from `first` on: its pairs and pair bonds have i (< j) there, its
+  // wall contacts and wall bonds their particle. Every table is sorted by that particle.
   const std::size_t first = std::min(split_particle_, n);
-  const std::size_t contact_split[3] = { 0, pair_split_, pairs.size() };
-  const std::size_t bond_split[3] = {
-    0, static_cast<std::size_t>(std::lower_bound(pair_bonds_.i.begin(), pair_bonds_.i.end(), static_cast<int>(first)) -
-                                pair_bonds_.i.begin()),
-    pair_bonds_.size()
+  const auto split = [first](const std::vector<int>& sorted_particle) {
+    const auto at = std::lower_bound(sorted_particle.begin(), sorted_particle.end(), static_cast<int>(first));
+    return std::array<std::size_t, 3>{ 0, static_cast<std::size_t>(at - sorted_particle.begin()),
+                                       sorted_particle.size() };
   };
+  const auto pairs = split(contacts_.pairs.i), pair_bonds = split(pair_bonds_.i);
+  const auto walls = split(contacts_.walls.particle), wall_bonds = split(wall_bonds_.i);
   // The first evaluation (t = 0) adds no history or bond increment: nothing has moved yet.
   const double increment_dt = then_kick ? settings_.time_step_s : 0.0;
   forEachChunk(kWorkChunks, settings_.threads, [&](int c, std::size_t, std::size_t) {
-    loads_[c].reset(c == 0 ? 0 : first, n);
-    addPairContacts(contact_split[c], contact_split[c + 1], loads_[c], increment_dt);
-    addPairBonds(bond_split[c], bond_split[c + 1], loads_[c], increment_dt);
+    LoadBuffer& out = loads_[c];
+    out.reset(c == 0 ? 0 : first, n, walls_.size());
+    addPairContacts(pairs[c], pairs[c + 1], out, increment_dt);
+    addPairBonds(pair_bonds[c], pair_bonds[c + 1], out, increment_dt);
+    addWallContacts(walls[c], walls[c + 1], out, increment_dt);
+    addWallBonds(wall_bonds[c], wall_bonds[c + 1], out, increment_dt);
   });
-  addWallContacts(increment_dt);
-  addWallBonds(increment_dt);
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+  {
+    wall_force_n_[w] = loads_[0].wall_force_n[w] + loads_[1].wall_force_n[w];
+    wall_torque_nm_[w] = loads_[0].wall_torque_nm[w] + loads_[1].wall_torque_nm[w];
+  }
   gatherLoadsAndKick(then_kick);
   forces_current_ = true;
 }
 
-void World::LoadBuffer::reset(std::size_t first_particle, std::size_t particle_count)
+void World::LoadBuffer::reset(std::size_t first_particle, std::size_t particle_count, std::size_t wall_count)
 {
   first = first_particle;
   const std::size_t n = particle_count - first_particle;
   force_n.assign(n, Vec3::Zero());
   torque_nm.assign(n, Vec3::Zero());
   rolling_resistance_nm.assign(n, 0.0);
-  elastic_energy_j = damping_power_w = friction_power_w = 0.0;
+  wall_force_n.assign(wall_count, Vec3::Zero());
+  wall_torque_nm.assign(wall_count, Vec3::Zero());
+  contact = ContactSums();
   bond_dissipated_j = 0.0;
   bonds_broken = 0;
 }
@@ -141,26 +151,6 @@ void World::updateNeighbors()
     return;
   neighbors_.proposePairs(particles_, proposed_);
   contacts_.replacePairs(proposed_, particles_);
-  // Chunk 1 starts at the first pair of a particle, so that its pairs and bonds (i < j, sorted by
-  // i) touch only particles from that one on. The split halves the expected work: a touching pair
-  // or a bond costs about four untouched pairs. It depends only on the state: deterministic.
-  const PairContacts& pairs = contacts_.pairs;
-  std::vector<double>& work = split_work_;
-  work.assign(particles_.size() + 1, 0.0);
-  for (std::size_t k = 0; k < pairs.size(); ++k)
-    work[pairs.i[k]] += pairs.touching[k] ? 4.0 : 1.0;
-  for (int i : pair_bonds_.i)
-    work[i] += 4.0;
-  double total = 0.0;
-  for (double w : work)
-    total += w;
-  std::size_t split_particle = 0;
-  for (double acc = 0.0; split_particle < particles_.size() && acc + work[split_particle] < 0.5 * total;)
-    acc += work[split_particle++];
-  pair_split_ = static_cast<std::size_t>(
-      std::lower_bound(pairs.i.begin(), pairs.i.end(), static_cast<int>(split_particle)) - pairs.i.begin());
-  split_particle_ = split_particle;
-
   proposed_.clear();
   const double reach_extra = settings_.skin_m;
   for (std::size_t i = 0; i < particles_.size(); ++i)
@@ -175,108 +165,160 @@ void World::updateNeighbors()
     }
   }
   contacts_.replaceWallCandidates(proposed_);
+  contacts_.linkBonds(pair_bonds_, wall_bonds_);
   wall_travel_since_build_m_ = 0.0;
+
+  // Chunk 1 starts at a particle such that its interactions (pairs and bonds by i < j, walls by
+  // particle) touch only particles from that one on. The split halves the expected work: a
+  // touching contact costs about four untouched candidates, a bond with its contact six. It
+  // depends only on the state: deterministic.
+  const PairContacts& pairs = contacts_.pairs;
+  const WallContacts& wall_contacts = contacts_.walls;
+  std::vector<double>& work = split_work_;
+  work.assign(particles_.size() + 1, 0.0);
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    work[pairs.i[k]] += pairs.bonded[k] ? 0.0 : pairs.touching[k] ? 4.0 : 1.0;
+  for (std::size_t k = 0; k < wall_contacts.size(); ++k)
+    work[wall_contacts.particle[k]] += wall_contacts.bonded[k] ? 0.0 : wall_contacts.touching[k] ? 4.0 : 1.0;
+  for (const BondTable* bonds : { &pair_bonds_, &wall_bonds_ })
+    for (int i : bonds->i)
+      work[i] += 6.0;
+  double total = 0.0;
+  for (double w : work)
+    total += w;
+  std::size_t split_particle = 0;
+  for (double acc = 0.0; split_particle < particles_.size() && acc + work[split_particle] < 0.5 * total;)
+    acc += work[split_particle++];
+  split_particle_ = split_particle;
+}
+
+namespace
+{
+/// Kinematics of a pair at its contact (or bond) point: i's centre is at `d` from j's.
+struct PairKinematics
+{
+  Vec3 normal;                 ///< from j to i
+  double overlap_m = 0.0;      ///< negative across a gap
+  double arm_i_m = 0.0, arm_j_m = 0.0;  ///< centre to the contact point
+  Vec3 relative_velocity_mps;  ///< of i relative to j at the contact point
+};
+
+[[gnu::always_inline]] inline PairKinematics pairKinematics(const ParticleStore& p, int i, int j, const Vec3& d,
+                                                            double dist)
+{
+  PairKinematics k;
+  k.normal = d * (1.0 / dist);
+  k.overlap_m = p.radius_m[i] + p.radius_m[j] - dist;
+  k.arm_i_m = p.radius_m[i] - 0.5 * k.overlap_m;
+  k.arm_j_m = p.radius_m[j] - 0.5 * k.overlap_m;
+  k.relative_velocity_mps =
+      p.v_mps[i] - p.v_mps[j] - (k.arm_i_m * p.omega_radps[i] + k.arm_j_m * p.omega_radps[j]).cross(k.normal);
+  return k;
+}
+
+/// A candidate that no longer touches forgets its tangential history.
+inline void separate(std::vector<std::uint8_t>& touching, std::vector<Vec3>& tangential_history_m, std::size_t k)
+{
+  if (touching[k])
+  {
+    touching[k] = 0;
+    tangential_history_m[k].setZero();
+  }
+}
+}  // namespace
+
+[[gnu::always_inline]] inline void World::LoadBuffer::addPairContact(std::size_t a, std::size_t b,
+                                                                     const HertzMindlinParams& params,
+                                                                     const ContactInput& input, double arm_i_m,
+                                                                     double arm_j_m, Vec3& tangential_history_m,
+                                                                     double increment_dt, ContactSums& sums)
+{
+  const ContactOutput contact = hertzMindlinContact(params, input, tangential_history_m, increment_dt);
+  const Vec3 force = contact.normal_force_n * input.normal + contact.tangential_force_n;
+  const Vec3 torque_per_arm = contact.tangential_force_n.cross(input.normal);  // = -n x F_t
+  force_n[a] += force;
+  force_n[b] -= force;
+  torque_nm[a] += arm_i_m * torque_per_arm;
+  torque_nm[b] += arm_j_m * torque_per_arm;
+  rolling_resistance_nm[a] += rollingResistanceNm(params.rolling_friction, contact.elastic_normal_force_n, arm_i_m);
+  rolling_resistance_nm[b] += rollingResistanceNm(params.rolling_friction, contact.elastic_normal_force_n, arm_j_m);
+  sums.elastic_energy_j += contact.elastic_energy_j;
+  sums.damping_power_w += contact.damping_power_w;
+  sums.friction_power_w += contact.friction_power_w;
+}
+
+[[gnu::always_inline]] inline void World::LoadBuffer::addWallContact(std::size_t a, int w,
+                                                                     const HertzMindlinParams& params,
+                                                                     const ContactInput& input, double arm_m,
+                                                                     const Vec3& lever_m, Vec3& tangential_history_m,
+                                                                     double increment_dt, ContactSums& sums)
+{
+  const ContactOutput contact = hertzMindlinContact(params, input, tangential_history_m, increment_dt);
+  const Vec3 force = contact.normal_force_n * input.normal + contact.tangential_force_n;
+  force_n[a] += force;
+  torque_nm[a] += arm_m * contact.tangential_force_n.cross(input.normal);
+  rolling_resistance_nm[a] += rollingResistanceNm(params.rolling_friction, contact.elastic_normal_force_n, arm_m);
+  wall_force_n[w] -= force;
+  wall_torque_nm[w] -= lever_m.cross(force);
+  sums.elastic_energy_j += contact.elastic_energy_j;
+  sums.damping_power_w += contact.damping_power_w;
+  sums.friction_power_w += contact.friction_power_w;
 }
 
 void World::addPairContacts(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt)
 {
   const ParticleStore& p = particles_;
   PairContacts& c = contacts_.pairs;
-  const double dt = increment_dt;
-  const double mu_r = pair_params_.rolling_friction;
   const std::size_t first = out.first;
-  double elastic = 0.0, damping_power = 0.0, friction_power = 0.0;
+  ContactSums sums;
   for (std::size_t k = begin; k < end; ++k)
   {
+    if (c.bonded[k])
+      continue;  // evaluated by the bond loop
     const int i = c.i[k], j = c.j[k];
     const Vec3 d = p.x_m[i] - p.x_m[j];
     const double r_sum = p.radius_m[i] + p.radius_m[j];
     const double dist_sq = d.squaredNorm();
     if (dist_sq >= r_sum * r_sum)
     {
-      if (c.touching[k])
-      {
-        c.touching[k] = 0;
-        c.tangential_history_m[k].setZero();
-      }
+      separate(c.touching, c.tangential_history_m, k);
       continue;
     }
     c.touching[k] = 1;
-    const double dist = std::sqrt(dist_sq);
-    ContactInput in;
-    in.normal = d * (1.0 / dist);
-    in.overlap_m = r_sum - dist;
-    const double arm_i = p.radius_m[i] - 0.5 * in.overlap_m;
-    const double arm_j = p.radius_m[j] - 0.5 * in.overlap_m;
-    in.relative_velocity_mps =
-        p.v_mps[i] - p.v_mps[j] - (arm_i * p.omega_radps[i] + arm_j * p.omega_radps[j]).cross(in.normal);
-    in.radius_eff_m = c.radius_eff_m[k];
-    in.mass_eff_kg = c.mass_eff_kg[k];
-    const ContactOutput contact = hertzMindlinContact(pair_params_, in, c.tangential_history_m[k], dt);
-
-    const Vec3 force = contact.normal_force_n * in.normal + contact.tangential_force_n;
-    const Vec3 torque_per_arm = contact.tangential_force_n.cross(in.normal);  // = -n x F_t
-    const std::size_t a = static_cast<std::size_t>(i) - first, b = static_cast<std::size_t>(j) - first;
-    out.force_n[a] += force;
-    out.force_n[b] -= force;
-    out.torque_nm[a] += arm_i * torque_per_arm;
-    out.torque_nm[b] += arm_j * torque_per_arm;
-    out.rolling_resistance_nm[a] += rollingResistanceNm(mu_r, contact.elastic_normal_force_n, arm_i);
-    out.rolling_resistance_nm[b] += rollingResistanceNm(mu_r, contact.elastic_normal_force_n, arm_j);
-    elastic += contact.elastic_energy_j;
-    damping_power += contact.damping_power_w;
-    friction_power += contact.friction_power_w;
+    const PairKinematics kin = pairKinematics(p, i, j, d, std::sqrt(dist_sq));
+    const ContactInput in{ kin.normal, kin.overlap_m, kin.relative_velocity_mps, c.radius_eff_m[k], c.mass_eff_kg[k] };
+    out.addPairContact(static_cast<std::size_t>(i) - first, static_cast<std::size_t>(j) - first, pair_params_, in,
+                       kin.arm_i_m, kin.arm_j_m, c.tangential_history_m[k], increment_dt, sums);
   }
-  out.elastic_energy_j = elastic;
-  out.damping_power_w = damping_power;
-  out.friction_power_w = friction_power;
+  out.contact += sums;
 }
 
-// Few particles touch walls, so this stage runs serially into chunk 0's buffer.
-void World::addWallContacts(double increment_dt)
+void World::addWallContacts(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt)
 {
   const ParticleStore& p = particles_;
   WallContacts& c = contacts_.walls;
-  LoadBuffer& out = loads_[0];
-  const double dt = increment_dt;
-  std::fill(wall_force_n_.begin(), wall_force_n_.end(), Vec3::Zero());
-  std::fill(wall_torque_nm_.begin(), wall_torque_nm_.end(), Vec3::Zero());
-  for (std::size_t k = 0; k < c.size(); ++k)
+  ContactSums sums;
+  for (std::size_t k = begin; k < end; ++k)
   {
+    if (c.bonded[k])
+      continue;  // evaluated by the wall bond loop
     const int i = c.particle[k], w = c.wall[k];
     const WallProximity prox = wallProximity(walls_[w], wall_offset_m_[w], p.x_m[i]);
     const double overlap = p.radius_m[i] - prox.distance_m;
     if (overlap <= 0.0)
     {
-      if (c.touching[k])
-      {
-        c.touching[k] = 0;
-        c.tangential_history_m[k].setZero();
-      }
+      separate(c.touching, c.tangential_history_m, k);
       continue;
     }
     c.touching[k] = 1;
-    ContactInput in;
-    in.normal = prox.normal;
-    in.overlap_m = overlap;
     const double arm = p.radius_m[i] - 0.5 * overlap;
-    in.relative_velocity_mps = p.v_mps[i] - wall_velocity_mps_[w] - arm * p.omega_radps[i].cross(in.normal);
-    in.radius_eff_m = p.radius_m[i];
-    in.mass_eff_kg = p.mass_kg[i];
-    const ContactOutput contact = hertzMindlinContact(wall_params_[w], in, c.tangential_history_m[k], dt);
-
-    const Vec3 force = contact.normal_force_n * in.normal + contact.tangential_force_n;
-    out.force_n[i] += force;
-    out.torque_nm[i] += arm * contact.tangential_force_n.cross(in.normal);
-    out.rolling_resistance_nm[i] +=
-        rollingResistanceNm(wall_params_[w].rolling_friction, contact.elastic_normal_force_n, arm);
-    const Vec3 contact_point = p.x_m[i] - arm * in.normal;
-    wall_force_n_[w] -= force;
-    wall_torque_nm_[w] -= (contact_point - (walls_[w].point_m + wall_offset_m_[w])).cross(force);
-    out.elastic_energy_j += contact.elastic_energy_j;
-    out.damping_power_w += contact.damping_power_w;
-    out.friction_power_w += contact.friction_power_w;
+    const Vec3 v_rel = p.v_mps[i] - wall_velocity_mps_[w] - arm * p.omega_radps[i].cross(prox.normal);
+    const ContactInput in{ prox.normal, overlap, v_rel, p.radius_m[i], p.mass_kg[i] };
+    const Vec3 lever = p.x_m[i] - arm * prox.normal - (walls_[w].point_m + wall_offset_m_[w]);
+    out.addWallContact(static_cast<std::size_t>(i) - out.first, w, wall_params_[w], in, arm, lever,
+                       c.tangential_history_m[k], increment_dt, sums);
   }
+  out.contact += sums;
 }
 
 // One pass per particle: sums the chunks' loads in chunk order, turns the rolling resistance into
@@ -357,9 +399,9 @@ void World::gatherLoadsAndKick(bool kick)
     drag_power += passes_[c].drag_power_w;
     rolling_power += passes_[c].rolling_power_w;
     boundary_power += passes_[c].boundary_power_w;
-    elastic_energy_j_ += loads_[c].elastic_energy_j;
-    damping_power += loads_[c].damping_power_w;
-    friction_power += loads_[c].friction_power_w;
+    elastic_energy_j_ += loads_[c].contact.elastic_energy_j;
+    damping_power += loads_[c].contact.damping_power_w;
+    friction_power += loads_[c].contact.friction_power_w;
   }
   // A moving wall does work on the particles: power = -(load on the wall) . its velocity.
   for (std::size_t w = 0; w < walls_.size(); ++w)
@@ -437,31 +479,52 @@ struct BondLoads
   bool broken = false;
 };
 
+/// What the bond pipeline needs of the parameters, computed once per loop.
+struct BondConstants
+{
+  explicit BondConstants(const BondParams& p)
+    : params(p)
+    , s_n(p.normal_stiffness_npm3)
+    , s_t(p.shear_factor * p.normal_stiffness_npm3)
+    , inverse_shear_factor_sq(p.shear_factor > 0.0 ? 1.0 / (p.shear_factor * p.shear_factor) : 0.0)
+  {
+  }
+  const BondParams& params;
+  double s_n, s_t, inverse_shear_factor_sq;
+};
+
 /// The bond pipeline of one bond: rotate the stored loads with the contact, add this step's
-/// increment, effective stress, cohesive damage, and the damaged loads it transmits.
-[[gnu::always_inline]] inline BondLoads updateBond(BondTable& table, std::size_t k, const BondParams& params, const Vec3& normal,
-                     const Vec3& relative_velocity_mps, const Vec3& relative_angular_velocity_radps, double increment_dt)
+/// increment, effective stress, cohesive damage, and the damaged loads it transmits. The exact
+/// stress (three square roots) is evaluated only when a cheap bound cannot rule out damage.
+[[gnu::always_inline]] inline BondLoads updateBond(BondTable& table, std::size_t k, const BondConstants& bc,
+                                                   const Vec3& normal, const Vec3& relative_velocity_mps,
+                                                   const Vec3& relative_angular_velocity_radps, double increment_dt)
 {
   BondLoads out;
   BondTrial& trial = table.trial[k];
   const BondSection& section = table.section[k];
-  const double s_n = params.normal_stiffness_npm3, s_t = params.shear_factor * params.normal_stiffness_npm3;
+  const BondParams& params = bc.params;
   rotateBondTrial(trial, table.normal[k], normal);
   table.normal[k] = normal;
-  incrementBondTrial(trial, section, s_n, s_t, normal, relative_velocity_mps, relative_angular_velocity_radps,
+  incrementBondTrial(trial, section, bc.s_n, bc.s_t, normal, relative_velocity_mps, relative_angular_velocity_radps,
                      increment_dt);
-  const double stress = bondEffectiveStressPa(trial, section, params.shear_factor, params.compression_counts);
-  const double damage_before = table.damage[k].damage;
-  table.damage[k] = updateBondDamage(table.damage[k], stress, s_n, table.strength_pa[k], params.dissipation_distance_m);
-  // Secant damage at fixed deformation releases (D_new - D_old) of the undamaged energy.
-  if (table.damage[k].damage != damage_before)
-    out.dissipated_j = (table.damage[k].damage - damage_before) * bondElasticEnergyJ(trial, section, s_n, s_t, 0.0);
-  if (table.damage[k].state == BondStatus::Broken)
+  BondDamage& damage = table.damage[k];
+  const double threshold = bondDamageThresholdPa(damage, bc.s_n, table.strength_pa[k]);
+  if (!bondStressSurelyAtMost(trial, section, bc.inverse_shear_factor_sq, params.compression_counts, threshold))
   {
-    out.broken = true;
-    return out;
+    const double stress = bondEffectiveStressPa(trial, section, params.shear_factor, params.compression_counts);
+    const double damage_before = damage.damage;
+    damage = updateBondDamage(damage, stress, bc.s_n, table.strength_pa[k], params.dissipation_distance_m);
+    // Secant damage at fixed deformation releases (D_new - D_old) of the undamaged energy.
+    if (damage.damage != damage_before)
+      out.dissipated_j = (damage.damage - damage_before) * bondElasticEnergyJ(trial, section, bc.s_n, bc.s_t, 0.0);
+    if (damage.state == BondStatus::Broken)
+    {
+      out.broken = true;
+      return out;
+    }
   }
-  const double intact = 1.0 - table.damage[k].damage;
+  const double intact = 1.0 - damage.damage;
   out.force_n = intact * (trial.shear_force_n - trial.normal_force_n * normal);
   out.moment_nm = intact * (trial.twist_moment_nm * normal + trial.bending_moment_nm);
   return out;
@@ -496,6 +559,7 @@ std::size_t World::formBonds(const BondParams& params, double gap_m)
                         params.geometry_strength_factor * params.strength_pa, prox.normal);
     }
   }
+  contacts_.linkBonds(pair_bonds_, wall_bonds_);
   forces_current_ = false;
   return pair_bonds_.size() + wall_bonds_.size();
 }
@@ -533,57 +597,91 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
 {
   const ParticleStore& p = particles_;
   BondTable& b = pair_bonds_;
+  PairContacts& c = contacts_.pairs;
+  const BondConstants constants(bond_params_);
+  const std::size_t first = out.first;
+  ContactSums sums;
   for (std::size_t k = begin; k < end; ++k)
   {
     const int i = b.i[k], j = b.j[k];
     const Vec3 d = p.x_m[i] - p.x_m[j];
-    const double dist = d.norm();
-    const Vec3 normal = d * (1.0 / dist);
-    const double overlap = p.radius_m[i] + p.radius_m[j] - dist;  // negative across a gap
-    const double arm_i = p.radius_m[i] - 0.5 * overlap, arm_j = p.radius_m[j] - 0.5 * overlap;
-    const Vec3 v_rel = p.v_mps[i] - p.v_mps[j] - (arm_i * p.omega_radps[i] + arm_j * p.omega_radps[j]).cross(normal);
-    const BondLoads loads =
-        updateBond(b, k, bond_params_, normal, v_rel, p.omega_radps[i] - p.omega_radps[j], increment_dt);
+    const PairKinematics kin = pairKinematics(p, i, j, d, d.norm());
+    const std::size_t a = static_cast<std::size_t>(i) - first, e = static_cast<std::size_t>(j) - first;
+    // The bonded pair's Hertz-Mindlin contact, which acts alongside the bond.
+    if (const int ck = b.contact[k]; ck >= 0)
+    {
+      if (kin.overlap_m > 0.0)
+      {
+        c.touching[ck] = 1;
+        const ContactInput in{ kin.normal, kin.overlap_m, kin.relative_velocity_mps, c.radius_eff_m[ck],
+                               c.mass_eff_kg[ck] };
+        out.addPairContact(a, e, pair_params_, in, kin.arm_i_m, kin.arm_j_m, c.tangential_history_m[ck],
+                           increment_dt, sums);
+      }
+      else
+      {
+        separate(c.touching, c.tangential_history_m, static_cast<std::size_t>(ck));
+      }
+    }
+    const BondLoads loads = updateBond(b, k, constants, kin.normal, kin.relative_velocity_mps,
+                                       p.omega_radps[i] - p.omega_radps[j], increment_dt);
     out.bond_dissipated_j += loads.dissipated_j;
     if (loads.broken)
     {
       ++out.bonds_broken;
       continue;
     }
-    const std::size_t a = static_cast<std::size_t>(i) - out.first, c = static_cast<std::size_t>(j) - out.first;
-    const Vec3 lever_torque = loads.force_n.cross(normal);  // (-arm_i n) x F = arm_i F x n, and so for j
+    const Vec3 lever_torque = loads.force_n.cross(kin.normal);  // (-arm_i n) x F = arm_i F x n, and so for j
     out.force_n[a] += loads.force_n;
-    out.force_n[c] -= loads.force_n;
-    out.torque_nm[a] += loads.moment_nm + arm_i * lever_torque;
-    out.torque_nm[c] += -loads.moment_nm + arm_j * lever_torque;
+    out.force_n[e] -= loads.force_n;
+    out.torque_nm[a] += loads.moment_nm + kin.arm_i_m * lever_torque;
+    out.torque_nm[e] += -loads.moment_nm + kin.arm_j_m * lever_torque;
   }
+  out.contact += sums;
 }
 
-void World::addWallBonds(double increment_dt)
+void World::addWallBonds(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt)
 {
   const ParticleStore& p = particles_;
   BondTable& b = wall_bonds_;
-  LoadBuffer& out = loads_[0];
-  for (std::size_t k = 0; k < b.size(); ++k)
+  WallContacts& c = contacts_.walls;
+  const BondConstants constants(bond_params_);
+  ContactSums sums;
+  for (std::size_t k = begin; k < end; ++k)
   {
     const int i = b.i[k], w = b.j[k];
+    const std::size_t a = static_cast<std::size_t>(i) - out.first;
     const WallProximity prox = wallProximity(walls_[w], wall_offset_m_[w], p.x_m[i]);
     const double overlap = p.radius_m[i] - prox.distance_m;
     const double arm = p.radius_m[i] - 0.5 * overlap;
     const Vec3 v_rel = p.v_mps[i] - wall_velocity_mps_[w] - arm * p.omega_radps[i].cross(prox.normal);
-    const BondLoads loads = updateBond(b, k, bond_params_, prox.normal, v_rel, p.omega_radps[i], increment_dt);
+    const Vec3 lever = p.x_m[i] - arm * prox.normal - (walls_[w].point_m + wall_offset_m_[w]);
+    if (const int ck = b.contact[k]; ck >= 0)
+    {
+      if (overlap > 0.0)
+      {
+        c.touching[ck] = 1;
+        const ContactInput in{ prox.normal, overlap, v_rel, p.radius_m[i], p.mass_kg[i] };
+        out.addWallContact(a, w, wall_params_[w], in, arm, lever, c.tangential_history_m[ck], increment_dt, sums);
+      }
+      else
+      {
+        separate(c.touching, c.tangential_history_m, static_cast<std::size_t>(ck));
+      }
+    }
+    const BondLoads loads = updateBond(b, k, constants, prox.normal, v_rel, p.omega_radps[i], increment_dt);
     out.bond_dissipated_j += loads.dissipated_j;
     if (loads.broken)
     {
       ++out.bonds_broken;
       continue;
     }
-    out.force_n[i] += loads.force_n;
-    out.torque_nm[i] += loads.moment_nm + arm * loads.force_n.cross(prox.normal);
-    const Vec3 centre = p.x_m[i] - arm * prox.normal;
-    wall_force_n_[w] -= loads.force_n;
-    wall_torque_nm_[w] -= (centre - (walls_[w].point_m + wall_offset_m_[w])).cross(loads.force_n) + loads.moment_nm;
+    out.force_n[a] += loads.force_n;
+    out.torque_nm[a] += loads.moment_nm + arm * loads.force_n.cross(prox.normal);
+    out.wall_force_n[w] -= loads.force_n;
+    out.wall_torque_nm[w] -= lever.cross(loads.force_n) + loads.moment_nm;
   }
+  out.contact += sums;
 }
 
 // Bonds that failed in this step leave the tables here, at the end of the step, and only here.
@@ -608,6 +706,7 @@ void World::removeBrokenBonds()
   record(wall_bonds_, false);
   pair_bonds_.removeBroken();
   wall_bonds_.removeBroken();
+  contacts_.linkBonds(pair_bonds_, wall_bonds_);
 }
 
 BondCounts World::bondCounts() const

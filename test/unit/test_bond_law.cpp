@@ -1,5 +1,6 @@
 // Closed-form checks of the freeze-bond law (physics.md section 2).
 #include <cmath>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -87,6 +88,55 @@ TEST(BondStress, CompressionSwitch)
   t.normal_force_n = -100.0;
   EXPECT_NEAR(bondEffectiveStressPa(t, s, 1.0, true), 100.0 / s.area_m2, 1e-9);  // paper-literal |F_Bn|
   EXPECT_EQ(bondEffectiveStressPa(t, s, 1.0, false), 0.0);
+}
+
+TEST(BondStress, TheCheapBoundNeverHidesDamage)
+{
+  // The step skips the exact sigma* when the 1-norm bound says it is below the threshold. That
+  // must never hide a stress above it, and it must say so for every stress below 1/sqrt(3) of it.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const BondSection s = bondSection(0.175);
+  int skipped = 0;
+  for (double beta : { 0.0, 0.5, 1.0, 5.0 })
+  {
+    const double inv_beta_sq = beta > 0.0 ? 1.0 / (beta * beta) : 0.0;
+    for (int n = 0; n < 20000; ++n)
+    {
+      BondTrial t;
+      t.normal_force_n = 1e4 * u(rng);
+      t.shear_force_n = 1e4 * Vec3(u(rng), u(rng), u(rng));
+      t.twist_moment_nm = 1e3 * u(rng);
+      t.bending_moment_nm = 1e3 * Vec3(u(rng), u(rng), u(rng));
+      const bool compression = n % 2 == 0;
+      const double exact = bondEffectiveStressPa(t, s, beta, compression);
+      const double threshold = exact * (1.0 + 0.9 * u(rng));
+      const bool surely = bondStressSurelyAtMost(t, s, inv_beta_sq, compression, threshold);
+      if (surely)
+      {
+        EXPECT_LE(exact, threshold);
+        ++skipped;
+      }
+      if (exact * std::sqrt(3.0) < threshold)
+        EXPECT_TRUE(surely) << exact << " " << threshold;
+    }
+  }
+  EXPECT_GT(skipped, 10000);
+  // A pure normal load is bounded exactly: no square root needed at any threshold above it.
+  BondTrial axial;
+  axial.normal_force_n = 1e4;
+  EXPECT_TRUE(bondStressSurelyAtMost(axial, s, 1.0, true, 1e4 / s.area_m2 * (1.0 + 1e-12)));
+  EXPECT_FALSE(bondStressSurelyAtMost(axial, s, 1.0, true, 1e4 / s.area_m2 * (1.0 - 1e-12)));
+}
+
+TEST(BondDamage, ThresholdIsTheStrengthUntilTheOnset)
+{
+  BondDamage d;
+  EXPECT_EQ(bondDamageThresholdPa(d, kS, kSigma), kSigma);
+  d = updateBondDamage(d, 0.7 * kSigma, kS, kSigma, kDiss);
+  EXPECT_EQ(d.max_separation_m, 0.0);  // elastic: nothing to remember
+  d = updateBondDamage(d, kSigma + 0.5 * kS * kDiss, kS, kSigma, kDiss);
+  EXPECT_DOUBLE_EQ(bondDamageThresholdPa(d, kS, kSigma), kSigma + 0.5 * kS * kDiss);
 }
 
 TEST(BondDamage, LinearSofteningEnvelopeAndFailure)

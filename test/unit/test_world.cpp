@@ -59,6 +59,45 @@ TEST(ContactHistory, CreatedOnTouchAndErasedOnSeparation)
   EXPECT_TRUE(separated_after_touch);
 }
 
+TEST(BondedContact, ABondedPairInCompressionCarriesHertzAndTheBond)
+{
+  // Two overlapping spheres at rest pushed apart by Hertz, once bonded and once not. Both get the
+  // same first kick (the bond carries nothing at its formation), so after one step they sit at
+  // the same positions with the same velocities: the bonded pair's force is the same Hertz force
+  // (evaluated in the bond loop) plus the bond's first increment S_Bn A v_n dt, with the opening
+  // speed v_n = dt F0 / m of the first half kicks.
+  const double r = 0.3, overlap = 2e-4;
+  Vec3 force[2];
+  double f0 = 0.0, mass = 0.0, dt = 0.0;
+  std::size_t touching[2] = { 0, 0 };
+  for (int bonded = 0; bonded < 2; ++bonded)
+  {
+    World world(noGravity());
+    world.addParticle(sphere(0, r, Vec3(0.0, 0.0, 0.0)));
+    world.addParticle(sphere(1, r, Vec3(2.0 * r - overlap, 0.0, 0.0)));
+    BondParams bond;
+    bond.strength_pa = 1e9;
+    if (bonded)
+      ASSERT_EQ(world.formBonds(bond, 0.0), 1u);
+    const Material& ice = world.settings().particle_material;
+    f0 = hertzNormalForceN(effectiveYoungsModulusPa(ice, ice), 0.5 * r, overlap);
+    mass = world.particles().mass_kg[1];
+    dt = world.timeStepS();
+    world.step();
+    touching[bonded] = world.contacts().touchingCount();
+    force[bonded] = world.particles().force_n[1];
+  }
+  EXPECT_EQ(touching[0], 1u);
+  EXPECT_EQ(touching[1], 1u);
+  // The unbonded twin: Hertz at an overlap barely changed, plus a damping force of 0.1 %.
+  EXPECT_NEAR(force[0].x(), f0, 0.01 * f0);
+  const double expected_bond = -BondParams().normal_stiffness_npm3 * bondSection(0.5 * r).area_m2 * dt * dt * f0 / mass;
+  EXPECT_LT(expected_bond, -1e-3);
+  EXPECT_NEAR(force[1].x() - force[0].x(), expected_bond, 1e-6 * std::abs(expected_bond));
+  EXPECT_EQ(force[1].y(), 0.0);
+  EXPECT_EQ(force[1].z(), 0.0);
+}
+
 TEST(ContactHistory, SurvivesANeighbourRebuild)
 {
   World world(noGravity());

@@ -71,15 +71,37 @@ inline double bondEffectiveStressPa(const BondTrial& trial, const BondSection& s
 /// State of the cohesive law of one bond: the largest effective separation reached and damage.
 struct BondDamage
 {
-  double max_separation_m = 0.0;  ///< delta_max, never decreases
+  double max_separation_m = 0.0;  ///< delta_max once past the onset delta0 (0 before), never decreases
   double damage = 0.0;            ///< D in [0, 1), never decreases
   BondStatus state = BondStatus::Intact;
 };
 
 /// Linear cohesive softening with secant unloading: delta* = sigma*/S_Bn, onset delta0 =
-/// sigma_cr/S_Bn, failure at delta0 + delta_diss; D = 1 - sigma_env/(S_Bn delta_max).
+/// sigma_cr/S_Bn, failure at delta0 + delta_diss; D = 1 - sigma_env/(S_Bn delta_max). Below the
+/// onset the bond is elastic and remembers nothing, so delta_max is kept from the onset on.
 inline BondDamage updateBondDamage(const BondDamage& previous, double effective_stress_pa, double normal_stiffness_npm3,
                             double strength_pa, double dissipation_distance_m);
+
+/// Effective stress below which `damage` does not change: max(S_Bn delta_max, sigma_cr), Pa.
+inline double bondDamageThresholdPa(const BondDamage& damage, double normal_stiffness_npm3, double strength_pa)
+{
+  return std::max(normal_stiffness_npm3 * damage.max_separation_m, strength_pa);
+}
+
+/// True when sigma* of the trial loads is surely at most `threshold_pa`, found without a square
+/// root: the 1-norm bounds each vector's length (|v| <= |v|_1 <= sqrt(3) |v|). False means
+/// "evaluate sigma* exactly", never "above". `inverse_shear_factor_sq` is 1/beta^2 (0 for beta = 0).
+inline bool bondStressSurelyAtMost(const BondTrial& trial, const BondSection& section, double inverse_shear_factor_sq,
+                                   bool compression_counts, double threshold_pa)
+{
+  const auto norm1 = [](const Vec3& v) { return std::abs(v.x()) + std::abs(v.y()) + std::abs(v.z()); };
+  const double normal = compression_counts ? std::abs(trial.normal_force_n) : std::max(trial.normal_force_n, 0.0);
+  const double sigma = section.inverse_area_per_m2 * normal +
+                       4.0 * section.inverse_area_radius_per_m3 * norm1(trial.bending_moment_nm);
+  const double tau = section.inverse_area_per_m2 * norm1(trial.shear_force_n) +
+                     2.0 * section.inverse_area_radius_per_m3 * std::abs(trial.twist_moment_nm);
+  return sigma * sigma + inverse_shear_factor_sq * tau * tau <= threshold_pa * threshold_pa;
+}
 
 /// Energy stored in a bond with damage D: (1 - D)/2 times the trial loads over their stiffnesses.
 double bondElasticEnergyJ(const BondTrial& trial, const BondSection& section, double normal_stiffness_npm3,
@@ -132,9 +154,10 @@ inline double bondEffectiveStressPa(const BondTrial& trial, const BondSection& s
 inline BondDamage updateBondDamage(const BondDamage& previous, double effective_stress_pa,
                                    double normal_stiffness_npm3, double strength_pa, double dissipation_distance_m)
 {
-  if (effective_stress_pa <= normal_stiffness_npm3 * previous.max_separation_m)
-    return previous;  // unloading or reloading below the maximum: the secant, damage unchanged
-  const double separation = effective_stress_pa / normal_stiffness_npm3;  // delta* (paper eq. 5)
+  // Elastic below the onset, or un/reloading on the secant below the maximum: nothing changes.
+  if (effective_stress_pa <= bondDamageThresholdPa(previous, normal_stiffness_npm3, strength_pa))
+    return previous;
+  const double separation = effective_stress_pa / normal_stiffness_npm3;  // delta* (paper eq. 5), > delta0
   BondDamage next = previous;
   const double onset = strength_pa / normal_stiffness_npm3;  // delta0
   next.max_separation_m = separation;
@@ -144,12 +167,9 @@ inline BondDamage updateBondDamage(const BondDamage& previous, double effective_
     next.damage = 1.0;
     return next;
   }
-  if (separation > onset)
-  {
-    const double envelope = strength_pa * (1.0 - (separation - onset) / dissipation_distance_m);
-    next.damage = std::max(previous.damage, 1.0 - envelope / (normal_stiffness_npm3 * separation));
-  }
-  next.state = next.damage > 0.0 ? BondStatus::Softening : BondStatus::Intact;
+  const double envelope = strength_pa * (1.0 - (separation - onset) / dissipation_distance_m);
+  next.damage = std::max(previous.damage, 1.0 - envelope / (normal_stiffness_npm3 * separation));
+  next.state = BondStatus::Softening;
   return next;
 }
 }  // namespace ice_ridge_dem

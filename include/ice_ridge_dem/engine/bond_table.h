@@ -25,6 +25,9 @@ struct BondTable
   std::vector<BondTrial> trial;    ///< undamaged loads on particle i, in the frame of `normal`
   std::vector<Vec3> normal;        ///< contact normal (from j to i) of the stored frame
   std::vector<BondDamage> damage;
+  /// Index of the bonded pair in the contact candidates (-1: not a candidate, so not touching),
+  /// kept by ContactTable::linkBonds; the bond loops evaluate that contact with the bond.
+  std::vector<int> contact;
 
   std::size_t size() const { return i.size(); }
   void add(int a, int b, const BondSection& bond_section, double strength, const Vec3& frame_normal);

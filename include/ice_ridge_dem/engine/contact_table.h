@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "ice_ridge_dem/engine/bond_table.h"
 #include "ice_ridge_dem/engine/neighbor_search.h"
 #include "ice_ridge_dem/engine/particles.h"
 
@@ -17,6 +18,7 @@ struct PairContacts
   std::vector<double> mass_eff_kg;         ///< m* (a kinematic partner counts as infinitely heavy)
   std::vector<Vec3> tangential_history_m;  ///< Mindlin spring xi
   std::vector<std::uint8_t> touching;
+  std::vector<std::uint8_t> bonded;        ///< 1: a bond loop evaluates this contact
 
   std::size_t size() const { return i.size(); }
 };
@@ -27,6 +29,7 @@ struct WallContacts
   std::vector<int> particle, wall;
   std::vector<Vec3> tangential_history_m;
   std::vector<std::uint8_t> touching;
+  std::vector<std::uint8_t> bonded;
 
   std::size_t size() const { return particle.size(); }
 };
@@ -42,6 +45,10 @@ public:
   void replacePairs(const std::vector<ParticlePair>& proposed, const ParticleStore& particles);
   /// Replaces the wall candidates with `proposed` (sorted by particle, then wall), keeping history.
   void replaceWallCandidates(const std::vector<ParticlePair>& proposed);
+  /// Links each bond to the contact candidate of the same pair (BondTable::contact) and marks
+  /// those candidates bonded; after every change of the candidates or the bonds. Both tables
+  /// must be sorted by (i, j).
+  void linkBonds(BondTable& pair_bonds, BondTable& wall_bonds);
   /// Number of pairs and wall contacts touching now.
   std::size_t touchingCount() const;
 

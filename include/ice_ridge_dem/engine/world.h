@@ -91,16 +91,38 @@ public:
   BondCounts bondCounts() const;
 
 private:
-  /// Loads one chunk of pair interactions adds up: particles [first, N) of the store.
+  /// Energy terms of one chunk's contact evaluations.
+  struct ContactSums
+  {
+    double elastic_energy_j = 0.0, damping_power_w = 0.0, friction_power_w = 0.0;
+    ContactSums& operator+=(const ContactSums& other)
+    {
+      elastic_energy_j += other.elastic_energy_j;
+      damping_power_w += other.damping_power_w;
+      friction_power_w += other.friction_power_w;
+      return *this;
+    }
+  };
+  /// Loads one chunk of interactions adds up: particles [first, N) of the store, and the walls.
   struct LoadBuffer
   {
     std::size_t first = 0;
     std::vector<Vec3> force_n, torque_nm;
     std::vector<double> rolling_resistance_nm;
-    double elastic_energy_j = 0.0, damping_power_w = 0.0, friction_power_w = 0.0;
+    std::vector<Vec3> wall_force_n, wall_torque_nm;  ///< loads on the walls, torque about their reference
+    ContactSums contact;
     double bond_dissipated_j = 0.0;
     std::size_t bonds_broken = 0;  ///< bonds that failed in this evaluation
-    void reset(std::size_t first_particle, std::size_t particle_count);
+    void reset(std::size_t first_particle, std::size_t particle_count, std::size_t wall_count);
+    /// One touching pair contact between the buffer's slots a and b (particles i and j).
+    void addPairContact(std::size_t a, std::size_t b, const HertzMindlinParams& params, const ContactInput& input,
+                        double arm_i_m, double arm_j_m, Vec3& tangential_history_m, double increment_dt,
+                        ContactSums& sums);
+    /// One touching wall contact of slot a with wall w; `lever_m` runs from the wall's reference
+    /// point to the contact point.
+    void addWallContact(std::size_t a, int w, const HertzMindlinParams& params, const ContactInput& input,
+                        double arm_m, const Vec3& lever_m, Vec3& tangential_history_m, double increment_dt,
+                        ContactSums& sums);
   };
   /// Per-chunk results of the particle passes.
   struct PassResult
@@ -110,14 +132,15 @@ private:
     bool finite = true;
   };
 
-  // Stages of a step, in order.
+  // Stages of a step, in order. The four interaction loops run per chunk over [begin, end) of
+  // their (particle-sorted) table; a bond loop also evaluates the contact of its bonded pair.
   void kickAndDrift();
   void computeForces(bool then_kick);
   void updateNeighbors();
   void addPairContacts(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt);
-  void addWallContacts(double increment_dt);
   void addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt);
-  void addWallBonds(double increment_dt);
+  void addWallContacts(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt);
+  void addWallBonds(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt);
   void removeBrokenBonds();
   void gatherLoadsAndKick(bool kick);
   void checkStability();
@@ -132,8 +155,7 @@ private:
   double wall_travel_since_build_m_ = 0.0;
   NeighborSearch neighbors_;
   ContactTable contacts_;
-  std::size_t pair_split_ = 0;      ///< first pair of chunk 1
-  std::size_t split_particle_ = 0;  ///< chunk 1's pairs and bonds touch only particles from this one on
+  std::size_t split_particle_ = 0;  ///< chunk 1's interactions touch only particles from this one on
   std::vector<double> split_work_;
   LoadBuffer loads_[2];
   PassResult passes_[2];
