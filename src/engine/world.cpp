@@ -599,6 +599,9 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
   BondTable& b = pair_bonds_;
   PairContacts& c = contacts_.pairs;
   const BondConstants constants(bond_params_);
+  // Chunk sums live in locals: the buffers of the two threads may share a cache line.
+  double dissipated_j = 0.0;
+  std::size_t broken = 0;
   const std::size_t first = out.first;
   ContactSums sums;
   for (std::size_t k = begin; k < end; ++k)
@@ -625,10 +628,10 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
     }
     const BondLoads loads = updateBond(b, k, constants, kin.normal, kin.relative_velocity_mps,
                                        p.omega_radps[i] - p.omega_radps[j], increment_dt);
-    out.bond_dissipated_j += loads.dissipated_j;
+    dissipated_j += loads.dissipated_j;
     if (loads.broken)
     {
-      ++out.bonds_broken;
+      ++broken;
       continue;
     }
     const Vec3 lever_torque = loads.force_n.cross(kin.normal);  // (-arm_i n) x F = arm_i F x n, and so for j
@@ -638,6 +641,8 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
     out.torque_nm[e] += -loads.moment_nm + kin.arm_j_m * lever_torque;
   }
   out.contact += sums;
+  out.bond_dissipated_j += dissipated_j;
+  out.bonds_broken += broken;
 }
 
 void World::addWallBonds(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt)
@@ -646,6 +651,9 @@ void World::addWallBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
   BondTable& b = wall_bonds_;
   WallContacts& c = contacts_.walls;
   const BondConstants constants(bond_params_);
+  // Chunk sums live in locals: the buffers of the two threads may share a cache line.
+  double dissipated_j = 0.0;
+  std::size_t broken = 0;
   ContactSums sums;
   for (std::size_t k = begin; k < end; ++k)
   {
@@ -670,10 +678,10 @@ void World::addWallBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
       }
     }
     const BondLoads loads = updateBond(b, k, constants, prox.normal, v_rel, p.omega_radps[i], increment_dt);
-    out.bond_dissipated_j += loads.dissipated_j;
+    dissipated_j += loads.dissipated_j;
     if (loads.broken)
     {
-      ++out.bonds_broken;
+      ++broken;
       continue;
     }
     out.force_n[a] += loads.force_n;
@@ -682,6 +690,8 @@ void World::addWallBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
     out.wall_torque_nm[w] -= lever.cross(loads.force_n) + loads.moment_nm;
   }
   out.contact += sums;
+  out.bond_dissipated_j += dissipated_j;
+  out.bonds_broken += broken;
 }
 
 // Bonds that failed in this step leave the tables here, at the end of the step, and only here.

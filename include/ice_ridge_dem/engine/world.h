@@ -104,7 +104,8 @@ private:
     }
   };
   /// Loads one chunk of interactions adds up: particles [first, N) of the store, and the walls.
-  struct LoadBuffer
+  /// One cache line or more each, so that the two threads never write to a shared line.
+  struct alignas(64) LoadBuffer
   {
     std::size_t first = 0;
     std::vector<Vec3> force_n, torque_nm;
@@ -125,7 +126,7 @@ private:
                         ContactSums& sums);
   };
   /// Per-chunk results of the particle passes.
-  struct PassResult
+  struct alignas(64) PassResult
   {
     double max_speed_sq = 0.0;
     double drag_power_w = 0.0, rolling_power_w = 0.0, boundary_power_w = 0.0;
