@@ -194,15 +194,6 @@ void World::updateNeighbors()
 
 namespace
 {
-/// Kinematics of a pair at its contact (or bond) point: i's centre is at `d` from j's.
-struct PairKinematics
-{
-  Vec3 normal;                 ///< from j to i
-  double overlap_m = 0.0;      ///< negative across a gap
-  double arm_i_m = 0.0, arm_j_m = 0.0;  ///< centre to the contact point
-  Vec3 relative_velocity_mps;  ///< of i relative to j at the contact point
-};
-
 [[gnu::always_inline]] inline PairKinematics pairKinematics(const ParticleStore& p, int i, int j, const Vec3& d,
                                                             double dist)
 {
@@ -604,12 +595,16 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
   std::size_t broken = 0;
   const std::size_t first = out.first;
   ContactSums sums;
+  // Two passes with short bodies, so that the processor overlaps the long dependency chains
+  // (square roots, divisions) of several bonds: kinematics and the contact, then the bond.
+  std::vector<PairKinematics>& kinematics = out.bond_kinematics;
+  kinematics.resize(end - begin);
   for (std::size_t k = begin; k < end; ++k)
   {
     const int i = b.i[k], j = b.j[k];
     const Vec3 d = p.x_m[i] - p.x_m[j];
     const PairKinematics kin = pairKinematics(p, i, j, d, d.norm());
-    const std::size_t a = static_cast<std::size_t>(i) - first, e = static_cast<std::size_t>(j) - first;
+    kinematics[k - begin] = kin;
     // The bonded pair's Hertz-Mindlin contact, which acts alongside the bond.
     if (const int ck = b.contact[k]; ck >= 0)
     {
@@ -618,14 +613,19 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
         c.touching[ck] = 1;
         const ContactInput in{ kin.normal, kin.overlap_m, kin.relative_velocity_mps, c.radius_eff_m[ck],
                                c.mass_eff_kg[ck] };
-        out.addPairContact(a, e, pair_params_, in, kin.arm_i_m, kin.arm_j_m, c.tangential_history_m[ck],
-                           increment_dt, sums);
+        out.addPairContact(static_cast<std::size_t>(i) - first, static_cast<std::size_t>(j) - first, pair_params_,
+                           in, kin.arm_i_m, kin.arm_j_m, c.tangential_history_m[ck], increment_dt, sums);
       }
       else
       {
         separate(c.touching, c.tangential_history_m, static_cast<std::size_t>(ck));
       }
     }
+  }
+  for (std::size_t k = begin; k < end; ++k)
+  {
+    const int i = b.i[k], j = b.j[k];
+    const PairKinematics& kin = kinematics[k - begin];
     const BondLoads loads = updateBond(b, k, constants, kin.normal, kin.relative_velocity_mps,
                                        p.omega_radps[i] - p.omega_radps[j], increment_dt);
     dissipated_j += loads.dissipated_j;
@@ -634,6 +634,7 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
       ++broken;
       continue;
     }
+    const std::size_t a = static_cast<std::size_t>(i) - first, e = static_cast<std::size_t>(j) - first;
     const Vec3 lever_torque = loads.force_n.cross(kin.normal);  // (-arm_i n) x F = arm_i F x n, and so for j
     out.force_n[a] += loads.force_n;
     out.force_n[e] -= loads.force_n;

@@ -48,6 +48,14 @@ struct BondCounts
   std::size_t intact = 0, softening = 0, broken = 0;
 };
 
+/// Kinematics of a pair at its contact (or bond) point: i's centre is at `d` from j's.
+struct PairKinematics
+{
+  Vec3 normal;                 ///< from j to i
+  double overlap_m = 0.0;      ///< negative across a gap
+  double arm_i_m = 0.0, arm_j_m = 0.0;  ///< centre to the contact point
+  Vec3 relative_velocity_mps;  ///< of i relative to j at the contact point
+};
 /// The DEM world: particles, walls, contacts, freeze bonds, and the velocity Verlet step.
 class World
 {
@@ -112,6 +120,7 @@ private:
     std::vector<double> rolling_resistance_nm;
     std::vector<Vec3> wall_force_n, wall_torque_nm;  ///< loads on the walls, torque about their reference
     ContactSums contact;
+    std::vector<PairKinematics> bond_kinematics;  ///< scratch of the pair bond loop
     double bond_dissipated_j = 0.0;
     std::size_t bonds_broken = 0;  ///< bonds that failed in this evaluation
     void reset(std::size_t first_particle, std::size_t particle_count, std::size_t wall_count);
