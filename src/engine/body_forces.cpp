@@ -16,22 +16,6 @@ double submergedFraction(const Water& water, double centre_z_m, double radius_m)
 }
 }  // namespace
 
-double submergedDepthM(double water_level_m, double centre_z_m, double radius_m)
-{
-  return std::clamp(water_level_m - (centre_z_m - radius_m), 0.0, 2.0 * radius_m);
-}
-
-double sphericalCapVolumeM3(double radius_m, double depth_m)
-{
-  return kPi * depth_m * depth_m * (3.0 * radius_m - depth_m) / 3.0;
-}
-
-double buoyancyForceN(const Water& water, double gravity_mps2, double centre_z_m, double radius_m)
-{
-  const double depth = submergedDepthM(water.level_m, centre_z_m, radius_m);
-  return water.density_kgpm3 * gravity_mps2 * sphericalCapVolumeM3(radius_m, depth);
-}
-
 double buoyancyPotentialJ(const Water& water, double gravity_mps2, double centre_z_m, double radius_m)
 {
   // Integral of V_s(h) dh = pi (R h^3 / 3 - h^4 / 12) up to h = 2R; beyond it V_s = V.

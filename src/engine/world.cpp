@@ -133,11 +133,16 @@ void World::computeForces(bool then_kick)
 
 void World::LoadBuffer::reset(std::size_t first_particle, std::size_t particle_count, std::size_t wall_count)
 {
-  first = first_particle;
+  // gatherLoadsAndKick leaves the particle loads zero as it reads them: only a new layout (a
+  // new split, new particles) needs filling.
   const std::size_t n = particle_count - first_particle;
-  force_n.assign(n, Vec3::Zero());
-  torque_nm.assign(n, Vec3::Zero());
-  rolling_resistance_nm.assign(n, 0.0);
+  if (first != first_particle || force_n.size() != n)
+  {
+    first = first_particle;
+    force_n.assign(n, Vec3::Zero());
+    torque_nm.assign(n, Vec3::Zero());
+    rolling_resistance_nm.assign(n, 0.0);
+  }
   wall_force_n.assign(wall_count, Vec3::Zero());
   wall_torque_nm.assign(wall_count, Vec3::Zero());
   contact = ContactSums();
@@ -321,18 +326,26 @@ void World::gatherLoadsAndKick(bool kick)
   const double dt = settings_.time_step_s, h = 0.5 * dt;
   const Vec3 g = settings_.gravity_mps2;
   const double g_down = -g.z();
-  const LoadBuffer& second = loads_[1];
+  LoadBuffer &first = loads_[0], &second = loads_[1];
   forEachChunk(p.size(), settings_.threads, [&](int chunk, std::size_t begin, std::size_t end) {
     PassResult result;
     for (std::size_t i = begin; i < end; ++i)
     {
-      Vec3 force = loads_[0].force_n[i], torque = loads_[0].torque_nm[i];
-      double rolling = loads_[0].rolling_resistance_nm[i];
+      // Read and clear: the next evaluation starts from zero loads without a separate pass.
+      Vec3 force = first.force_n[i], torque = first.torque_nm[i];
+      double rolling = first.rolling_resistance_nm[i];
+      first.force_n[i].setZero();
+      first.torque_nm[i].setZero();
+      first.rolling_resistance_nm[i] = 0.0;
       if (i >= second.first)
       {
-        force += second.force_n[i - second.first];
-        torque += second.torque_nm[i - second.first];
-        rolling += second.rolling_resistance_nm[i - second.first];
+        const std::size_t s = i - second.first;
+        force += second.force_n[s];
+        torque += second.torque_nm[s];
+        rolling += second.rolling_resistance_nm[s];
+        second.force_n[s].setZero();
+        second.torque_nm[s].setZero();
+        second.rolling_resistance_nm[s] = 0.0;
       }
       if (rolling > 0.0 && !p.kinematic[i])
       {
@@ -700,11 +713,15 @@ void World::removeBrokenBonds()
 {
   if (loads_[0].bonds_broken + loads_[1].bonds_broken == 0)
     return;  // the bond loops count failures, so a step without one scans nothing
+  // Each failed bond is recorded and hands its contact back to the contact loops.
   const auto record = [&](const BondTable& table, bool pairs) {
+    std::vector<std::uint8_t>& bonded = pairs ? contacts_.pairs.bonded : contacts_.walls.bonded;
     for (std::size_t k = 0; k < table.size(); ++k)
     {
       if (table.damage[k].state != BondStatus::Broken)
         continue;
+      if (table.contact[k] >= 0)
+        bonded[static_cast<std::size_t>(table.contact[k])] = 0;
       BrokenBond broken;
       broken.id_a = particles_.id[table.i[k]];
       broken.id_b = pairs ? particles_.id[table.j[k]] : -1;
@@ -717,7 +734,6 @@ void World::removeBrokenBonds()
   record(wall_bonds_, false);
   pair_bonds_.removeBroken();
   wall_bonds_.removeBroken();
-  contacts_.linkBonds(pair_bonds_, wall_bonds_);
 }
 
 BondCounts World::bondCounts() const

@@ -98,6 +98,30 @@ TEST(BondedContact, ABondedPairInCompressionCarriesHertzAndTheBond)
   EXPECT_EQ(force[1].z(), 0.0);
 }
 
+TEST(BondedContact, ABrokenBondHandsItsContactBack)
+{
+  // A bond so weak that its first increment breaks it: from the next step on the pair's Hertz
+  // contact, so far evaluated by the bond loop, must be evaluated by the contact loop.
+  const double r = 0.3, overlap = 2e-4;
+  World world(noGravity());
+  world.addParticle(sphere(0, r, Vec3(0.0, 0.0, 0.0)));
+  world.addParticle(sphere(1, r, Vec3(2.0 * r - overlap, 0.0, 0.0)));
+  BondParams bond;
+  bond.strength_pa = 1e-3;
+  bond.dissipation_distance_m = 1e-12;
+  ASSERT_EQ(world.formBonds(bond, 0.0), 1u);
+  world.step();
+  EXPECT_EQ(world.pairBonds().size(), 0u);
+  ASSERT_EQ(world.brokenBonds().size(), 1u);
+  world.step();
+  const Material& ice = world.settings().particle_material;
+  const ParticleStore& p = world.particles();
+  const double delta = 2.0 * r - (p.x_m[1] - p.x_m[0]).norm();
+  const double hertz = hertzNormalForceN(effectiveYoungsModulusPa(ice, ice), 0.5 * r, delta);
+  EXPECT_EQ(world.contacts().touchingCount(), 1u);
+  EXPECT_NEAR(p.force_n[1].x(), hertz, 0.01 * hertz);
+}
+
 TEST(ContactHistory, SurvivesANeighbourRebuild)
 {
   World world(noGravity());

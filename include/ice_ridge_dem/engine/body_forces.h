@@ -1,5 +1,7 @@
 #pragma once
 
+#include <algorithm>
+
 #include "ice_ridge_dem/engine/vector.h"
 
 namespace ice_ridge_dem
@@ -12,12 +14,23 @@ struct Water
   double drag_coefficient = 0.0;  ///< C_d; 0 disables drag (the paper names only buoyancy)
 };
 
+// The first three run for every particle in every step: inline.
 /// Submerged depth h = clamp(z_w - (z_c - R), 0, 2R) of a sphere, m.
-double submergedDepthM(double water_level_m, double centre_z_m, double radius_m);
+inline double submergedDepthM(double water_level_m, double centre_z_m, double radius_m)
+{
+  return std::clamp(water_level_m - (centre_z_m - radius_m), 0.0, 2.0 * radius_m);
+}
 /// Spherical-cap volume pi h^2 (3R - h) / 3, m^3.
-double sphericalCapVolumeM3(double radius_m, double depth_m);
+inline double sphericalCapVolumeM3(double radius_m, double depth_m)
+{
+  return 3.14159265358979323846 * depth_m * depth_m * (3.0 * radius_m - depth_m) / 3.0;
+}
 /// Buoyancy rho_w g V_s (upward, acting at the centre: no torque), N. `gravity_mps2` > 0.
-double buoyancyForceN(const Water& water, double gravity_mps2, double centre_z_m, double radius_m);
+inline double buoyancyForceN(const Water& water, double gravity_mps2, double centre_z_m, double radius_m)
+{
+  const double depth = submergedDepthM(water.level_m, centre_z_m, radius_m);
+  return water.density_kgpm3 * gravity_mps2 * sphericalCapVolumeM3(radius_m, depth);
+}
 /// Potential of the buoyancy force, rho_w g * integral of V_s dh, so that F_b = -dU/dz, J.
 double buoyancyPotentialJ(const Water& water, double gravity_mps2, double centre_z_m, double radius_m);
 /// Quadratic drag -1/2 rho_w C_d (pi R^2 V_s/V) |v| v on the submerged fraction, N.

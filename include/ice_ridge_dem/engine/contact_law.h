@@ -72,9 +72,9 @@ inline Vec3 rollingFrictionTorqueNm(double resistance_nm, const Vec3& angular_ve
   const double omega_sq = angular_velocity_radps.squaredNorm();
   if (omega_sq == 0.0 || resistance_nm <= 0.0)
     return Vec3::Zero();
-  const double omega = std::sqrt(omega_sq);
-  const double magnitude = std::min(resistance_nm, inertia_kgm2 * omega / time_step_s);
-  return (-magnitude / omega) * angular_velocity_radps;
+  // min(M, I |omega| / dt) / |omega| with one square root and one division on the chain.
+  const double inverse_omega = 1.0 / std::sqrt(omega_sq);
+  return -std::min(resistance_nm * inverse_omega, inertia_kgm2 / time_step_s) * angular_velocity_radps;
 }
 
 /// Rayleigh time step pi R sqrt(rho/G) / (0.1631 nu + 0.8766), s.
