@@ -42,6 +42,9 @@ target_include_directories(ridge_engine PUBLIC include)
 target_link_libraries(ridge_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 # sqrt inlines as one instruction when it need not set errno; no result changes.
 target_compile_options(ridge_engine PRIVATE -fno-math-errno)
+# The pair bond kernel runs on the host's full vector width; no fused multiply-adds, so that
+# every lane rounds as scalar code does (results independent of the thread count).
+set_source_files_properties(src/engine/pair_bond_kernel.cpp PROPERTIES COMPILE_OPTIONS "-march=native;-ffp-contract=off")
 
 # Configuration loader: the only place that reads YAML.
 file(GLOB CONFIG_SOURCES CONFIGURE_DEPENDS src/config/*.cpp)

@@ -71,10 +71,10 @@ void writeBondsRows(std::FILE* out, const World& world)
   const auto rows = [&](const BondTable& table, bool pairs) {
     for (std::size_t k = 0; k < table.size(); ++k)
     {
-      const BondTrial& t = table.trial[k];
-      const double intact = 1.0 - table.damage[k].damage;
+      const BondTrial t = table.trial(k);
+      const double intact = 1.0 - table.damage[k];
       std::fprintf(out, "%.9g,%d,%d,%s,%.9g,%.9g,%.9g,%.9g,%.9g\n", world.timeS(), p.id[table.i[k]],
-                   pairs ? p.id[table.j[k]] : -1, bondStatusName(table.damage[k].state), table.damage[k].damage,
+                   pairs ? p.id[table.j[k]] : -1, bondStatusName(table.state[k]), table.damage[k],
                    intact * t.normal_force_n, intact * t.shear_force_n.norm(), intact * std::abs(t.twist_moment_nm),
                    intact * t.bending_moment_nm.norm());
     }

@@ -2,47 +2,99 @@
 
 namespace ice_ridge_dem
 {
+template <typename F>
+void BondTable::forEachColumn(F&& f)
+{
+  f(i);
+  f(j);
+  f(section);
+  f(strength_pa);
+  for (std::vector<double>* column :
+       { &normal_force_n, &twist_moment_nm, &shear_force_x_n, &shear_force_y_n, &shear_force_z_n, &bending_moment_x_nm,
+         &bending_moment_y_nm, &bending_moment_z_nm, &normal_x, &normal_y, &normal_z, &area_m2, &bending_inertia_m4,
+         &polar_inertia_m4, &inverse_area_per_m2, &inverse_area_radius_per_m3, &max_separation_m, &damage })
+    f(*column);
+  f(state);
+  f(contact);
+}
+
 void BondTable::add(int a, int b, const BondSection& bond_section, double strength, const Vec3& frame_normal)
 {
-  i.push_back(a);
-  j.push_back(b);
-  section.push_back(bond_section);
-  strength_pa.push_back(strength);
-  trial.emplace_back();
-  normal.push_back(frame_normal);
-  damage.emplace_back();
-  contact.push_back(-1);
+  forEachColumn([](auto& column) { column.emplace_back(); });
+  const std::size_t k = size() - 1;
+  i[k] = a;
+  j[k] = b;
+  section[k] = bond_section;
+  area_m2[k] = bond_section.area_m2;
+  bending_inertia_m4[k] = bond_section.bending_inertia_m4;
+  polar_inertia_m4[k] = bond_section.polar_inertia_m4;
+  inverse_area_per_m2[k] = bond_section.inverse_area_per_m2;
+  inverse_area_radius_per_m3[k] = bond_section.inverse_area_radius_per_m3;
+  strength_pa[k] = strength;
+  setTrial(k, BondTrial());
+  setFrameNormal(k, frame_normal);
+  setDamageState(k, BondDamage());
+  contact[k] = -1;
 }
 
 std::size_t BondTable::removeBroken()
 {
   const std::size_t before = size();
   std::size_t kept = 0;
-  for (std::size_t k = 0; k < size(); ++k)
+  for (std::size_t k = 0; k < before; ++k)
   {
-    if (damage[k].state == BondStatus::Broken)
+    if (state[k] == BondStatus::Broken)
       continue;
     if (kept != k)
-    {
-      i[kept] = i[k];
-      j[kept] = j[k];
-      section[kept] = section[k];
-      strength_pa[kept] = strength_pa[k];
-      trial[kept] = trial[k];
-      normal[kept] = normal[k];
-      damage[kept] = damage[k];
-      contact[kept] = contact[k];
-    }
+      forEachColumn([&](auto& column) { column[kept] = column[k]; });
     ++kept;
   }
-  i.resize(kept);
-  j.resize(kept);
-  section.resize(kept);
-  strength_pa.resize(kept);
-  trial.resize(kept);
-  normal.resize(kept);
-  damage.resize(kept);
-  contact.resize(kept);
+  forEachColumn([&](auto& column) { column.resize(kept); });
   return before - kept;
+}
+
+BondTrial BondTable::trial(std::size_t k) const
+{
+  BondTrial t;
+  t.normal_force_n = normal_force_n[k];
+  t.shear_force_n = Vec3(shear_force_x_n[k], shear_force_y_n[k], shear_force_z_n[k]);
+  t.twist_moment_nm = twist_moment_nm[k];
+  t.bending_moment_nm = Vec3(bending_moment_x_nm[k], bending_moment_y_nm[k], bending_moment_z_nm[k]);
+  return t;
+}
+
+void BondTable::setTrial(std::size_t k, const BondTrial& t)
+{
+  normal_force_n[k] = t.normal_force_n;
+  shear_force_x_n[k] = t.shear_force_n.x();
+  shear_force_y_n[k] = t.shear_force_n.y();
+  shear_force_z_n[k] = t.shear_force_n.z();
+  twist_moment_nm[k] = t.twist_moment_nm;
+  bending_moment_x_nm[k] = t.bending_moment_nm.x();
+  bending_moment_y_nm[k] = t.bending_moment_nm.y();
+  bending_moment_z_nm[k] = t.bending_moment_nm.z();
+}
+
+void BondTable::setFrameNormal(std::size_t k, const Vec3& n)
+{
+  normal_x[k] = n.x();
+  normal_y[k] = n.y();
+  normal_z[k] = n.z();
+}
+
+BondDamage BondTable::damageState(std::size_t k) const
+{
+  BondDamage d;
+  d.max_separation_m = max_separation_m[k];
+  d.damage = damage[k];
+  d.state = state[k];
+  return d;
+}
+
+void BondTable::setDamageState(std::size_t k, const BondDamage& d)
+{
+  max_separation_m[k] = d.max_separation_m;
+  damage[k] = d.damage;
+  state[k] = d.state;
 }
 }  // namespace ice_ridge_dem

@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "ice_ridge_dem/engine/pair_bond_kernel.h"
 #include "ice_ridge_dem/engine/parallel.h"
 
 namespace ice_ridge_dem
@@ -497,41 +498,51 @@ struct BondConstants
   double s_n, s_t, inverse_shear_factor_sq;
 };
 
-/// The bond pipeline of one bond: rotate the stored loads with the contact, add this step's
-/// increment, effective stress, cohesive damage, and the damaged loads it transmits. The exact
-/// stress (three square roots) is evaluated only when a cheap bound cannot rule out damage.
-[[gnu::always_inline]] inline BondLoads updateBond(BondTable& table, std::size_t k, const BondConstants& bc,
-                                                   const Vec3& normal, const Vec3& relative_velocity_mps,
-                                                   const Vec3& relative_angular_velocity_radps, double increment_dt)
+/// The end of the bond pipeline once the trial loads have their increment: the effective stress
+/// and cohesive damage, then the damaged loads the bond transmits along `normal`. The exact stress
+/// (three square roots) is evaluated only when the cheap bound cannot rule out damage.
+inline BondLoads finishBond(BondTable& table, std::size_t k, const BondConstants& bc, const BondTrial& trial,
+                            const Vec3& normal)
 {
   BondLoads out;
-  BondTrial& trial = table.trial[k];
   const BondSection& section = table.section[k];
   const BondParams& params = bc.params;
-  rotateBondTrial(trial, table.normal[k], normal);
-  table.normal[k] = normal;
-  incrementBondTrial(trial, section, bc.s_n, bc.s_t, normal, relative_velocity_mps, relative_angular_velocity_radps,
-                     increment_dt);
-  BondDamage& damage = table.damage[k];
-  const double threshold = bondDamageThresholdPa(damage, bc.s_n, table.strength_pa[k]);
+  const double threshold = bondDamageThresholdPa(table.damageState(k), bc.s_n, table.strength_pa[k]);
   if (!bondStressSurelyAtMost(trial, section, bc.inverse_shear_factor_sq, params.compression_counts, threshold))
   {
     const double stress = bondEffectiveStressPa(trial, section, params.shear_factor, params.compression_counts);
-    const double damage_before = damage.damage;
-    damage = updateBondDamage(damage, stress, bc.s_n, table.strength_pa[k], params.dissipation_distance_m);
+    const BondDamage before = table.damageState(k);
+    const BondDamage after =
+        updateBondDamage(before, stress, bc.s_n, table.strength_pa[k], params.dissipation_distance_m);
+    table.setDamageState(k, after);
     // Secant damage at fixed deformation releases (D_new - D_old) of the undamaged energy.
-    if (damage.damage != damage_before)
-      out.dissipated_j = (damage.damage - damage_before) * bondElasticEnergyJ(trial, section, bc.s_n, bc.s_t, 0.0);
-    if (damage.state == BondStatus::Broken)
+    if (after.damage != before.damage)
+      out.dissipated_j = (after.damage - before.damage) * bondElasticEnergyJ(trial, section, bc.s_n, bc.s_t, 0.0);
+    if (after.state == BondStatus::Broken)
     {
       out.broken = true;
       return out;
     }
   }
-  const double intact = 1.0 - damage.damage;
+  const double intact = 1.0 - table.damage[k];
   out.force_n = intact * (trial.shear_force_n - trial.normal_force_n * normal);
   out.moment_nm = intact * (trial.twist_moment_nm * normal + trial.bending_moment_nm);
   return out;
+}
+
+/// The whole bond pipeline of one bond (the scalar path, for geometry bonds): rotate the stored
+/// loads with the contact, add this step's increment, then finishBond.
+inline BondLoads updateBond(BondTable& table, std::size_t k, const BondConstants& bc, const Vec3& normal,
+                            const Vec3& relative_velocity_mps, const Vec3& relative_angular_velocity_radps,
+                            double increment_dt)
+{
+  BondTrial trial = table.trial(k);
+  rotateBondTrial(trial, table.frameNormal(k), normal);
+  table.setFrameNormal(k, normal);
+  incrementBondTrial(trial, table.section[k], bc.s_n, bc.s_t, normal, relative_velocity_mps,
+                     relative_angular_velocity_radps, increment_dt);
+  table.setTrial(k, trial);
+  return finishBond(table, k, bc, trial, normal);
 }
 }  // namespace
 
@@ -597,62 +608,110 @@ void World::setTimeStepS(double time_step_s)
   settings_.time_step_s = time_step_s;
 }
 
+// Particle pairs hold most bonds, so their loop runs the SIMD kernel (pair_bond_kernel.h) in
+// blocks: gather the pairs' state, the kernel, then each bond finished and scattered in order.
 void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt)
 {
   const ParticleStore& p = particles_;
   BondTable& b = pair_bonds_;
   PairContacts& c = contacts_.pairs;
   const BondConstants constants(bond_params_);
+  const PairBondKernelParams kernel{ pair_params_.youngs_modulus_eff_pa,
+                                     pair_params_.shear_modulus_eff_pa,
+                                     pair_params_.damping_factor,
+                                     pair_params_.tangential_damping_ratio,
+                                     pair_params_.friction,
+                                     pair_params_.rolling_friction,
+                                     pair_params_.clamp_normal_force,
+                                     constants.s_n,
+                                     constants.s_t,
+                                     constants.inverse_shear_factor_sq,
+                                     bond_params_.compression_counts,
+                                     increment_dt };
+  if (out.bond_block.empty())
+    out.bond_block.resize(1);
+  PairBondBlock& block = out.bond_block.front();
   // Chunk sums live in locals: the buffers of the two threads may share a cache line.
   double dissipated_j = 0.0;
   std::size_t broken = 0;
   const std::size_t first = out.first;
   ContactSums sums;
-  // Two passes with short bodies, so that the processor overlaps the long dependency chains
-  // (square roots, divisions) of several bonds: kinematics and the contact, then the bond.
-  std::vector<PairKinematics>& kinematics = out.bond_kinematics;
-  kinematics.resize(end - begin);
-  for (std::size_t k = begin; k < end; ++k)
+  for (std::size_t start = begin; start < end; start += kBondBlock)
   {
-    const int i = b.i[k], j = b.j[k];
-    const Vec3 d = p.x_m[i] - p.x_m[j];
-    const PairKinematics kin = pairKinematics(p, i, j, d, d.norm());
-    kinematics[k - begin] = kin;
-    // The bonded pair's Hertz-Mindlin contact, which acts alongside the bond.
-    if (const int ck = b.contact[k]; ck >= 0)
+    const std::size_t count = std::min(kBondBlock, end - start);
+    for (std::size_t q = 0; q < count; ++q)
     {
-      if (kin.overlap_m > 0.0)
-      {
-        c.touching[ck] = 1;
-        const ContactInput in{ kin.normal, kin.overlap_m, kin.relative_velocity_mps, c.radius_eff_m[ck],
-                               c.mass_eff_kg[ck] };
-        out.addPairContact(static_cast<std::size_t>(i) - first, static_cast<std::size_t>(j) - first, pair_params_,
-                           in, kin.arm_i_m, kin.arm_j_m, c.tangential_history_m[ck], increment_dt, sums);
-      }
-      else
-      {
-        separate(c.touching, c.tangential_history_m, static_cast<std::size_t>(ck));
-      }
+      const std::size_t k = start + q;
+      const int i = b.i[k], j = b.j[k];
+      const Vec3 d = p.x_m[i] - p.x_m[j], dv = p.v_mps[i] - p.v_mps[j];
+      const Vec3 &wi = p.omega_radps[i], &wj = p.omega_radps[j];
+      block.dx[q] = d.x(), block.dy[q] = d.y(), block.dz[q] = d.z();
+      block.radius_i[q] = p.radius_m[i], block.radius_j[q] = p.radius_m[j];
+      block.dvx[q] = dv.x(), block.dvy[q] = dv.y(), block.dvz[q] = dv.z();
+      block.wix[q] = wi.x(), block.wiy[q] = wi.y(), block.wiz[q] = wi.z();
+      block.wjx[q] = wj.x(), block.wjy[q] = wj.y(), block.wjz[q] = wj.z();
+      const int ck = b.contact[k];
+      const Vec3 h = ck >= 0 ? c.tangential_history_m[ck] : Vec3::Zero();
+      block.has_contact[q] = ck >= 0 ? 1.0 : 0.0;
+      block.radius_eff[q] = ck >= 0 ? c.radius_eff_m[ck] : 0.0;
+      block.mass_eff[q] = ck >= 0 ? c.mass_eff_kg[ck] : 0.0;
+      block.hx[q] = h.x(), block.hy[q] = h.y(), block.hz[q] = h.z();
     }
-  }
-  for (std::size_t k = begin; k < end; ++k)
-  {
-    const int i = b.i[k], j = b.j[k];
-    const PairKinematics& kin = kinematics[k - begin];
-    const BondLoads loads = updateBond(b, k, constants, kin.normal, kin.relative_velocity_mps,
-                                       p.omega_radps[i] - p.omega_radps[j], increment_dt);
-    dissipated_j += loads.dissipated_j;
-    if (loads.broken)
+    const PairBondColumns columns{ b.normal_force_n.data() + start,
+                                   b.twist_moment_nm.data() + start,
+                                   b.shear_force_x_n.data() + start,
+                                   b.shear_force_y_n.data() + start,
+                                   b.shear_force_z_n.data() + start,
+                                   b.bending_moment_x_nm.data() + start,
+                                   b.bending_moment_y_nm.data() + start,
+                                   b.bending_moment_z_nm.data() + start,
+                                   b.normal_x.data() + start,
+                                   b.normal_y.data() + start,
+                                   b.normal_z.data() + start,
+                                   b.area_m2.data() + start,
+                                   b.bending_inertia_m4.data() + start,
+                                   b.polar_inertia_m4.data() + start,
+                                   b.inverse_area_per_m2.data() + start,
+                                   b.inverse_area_radius_per_m3.data() + start,
+                                   b.max_separation_m.data() + start,
+                                   b.damage.data() + start,
+                                   b.strength_pa.data() + start };
+    pairBondKernel(kernel, block, columns, count);
+    for (std::size_t q = 0; q < count; ++q)
     {
-      ++broken;
-      continue;
+      const std::size_t k = start + q;
+      const Vec3 n = b.frameNormal(k);
+      Vec3 bond_force(block.fbx[q], block.fby[q], block.fbz[q]);
+      Vec3 bond_moment(block.mx[q], block.my[q], block.mz[q]);
+      if (block.needs_exact[q] != 0.0)
+      {
+        const BondLoads loads = finishBond(b, k, constants, b.trial(k), n);
+        dissipated_j += loads.dissipated_j;
+        broken += loads.broken ? 1 : 0;
+        bond_force = loads.force_n;  // zero once broken: the contact alone acts
+        bond_moment = loads.moment_nm;
+      }
+      if (const int ck = b.contact[k]; ck >= 0)
+      {
+        c.touching[ck] = block.touching[q] != 0.0 ? 1 : 0;
+        c.tangential_history_m[ck] = Vec3(block.hx[q], block.hy[q], block.hz[q]);
+      }
+      const Vec3 tangential(block.ftx[q], block.fty[q], block.ftz[q]);
+      const Vec3 force = block.contact_normal_force[q] * n + tangential + bond_force;
+      // (-arm n) x F = arm F x n on each side; the normal parts add no torque.
+      const Vec3 torque_per_arm = (tangential + bond_force).cross(n);
+      const double arm_i = block.arm_i[q], arm_j = block.arm_j[q];
+      const std::size_t a = static_cast<std::size_t>(b.i[k]) - first, e = static_cast<std::size_t>(b.j[k]) - first;
+      out.force_n[a] += force;
+      out.force_n[e] -= force;
+      out.torque_nm[a] += arm_i * torque_per_arm + bond_moment;
+      out.torque_nm[e] += arm_j * torque_per_arm - bond_moment;
+      out.rolling_resistance_nm[a] += block.rolling[q] * arm_i;
+      out.rolling_resistance_nm[e] += block.rolling[q] * arm_j;
+      sums.elastic_energy_j += block.elastic_energy[q];
+      sums.damping_power_w += block.damping_power[q];
+      sums.friction_power_w += block.friction_power[q];
     }
-    const std::size_t a = static_cast<std::size_t>(i) - first, e = static_cast<std::size_t>(j) - first;
-    const Vec3 lever_torque = loads.force_n.cross(kin.normal);  // (-arm_i n) x F = arm_i F x n, and so for j
-    out.force_n[a] += loads.force_n;
-    out.force_n[e] -= loads.force_n;
-    out.torque_nm[a] += loads.moment_nm + kin.arm_i_m * lever_torque;
-    out.torque_nm[e] += -loads.moment_nm + kin.arm_j_m * lever_torque;
   }
   out.contact += sums;
   out.bond_dissipated_j += dissipated_j;
@@ -718,7 +777,7 @@ void World::removeBrokenBonds()
     std::vector<std::uint8_t>& bonded = pairs ? contacts_.pairs.bonded : contacts_.walls.bonded;
     for (std::size_t k = 0; k < table.size(); ++k)
     {
-      if (table.damage[k].state != BondStatus::Broken)
+      if (table.state[k] != BondStatus::Broken)
         continue;
       if (table.contact[k] >= 0)
         bonded[static_cast<std::size_t>(table.contact[k])] = 0;
@@ -740,8 +799,8 @@ BondCounts World::bondCounts() const
 {
   BondCounts counts;
   for (const BondTable* table : { &pair_bonds_, &wall_bonds_ })
-    for (const BondDamage& d : table->damage)
-      (d.state == BondStatus::Softening ? counts.softening : counts.intact) += 1;
+    for (BondStatus state : table->state)
+      (state == BondStatus::Softening ? counts.softening : counts.intact) += 1;
   counts.broken = broken_bonds_.size();
   return counts;
 }
@@ -767,7 +826,7 @@ EnergyReport World::energy() const
   e.bond_elastic_j = 0.0;
   for (const BondTable* table : { &pair_bonds_, &wall_bonds_ })
     for (std::size_t k = 0; k < table->size(); ++k)
-      e.bond_elastic_j += bondElasticEnergyJ(table->trial[k], table->section[k], s_n, s_t, table->damage[k].damage);
+      e.bond_elastic_j += bondElasticEnergyJ(table->trial(k), table->section[k], s_n, s_t, table->damage[k]);
 
   return e;
 }

@@ -107,7 +107,7 @@ visualization_msgs::MarkerArray worldMarkers(const World& world, const ros::Time
   const BondTable& pairs = world.pairBonds();
   for (std::size_t k = 0; k < pairs.size(); ++k)
   {
-    const bool softening = pairs.damage[k].state == BondStatus::Softening;
+    const bool softening = pairs.state[k] == BondStatus::Softening;
     add_line(p.x_m[pairs.i[k]], p.x_m[pairs.j[k]], softening ? color(1.0f, 0.85f, 0.0f) : color(0.1f, 0.8f, 0.2f));
   }
   // Broken bonds: a short red tick at the blocks that lost them (the partner may be far by now).

@@ -329,8 +329,8 @@ void SimNode::publishSample(double peak_since_last)
   broken_at_last_message_ = counts.broken;
   double max_damage = 0.0;
   for (const BondTable* table : { &world.pairBonds(), &world.wallBonds() })
-    for (const BondDamage& d : table->damage)
-      max_damage = std::max(max_damage, d.damage);
+    for (double d : table->damage)
+      max_damage = std::max(max_damage, d);
   bonds.max_utilisation = max_damage;
   bonds_pub_.publish(bonds);
   record(bonds_pub_, bonds, stamp);

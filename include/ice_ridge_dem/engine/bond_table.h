@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "ice_ridge_dem/engine/bond_law.h"
@@ -16,15 +17,25 @@ struct BrokenBond
 };
 
 /// Freeze bonds, a table of their own (not a flag on contacts). For particle pairs, i < j are
-/// particle indices, sorted; for geometry bonds j is the wall index.
+/// particle indices, sorted; for geometry bonds j is the wall index. The state the step updates
+/// is stored column by column (structure of arrays), so that the pair bond kernel runs on SIMD
+/// lanes; trial(), damageState() and frameNormal() give a bond's state as the bond-law structs.
 struct BondTable
 {
   std::vector<int> i, j;
   std::vector<BondSection> section;
   std::vector<double> strength_pa;
-  std::vector<BondTrial> trial;    ///< undamaged loads on particle i, in the frame of `normal`
-  std::vector<Vec3> normal;        ///< contact normal (from j to i) of the stored frame
-  std::vector<BondDamage> damage;
+  /// Undamaged loads on particle i in the frame of the stored normal (BondTrial, by column).
+  std::vector<double> normal_force_n, twist_moment_nm;
+  std::vector<double> shear_force_x_n, shear_force_y_n, shear_force_z_n;
+  std::vector<double> bending_moment_x_nm, bending_moment_y_nm, bending_moment_z_nm;
+  /// Contact normal (from j to i) of the stored frame.
+  std::vector<double> normal_x, normal_y, normal_z;
+  /// The section's constants the step uses (copies of `section`, by column).
+  std::vector<double> area_m2, bending_inertia_m4, polar_inertia_m4, inverse_area_per_m2, inverse_area_radius_per_m3;
+  /// Cohesive state (BondDamage, by column).
+  std::vector<double> max_separation_m, damage;
+  std::vector<BondStatus> state;
   /// Index of the bonded pair in the contact candidates (-1: not a candidate, so not touching),
   /// kept by ContactTable::linkBonds; the bond loops evaluate that contact with the bond.
   std::vector<int> contact;
@@ -33,5 +44,17 @@ struct BondTable
   void add(int a, int b, const BondSection& bond_section, double strength, const Vec3& frame_normal);
   /// Removes the bonds in state Broken, keeping the others in order; returns how many went.
   std::size_t removeBroken();
+
+  BondTrial trial(std::size_t k) const;
+  void setTrial(std::size_t k, const BondTrial& trial);
+  Vec3 frameNormal(std::size_t k) const { return Vec3(normal_x[k], normal_y[k], normal_z[k]); }
+  void setFrameNormal(std::size_t k, const Vec3& n);
+  BondDamage damageState(std::size_t k) const;
+  void setDamageState(std::size_t k, const BondDamage& d);
+
+private:
+  /// Calls f on every column, so that add and removeBroken cannot miss one.
+  template <typename F>
+  void forEachColumn(F&& f);
 };
 }  // namespace ice_ridge_dem

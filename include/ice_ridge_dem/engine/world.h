@@ -12,6 +12,7 @@
 #include "ice_ridge_dem/engine/contact_table.h"
 #include "ice_ridge_dem/engine/energy.h"
 #include "ice_ridge_dem/engine/neighbor_search.h"
+#include "ice_ridge_dem/engine/pair_bond_kernel.h"
 #include "ice_ridge_dem/engine/particles.h"
 #include "ice_ridge_dem/engine/walls.h"
 
@@ -120,7 +121,7 @@ private:
     std::vector<double> rolling_resistance_nm;
     std::vector<Vec3> wall_force_n, wall_torque_nm;  ///< loads on the walls, torque about their reference
     ContactSums contact;
-    std::vector<PairKinematics> bond_kinematics;  ///< scratch of the pair bond loop
+    std::vector<PairBondBlock> bond_block;  ///< scratch of the pair bond loop (one block)
     double bond_dissipated_j = 0.0;
     std::size_t bonds_broken = 0;  ///< bonds that failed in this evaluation
     void reset(std::size_t first_particle, std::size_t particle_count, std::size_t wall_count);

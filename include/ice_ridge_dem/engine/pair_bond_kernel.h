@@ -1,0 +1,62 @@
+#pragma once
+
+#include <cstddef>
+
+namespace ice_ridge_dem
+{
+/// The arithmetic of the pair bond loop on SIMD lanes: for a block of bonded pairs, their
+/// Hertz-Mindlin contact (the law of contact_law.h) and the bond pipeline of bond_law.h up to the
+/// cheap stress bound (rotation, increment, bound, transmitted loads at the current damage).
+/// World gathers the inputs into a block, runs the kernel, then finishes each bond in order
+/// (the exact stress and damage where the bound asks for it, the scatter to the particles).
+/// Plain double columns only, so that this file alone is compiled for the host's vector unit.
+constexpr std::size_t kBondBlock = 128;
+
+/// One block's columns: inputs gathered per bond, outputs per bond.
+struct alignas(64) PairBondBlock
+{
+  // Inputs: x_i - x_j, radii, v_i - v_j, angular velocities, and the contact candidate.
+  double dx[kBondBlock], dy[kBondBlock], dz[kBondBlock];
+  double radius_i[kBondBlock], radius_j[kBondBlock];
+  double dvx[kBondBlock], dvy[kBondBlock], dvz[kBondBlock];
+  double wix[kBondBlock], wiy[kBondBlock], wiz[kBondBlock];
+  double wjx[kBondBlock], wjy[kBondBlock], wjz[kBondBlock];
+  double has_contact[kBondBlock];  ///< 1: the pair is a contact candidate, 0: it cannot touch
+  double radius_eff[kBondBlock], mass_eff[kBondBlock];
+  double hx[kBondBlock], hy[kBondBlock], hz[kBondBlock];  ///< tangential history, in and out
+  // Outputs of the contact (zero when not touching).
+  double touching[kBondBlock];
+  double contact_normal_force[kBondBlock];  ///< F_N along n
+  double ftx[kBondBlock], fty[kBondBlock], ftz[kBondBlock];
+  double rolling[kBondBlock];  ///< mu_r F_n, times the lever arm gives the rolling resistance
+  double elastic_energy[kBondBlock], damping_power[kBondBlock], friction_power[kBondBlock];
+  double arm_i[kBondBlock], arm_j[kBondBlock];
+  // Outputs of the bond at its current damage, and whether the exact stress must be evaluated.
+  double fbx[kBondBlock], fby[kBondBlock], fbz[kBondBlock];
+  double mx[kBondBlock], my[kBondBlock], mz[kBondBlock];
+  double needs_exact[kBondBlock];
+};
+
+/// Contact and bond constants of the kernel.
+struct PairBondKernelParams
+{
+  double youngs_modulus_eff_pa, shear_modulus_eff_pa, damping_factor, tangential_damping_ratio;
+  double friction, rolling_friction;
+  bool clamp_normal_force;
+  double bond_normal_stiffness_npm3, bond_shear_stiffness_npm3, inverse_shear_factor_sq;
+  bool compression_counts;
+  double increment_dt_s;  ///< 0 at the t = 0 evaluation
+};
+
+/// The bond table's columns from the block's first bond on (see BondTable); updated in place.
+struct PairBondColumns
+{
+  double *normal_force, *twist, *shear_x, *shear_y, *shear_z, *bend_x, *bend_y, *bend_z;
+  double *frame_x, *frame_y, *frame_z;
+  const double *area, *bending_inertia, *polar_inertia, *inverse_area, *inverse_area_radius;
+  const double *max_separation, *damage, *strength;
+};
+
+void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, const PairBondColumns& bonds,
+                    std::size_t count);
+}  // namespace ice_ridge_dem
