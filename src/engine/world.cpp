@@ -175,20 +175,22 @@ void World::updateNeighbors()
   wall_travel_since_build_m_ = 0.0;
 
   // Chunk 1 starts at a particle such that its interactions (pairs and bonds by i < j, walls by
-  // particle) touch only particles from that one on. The split halves the expected work: a
-  // touching contact costs about four untouched candidates, a bond with its contact six. It
-  // depends only on the state: deterministic.
+  // particle) touch only particles from that one on. The split halves the expected work, in
+  // costs measured on the paper keel (units of an untouched candidate pair, about 1 ns): a
+  // touching contact 6, a pair bond with its contact (SIMD kernel) 32, a geometry bond (scalar)
+  // 80. It depends only on the state: deterministic.
   const PairContacts& pairs = contacts_.pairs;
   const WallContacts& wall_contacts = contacts_.walls;
   std::vector<double>& work = split_work_;
   work.assign(particles_.size() + 1, 0.0);
   for (std::size_t k = 0; k < pairs.size(); ++k)
-    work[pairs.i[k]] += pairs.bonded[k] ? 0.0 : pairs.touching[k] ? 4.0 : 1.0;
+    work[pairs.i[k]] += pairs.bonded[k] ? 0.0 : pairs.touching[k] ? 6.0 : 1.0;
   for (std::size_t k = 0; k < wall_contacts.size(); ++k)
-    work[wall_contacts.particle[k]] += wall_contacts.bonded[k] ? 0.0 : wall_contacts.touching[k] ? 4.0 : 1.0;
-  for (const BondTable* bonds : { &pair_bonds_, &wall_bonds_ })
-    for (int i : bonds->i)
-      work[i] += 6.0;
+    work[wall_contacts.particle[k]] += wall_contacts.bonded[k] ? 0.0 : wall_contacts.touching[k] ? 6.0 : 1.5;
+  for (int i : pair_bonds_.i)
+    work[i] += 32.0;
+  for (int i : wall_bonds_.i)
+    work[i] += 80.0;
   double total = 0.0;
   for (double w : work)
     total += w;
@@ -212,6 +214,30 @@ namespace
       p.v_mps[i] - p.v_mps[j] - (k.arm_i_m * p.omega_radps[i] + k.arm_j_m * p.omega_radps[j]).cross(k.normal);
   return k;
 }
+
+/// The loads on particle i summed in registers while consecutive bonds share it (the tables
+/// are sorted by i), written once: no chain of read-modify-writes through one memory slot.
+struct RunningLoads
+{
+  int particle = -1;
+  Vec3 force_n = Vec3::Zero(), torque_nm = Vec3::Zero();
+  double rolling_resistance_nm = 0.0;
+  template <typename Buffer>
+  void flushInto(Buffer& out, std::size_t first, int next_particle)
+  {
+    if (particle >= 0)
+    {
+      const std::size_t a = static_cast<std::size_t>(particle) - first;
+      out.force_n[a] += force_n;
+      out.torque_nm[a] += torque_nm;
+      out.rolling_resistance_nm[a] += rolling_resistance_nm;
+    }
+    particle = next_particle;
+    force_n.setZero();
+    torque_nm.setZero();
+    rolling_resistance_nm = 0.0;
+  }
+};
 
 /// A candidate that no longer touches forgets its tangential history.
 inline void separate(std::vector<std::uint8_t>& touching, std::vector<Vec3>& tangential_history_m, std::size_t k)
@@ -636,6 +662,7 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
   std::size_t broken = 0;
   const std::size_t first = out.first;
   ContactSums sums;
+  RunningLoads on_i;
   for (std::size_t start = begin; start < end; start += kBondBlock)
   {
     const std::size_t count = std::min(kBondBlock, end - start);
@@ -701,18 +728,21 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
       // (-arm n) x F = arm F x n on each side; the normal parts add no torque.
       const Vec3 torque_per_arm = (tangential + bond_force).cross(n);
       const double arm_i = block.arm_i[q], arm_j = block.arm_j[q];
-      const std::size_t a = static_cast<std::size_t>(b.i[k]) - first, e = static_cast<std::size_t>(b.j[k]) - first;
-      out.force_n[a] += force;
+      if (b.i[k] != on_i.particle)
+        on_i.flushInto(out, first, b.i[k]);
+      on_i.force_n += force;
+      on_i.torque_nm += arm_i * torque_per_arm + bond_moment;
+      on_i.rolling_resistance_nm += block.rolling[q] * arm_i;
+      const std::size_t e = static_cast<std::size_t>(b.j[k]) - first;
       out.force_n[e] -= force;
-      out.torque_nm[a] += arm_i * torque_per_arm + bond_moment;
       out.torque_nm[e] += arm_j * torque_per_arm - bond_moment;
-      out.rolling_resistance_nm[a] += block.rolling[q] * arm_i;
       out.rolling_resistance_nm[e] += block.rolling[q] * arm_j;
       sums.elastic_energy_j += block.elastic_energy[q];
       sums.damping_power_w += block.damping_power[q];
       sums.friction_power_w += block.friction_power[q];
     }
   }
+  on_i.flushInto(out, first, -1);
   out.contact += sums;
   out.bond_dissipated_j += dissipated_j;
   out.bonds_broken += broken;
