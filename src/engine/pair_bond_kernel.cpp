@@ -23,6 +23,7 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
   const double s_n = params.bond_normal_stiffness_npm3, s_t = params.bond_shear_stiffness_npm3;
   const double inv_beta_sq = params.inverse_shear_factor_sq;
   const double dt = params.increment_dt_s;
+  const double bound_margin = params.bound_margin;
   double* __restrict nf = bonds.normal_force;
   double* __restrict tw = bonds.twist;
   double* __restrict sx = bonds.shear_x;
@@ -47,7 +48,8 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
   for (std::size_t k = 0; k < count; ++k)
   {
     // Kinematics at the contact point (World's pairKinematics).
-    const double dist = std::sqrt(b.dx[k] * b.dx[k] + b.dy[k] * b.dy[k] + b.dz[k] * b.dz[k]);
+    const double dist_sq = b.dx[k] * b.dx[k] + b.dy[k] * b.dy[k] + b.dz[k] * b.dz[k];
+    const double dist = std::sqrt(dist_sq);
     const double inv_dist = 1.0 / dist;
     const double nx = b.dx[k] * inv_dist, ny = b.dy[k] * inv_dist, nz = b.dz[k] * inv_dist;
     const double overlap = b.radius_i[k] + b.radius_j[k] - dist;
@@ -64,7 +66,9 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
     b.arm_j[k] = aj;
 
     // Hertz-Mindlin (hertzMindlinContact), every branch as a select.
-    const bool touch = b.has_contact[k] != 0.0 && overlap > 0.0;
+    // The contact loop's test, so that a contact handed back by a failed bond agrees with it.
+    const double r_sum = b.radius_i[k] + b.radius_j[k];
+    const bool touch = b.has_contact[k] != 0.0 && dist_sq < r_sum * r_sum;
     const double delta = touch ? overlap : 0.0;
     const double sqrt_r_delta = std::sqrt(b.radius_eff[k] * delta);
     const double stiff_n = 2.0 * e_eff * sqrt_r_delta, stiff_t = 8.0 * g_eff * sqrt_r_delta;
@@ -91,10 +95,10 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
     ftx *= to_cap;
     fty *= to_cap;
     ftz *= to_cap;
-    const double inv_stiff_t = stiff_t > 0.0 ? 1.0 / stiff_t : 0.0;
-    hx = sliding ? -ftx * inv_stiff_t : hx;
-    hy = sliding ? -fty * inv_stiff_t : hy;
-    hz = sliding ? -ftz * inv_stiff_t : hz;
+    const double stiff_t_or_1 = stiff_t > 0.0 ? stiff_t : 1.0;  // no division by zero in any lane
+    hx = sliding ? -ftx / stiff_t_or_1 : hx;
+    hy = sliding ? -fty / stiff_t_or_1 : hy;
+    hz = sliding ? -ftz / stiff_t_or_1 : hz;
     const double elastic = 0.4 * f_elastic * delta + 0.5 * stiff_t * (hx * hx + hy * hy + hz * hz);
     const double friction_power = sliding ? -(ftx * vtx + fty * vty + ftz * vtz) : 0.0;
     const double damping_power =
@@ -162,7 +166,7 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
     const double normal_part = normal_force > counted_compression ? normal_force : counted_compression;
     const double sigma = inv_a[k] * normal_part + 4.0 * inv_ar[k] * (std::abs(bex) + std::abs(bey) + std::abs(bez));
     const double tau = inv_a[k] * (std::abs(shx) + std::abs(shy) + std::abs(shz)) + 2.0 * inv_ar[k] * std::abs(twist);
-    b.needs_exact[k] = sigma * sigma + inv_beta_sq * tau * tau <= threshold * threshold ? 0.0 : 1.0;
+    b.needs_exact[k] = sigma * sigma + inv_beta_sq * tau * tau <= bound_margin * threshold * threshold ? 0.0 : 1.0;
     // Transmitted loads at the current damage.
     const double intact = 1.0 - damage[k];
     b.fbx[k] = intact * (shx - normal_force * nx);

@@ -653,7 +653,8 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
                                      constants.s_t,
                                      constants.inverse_shear_factor_sq,
                                      bond_params_.compression_counts,
-                                     increment_dt };
+                                     increment_dt,
+                                     kBondBoundMargin };
   if (out.bond_block.empty())
     out.bond_block.resize(1);
   PairBondBlock& block = out.bond_block.front();

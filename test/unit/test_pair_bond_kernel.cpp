@@ -27,49 +27,90 @@ void expectClose(const Vec3& kernel, const Vec3& scalar, const char* what, std::
 
 struct Counts
 {
-  int apart = 0, touching = 0, sliding = 0, exact = 0;
+  int apart = 0, touching = 0, sliding = 0, clamped = 0, exact = 0;
 };
 
-Counts compareOnRandomBlock(bool clamp, bool compression_counts, unsigned seed)
+/// A block of random bonded pairs and their bond columns, the kernel's whole input.
+struct RandomBonds
 {
-  Material ice;
-  const HertzMindlinParams hm = makeHertzMindlinParams(ice, ice, clamp);
+  HertzMindlinParams hm;
   BondParams bond;
+  PairBondKernelParams params;
+  PairBondBlock block;
+  std::vector<double> nf, tw, sx, sy, sz, bx, by, bz, ox, oy, oz;
+  std::vector<double> area, j_tt, j_nn, inv_a, inv_ar, max_sep, damage, strength;
+  std::vector<BondTrial> trial0;
+  std::vector<Vec3> frame0, history0;
+  PairBondColumns columns(std::size_t from)
+  {
+    return PairBondColumns{ nf.data() + from,     tw.data() + from,      sx.data() + from,     sy.data() + from,
+                            sz.data() + from,     bx.data() + from,      by.data() + from,     bz.data() + from,
+                            ox.data() + from,     oy.data() + from,      oz.data() + from,     area.data() + from,
+                            j_tt.data() + from,   j_nn.data() + from,    inv_a.data() + from,  inv_ar.data() + from,
+                            max_sep.data() + from, damage.data() + from, strength.data() + from };
+  }
+};
+
+RandomBonds makeRandomBonds(bool clamp, bool compression_counts, unsigned seed)
+{
+  RandomBonds r;
+  Material ice;
+  HertzMindlinParams& hm = r.hm;
+  hm = makeHertzMindlinParams(ice, ice, clamp);
+  BondParams& bond = r.bond;
   bond.strength_pa = 2e4;
   bond.shear_factor = 0.7;
   bond.compression_counts = compression_counts;
   const double s_n = bond.normal_stiffness_npm3, s_t = bond.shear_factor * s_n, dt = 1.5e-4;
-  const PairBondKernelParams params{ hm.youngs_modulus_eff_pa, hm.shear_modulus_eff_pa, hm.damping_factor,
+  r.params = PairBondKernelParams{ hm.youngs_modulus_eff_pa, hm.shear_modulus_eff_pa, hm.damping_factor,
                                      hm.tangential_damping_ratio, hm.friction, hm.rolling_friction, clamp, s_n, s_t,
-                                     1.0 / (bond.shear_factor * bond.shear_factor), compression_counts, dt };
+                                     1.0 / (bond.shear_factor * bond.shear_factor), compression_counts, dt,
+                                     kBondBoundMargin };
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const auto vec = [&](double scale) { return Vec3(scale * u(rng), scale * u(rng), scale * u(rng)); };
 
   constexpr std::size_t n = kBondBlock;
-  PairBondBlock block;
-  std::vector<double> nf(n), tw(n), sx(n), sy(n), sz(n), bx(n), by(n), bz(n), ox(n), oy(n), oz(n);
-  std::vector<double> area(n), j_tt(n), j_nn(n), inv_a(n), inv_ar(n), max_sep(n), damage(n), strength(n);
-  std::vector<BondTrial> trial0(n);
-  std::vector<Vec3> frame0(n), history0(n);
+  PairBondBlock& block = r.block;
+  for (std::vector<double>* column : { &r.nf, &r.tw, &r.sx, &r.sy, &r.sz, &r.bx, &r.by, &r.bz, &r.ox, &r.oy, &r.oz,
+                                       &r.area, &r.j_tt, &r.j_nn, &r.inv_a, &r.inv_ar, &r.max_sep, &r.damage,
+                                       &r.strength })
+    column->assign(n, 0.0);
+  r.trial0.resize(n);
+  r.frame0.resize(n);
+  r.history0.resize(n);
+  auto &nf = r.nf, &tw = r.tw, &sx = r.sx, &sy = r.sy, &sz = r.sz, &bx = r.bx, &by = r.by, &bz = r.bz;
+  auto &ox = r.ox, &oy = r.oy, &oz = r.oz, &area = r.area, &j_tt = r.j_tt, &j_nn = r.j_nn, &inv_a = r.inv_a;
+  auto &inv_ar = r.inv_ar, &max_sep = r.max_sep, &damage = r.damage, &strength = r.strength;
+  auto &trial0 = r.trial0;
+  auto &frame0 = r.frame0, &history0 = r.history0;
   for (std::size_t k = 0; k < n; ++k)
   {
     const double ri = 0.25 + 0.2 * std::abs(u(rng)), rj = 0.25 + 0.2 * std::abs(u(rng));
     const Vec3 dir = vec(1.0).normalized();
-    const double gap = k % 5 == 0 ? 1e-3 * std::abs(u(rng)) : -2e-3 * std::abs(u(rng));  // a fifth apart
+    // A fifth apart, one in eight barely touching and separating fast (the clamp's case).
+    const bool barely = k % 8 == 1;
+    const double gap = k % 5 == 0 ? 1e-3 * std::abs(u(rng)) : barely ? -1e-6 : -2e-3 * std::abs(u(rng));
     const Vec3 d = (ri + rj + gap) * dir;
     block.dx[k] = d.x(), block.dy[k] = d.y(), block.dz[k] = d.z();
     block.radius_i[k] = ri, block.radius_j[k] = rj;
-    const Vec3 dv = vec(k % 3 == 0 ? 2.0 : 0.02), wi = vec(0.5), wj = vec(0.5);
+    const Vec3 dv = barely ? Vec3(0.1 * dir + vec(0.01)) : vec(k % 3 == 0 ? 2.0 : 0.02);
+    const Vec3 wi = vec(0.5), wj = vec(0.5);
     block.dvx[k] = dv.x(), block.dvy[k] = dv.y(), block.dvz[k] = dv.z();
     block.wix[k] = wi.x(), block.wiy[k] = wi.y(), block.wiz[k] = wi.z();
     block.wjx[k] = wj.x(), block.wjy[k] = wj.y(), block.wjz[k] = wj.z();
     block.has_contact[k] = k % 7 == 0 ? 0.0 : 1.0;
     block.radius_eff[k] = effectiveRadiusM(ri, rj);
     block.mass_eff[k] = effectiveMassKg(920.0 * 4.18879 * ri * ri * ri, 920.0 * 4.18879 * rj * rj * rj);
-    // Histories tangent to a nearby frame, some large enough to slide.
+    // Histories tangent to the stored frame (a step old), so that the rotation into the new
+    // tangent plane matters; some large enough to slide, some zero (a fresh touch). (History
+    // along the new normal would be a quarter turn in one step; its rescaled round-off has no
+    // defined direction, in the scalar law as in the kernel.)
+    frame0[k] = k % 6 == 0 ? dir : Vec3(dir + vec(3e-2)).normalized();  // some frames unchanged
     const Vec3 h = vec(k % 4 == 0 ? 1e-2 : 1e-5);
-    history0[k] = block.has_contact[k] != 0.0 ? Vec3(h - h.dot(dir) * dir) : Vec3::Zero();
+    history0[k] = k % 11 == 3 ? Vec3::Zero() : Vec3(h - h.dot(frame0[k]) * frame0[k]);
+    if (block.has_contact[k] == 0.0)
+      history0[k].setZero();
     block.hx[k] = history0[k].x(), block.hy[k] = history0[k].y(), block.hz[k] = history0[k].z();
     const BondSection section = bondSection(0.5 * std::min(ri, rj));
     area[k] = section.area_m2, j_tt[k] = section.bending_inertia_m4, j_nn[k] = section.polar_inertia_m4;
@@ -83,17 +124,29 @@ Counts compareOnRandomBlock(bool clamp, bool compression_counts, unsigned seed)
     nf[k] = t.normal_force_n, tw[k] = t.twist_moment_nm;
     sx[k] = t.shear_force_n.x(), sy[k] = t.shear_force_n.y(), sz[k] = t.shear_force_n.z();
     bx[k] = t.bending_moment_nm.x(), by[k] = t.bending_moment_nm.y(), bz[k] = t.bending_moment_nm.z();
-    frame0[k] = k % 6 == 0 ? dir : Vec3(dir + vec(1e-3)).normalized();  // some frames unchanged
     ox[k] = frame0[k].x(), oy[k] = frame0[k].y(), oz[k] = frame0[k].z();
     strength[k] = k % 3 == 0 ? bond.strength_pa : 100.0 * bond.strength_pa;  // weak ones need the exact stress
     max_sep[k] = k % 2 == 0 ? 0.0 : strength[k] / s_n + 5e-6;
     damage[k] = k % 2 == 0 ? 0.0 : 0.2;
   }
-  const PairBondColumns columns{ nf.data(),     tw.data(),    sx.data(),   sy.data(),     sz.data(),
-                                 bx.data(),     by.data(),    bz.data(),   ox.data(),     oy.data(),
-                                 oz.data(),     area.data(),  j_tt.data(), j_nn.data(),   inv_a.data(),
-                                 inv_ar.data(), max_sep.data(), damage.data(), strength.data() };
-  pairBondKernel(params, block, columns, n);
+  return r;
+}
+
+Counts compareOnRandomBlock(bool clamp, bool compression_counts, unsigned seed)
+{
+  RandomBonds r = makeRandomBonds(clamp, compression_counts, seed);
+  constexpr std::size_t n = kBondBlock;
+  const HertzMindlinParams& hm = r.hm;
+  const PairBondKernelParams& params = r.params;
+  const double s_n = params.bond_normal_stiffness_npm3, s_t = params.bond_shear_stiffness_npm3;
+  const double dt = params.increment_dt_s;
+  PairBondBlock& block = r.block;
+  auto &nf = r.nf, &tw = r.tw, &sx = r.sx, &sy = r.sy, &sz = r.sz, &bx = r.bx, &by = r.by, &bz = r.bz;
+  auto &ox = r.ox, &oy = r.oy, &oz = r.oz, &area = r.area, &max_sep = r.max_sep, &damage = r.damage;
+  auto &strength = r.strength;
+  auto &trial0 = r.trial0;
+  auto &frame0 = r.frame0, &history0 = r.history0;
+  pairBondKernel(params, block, r.columns(0), n);
 
   Counts counts;
   for (std::size_t k = 0; k < n; ++k)
@@ -126,6 +179,7 @@ Counts compareOnRandomBlock(bool clamp, bool compression_counts, unsigned seed)
       EXPECT_NEAR(block.friction_power[k], out.friction_power_w, 1e-10 * (1.0 + std::abs(out.friction_power_w))) << k;
       ++counts.touching;
       counts.sliding += out.sliding ? 1 : 0;
+      counts.clamped += clamp && out.normal_force_n == 0.0 ? 1 : 0;
     }
     else
     {
@@ -168,9 +222,72 @@ TEST(PairBondKernel, MatchesTheScalarLawsLaneByLane)
       EXPECT_GT(c.apart, 10);
       EXPECT_GT(c.touching, 40);
       EXPECT_GT(c.sliding, 5);
+      if (clamp)
+        EXPECT_GT(c.clamped, 5);
       EXPECT_GT(c.exact, 5);
       EXPECT_LT(c.exact, static_cast<int>(kBondBlock) - 5);
     }
+}
+using Column = double (PairBondBlock::*)[kBondBlock];
+const Column kBlockInputs[] = { &PairBondBlock::dx, &PairBondBlock::dy, &PairBondBlock::dz, &PairBondBlock::radius_i,
+                                &PairBondBlock::radius_j, &PairBondBlock::dvx, &PairBondBlock::dvy, &PairBondBlock::dvz,
+                                &PairBondBlock::wix, &PairBondBlock::wiy, &PairBondBlock::wiz, &PairBondBlock::wjx,
+                                &PairBondBlock::wjy, &PairBondBlock::wjz, &PairBondBlock::has_contact,
+                                &PairBondBlock::radius_eff, &PairBondBlock::mass_eff, &PairBondBlock::hx,
+                                &PairBondBlock::hy, &PairBondBlock::hz };
+const Column kBlockOutputs[] = { &PairBondBlock::hx, &PairBondBlock::hy, &PairBondBlock::hz,
+                                 &PairBondBlock::touching, &PairBondBlock::contact_normal_force, &PairBondBlock::ftx,
+                                 &PairBondBlock::fty, &PairBondBlock::ftz, &PairBondBlock::rolling,
+                                 &PairBondBlock::elastic_energy, &PairBondBlock::damping_power,
+                                 &PairBondBlock::friction_power, &PairBondBlock::arm_i, &PairBondBlock::arm_j,
+                                 &PairBondBlock::fbx, &PairBondBlock::fby, &PairBondBlock::fbz, &PairBondBlock::mx,
+                                 &PairBondBlock::my, &PairBondBlock::mz, &PairBondBlock::needs_exact };
+
+TEST(PairBondKernel, ALaneGivesTheSameBitsWhereverItSits)
+{
+  // Chunk 1 starts at any bond, so a bond's lane and its columns' alignment vary with the
+  // state: every lane must round the same in the vector body, the peeled and the tail loop.
+  RandomBonds full = makeRandomBonds(true, true, 5u);
+  RandomBonds part = full;
+  pairBondKernel(full.params, full.block, full.columns(0), kBondBlock);
+  for (std::size_t offset : { 1u, 3u, 7u, 13u })
+  {
+    RandomBonds shifted = part;
+    const std::size_t count = 37;
+    PairBondBlock moved;
+    for (Column column : kBlockInputs)
+      for (std::size_t q = 0; q < count; ++q)
+        (moved.*column)[q] = (part.block.*column)[offset + q];
+    pairBondKernel(shifted.params, moved, shifted.columns(offset), count);
+    for (std::size_t q = 0; q < count; ++q)
+    {
+      for (Column column : kBlockOutputs)
+        EXPECT_EQ((moved.*column)[q], (full.block.*column)[offset + q]) << "lane " << offset + q;
+      const std::size_t k = offset + q;
+      EXPECT_EQ(shifted.nf[k], full.nf[k]);
+      EXPECT_EQ(shifted.sx[k], full.sx[k]);
+      EXPECT_EQ(shifted.bz[k], full.bz[k]);
+      EXPECT_EQ(shifted.tw[k], full.tw[k]);
+      EXPECT_EQ(shifted.oy[k], full.oy[k]);
+    }
+    EXPECT_EQ(shifted.nf[offset + count], part.nf[offset + count]);  // nothing past the count
+  }
+}
+
+TEST(PairBondKernel, TheFirstEvaluationOnlyRotates)
+{
+  // increment_dt = 0 (the t = 0 evaluation): the trial loads keep their size, scalars stay.
+  RandomBonds r = makeRandomBonds(false, true, 9u);
+  r.params.increment_dt_s = 0.0;
+  const RandomBonds before = r;
+  pairBondKernel(r.params, r.block, r.columns(0), kBondBlock);
+  for (std::size_t k = 0; k < kBondBlock; ++k)
+  {
+    EXPECT_EQ(r.nf[k], before.nf[k]);
+    EXPECT_EQ(r.tw[k], before.tw[k]);
+    const double shear0 = before.trial0[k].shear_force_n.norm();
+    EXPECT_NEAR(Vec3(r.sx[k], r.sy[k], r.sz[k]).norm(), shear0, 1e-12 * shear0);
+  }
 }
 }  // namespace
 }  // namespace ice_ridge_dem

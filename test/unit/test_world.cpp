@@ -1,6 +1,7 @@
 // The engine through its C++ API: contact bookkeeping, neighbour search, stability guard.
 #include <cmath>
 #include <random>
+#include <algorithm>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -225,6 +226,74 @@ namespace ice_ridge_dem
 {
 namespace
 {
+/// Every bond links to the candidate of its own pair or to none (and then no candidate is its
+/// pair), and exactly the linked candidates are flagged bonded: for pair and geometry bonds.
+void expectBondLinksConsistent(const World& world)
+{
+  const auto check = [](const BondTable& bonds, const std::vector<int>& first, const std::vector<int>& second,
+                        const std::vector<std::uint8_t>& bonded) {
+    std::set<std::pair<int, int>> candidates;
+    for (std::size_t c = 0; c < first.size(); ++c)
+      candidates.emplace(first[c], second[c]);
+    std::size_t linked = 0;
+    for (std::size_t k = 0; k < bonds.size(); ++k)
+    {
+      const int c = bonds.contact[k];
+      if (c < 0)
+      {
+        EXPECT_EQ(candidates.count({ bonds.i[k], bonds.j[k] }), 0u) << "bond " << k << " is not linked";
+        continue;
+      }
+      ++linked;
+      EXPECT_EQ(first[c], bonds.i[k]) << "bond " << k;
+      EXPECT_EQ(second[c], bonds.j[k]) << "bond " << k;
+      EXPECT_EQ(bonded[c], 1) << "bond " << k;
+    }
+    EXPECT_EQ(static_cast<std::size_t>(std::count(bonded.begin(), bonded.end(), 1)), linked);
+  };
+  const ContactTable& contacts = world.contacts();
+  check(world.pairBonds(), contacts.pairs.i, contacts.pairs.j, contacts.pairs.bonded);
+  check(world.wallBonds(), contacts.walls.particle, contacts.walls.wall, contacts.walls.bonded);
+}
+
+TEST(BondedContact, LinksStayRightThroughRebuildsBreaksAndLateFormation)
+{
+  // A packing that shifts under weak bonds: rebuilds and failures, then bonds formed again
+  // mid-run (after the neighbour lists exist), which must link at once.
+  BuoyantPackingSpec spec;
+  spec.count = 150;
+  spec.domain_radius_m = 2.5;
+  spec.seed = 5;
+  const BuoyantPacking packing = packUnderLid(spec);
+  WorldSettings s;
+  s.water = Water();
+  s.time_step_s = 1.2e-4;
+  World world(s);
+  for (WallSpec wall : packingWalls(spec, s.particle_material))
+  {
+    wall.bonded = true;
+    world.addWall(wall);
+  }
+  for (const ParticleSpec& p : packing.particles)
+    world.addParticle(p);
+  BondParams bonds;
+  bonds.strength_pa = 2e3;
+  ASSERT_GT(world.formBonds(bonds, 0.01), 100u);
+  ASSERT_GT(world.wallBonds().size(), 0u);
+  for (int k = 0; k < 1500; ++k)
+  {
+    world.step();
+    if (k % 50 == 0)
+      expectBondLinksConsistent(world);
+  }
+  EXPECT_GT(world.brokenBonds().size(), 0u);
+  ASSERT_GT(world.formBonds(bonds, 0.01), 100u);
+  expectBondLinksConsistent(world);
+  for (int k = 0; k < 200; ++k)
+    world.step();
+  expectBondLinksConsistent(world);
+}
+
 TEST(Determinism, OneThreadAndTwoThreadsGiveBitwiseIdenticalStates)
 {
   BuoyantPackingSpec spec;

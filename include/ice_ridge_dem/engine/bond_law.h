@@ -88,6 +88,9 @@ inline double bondDamageThresholdPa(const BondDamage& damage, double normal_stif
   return std::max(normal_stiffness_npm3 * damage.max_separation_m, strength_pa);
 }
 
+/// 1 - 16 ulp: see bondStressSurelyAtMost.
+constexpr double kBondBoundMargin = 1.0 - 16.0 * 2.220446049250313e-16;
+
 /// True when sigma* of the trial loads is surely at most `threshold_pa`, found without a square
 /// root: the 1-norm bounds each vector's length (|v| <= |v|_1 <= sqrt(3) |v|). False means
 /// "evaluate sigma* exactly", never "above". `inverse_shear_factor_sq` is 1/beta^2 (0 for beta = 0).
@@ -100,7 +103,9 @@ inline bool bondStressSurelyAtMost(const BondTrial& trial, const BondSection& se
                        4.0 * section.inverse_area_radius_per_m3 * norm1(trial.bending_moment_nm);
   const double tau = section.inverse_area_per_m2 * norm1(trial.shear_force_n) +
                      2.0 * section.inverse_area_radius_per_m3 * std::abs(trial.twist_moment_nm);
-  return sigma * sigma + inverse_shear_factor_sq * tau * tau <= threshold_pa * threshold_pa;
+  // The margin covers the rounding of the bound itself (1/beta^2 rounded, a 1-norm as tight as the
+  // 2-norm for loads along an axis): "at most" never rests on the last bits.
+  return sigma * sigma + inverse_shear_factor_sq * tau * tau <= kBondBoundMargin * threshold_pa * threshold_pa;
 }
 
 /// Energy stored in a bond with damage D: (1 - D)/2 times the trial loads over their stiffnesses.
@@ -169,7 +174,7 @@ inline BondDamage updateBondDamage(const BondDamage& previous, double effective_
   }
   const double envelope = strength_pa * (1.0 - (separation - onset) / dissipation_distance_m);
   next.damage = std::max(previous.damage, 1.0 - envelope / (normal_stiffness_npm3 * separation));
-  next.state = BondStatus::Softening;
+  next.state = next.damage > 0.0 ? BondStatus::Softening : BondStatus::Intact;  // D can round to 0 at the onset
   return next;
 }
 }  // namespace ice_ridge_dem

@@ -46,6 +46,7 @@ struct PairBondKernelParams
   double bond_normal_stiffness_npm3, bond_shear_stiffness_npm3, inverse_shear_factor_sq;
   bool compression_counts;
   double increment_dt_s;  ///< 0 at the t = 0 evaluation
+  double bound_margin;    ///< kBondBoundMargin of bond_law.h
 };
 
 /// The bond table's columns from the block's first bond on (see BondTable); updated in place.
