@@ -1,5 +1,7 @@
 #include "ice_ridge_dem/engine/bond_table.h"
 
+#include <algorithm>
+
 namespace ice_ridge_dem
 {
 template <typename F>
@@ -39,18 +41,24 @@ void BondTable::add(int a, int b, const BondSection& bond_section, double streng
 
 std::size_t BondTable::removeBroken()
 {
+  // Column by column from the first failure on: a tight loop per column instead of one
+  // dispatch per bond and column; the bonds before the first failure do not move.
   const std::size_t before = size();
-  std::size_t kept = 0;
-  for (std::size_t k = 0; k < before; ++k)
-  {
-    if (state[k] == BondStatus::Broken)
-      continue;
-    if (kept != k)
-      forEachColumn([&](auto& column) { column[kept] = column[k]; });
-    ++kept;
-  }
-  forEachColumn([&](auto& column) { column.resize(kept); });
-  return before - kept;
+  const auto first_broken = std::find(state.begin(), state.end(), BondStatus::Broken);
+  if (first_broken == state.end())
+    return 0;
+  const std::size_t from = static_cast<std::size_t>(first_broken - state.begin());
+  std::vector<std::size_t>& kept = kept_scratch_;
+  kept.clear();
+  for (std::size_t k = from; k < before; ++k)
+    if (state[k] != BondStatus::Broken)
+      kept.push_back(k);
+  forEachColumn([&](auto& column) {
+    for (std::size_t m = 0; m < kept.size(); ++m)
+      column[from + m] = column[kept[m]];
+    column.resize(from + kept.size());
+  });
+  return before - size();
 }
 
 BondTrial BondTable::trial(std::size_t k) const

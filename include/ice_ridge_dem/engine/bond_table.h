@@ -53,6 +53,7 @@ struct BondTable
   void setDamageState(std::size_t k, const BondDamage& d);
 
 private:
+  std::vector<std::size_t> kept_scratch_;  ///< removeBroken's list of survivors
   /// Calls f on every column, so that add and removeBroken cannot miss one.
   template <typename F>
   void forEachColumn(F&& f);
