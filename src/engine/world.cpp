@@ -177,8 +177,8 @@ void World::updateNeighbors()
   // Chunk 1 starts at a particle such that its interactions (pairs and bonds by i < j, walls by
   // particle) touch only particles from that one on. The split halves the expected work, in
   // costs measured on the paper keel (units of an untouched candidate pair, about 1 ns): a
-  // touching contact 6, a pair bond with its contact (SIMD kernel) 32, a geometry bond (scalar)
-  // 80. It depends only on the state: deterministic.
+  // touching contact 6, a pair bond with its contact (SIMD kernel) 32, a geometry bond 45 (the
+  // kernel plus the wall's proximity). It depends only on the state: deterministic.
   const PairContacts& pairs = contacts_.pairs;
   const WallContacts& wall_contacts = contacts_.walls;
   std::vector<double>& work = split_work_;
@@ -190,7 +190,7 @@ void World::updateNeighbors()
   for (int i : pair_bonds_.i)
     work[i] += 32.0;
   for (int i : wall_bonds_.i)
-    work[i] += 80.0;
+    work[i] += 45.0;
   double total = 0.0;
   for (double w : work)
     total += w;
@@ -570,6 +570,71 @@ inline BondLoads updateBond(BondTable& table, std::size_t k, const BondConstants
   table.setTrial(k, trial);
   return finishBond(table, k, bc, trial, normal);
 }
+
+/// The kernel's constants for contacts with `contact` parameters.
+PairBondKernelParams kernelParams(const HertzMindlinParams& contact, const BondConstants& bc, double increment_dt)
+{
+  return PairBondKernelParams{ contact.youngs_modulus_eff_pa,
+                               contact.shear_modulus_eff_pa,
+                               contact.damping_factor,
+                               contact.tangential_damping_ratio,
+                               contact.friction,
+                               contact.rolling_friction,
+                               contact.clamp_normal_force,
+                               bc.s_n,
+                               bc.s_t,
+                               bc.inverse_shear_factor_sq,
+                               bc.params.compression_counts,
+                               increment_dt,
+                               kBondBoundMargin };
+}
+
+/// The bond table's columns from bond `start` on.
+PairBondColumns bondColumns(BondTable& b, std::size_t start)
+{
+  return PairBondColumns{ b.normal_force_n.data() + start,
+                          b.twist_moment_nm.data() + start,
+                          b.shear_force_x_n.data() + start,
+                          b.shear_force_y_n.data() + start,
+                          b.shear_force_z_n.data() + start,
+                          b.bending_moment_x_nm.data() + start,
+                          b.bending_moment_y_nm.data() + start,
+                          b.bending_moment_z_nm.data() + start,
+                          b.normal_x.data() + start,
+                          b.normal_y.data() + start,
+                          b.normal_z.data() + start,
+                          b.area_m2.data() + start,
+                          b.bending_inertia_m4.data() + start,
+                          b.polar_inertia_m4.data() + start,
+                          b.inverse_area_per_m2.data() + start,
+                          b.inverse_area_radius_per_m3.data() + start,
+                          b.max_separation_m.data() + start,
+                          b.damage.data() + start,
+                          b.strength_pa.data() + start };
+}
+
+bool sameContactLaw(const HertzMindlinParams& a, const HertzMindlinParams& b)
+{
+  return a.youngs_modulus_eff_pa == b.youngs_modulus_eff_pa && a.shear_modulus_eff_pa == b.shear_modulus_eff_pa &&
+         a.damping_factor == b.damping_factor && a.friction == b.friction &&
+         a.rolling_friction == b.rolling_friction && a.clamp_normal_force == b.clamp_normal_force &&
+         a.tangential_damping_ratio == b.tangential_damping_ratio;
+}
+
+/// The bond loads of lane q after the kernel, finished exactly where the bound asked for it.
+inline void finishLane(const PairBondBlock& block, std::size_t q, BondTable& b, std::size_t k, const BondConstants& bc,
+                       const Vec3& n, Vec3& bond_force, Vec3& bond_moment, double& dissipated_j, std::size_t& broken)
+{
+  bond_force = Vec3(block.fbx[q], block.fby[q], block.fbz[q]);
+  bond_moment = Vec3(block.mx[q], block.my[q], block.mz[q]);
+  if (block.needs_exact[q] == 0.0)
+    return;
+  const BondLoads loads = finishBond(b, k, bc, b.trial(k), n);
+  dissipated_j += loads.dissipated_j;
+  broken += loads.broken ? 1 : 0;
+  bond_force = loads.force_n;  // zero once broken: the contact alone acts
+  bond_moment = loads.moment_nm;
+}
 }  // namespace
 
 std::size_t World::formBonds(const BondParams& params, double gap_m)
@@ -642,19 +707,7 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
   BondTable& b = pair_bonds_;
   PairContacts& c = contacts_.pairs;
   const BondConstants constants(bond_params_);
-  const PairBondKernelParams kernel{ pair_params_.youngs_modulus_eff_pa,
-                                     pair_params_.shear_modulus_eff_pa,
-                                     pair_params_.damping_factor,
-                                     pair_params_.tangential_damping_ratio,
-                                     pair_params_.friction,
-                                     pair_params_.rolling_friction,
-                                     pair_params_.clamp_normal_force,
-                                     constants.s_n,
-                                     constants.s_t,
-                                     constants.inverse_shear_factor_sq,
-                                     bond_params_.compression_counts,
-                                     increment_dt,
-                                     kBondBoundMargin };
+  const PairBondKernelParams kernel = kernelParams(pair_params_, constants, increment_dt);
   if (out.bond_block.empty())
     out.bond_block.resize(1);
   PairBondBlock& block = out.bond_block.front();
@@ -685,40 +738,13 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
       block.mass_eff[q] = ck >= 0 ? c.mass_eff_kg[ck] : 0.0;
       block.hx[q] = h.x(), block.hy[q] = h.y(), block.hz[q] = h.z();
     }
-    const PairBondColumns columns{ b.normal_force_n.data() + start,
-                                   b.twist_moment_nm.data() + start,
-                                   b.shear_force_x_n.data() + start,
-                                   b.shear_force_y_n.data() + start,
-                                   b.shear_force_z_n.data() + start,
-                                   b.bending_moment_x_nm.data() + start,
-                                   b.bending_moment_y_nm.data() + start,
-                                   b.bending_moment_z_nm.data() + start,
-                                   b.normal_x.data() + start,
-                                   b.normal_y.data() + start,
-                                   b.normal_z.data() + start,
-                                   b.area_m2.data() + start,
-                                   b.bending_inertia_m4.data() + start,
-                                   b.polar_inertia_m4.data() + start,
-                                   b.inverse_area_per_m2.data() + start,
-                                   b.inverse_area_radius_per_m3.data() + start,
-                                   b.max_separation_m.data() + start,
-                                   b.damage.data() + start,
-                                   b.strength_pa.data() + start };
-    pairBondKernel(kernel, block, columns, count);
+    pairBondKernel(kernel, block, bondColumns(b, start), count);
     for (std::size_t q = 0; q < count; ++q)
     {
       const std::size_t k = start + q;
       const Vec3 n = b.frameNormal(k);
-      Vec3 bond_force(block.fbx[q], block.fby[q], block.fbz[q]);
-      Vec3 bond_moment(block.mx[q], block.my[q], block.mz[q]);
-      if (block.needs_exact[q] != 0.0)
-      {
-        const BondLoads loads = finishBond(b, k, constants, b.trial(k), n);
-        dissipated_j += loads.dissipated_j;
-        broken += loads.broken ? 1 : 0;
-        bond_force = loads.force_n;  // zero once broken: the contact alone acts
-        bond_moment = loads.moment_nm;
-      }
+      Vec3 bond_force, bond_moment;
+      finishLane(block, q, b, k, constants, n, bond_force, bond_moment, dissipated_j, broken);
       if (const int ck = b.contact[k]; ck >= 0)
       {
         c.touching[ck] = block.touching[q] != 0.0 ? 1 : 0;
@@ -749,53 +775,129 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
   out.bonds_broken += broken;
 }
 
+// Geometry bonds run the pair kernel too, with the wall as a partner of radius 0 at the centre's
+// distance along the wall normal: runs of bonds with one contact law (one wall material) and the
+// particle centre outside the wall. A centre inside the solid (a wrecked run) takes the scalar path.
 void World::addWallBonds(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt)
 {
   const ParticleStore& p = particles_;
   BondTable& b = wall_bonds_;
   WallContacts& c = contacts_.walls;
   const BondConstants constants(bond_params_);
+  if (out.bond_block.empty())
+    out.bond_block.resize(1);
+  PairBondBlock& block = out.bond_block.front();
   // Chunk sums live in locals: the buffers of the two threads may share a cache line.
   double dissipated_j = 0.0;
   std::size_t broken = 0;
   ContactSums sums;
-  for (std::size_t k = begin; k < end; ++k)
+  const auto wall_reference = [&](int w) { return Vec3(walls_[w].point_m + wall_offset_m_[w]); };
+  for (std::size_t start = begin; start < end;)
   {
-    const int i = b.i[k], w = b.j[k];
-    const std::size_t a = static_cast<std::size_t>(i) - out.first;
-    const WallProximity prox = wallProximity(walls_[w], wall_offset_m_[w], p.x_m[i]);
-    const double overlap = p.radius_m[i] - prox.distance_m;
-    const double arm = p.radius_m[i] - 0.5 * overlap;
-    const Vec3 v_rel = p.v_mps[i] - wall_velocity_mps_[w] - arm * p.omega_radps[i].cross(prox.normal);
-    const Vec3 lever = p.x_m[i] - arm * prox.normal - (walls_[w].point_m + wall_offset_m_[w]);
-    if (const int ck = b.contact[k]; ck >= 0)
+    const HertzMindlinParams& law = wall_params_[b.j[start]];
+    std::size_t count = 0;
+    for (; count < kBondBlock && start + count < end; ++count)
     {
-      if (overlap > 0.0)
-      {
-        c.touching[ck] = 1;
-        const ContactInput in{ prox.normal, overlap, v_rel, p.radius_m[i], p.mass_kg[i] };
-        out.addWallContact(a, w, wall_params_[w], in, arm, lever, c.tangential_history_m[ck], increment_dt, sums);
-      }
-      else
-      {
-        separate(c.touching, c.tangential_history_m, static_cast<std::size_t>(ck));
-      }
+      const std::size_t k = start + count;
+      const int i = b.i[k], w = b.j[k];
+      if (!sameContactLaw(wall_params_[w], law))
+        break;
+      const WallProximity prox = wallProximity(walls_[w], wall_offset_m_[w], p.x_m[i]);
+      if (!(prox.distance_m > 0.0))
+        break;
+      const Vec3 d = prox.distance_m * prox.normal, dv = p.v_mps[i] - wall_velocity_mps_[w];
+      const Vec3& wi = p.omega_radps[i];
+      const std::size_t q = count;
+      block.dx[q] = d.x(), block.dy[q] = d.y(), block.dz[q] = d.z();
+      block.radius_i[q] = p.radius_m[i], block.radius_j[q] = 0.0;
+      block.dvx[q] = dv.x(), block.dvy[q] = dv.y(), block.dvz[q] = dv.z();
+      block.wix[q] = wi.x(), block.wiy[q] = wi.y(), block.wiz[q] = wi.z();
+      block.wjx[q] = 0.0, block.wjy[q] = 0.0, block.wjz[q] = 0.0;
+      const int ck = b.contact[k];
+      const Vec3 h = ck >= 0 ? c.tangential_history_m[ck] : Vec3::Zero();
+      block.has_contact[q] = ck >= 0 ? 1.0 : 0.0;
+      block.radius_eff[q] = p.radius_m[i];
+      block.mass_eff[q] = p.mass_kg[i];
+      block.hx[q] = h.x(), block.hy[q] = h.y(), block.hz[q] = h.z();
     }
-    const BondLoads loads = updateBond(b, k, constants, prox.normal, v_rel, p.omega_radps[i], increment_dt);
-    dissipated_j += loads.dissipated_j;
-    if (loads.broken)
+    if (count == 0)
     {
-      ++broken;
+      addWallBondScalar(start, out, increment_dt, sums, dissipated_j, broken);
+      ++start;
       continue;
     }
-    out.force_n[a] += loads.force_n;
-    out.torque_nm[a] += loads.moment_nm + arm * loads.force_n.cross(prox.normal);
-    out.wall_force_n[w] -= loads.force_n;
-    out.wall_torque_nm[w] -= lever.cross(loads.force_n) + loads.moment_nm;
+    pairBondKernel(kernelParams(law, constants, increment_dt), block, bondColumns(b, start), count);
+    for (std::size_t q = 0; q < count; ++q)
+    {
+      const std::size_t k = start + q;
+      const int i = b.i[k], w = b.j[k];
+      const Vec3 n = b.frameNormal(k);
+      Vec3 bond_force, bond_moment;
+      finishLane(block, q, b, k, constants, n, bond_force, bond_moment, dissipated_j, broken);
+      if (const int ck = b.contact[k]; ck >= 0)
+      {
+        c.touching[ck] = block.touching[q] != 0.0 ? 1 : 0;
+        c.tangential_history_m[ck] = Vec3(block.hx[q], block.hy[q], block.hz[q]);
+      }
+      const Vec3 tangential(block.ftx[q], block.fty[q], block.ftz[q]);
+      const Vec3 force = block.contact_normal_force[q] * n + tangential + bond_force;
+      const double arm = block.arm_i[q];
+      const std::size_t a = static_cast<std::size_t>(i) - out.first;
+      out.force_n[a] += force;
+      out.torque_nm[a] += arm * (tangential + bond_force).cross(n) + bond_moment;
+      out.rolling_resistance_nm[a] += block.rolling[q] * arm;
+      const Vec3 lever = p.x_m[i] - arm * n - wall_reference(w);
+      out.wall_force_n[w] -= force;
+      out.wall_torque_nm[w] -= lever.cross(force) + bond_moment;
+      sums.elastic_energy_j += block.elastic_energy[q];
+      sums.damping_power_w += block.damping_power[q];
+      sums.friction_power_w += block.friction_power[q];
+    }
+    start += count;
   }
   out.contact += sums;
   out.bond_dissipated_j += dissipated_j;
   out.bonds_broken += broken;
+}
+
+void World::addWallBondScalar(std::size_t k, LoadBuffer& out, double increment_dt, ContactSums& sums,
+                              double& dissipated_j, std::size_t& broken)
+{
+  const ParticleStore& p = particles_;
+  BondTable& b = wall_bonds_;
+  WallContacts& c = contacts_.walls;
+  const BondConstants constants(bond_params_);
+  const int i = b.i[k], w = b.j[k];
+  const std::size_t a = static_cast<std::size_t>(i) - out.first;
+  const WallProximity prox = wallProximity(walls_[w], wall_offset_m_[w], p.x_m[i]);
+  const double overlap = p.radius_m[i] - prox.distance_m;
+  const double arm = p.radius_m[i] - 0.5 * overlap;
+  const Vec3 v_rel = p.v_mps[i] - wall_velocity_mps_[w] - arm * p.omega_radps[i].cross(prox.normal);
+  const Vec3 lever = p.x_m[i] - arm * prox.normal - (walls_[w].point_m + wall_offset_m_[w]);
+  if (const int ck = b.contact[k]; ck >= 0)
+  {
+    if (overlap > 0.0)
+    {
+      c.touching[ck] = 1;
+      const ContactInput in{ prox.normal, overlap, v_rel, p.radius_m[i], p.mass_kg[i] };
+      out.addWallContact(a, w, wall_params_[w], in, arm, lever, c.tangential_history_m[ck], increment_dt, sums);
+    }
+    else
+    {
+      separate(c.touching, c.tangential_history_m, static_cast<std::size_t>(ck));
+    }
+  }
+  const BondLoads loads = updateBond(b, k, constants, prox.normal, v_rel, p.omega_radps[i], increment_dt);
+  dissipated_j += loads.dissipated_j;
+  if (loads.broken)
+  {
+    ++broken;
+    return;
+  }
+  out.force_n[a] += loads.force_n;
+  out.torque_nm[a] += loads.moment_nm + arm * loads.force_n.cross(prox.normal);
+  out.wall_force_n[w] -= loads.force_n;
+  out.wall_torque_nm[w] -= lever.cross(loads.force_n) + loads.moment_nm;
 }
 
 // Bonds that failed in this step leave the tables here, at the end of the step, and only here.

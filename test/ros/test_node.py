@@ -83,7 +83,9 @@ class NodeTest(unittest.TestCase):
     def test_4_force_flows_after_start_and_stop_and_reset_work(self):
         self.wait_phase("ready")
         del self.forces[:]
-        started = self.start(0.0, 0.0)
+        # A long run (1.5 m, the most the tiny keel allows): the tiny keel runs far faster than
+        # real time, and the calls below must find the punch still running however slow they are.
+        started = self.start(0.0, 1.5)
         self.assertTrue(started.success, started.message)
         again = self.start(0.0, 0.0)
         self.assertFalse(again.success)
@@ -112,7 +114,7 @@ class NodeTest(unittest.TestCase):
         self.assertTrue(res.success, res.message)
         self.wait_phase("ready")
         self.assertGreaterEqual(rospy.get_time(), clock_before)  # the clock stays monotonic
-        second = self.start(0.0, 0.0)
+        second = self.start(0.0, 1.5)
         self.assertTrue(second.success, second.message)
         self.assertGreater(second.run_id, started.run_id)
         self.assertTrue(self.pause(True).success)

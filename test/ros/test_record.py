@@ -39,7 +39,7 @@ class RecordTest(unittest.TestCase):
             while time.time() < deadline and not (statuses and statuses[-1].phase == "done"):
                 time.sleep(0.1)
             self.assertEqual(statuses[-1].phase, "done")
-            second = start(0.0, 0.0)  # a second run, interrupted by SIGINT while it runs
+            second = start(0.0, 1.5)  # a second, long run, interrupted by SIGINT while it runs
             self.assertTrue(second.success, second.message)
             time.sleep(3.0)
         finally:

@@ -123,6 +123,32 @@ TEST(BondedContact, ABrokenBondHandsItsContactBack)
   EXPECT_NEAR(p.force_n[1].x(), hertz, 0.01 * hertz);
 }
 
+TEST(BondedContact, WallBondsTakeTheKernelOrTheScalarPath)
+{
+  // A block bonded to a plane: with its centre above the plane the bond runs in the SIMD kernel,
+  // with its centre inside the wall (a wrecked state) in the scalar laws. Both give the Hertz
+  // push of the overlap, out of the wall.
+  for (const double centre_z : { 0.01, -0.01 })
+  {
+    const double r = 0.3;
+    World world(noGravity());
+    WallSpec floor;
+    floor.type = WallType::Plane;
+    floor.bonded = true;
+    floor.material = world.settings().particle_material;
+    world.addWall(floor);
+    world.addParticle(sphere(0, r, Vec3(0.0, 0.0, centre_z)));
+    ASSERT_EQ(world.formBonds(BondParams(), 0.0), 1u);
+    world.step();
+    const Material& ice = world.settings().particle_material;
+    const double overlap = r - world.particles().x_m[0].z();
+    const double hertz = hertzNormalForceN(effectiveYoungsModulusPa(ice, ice), r, overlap);
+    const Vec3& f = world.particles().force_n[0];
+    EXPECT_NEAR(f.z(), hertz, 0.01 * hertz) << "centre at z = " << centre_z;
+    EXPECT_NEAR(world.wallForceN(0).z(), -f.z(), 1e-9 * hertz);
+  }
+}
+
 TEST(ContactHistory, SurvivesANeighbourRebuild)
 {
   World world(noGravity());

@@ -152,6 +152,9 @@ private:
   void addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt);
   void addWallContacts(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt);
   void addWallBonds(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt);
+  /// One geometry bond by the scalar laws (a particle centre inside the wall).
+  void addWallBondScalar(std::size_t k, LoadBuffer& out, double increment_dt, ContactSums& sums,
+                         double& dissipated_j, std::size_t& broken);
   void removeBrokenBonds();
   void gatherLoadsAndKick(bool kick);
   void checkStability();
