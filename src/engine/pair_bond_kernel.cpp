@@ -66,7 +66,8 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
     b.arm_j[k] = aj;
 
     // Hertz-Mindlin (hertzMindlinContact), every branch as a select.
-    // The contact loop's test, so that a contact handed back by a failed bond agrees with it.
+    // The pair contact loop's test, so that a contact handed back by a failed bond agrees with it
+    // (for a wall, r - distance > 0 there: the same up to the last bit of |d|).
     const double r_sum = b.radius_i[k] + b.radius_j[k];
     const bool touch = b.has_contact[k] != 0.0 && dist_sq < r_sum * r_sum;
     const double delta = touch ? overlap : 0.0;

@@ -777,7 +777,8 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
 
 // Geometry bonds run the pair kernel too, with the wall as a partner of radius 0 at the centre's
 // distance along the wall normal: runs of bonds with one contact law (one wall material) and the
-// particle centre outside the wall. A centre inside the solid (a wrecked run) takes the scalar path.
+// particle centre outside the wall. A centre inside the solid or within a micrometre of its surface
+// (a wrecked run) takes the scalar path.
 void World::addWallBonds(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt)
 {
   const ParticleStore& p = particles_;
@@ -803,8 +804,8 @@ void World::addWallBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
       if (!sameContactLaw(wall_params_[w], law))
         break;
       const WallProximity prox = wallProximity(walls_[w], wall_offset_m_[w], p.x_m[i]);
-      if (!(prox.distance_m > 0.0))
-        break;
+      if (!(prox.distance_m > 1e-6 * p.radius_m[i]))
+        break;  // the centre at or inside the surface: the normal is not |d|'s to give
       const Vec3 d = prox.distance_m * prox.normal, dv = p.v_mps[i] - wall_velocity_mps_[w];
       const Vec3& wi = p.omega_radps[i];
       const std::size_t q = count;
