@@ -202,6 +202,15 @@ void World::updateNeighbors()
 
 namespace
 {
+/// Kinematics of a pair at its contact (or bond) point: i's centre is at `d` from j's.
+struct PairKinematics
+{
+  Vec3 normal;                 ///< from j to i
+  double overlap_m = 0.0;      ///< negative across a gap
+  double arm_i_m = 0.0, arm_j_m = 0.0;  ///< centre to the contact point
+  Vec3 relative_velocity_mps;  ///< of i relative to j at the contact point
+};
+
 [[gnu::always_inline]] inline PairKinematics pairKinematics(const ParticleStore& p, int i, int j, const Vec3& d,
                                                             double dist)
 {

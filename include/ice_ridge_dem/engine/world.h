@@ -49,14 +49,6 @@ struct BondCounts
   std::size_t intact = 0, softening = 0, broken = 0;
 };
 
-/// Kinematics of a pair at its contact (or bond) point: i's centre is at `d` from j's.
-struct PairKinematics
-{
-  Vec3 normal;                 ///< from j to i
-  double overlap_m = 0.0;      ///< negative across a gap
-  double arm_i_m = 0.0, arm_j_m = 0.0;  ///< centre to the contact point
-  Vec3 relative_velocity_mps;  ///< of i relative to j at the contact point
-};
 /// The DEM world: particles, walls, contacts, freeze bonds, and the velocity Verlet step.
 class World
 {
