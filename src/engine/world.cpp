@@ -644,6 +644,38 @@ inline void finishLane(const PairBondBlock& block, std::size_t q, BondTable& b, 
   bond_force = loads.force_n;  // zero once broken: the contact alone acts
   bond_moment = loads.moment_nm;
 }
+
+/// Fills lane q of the kernel's block: the pair's offset, radii, relative velocity, spins, and its
+/// contact candidate (none: `has_contact` false, the contact terms ignored).
+inline void setLane(PairBondBlock& block, std::size_t q, const Vec3& d, double radius_i_m, double radius_j_m,
+                    const Vec3& dv, const Vec3& wi, const Vec3& wj, bool has_contact, double radius_eff_m,
+                    double mass_eff_kg, const Vec3& history_m)
+{
+  block.dx[q] = d.x(), block.dy[q] = d.y(), block.dz[q] = d.z();
+  block.radius_i[q] = radius_i_m, block.radius_j[q] = radius_j_m;
+  block.dvx[q] = dv.x(), block.dvy[q] = dv.y(), block.dvz[q] = dv.z();
+  block.wix[q] = wi.x(), block.wiy[q] = wi.y(), block.wiz[q] = wi.z();
+  block.wjx[q] = wj.x(), block.wjy[q] = wj.y(), block.wjz[q] = wj.z();
+  block.has_contact[q] = has_contact ? 1.0 : 0.0;
+  block.radius_eff[q] = radius_eff_m;
+  block.mass_eff[q] = mass_eff_kg;
+  block.hx[q] = history_m.x(), block.hy[q] = history_m.y(), block.hz[q] = history_m.z();
+}
+
+/// Lane q's contact back to its candidate `ck` (if any), and its energy terms into the sums.
+template <typename Sums>
+inline void returnLaneContact(const PairBondBlock& block, std::size_t q, int ck, std::vector<std::uint8_t>& touching,
+                              std::vector<Vec3>& tangential_history_m, Sums& sums)
+{
+  if (ck >= 0)
+  {
+    touching[ck] = block.touching[q] != 0.0 ? 1 : 0;
+    tangential_history_m[ck] = Vec3(block.hx[q], block.hy[q], block.hz[q]);
+  }
+  sums.elastic_energy_j += block.elastic_energy[q];
+  sums.damping_power_w += block.damping_power[q];
+  sums.friction_power_w += block.friction_power[q];
+}
 }  // namespace
 
 std::size_t World::formBonds(const BondParams& params, double gap_m)
@@ -734,18 +766,10 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
       const std::size_t k = start + q;
       const int i = b.i[k], j = b.j[k];
       const Vec3 d = p.x_m[i] - p.x_m[j], dv = p.v_mps[i] - p.v_mps[j];
-      const Vec3 &wi = p.omega_radps[i], &wj = p.omega_radps[j];
-      block.dx[q] = d.x(), block.dy[q] = d.y(), block.dz[q] = d.z();
-      block.radius_i[q] = p.radius_m[i], block.radius_j[q] = p.radius_m[j];
-      block.dvx[q] = dv.x(), block.dvy[q] = dv.y(), block.dvz[q] = dv.z();
-      block.wix[q] = wi.x(), block.wiy[q] = wi.y(), block.wiz[q] = wi.z();
-      block.wjx[q] = wj.x(), block.wjy[q] = wj.y(), block.wjz[q] = wj.z();
       const int ck = b.contact[k];
-      const Vec3 h = ck >= 0 ? c.tangential_history_m[ck] : Vec3::Zero();
-      block.has_contact[q] = ck >= 0 ? 1.0 : 0.0;
-      block.radius_eff[q] = ck >= 0 ? c.radius_eff_m[ck] : 0.0;
-      block.mass_eff[q] = ck >= 0 ? c.mass_eff_kg[ck] : 0.0;
-      block.hx[q] = h.x(), block.hy[q] = h.y(), block.hz[q] = h.z();
+      setLane(block, q, d, p.radius_m[i], p.radius_m[j], dv, p.omega_radps[i], p.omega_radps[j], ck >= 0,
+              ck >= 0 ? c.radius_eff_m[ck] : 0.0, ck >= 0 ? c.mass_eff_kg[ck] : 0.0,
+              ck >= 0 ? c.tangential_history_m[ck] : Vec3::Zero());
     }
     pairBondKernel(kernel, block, bondColumns(b, start), count);
     for (std::size_t q = 0; q < count; ++q)
@@ -754,11 +778,7 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
       const Vec3 n = b.frameNormal(k);
       Vec3 bond_force, bond_moment;
       finishLane(block, q, b, k, constants, n, bond_force, bond_moment, dissipated_j, broken);
-      if (const int ck = b.contact[k]; ck >= 0)
-      {
-        c.touching[ck] = block.touching[q] != 0.0 ? 1 : 0;
-        c.tangential_history_m[ck] = Vec3(block.hx[q], block.hy[q], block.hz[q]);
-      }
+      returnLaneContact(block, q, b.contact[k], c.touching, c.tangential_history_m, sums);
       const Vec3 tangential(block.ftx[q], block.fty[q], block.ftz[q]);
       const Vec3 force = block.contact_normal_force[q] * n + tangential + bond_force;
       // (-arm n) x F = arm F x n on each side; the normal parts add no torque.
@@ -773,9 +793,6 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
       out.force_n[e] -= force;
       out.torque_nm[e] += arm_j * torque_per_arm - bond_moment;
       out.rolling_resistance_nm[e] += block.rolling[q] * arm_j;
-      sums.elastic_energy_j += block.elastic_energy[q];
-      sums.damping_power_w += block.damping_power[q];
-      sums.friction_power_w += block.friction_power[q];
     }
   }
   on_i.flushInto(out, first, -1);
@@ -816,19 +833,9 @@ void World::addWallBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
       if (!(prox.distance_m > 1e-6 * p.radius_m[i]))
         break;  // the centre at or inside the surface: the normal is not |d|'s to give
       const Vec3 d = prox.distance_m * prox.normal, dv = p.v_mps[i] - wall_velocity_mps_[w];
-      const Vec3& wi = p.omega_radps[i];
-      const std::size_t q = count;
-      block.dx[q] = d.x(), block.dy[q] = d.y(), block.dz[q] = d.z();
-      block.radius_i[q] = p.radius_m[i], block.radius_j[q] = 0.0;
-      block.dvx[q] = dv.x(), block.dvy[q] = dv.y(), block.dvz[q] = dv.z();
-      block.wix[q] = wi.x(), block.wiy[q] = wi.y(), block.wiz[q] = wi.z();
-      block.wjx[q] = 0.0, block.wjy[q] = 0.0, block.wjz[q] = 0.0;
       const int ck = b.contact[k];
-      const Vec3 h = ck >= 0 ? c.tangential_history_m[ck] : Vec3::Zero();
-      block.has_contact[q] = ck >= 0 ? 1.0 : 0.0;
-      block.radius_eff[q] = p.radius_m[i];
-      block.mass_eff[q] = p.mass_kg[i];
-      block.hx[q] = h.x(), block.hy[q] = h.y(), block.hz[q] = h.z();
+      setLane(block, count, d, p.radius_m[i], 0.0, dv, p.omega_radps[i], Vec3::Zero(), ck >= 0, p.radius_m[i],
+              p.mass_kg[i], ck >= 0 ? c.tangential_history_m[ck] : Vec3::Zero());
     }
     if (count == 0)
     {
@@ -844,11 +851,7 @@ void World::addWallBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
       const Vec3 n = b.frameNormal(k);
       Vec3 bond_force, bond_moment;
       finishLane(block, q, b, k, constants, n, bond_force, bond_moment, dissipated_j, broken);
-      if (const int ck = b.contact[k]; ck >= 0)
-      {
-        c.touching[ck] = block.touching[q] != 0.0 ? 1 : 0;
-        c.tangential_history_m[ck] = Vec3(block.hx[q], block.hy[q], block.hz[q]);
-      }
+      returnLaneContact(block, q, b.contact[k], c.touching, c.tangential_history_m, sums);
       const Vec3 tangential(block.ftx[q], block.fty[q], block.ftz[q]);
       const Vec3 force = block.contact_normal_force[q] * n + tangential + bond_force;
       const double arm = block.arm_i[q];
@@ -859,9 +862,6 @@ void World::addWallBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
       const Vec3 lever = p.x_m[i] - arm * n - wall_reference(w);
       out.wall_force_n[w] -= force;
       out.wall_torque_nm[w] -= lever.cross(force) + bond_moment;
-      sums.elastic_energy_j += block.elastic_energy[q];
-      sums.damping_power_w += block.damping_power[q];
-      sums.friction_power_w += block.friction_power[q];
     }
     start += count;
   }
