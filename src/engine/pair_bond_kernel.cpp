@@ -8,6 +8,33 @@
 
 namespace ice_ridge_dem
 {
+namespace
+{
+// The force on i is F_N n + F_t + F_bond at the contact point; (-arm n) x F = arm F x n on each
+// side (the normal parts add no torque), and the bond's moment acts on i and, reversed, on j.
+inline void combine(PairBondBlock& b, std::size_t k, double nx, double ny, double nz)
+{
+  const double sx = b.ftx[k] + b.fbx[k], sy = b.fty[k] + b.fby[k], sz = b.ftz[k] + b.fbz[k];
+  b.fx[k] = b.contact_normal_force[k] * nx + b.ftx[k] + b.fbx[k];
+  b.fy[k] = b.contact_normal_force[k] * ny + b.fty[k] + b.fby[k];
+  b.fz[k] = b.contact_normal_force[k] * nz + b.ftz[k] + b.fbz[k];
+  const double px = sy * nz - sz * ny, py = sz * nx - sx * nz, pz = sx * ny - sy * nx;
+  b.tix[k] = b.arm_i[k] * px + b.mx[k];
+  b.tiy[k] = b.arm_i[k] * py + b.my[k];
+  b.tiz[k] = b.arm_i[k] * pz + b.mz[k];
+  b.tjx[k] = b.arm_j[k] * px - b.mx[k];
+  b.tjy[k] = b.arm_j[k] * py - b.my[k];
+  b.tjz[k] = b.arm_j[k] * pz - b.mz[k];
+  b.rolling_i[k] = b.rolling[k] * b.arm_i[k];
+  b.rolling_j[k] = b.rolling[k] * b.arm_j[k];
+}
+}  // namespace
+
+void combinePairLoads(PairBondBlock& block, std::size_t q, double nx, double ny, double nz)
+{
+  combine(block, q, nx, ny, nz);
+}
+
 void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, const PairBondColumns& bonds,
                     std::size_t count)
 {
@@ -176,6 +203,7 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
     b.mx[k] = intact * (twist * nx + bex);
     b.my[k] = intact * (twist * ny + bey);
     b.mz[k] = intact * (twist * nz + bez);
+    combine(b, k, nx, ny, nz);
   }
 }
 }  // namespace ice_ridge_dem

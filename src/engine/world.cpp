@@ -226,25 +226,31 @@ struct PairKinematics
 
 /// The loads on particle i summed in registers while consecutive bonds share it (the tables
 /// are sorted by i), written once: no chain of read-modify-writes through one memory slot.
+/// Plain doubles, filled from the kernel's columns: no vector built from scalars on the stack.
 struct RunningLoads
 {
   int particle = -1;
-  Vec3 force_n = Vec3::Zero(), torque_nm = Vec3::Zero();
-  double rolling_resistance_nm = 0.0;
+  double fx = 0.0, fy = 0.0, fz = 0.0, tx = 0.0, ty = 0.0, tz = 0.0, rolling = 0.0;
+  void add(const PairBondBlock& block, std::size_t q)
+  {
+    fx += block.fx[q], fy += block.fy[q], fz += block.fz[q];
+    tx += block.tix[q], ty += block.tiy[q], tz += block.tiz[q];
+    rolling += block.rolling_i[q];
+  }
   template <typename Buffer>
   void flushInto(Buffer& out, std::size_t first, int next_particle)
   {
     if (particle >= 0)
     {
       const std::size_t a = static_cast<std::size_t>(particle) - first;
-      out.force_n[a] += force_n;
-      out.torque_nm[a] += torque_nm;
-      out.rolling_resistance_nm[a] += rolling_resistance_nm;
+      double* force = out.force_n[a].data();
+      double* torque = out.torque_nm[a].data();
+      force[0] += fx, force[1] += fy, force[2] += fz;
+      torque[0] += tx, torque[1] += ty, torque[2] += tz;
+      out.rolling_resistance_nm[a] += rolling;
     }
     particle = next_particle;
-    force_n.setZero();
-    torque_nm.setZero();
-    rolling_resistance_nm = 0.0;
+    fx = fy = fz = tx = ty = tz = rolling = 0.0;
   }
 };
 
@@ -630,19 +636,18 @@ bool sameContactLaw(const HertzMindlinParams& a, const HertzMindlinParams& b)
          a.tangential_damping_ratio == b.tangential_damping_ratio;
 }
 
-/// The bond loads of lane q after the kernel, finished exactly where the bound asked for it.
-inline void finishLane(const PairBondBlock& block, std::size_t q, BondTable& b, std::size_t k, const BondConstants& bc,
-                       const Vec3& n, Vec3& bond_force, Vec3& bond_moment, double& dissipated_j, std::size_t& broken)
+/// Lane q after the kernel, where the bound asked for the exact stress: the damage update, and
+/// the lane's bond loads and pair loads formed again from the damaged (or, broken, zero) bond.
+inline void finishLaneExactly(PairBondBlock& block, std::size_t q, BondTable& b, std::size_t k,
+                              const BondConstants& bc, double& dissipated_j, std::size_t& broken)
 {
-  bond_force = Vec3(block.fbx[q], block.fby[q], block.fbz[q]);
-  bond_moment = Vec3(block.mx[q], block.my[q], block.mz[q]);
-  if (block.needs_exact[q] == 0.0)
-    return;
+  const Vec3 n = b.frameNormal(k);
   const BondLoads loads = finishBond(b, k, bc, b.trial(k), n);
   dissipated_j += loads.dissipated_j;
   broken += loads.broken ? 1 : 0;
-  bond_force = loads.force_n;  // zero once broken: the contact alone acts
-  bond_moment = loads.moment_nm;
+  block.fbx[q] = loads.force_n.x(), block.fby[q] = loads.force_n.y(), block.fbz[q] = loads.force_n.z();
+  block.mx[q] = loads.moment_nm.x(), block.my[q] = loads.moment_nm.y(), block.mz[q] = loads.moment_nm.z();
+  combinePairLoads(block, q, n.x(), n.y(), n.z());
 }
 
 /// Fills lane q of the kernel's block: the pair's offset, radii, relative velocity, spins, and its
@@ -775,24 +780,18 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
     for (std::size_t q = 0; q < count; ++q)
     {
       const std::size_t k = start + q;
-      const Vec3 n = b.frameNormal(k);
-      Vec3 bond_force, bond_moment;
-      finishLane(block, q, b, k, constants, n, bond_force, bond_moment, dissipated_j, broken);
+      if (block.needs_exact[q] != 0.0)
+        finishLaneExactly(block, q, b, k, constants, dissipated_j, broken);
       returnLaneContact(block, q, b.contact[k], c.touching, c.tangential_history_m, sums);
-      const Vec3 tangential(block.ftx[q], block.fty[q], block.ftz[q]);
-      const Vec3 force = block.contact_normal_force[q] * n + tangential + bond_force;
-      // (-arm n) x F = arm F x n on each side; the normal parts add no torque.
-      const Vec3 torque_per_arm = (tangential + bond_force).cross(n);
-      const double arm_i = block.arm_i[q], arm_j = block.arm_j[q];
       if (b.i[k] != on_i.particle)
         on_i.flushInto(out, first, b.i[k]);
-      on_i.force_n += force;
-      on_i.torque_nm += arm_i * torque_per_arm + bond_moment;
-      on_i.rolling_resistance_nm += block.rolling[q] * arm_i;
+      on_i.add(block, q);
       const std::size_t e = static_cast<std::size_t>(b.j[k]) - first;
-      out.force_n[e] -= force;
-      out.torque_nm[e] += arm_j * torque_per_arm - bond_moment;
-      out.rolling_resistance_nm[e] += block.rolling[q] * arm_j;
+      double* force_j = out.force_n[e].data();
+      double* torque_j = out.torque_nm[e].data();
+      force_j[0] -= block.fx[q], force_j[1] -= block.fy[q], force_j[2] -= block.fz[q];
+      torque_j[0] += block.tjx[q], torque_j[1] += block.tjy[q], torque_j[2] += block.tjz[q];
+      out.rolling_resistance_nm[e] += block.rolling_j[q];
     }
   }
   on_i.flushInto(out, first, -1);
@@ -848,20 +847,17 @@ void World::addWallBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
     {
       const std::size_t k = start + q;
       const int i = b.i[k], w = b.j[k];
-      const Vec3 n = b.frameNormal(k);
-      Vec3 bond_force, bond_moment;
-      finishLane(block, q, b, k, constants, n, bond_force, bond_moment, dissipated_j, broken);
+      if (block.needs_exact[q] != 0.0)
+        finishLaneExactly(block, q, b, k, constants, dissipated_j, broken);
       returnLaneContact(block, q, b.contact[k], c.touching, c.tangential_history_m, sums);
-      const Vec3 tangential(block.ftx[q], block.fty[q], block.ftz[q]);
-      const Vec3 force = block.contact_normal_force[q] * n + tangential + bond_force;
-      const double arm = block.arm_i[q];
+      const Vec3 force(block.fx[q], block.fy[q], block.fz[q]);
       const std::size_t a = static_cast<std::size_t>(i) - out.first;
       out.force_n[a] += force;
-      out.torque_nm[a] += arm * (tangential + bond_force).cross(n) + bond_moment;
-      out.rolling_resistance_nm[a] += block.rolling[q] * arm;
-      const Vec3 lever = p.x_m[i] - arm * n - wall_reference(w);
+      out.torque_nm[a] += Vec3(block.tix[q], block.tiy[q], block.tiz[q]);
+      out.rolling_resistance_nm[a] += block.rolling_i[q];
+      const Vec3 lever = p.x_m[i] - block.arm_i[q] * b.frameNormal(k) - wall_reference(w);
       out.wall_force_n[w] -= force;
-      out.wall_torque_nm[w] -= lever.cross(force) + bond_moment;
+      out.wall_torque_nm[w] -= lever.cross(force) + Vec3(block.mx[q], block.my[q], block.mz[q]);
     }
     start += count;
   }

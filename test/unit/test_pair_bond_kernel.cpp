@@ -208,6 +208,21 @@ Counts compareOnRandomBlock(bool clamp, bool compression_counts, unsigned seed)
                 intact * (t.shear_force_n - t.normal_force_n * normal), "bond force", k);
     expectClose(Vec3(block.mx[k], block.my[k], block.mz[k]),
                 intact * (t.twist_moment_nm * normal + t.bending_moment_nm), "bond moment", k);
+    // The pair's loads from the contact and bond parts: (-arm n) x F on each side, the moment on
+    // i and reversed on j.
+    const Vec3 ft(block.ftx[k], block.fty[k], block.ftz[k]), fb(block.fbx[k], block.fby[k], block.fbz[k]);
+    const Vec3 moment(block.mx[k], block.my[k], block.mz[k]);
+    const Vec3 force = block.contact_normal_force[k] * normal + ft + fb;
+    const double scale = 1.0 + force.norm() + moment.norm();
+    EXPECT_LT((Vec3(block.fx[k], block.fy[k], block.fz[k]) - force).norm(), 1e-11 * scale) << k;
+    EXPECT_LT((Vec3(block.tix[k], block.tiy[k], block.tiz[k]) - ((-ai * normal).cross(ft + fb) + moment)).norm(),
+              1e-11 * scale)
+        << k;
+    EXPECT_LT((Vec3(block.tjx[k], block.tjy[k], block.tjz[k]) - ((-aj * normal).cross(ft + fb) - moment)).norm(),
+              1e-11 * scale)
+        << k;
+    expectClose(block.rolling_i[k], block.rolling[k] * ai, "rolling_i", k);
+    expectClose(block.rolling_j[k], block.rolling[k] * aj, "rolling_j", k);
   }
   return counts;
 }
@@ -241,7 +256,10 @@ const Column kBlockOutputs[] = { &PairBondBlock::hx, &PairBondBlock::hy, &PairBo
                                  &PairBondBlock::elastic_energy, &PairBondBlock::damping_power,
                                  &PairBondBlock::friction_power, &PairBondBlock::arm_i, &PairBondBlock::arm_j,
                                  &PairBondBlock::fbx, &PairBondBlock::fby, &PairBondBlock::fbz, &PairBondBlock::mx,
-                                 &PairBondBlock::my, &PairBondBlock::mz, &PairBondBlock::needs_exact };
+                                 &PairBondBlock::my, &PairBondBlock::mz, &PairBondBlock::needs_exact,
+                                 &PairBondBlock::fx, &PairBondBlock::fy, &PairBondBlock::fz, &PairBondBlock::tix,
+                                 &PairBondBlock::tiy, &PairBondBlock::tiz, &PairBondBlock::tjx, &PairBondBlock::tjy,
+                                 &PairBondBlock::tjz, &PairBondBlock::rolling_i, &PairBondBlock::rolling_j };
 
 TEST(PairBondKernel, ALaneGivesTheSameBitsWhereverItSits)
 {
@@ -272,6 +290,38 @@ TEST(PairBondKernel, ALaneGivesTheSameBitsWhereverItSits)
     }
     EXPECT_EQ(shifted.nf[offset + count], part.nf[offset + count]);  // nothing past the count
   }
+}
+
+TEST(PairBondKernel, CombiningALaneAgainGivesTheKernelsBits)
+{
+  // The exact damage path forms a lane's pair loads again with combinePairLoads: with unchanged
+  // bond loads it must give the kernel's own bits, and with zero bond loads (a broken bond) the
+  // contact alone.
+  RandomBonds r = makeRandomBonds(false, true, 3u);
+  pairBondKernel(r.params, r.block, r.columns(0), kBondBlock);
+  const PairBondBlock kernel = r.block;
+  int touching = 0;
+  for (std::size_t q = 0; q < kBondBlock; ++q)
+  {
+    const Column pair_loads[] = { &PairBondBlock::fx,  &PairBondBlock::fy,  &PairBondBlock::fz,
+                                  &PairBondBlock::tix, &PairBondBlock::tiy, &PairBondBlock::tiz,
+                                  &PairBondBlock::tjx, &PairBondBlock::tjy, &PairBondBlock::tjz,
+                                  &PairBondBlock::rolling_i, &PairBondBlock::rolling_j };
+    for (Column column : pair_loads)
+      (r.block.*column)[q] = -1.0;
+    combinePairLoads(r.block, q, r.ox[q], r.oy[q], r.oz[q]);
+    for (Column column : pair_loads)
+      EXPECT_EQ((r.block.*column)[q], (kernel.*column)[q]) << "lane " << q;
+
+    r.block.fbx[q] = r.block.fby[q] = r.block.fbz[q] = r.block.mx[q] = r.block.my[q] = r.block.mz[q] = 0.0;
+    combinePairLoads(r.block, q, r.ox[q], r.oy[q], r.oz[q]);
+    const Vec3 n(r.ox[q], r.oy[q], r.oz[q]), ft(kernel.ftx[q], kernel.fty[q], kernel.ftz[q]);
+    const Vec3 contact_force = kernel.contact_normal_force[q] * n + ft;
+    EXPECT_EQ(Vec3(r.block.fx[q], r.block.fy[q], r.block.fz[q]), contact_force) << "lane " << q;
+    EXPECT_EQ(Vec3(r.block.tix[q], r.block.tiy[q], r.block.tiz[q]), kernel.arm_i[q] * ft.cross(n)) << "lane " << q;
+    touching += kernel.touching[q] != 0.0 ? 1 : 0;
+  }
+  EXPECT_GT(touching, 10);  // the contact-only case was really exercised
 }
 
 TEST(PairBondKernel, TheFirstEvaluationOnlyRotates)

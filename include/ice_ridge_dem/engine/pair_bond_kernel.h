@@ -10,7 +10,7 @@ namespace ice_ridge_dem
 /// World gathers the inputs into a block, runs the kernel, then finishes each bond in order
 /// (the exact stress and damage where the bound asks for it, the scatter to the particles).
 /// Plain double columns only, so that this file alone is compiled for the host's vector unit.
-constexpr std::size_t kBondBlock = 128;
+constexpr std::size_t kBondBlock = 64;
 
 /// One block's columns: inputs gathered per bond, outputs per bond.
 struct alignas(64) PairBondBlock
@@ -35,6 +35,12 @@ struct alignas(64) PairBondBlock
   double fbx[kBondBlock], fby[kBondBlock], fbz[kBondBlock];
   double mx[kBondBlock], my[kBondBlock], mz[kBondBlock];
   double needs_exact[kBondBlock];
+  // The pair's loads, contact and bond together: the force on i (j gets its negative), the torques
+  // on i and j about their centres, and the rolling resistances mu_r F_n times each arm.
+  double fx[kBondBlock], fy[kBondBlock], fz[kBondBlock];
+  double tix[kBondBlock], tiy[kBondBlock], tiz[kBondBlock];
+  double tjx[kBondBlock], tjy[kBondBlock], tjz[kBondBlock];
+  double rolling_i[kBondBlock], rolling_j[kBondBlock];
 };
 
 /// Contact and bond constants of the kernel.
@@ -57,6 +63,10 @@ struct PairBondColumns
   const double *area, *bending_inertia, *polar_inertia, *inverse_area, *inverse_area_radius;
   const double *max_separation, *damage, *strength;
 };
+
+/// Lane q's pair loads (fx ... rolling_j) from its contact and bond loads and the frame normal n, as
+/// the kernel forms them: for a lane whose bond loads changed after the kernel (the exact damage path).
+void combinePairLoads(PairBondBlock& block, std::size_t q, double nx, double ny, double nz);
 
 void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, const PairBondColumns& bonds,
                     std::size_t count);
