@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.11)  # 3.11: per-source COMPILE_OPTIONS
+cmake_minimum_required(VERSION 3.11)
 project(ice_ridge_dem)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -42,15 +42,16 @@ target_include_directories(ridge_engine PUBLIC include)
 target_link_libraries(ridge_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 # sqrt inlines as one instruction when it need not set errno; no result changes.
 target_compile_options(ridge_engine PRIVATE -fno-math-errno)
-# The pair bond kernel runs on the host's full vector width (the scripts build on the machine that
-# runs; turn RIDGE_NATIVE_KERNEL off to build a binary for other machines); no fused
-# multiply-adds, so that every lane rounds as scalar code does, whatever the thread count.
-option(RIDGE_NATIVE_KERNEL "Compile the pair bond kernel for this machine's vector unit" ON)
+# The engine (above all the pair bond kernel) runs on the host's full vector width (the scripts
+# build on the machine that runs; turn RIDGE_NATIVE_KERNEL off to build a binary for other
+# machines); no fused multiply-adds, so that every SIMD lane rounds as scalar code does, whatever
+# the thread count, and results are the same with the option on or off.
+option(RIDGE_NATIVE_KERNEL "Compile the engine for this machine's vector unit" ON)
 set(RIDGE_KERNEL_OPTIONS "-ffp-contract=off")
 if(RIDGE_NATIVE_KERNEL)
   list(APPEND RIDGE_KERNEL_OPTIONS "-march=native")
 endif()
-set_source_files_properties(src/engine/pair_bond_kernel.cpp PROPERTIES COMPILE_OPTIONS "${RIDGE_KERNEL_OPTIONS}")
+target_compile_options(ridge_engine PRIVATE ${RIDGE_KERNEL_OPTIONS})
 
 # Configuration loader: the only place that reads YAML.
 file(GLOB CONFIG_SOURCES CONFIGURE_DEPENDS src/config/*.cpp)
