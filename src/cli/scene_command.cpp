@@ -118,7 +118,7 @@ int runSceneCommand(const CommandLine& cmd)
   summary["bonds_softening"] = bonds.softening;
   summary["bonds_broken"] = bonds.broken;
   summary["bond_stable_time_step_s"] = std::isfinite(world.bondStableTimeStepS()) ? world.bondStableTimeStepS() : 0.0;
-  summary["contacts_touching"] = world.contacts().touchingCount();
+  summary["contacts_touching"] = world.touchingContactCount();
   summary["neighbor_builds"] = world.neighborSearch().buildCount();
   summary["energy"] = energyJson(world.energy());
   std::ofstream(cmd.out_dir + "/summary.json") << summary.dump(2) << "\n";

@@ -14,13 +14,15 @@ void BondTable::forEachColumn(F&& f)
   for (std::vector<double>* column :
        { &normal_force_n, &twist_moment_nm, &shear_force_x_n, &shear_force_y_n, &shear_force_z_n, &bending_moment_x_nm,
          &bending_moment_y_nm, &bending_moment_z_nm, &normal_x, &normal_y, &normal_z, &area_m2, &bending_inertia_m4,
-         &polar_inertia_m4, &inverse_area_per_m2, &inverse_area_radius_per_m3, &max_separation_m, &damage })
+         &polar_inertia_m4, &inverse_area_per_m2, &inverse_area_radius_per_m3, &max_separation_m, &damage,
+         &contact_radius_eff_m, &contact_mass_eff_kg, &history_x_m, &history_y_m, &history_z_m, &touching })
     f(*column);
   f(state);
   f(contact);
 }
 
-void BondTable::add(int a, int b, const BondSection& bond_section, double strength, const Vec3& frame_normal)
+void BondTable::add(int a, int b, const BondSection& bond_section, double strength, const Vec3& frame_normal,
+                    double radius_eff_m, double mass_eff_kg)
 {
   forEachColumn([](auto& column) { column.emplace_back(); });
   const std::size_t k = size() - 1;
@@ -36,7 +38,18 @@ void BondTable::add(int a, int b, const BondSection& bond_section, double streng
   setTrial(k, BondTrial());
   setFrameNormal(k, frame_normal);
   setDamageState(k, BondDamage());
+  contact_radius_eff_m[k] = radius_eff_m;
+  contact_mass_eff_kg[k] = mass_eff_kg;
+  setContactState(k, false, Vec3::Zero());
   contact[k] = -1;
+}
+
+void BondTable::setContactState(std::size_t k, bool is_touching, const Vec3& history_m)
+{
+  touching[k] = is_touching ? 1.0 : 0.0;
+  history_x_m[k] = history_m.x();
+  history_y_m[k] = history_m.y();
+  history_z_m[k] = history_m.z();
 }
 
 std::size_t BondTable::removeBroken()

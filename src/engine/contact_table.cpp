@@ -39,8 +39,8 @@ void ContactTable::replacePairs(const std::vector<ParticlePair>& proposed, const
     next.i[k] = a;
     next.j[k] = b;
     const double ra = particles.radius_m[a], rb = particles.radius_m[b];
-    next.radius_eff_m[k] = ra * rb / (ra + rb);
-    next.mass_eff_kg[k] = 1.0 / (particles.inv_mass_per_kg[a] + particles.inv_mass_per_kg[b]);
+    next.radius_eff_m[k] = pairRadiusEffM(ra, rb);
+    next.mass_eff_kg[k] = pairMassEffKg(particles.inv_mass_per_kg[a], particles.inv_mass_per_kg[b]);
   }
   mergeSorted(
       pairs.size(), [&](std::size_t k) { return ParticlePair(pairs.i[k], pairs.j[k]); }, n,
@@ -102,9 +102,13 @@ void ContactTable::linkBonds(BondTable& pair_bonds, BondTable& wall_bonds)
   linkTable(wall_bonds, walls.particle, walls.wall, walls.bonded);
 }
 
-std::size_t ContactTable::touchingCount() const
+std::size_t ContactTable::unbondedTouchingCount() const
 {
-  return static_cast<std::size_t>(std::count(pairs.touching.begin(), pairs.touching.end(), 1) +
-                                  std::count(walls.touching.begin(), walls.touching.end(), 1));
+  std::size_t count = 0;
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    count += pairs.touching[k] && !pairs.bonded[k] ? 1 : 0;
+  for (std::size_t k = 0; k < walls.size(); ++k)
+    count += walls.touching[k] && !walls.bonded[k] ? 1 : 0;
+  return count;
 }
 }  // namespace ice_ridge_dem

@@ -70,6 +70,12 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
   const double* __restrict max_sep = bonds.max_separation;
   const double* __restrict damage = bonds.damage;
   const double* __restrict strength = bonds.strength;
+  const double* __restrict radius_eff = bonds.radius_eff;
+  const double* __restrict mass_eff = bonds.mass_eff;
+  double* __restrict hist_x = bonds.history_x;
+  double* __restrict hist_y = bonds.history_y;
+  double* __restrict hist_z = bonds.history_z;
+  double* __restrict touching = bonds.touching;
 
 #pragma omp simd
   for (std::size_t k = 0; k < count; ++k)
@@ -94,13 +100,14 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
 
     // Hertz-Mindlin (hertzMindlinContact), every branch as a select.
     // The pair contact loop's test, so that a contact handed back by a failed bond agrees with it
-    // (for a wall, r - distance > 0 there: the same up to the last bit of |d|).
+    // (for a wall, r - distance > 0 there: the same up to the last bit of |d|). A bonded pair
+    // that is not a contact candidate is farther apart than the skin: it fails this test too.
     const double r_sum = b.radius_i[k] + b.radius_j[k];
-    const bool touch = b.has_contact[k] != 0.0 && dist_sq < r_sum * r_sum;
+    const bool touch = dist_sq < r_sum * r_sum;
     const double delta = touch ? overlap : 0.0;
-    const double sqrt_r_delta = std::sqrt(b.radius_eff[k] * delta);
+    const double sqrt_r_delta = std::sqrt(radius_eff[k] * delta);
     const double stiff_n = 2.0 * e_eff * sqrt_r_delta, stiff_t = 8.0 * g_eff * sqrt_r_delta;
-    const double c_n = damping_factor * std::sqrt(stiff_n * b.mass_eff[k]);
+    const double c_n = damping_factor * std::sqrt(stiff_n * mass_eff[k]);
     const double c_t = c_n * tangential_ratio;
     const double f_elastic = (2.0 / 3.0) * stiff_n * delta;
     const double f_damped = f_elastic - c_n * vn;
@@ -108,7 +115,7 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
     const double f_normal = clamped ? 0.0 : f_damped;
     const double normal_damping_power = clamped ? f_elastic * vn : c_n * vn * vn;
     // History rotated rigidly into the tangent plane, then incremented.
-    const double hx0 = b.hx[k], hy0 = b.hy[k], hz0 = b.hz[k];
+    const double hx0 = hist_x[k], hy0 = hist_y[k], hz0 = hist_z[k];
     const double h_sq = hx0 * hx0 + hy0 * hy0 + hz0 * hz0;
     const double h_n = hx0 * nx + hy0 * ny + hz0 * nz;
     const double px = hx0 - h_n * nx, py = hy0 - h_n * ny, pz = hz0 - h_n * nz;
@@ -134,7 +141,7 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
     ftx = sliding ? ftx : ftx - c_t * vtx;
     fty = sliding ? fty : fty - c_t * vty;
     ftz = sliding ? ftz : ftz - c_t * vtz;
-    b.touching[k] = touch ? 1.0 : 0.0;
+    touching[k] = touch ? 1.0 : 0.0;
     b.contact_normal_force[k] = touch ? f_normal : 0.0;
     b.ftx[k] = touch ? ftx : 0.0;
     b.fty[k] = touch ? fty : 0.0;
@@ -143,9 +150,9 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
     b.elastic_energy[k] = touch ? elastic : 0.0;
     b.damping_power[k] = touch ? damping_power : 0.0;
     b.friction_power[k] = touch ? friction_power : 0.0;
-    b.hx[k] = touch ? hx : 0.0;  // a candidate that does not touch forgets its history
-    b.hy[k] = touch ? hy : 0.0;
-    b.hz[k] = touch ? hz : 0.0;
+    hist_x[k] = touch ? hx : 0.0;  // a contact that does not touch forgets its history
+    hist_y[k] = touch ? hy : 0.0;
+    hist_z[k] = touch ? hz : 0.0;
 
     // Bond: rigid rotation of the stored frame (rotateBondTrial), without a square root.
     const double wx = oy[k] * nz - oz[k] * ny, wy = oz[k] * nx - ox[k] * nz, wz = ox[k] * ny - oy[k] * nx;

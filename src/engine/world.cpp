@@ -625,7 +625,13 @@ PairBondColumns bondColumns(BondTable& b, std::size_t start)
                           b.inverse_area_radius_per_m3.data() + start,
                           b.max_separation_m.data() + start,
                           b.damage.data() + start,
-                          b.strength_pa.data() + start };
+                          b.strength_pa.data() + start,
+                          b.contact_radius_eff_m.data() + start,
+                          b.contact_mass_eff_kg.data() + start,
+                          b.history_x_m.data() + start,
+                          b.history_y_m.data() + start,
+                          b.history_z_m.data() + start,
+                          b.touching.data() + start };
 }
 
 bool sameContactLaw(const HertzMindlinParams& a, const HertzMindlinParams& b)
@@ -650,36 +656,34 @@ inline void finishLaneExactly(PairBondBlock& block, std::size_t q, BondTable& b,
   combinePairLoads(block, q, n.x(), n.y(), n.z());
 }
 
-/// Fills lane q of the kernel's block: the pair's offset, radii, relative velocity, spins, and its
-/// contact candidate (none: `has_contact` false, the contact terms ignored).
+/// Fills lane q of the kernel's block: the pair's offset, radii, relative velocity and spins.
 inline void setLane(PairBondBlock& block, std::size_t q, const Vec3& d, double radius_i_m, double radius_j_m,
-                    const Vec3& dv, const Vec3& wi, const Vec3& wj, bool has_contact, double radius_eff_m,
-                    double mass_eff_kg, const Vec3& history_m)
+                    const Vec3& dv, const Vec3& wi, const Vec3& wj)
 {
   block.dx[q] = d.x(), block.dy[q] = d.y(), block.dz[q] = d.z();
   block.radius_i[q] = radius_i_m, block.radius_j[q] = radius_j_m;
   block.dvx[q] = dv.x(), block.dvy[q] = dv.y(), block.dvz[q] = dv.z();
   block.wix[q] = wi.x(), block.wiy[q] = wi.y(), block.wiz[q] = wi.z();
   block.wjx[q] = wj.x(), block.wjy[q] = wj.y(), block.wjz[q] = wj.z();
-  block.has_contact[q] = has_contact ? 1.0 : 0.0;
-  block.radius_eff[q] = radius_eff_m;
-  block.mass_eff[q] = mass_eff_kg;
-  block.hx[q] = history_m.x(), block.hy[q] = history_m.y(), block.hz[q] = history_m.z();
 }
 
-/// Lane q's contact back to its candidate `ck` (if any), and its energy terms into the sums.
+/// Lane q's contact energy terms into the sums.
 template <typename Sums>
-inline void returnLaneContact(const PairBondBlock& block, std::size_t q, int ck, std::vector<std::uint8_t>& touching,
-                              std::vector<Vec3>& tangential_history_m, Sums& sums)
+inline void addLaneEnergy(const PairBondBlock& block, std::size_t q, Sums& sums)
 {
-  if (ck >= 0)
-  {
-    touching[ck] = block.touching[q] != 0.0 ? 1 : 0;
-    tangential_history_m[ck] = Vec3(block.hx[q], block.hy[q], block.hz[q]);
-  }
   sums.elastic_energy_j += block.elastic_energy[q];
   sums.damping_power_w += block.damping_power[q];
   sums.friction_power_w += block.friction_power[q];
+}
+
+/// A new bond takes over the contact state of its pair's candidate (if any): a touching pair
+/// keeps its Mindlin history across the formation.
+void takeOverContacts(BondTable& bonds, const std::vector<std::uint8_t>& touching,
+                      const std::vector<Vec3>& tangential_history_m)
+{
+  for (std::size_t k = 0; k < bonds.size(); ++k)
+    if (const int c = bonds.contact[k]; c >= 0)
+      bonds.setContactState(k, touching[c] != 0, tangential_history_m[c]);
 }
 }  // namespace
 
@@ -697,7 +701,9 @@ std::size_t World::formBonds(const BondParams& params, double gap_m)
   {
     const Vec3 d = p.x_m[pair.first] - p.x_m[pair.second];
     const double r_min = std::min(p.radius_m[pair.first], p.radius_m[pair.second]);
-    pair_bonds_.add(pair.first, pair.second, bondSection(params.disk_scale * r_min), params.strength_pa, d.normalized());
+    pair_bonds_.add(pair.first, pair.second, bondSection(params.disk_scale * r_min), params.strength_pa, d.normalized(),
+                    pairRadiusEffM(p.radius_m[pair.first], p.radius_m[pair.second]),
+                    pairMassEffKg(p.inv_mass_per_kg[pair.first], p.inv_mass_per_kg[pair.second]));
   }
   for (std::size_t i = 0; i < p.size(); ++i)
   {
@@ -708,10 +714,13 @@ std::size_t World::formBonds(const BondParams& params, double gap_m)
       const WallProximity prox = wallProximity(walls_[w], wall_offset_m_[w], p.x_m[i]);
       if (prox.distance_m - p.radius_m[i] <= gap_m + tolerance_m)
         wall_bonds_.add(static_cast<int>(i), static_cast<int>(w), bondSection(params.disk_scale * p.radius_m[i]),
-                        params.geometry_strength_factor * params.strength_pa, prox.normal);
+                        params.geometry_strength_factor * params.strength_pa, prox.normal, p.radius_m[i],
+                        p.mass_kg[i]);
     }
   }
   contacts_.linkBonds(pair_bonds_, wall_bonds_);
+  takeOverContacts(pair_bonds_, contacts_.pairs.touching, contacts_.pairs.tangential_history_m);
+  takeOverContacts(wall_bonds_, contacts_.walls.touching, contacts_.walls.tangential_history_m);
   forces_current_ = false;
   return pair_bonds_.size() + wall_bonds_.size();
 }
@@ -751,7 +760,6 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
 {
   const ParticleStore& p = particles_;
   BondTable& b = pair_bonds_;
-  PairContacts& c = contacts_.pairs;
   const BondConstants constants(bond_params_);
   const PairBondKernelParams kernel = kernelParams(pair_params_, constants, increment_dt);
   if (out.bond_block.empty())
@@ -771,10 +779,7 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
       const std::size_t k = start + q;
       const int i = b.i[k], j = b.j[k];
       const Vec3 d = p.x_m[i] - p.x_m[j], dv = p.v_mps[i] - p.v_mps[j];
-      const int ck = b.contact[k];
-      setLane(block, q, d, p.radius_m[i], p.radius_m[j], dv, p.omega_radps[i], p.omega_radps[j], ck >= 0,
-              ck >= 0 ? c.radius_eff_m[ck] : 0.0, ck >= 0 ? c.mass_eff_kg[ck] : 0.0,
-              ck >= 0 ? c.tangential_history_m[ck] : Vec3::Zero());
+      setLane(block, q, d, p.radius_m[i], p.radius_m[j], dv, p.omega_radps[i], p.omega_radps[j]);
     }
     pairBondKernel(kernel, block, bondColumns(b, start), count);
     for (std::size_t q = 0; q < count; ++q)
@@ -782,7 +787,7 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
       const std::size_t k = start + q;
       if (block.needs_exact[q] != 0.0)
         finishLaneExactly(block, q, b, k, constants, dissipated_j, broken);
-      returnLaneContact(block, q, b.contact[k], c.touching, c.tangential_history_m, sums);
+      addLaneEnergy(block, q, sums);
       if (b.i[k] != on_i.particle)
         on_i.flushInto(out, first, b.i[k]);
       on_i.add(block, q);
@@ -808,7 +813,6 @@ void World::addWallBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
 {
   const ParticleStore& p = particles_;
   BondTable& b = wall_bonds_;
-  WallContacts& c = contacts_.walls;
   const BondConstants constants(bond_params_);
   if (out.bond_block.empty())
     out.bond_block.resize(1);
@@ -832,9 +836,7 @@ void World::addWallBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
       if (!(prox.distance_m > 1e-6 * p.radius_m[i]))
         break;  // the centre at or inside the surface: the normal is not |d|'s to give
       const Vec3 d = prox.distance_m * prox.normal, dv = p.v_mps[i] - wall_velocity_mps_[w];
-      const int ck = b.contact[k];
-      setLane(block, count, d, p.radius_m[i], 0.0, dv, p.omega_radps[i], Vec3::Zero(), ck >= 0, p.radius_m[i],
-              p.mass_kg[i], ck >= 0 ? c.tangential_history_m[ck] : Vec3::Zero());
+      setLane(block, count, d, p.radius_m[i], 0.0, dv, p.omega_radps[i], Vec3::Zero());
     }
     if (count == 0)
     {
@@ -849,7 +851,7 @@ void World::addWallBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
       const int i = b.i[k], w = b.j[k];
       if (block.needs_exact[q] != 0.0)
         finishLaneExactly(block, q, b, k, constants, dissipated_j, broken);
-      returnLaneContact(block, q, b.contact[k], c.touching, c.tangential_history_m, sums);
+      addLaneEnergy(block, q, sums);
       const Vec3 force(block.fx[q], block.fy[q], block.fz[q]);
       const std::size_t a = static_cast<std::size_t>(i) - out.first;
       out.force_n[a] += force;
@@ -871,7 +873,6 @@ void World::addWallBondScalar(std::size_t k, LoadBuffer& out, double increment_d
 {
   const ParticleStore& p = particles_;
   BondTable& b = wall_bonds_;
-  WallContacts& c = contacts_.walls;
   const BondConstants constants(bond_params_);
   const int i = b.i[k], w = b.j[k];
   const std::size_t a = static_cast<std::size_t>(i) - out.first;
@@ -880,19 +881,16 @@ void World::addWallBondScalar(std::size_t k, LoadBuffer& out, double increment_d
   const double arm = p.radius_m[i] - 0.5 * overlap;
   const Vec3 v_rel = p.v_mps[i] - wall_velocity_mps_[w] - arm * p.omega_radps[i].cross(prox.normal);
   const Vec3 lever = p.x_m[i] - arm * prox.normal - (walls_[w].point_m + wall_offset_m_[w]);
-  if (const int ck = b.contact[k]; ck >= 0)
+  // The bond holds its pair's contact state (a geometry bond with no wall candidate is beyond
+  // the skin: it does not touch).
+  Vec3 history = Vec3::Zero();
+  if (overlap > 0.0)
   {
-    if (overlap > 0.0)
-    {
-      c.touching[ck] = 1;
-      const ContactInput in{ prox.normal, overlap, v_rel, p.radius_m[i], p.mass_kg[i] };
-      out.addWallContact(a, w, wall_params_[w], in, arm, lever, c.tangential_history_m[ck], increment_dt, sums);
-    }
-    else
-    {
-      separate(c.touching, c.tangential_history_m, static_cast<std::size_t>(ck));
-    }
+    history = b.history(k);
+    const ContactInput in{ prox.normal, overlap, v_rel, b.contact_radius_eff_m[k], b.contact_mass_eff_kg[k] };
+    out.addWallContact(a, w, wall_params_[w], in, arm, lever, history, increment_dt, sums);
   }
+  b.setContactState(k, overlap > 0.0, history);
   const BondLoads loads = updateBond(b, k, constants, prox.normal, v_rel, p.omega_radps[i], increment_dt);
   dissipated_j += loads.dissipated_j;
   if (loads.broken)
@@ -914,12 +912,20 @@ void World::removeBrokenBonds()
   // Each failed bond is recorded and hands its contact back to the contact loops.
   const auto record = [&](const BondTable& table, bool pairs) {
     std::vector<std::uint8_t>& bonded = pairs ? contacts_.pairs.bonded : contacts_.walls.bonded;
+    std::vector<std::uint8_t>& touching = pairs ? contacts_.pairs.touching : contacts_.walls.touching;
+    std::vector<Vec3>& history = pairs ? contacts_.pairs.tangential_history_m : contacts_.walls.tangential_history_m;
     for (std::size_t k = 0; k < table.size(); ++k)
     {
       if (table.state[k] != BondStatus::Broken)
         continue;
-      if (table.contact[k] >= 0)
-        bonded[static_cast<std::size_t>(table.contact[k])] = 0;
+      if (const int c = table.contact[k]; c >= 0)
+      {
+        // The contact state goes back to the candidate (without one, the pair is beyond the
+        // skin and its state is empty).
+        bonded[c] = 0;
+        touching[c] = table.touching[k] != 0.0 ? 1 : 0;
+        history[c] = table.history(k);
+      }
       BrokenBond broken;
       broken.id_a = particles_.id[table.i[k]];
       broken.id_b = pairs ? particles_.id[table.j[k]] : -1;
@@ -932,6 +938,15 @@ void World::removeBrokenBonds()
   record(wall_bonds_, false);
   pair_bonds_.removeBroken();
   wall_bonds_.removeBroken();
+}
+
+std::size_t World::touchingContactCount() const
+{
+  std::size_t count = contacts_.unbondedTouchingCount();
+  for (const BondTable* table : { &pair_bonds_, &wall_bonds_ })
+    for (double t : table->touching)
+      count += t != 0.0 ? 1 : 0;
+  return count;
 }
 
 BondCounts World::bondCounts() const

@@ -39,6 +39,7 @@ struct RandomBonds
   PairBondBlock block;
   std::vector<double> nf, tw, sx, sy, sz, bx, by, bz, ox, oy, oz;
   std::vector<double> area, j_tt, j_nn, inv_a, inv_ar, max_sep, damage, strength;
+  std::vector<double> radius_eff, mass_eff, hx, hy, hz, touching;  // the pair's contact state
   std::vector<BondTrial> trial0;
   std::vector<Vec3> frame0, history0;
   PairBondColumns columns(std::size_t from)
@@ -47,7 +48,9 @@ struct RandomBonds
                             sz.data() + from,     bx.data() + from,      by.data() + from,     bz.data() + from,
                             ox.data() + from,     oy.data() + from,      oz.data() + from,     area.data() + from,
                             j_tt.data() + from,   j_nn.data() + from,    inv_a.data() + from,  inv_ar.data() + from,
-                            max_sep.data() + from, damage.data() + from, strength.data() + from };
+                            max_sep.data() + from, damage.data() + from, strength.data() + from,
+                            radius_eff.data() + from, mass_eff.data() + from, hx.data() + from,
+                            hy.data() + from, hz.data() + from, touching.data() + from };
   }
 };
 
@@ -74,7 +77,7 @@ RandomBonds makeRandomBonds(bool clamp, bool compression_counts, unsigned seed)
   PairBondBlock& block = r.block;
   for (std::vector<double>* column : { &r.nf, &r.tw, &r.sx, &r.sy, &r.sz, &r.bx, &r.by, &r.bz, &r.ox, &r.oy, &r.oz,
                                        &r.area, &r.j_tt, &r.j_nn, &r.inv_a, &r.inv_ar, &r.max_sep, &r.damage,
-                                       &r.strength })
+                                       &r.strength, &r.radius_eff, &r.mass_eff, &r.hx, &r.hy, &r.hz, &r.touching })
     column->assign(n, 0.0);
   r.trial0.resize(n);
   r.frame0.resize(n);
@@ -99,9 +102,8 @@ RandomBonds makeRandomBonds(bool clamp, bool compression_counts, unsigned seed)
     block.dvx[k] = dv.x(), block.dvy[k] = dv.y(), block.dvz[k] = dv.z();
     block.wix[k] = wi.x(), block.wiy[k] = wi.y(), block.wiz[k] = wi.z();
     block.wjx[k] = wj.x(), block.wjy[k] = wj.y(), block.wjz[k] = wj.z();
-    block.has_contact[k] = k % 7 == 0 ? 0.0 : 1.0;
-    block.radius_eff[k] = effectiveRadiusM(ri, rj);
-    block.mass_eff[k] = effectiveMassKg(920.0 * 4.18879 * ri * ri * ri, 920.0 * 4.18879 * rj * rj * rj);
+    r.radius_eff[k] = effectiveRadiusM(ri, rj);
+    r.mass_eff[k] = effectiveMassKg(920.0 * 4.18879 * ri * ri * ri, 920.0 * 4.18879 * rj * rj * rj);
     // Histories tangent to the stored frame (a step old), so that the rotation into the new
     // tangent plane matters; some large enough to slide, some zero (a fresh touch). (History
     // along the new normal would be a quarter turn in one step; its rescaled round-off has no
@@ -109,9 +111,10 @@ RandomBonds makeRandomBonds(bool clamp, bool compression_counts, unsigned seed)
     frame0[k] = k % 6 == 0 ? dir : Vec3(dir + vec(3e-2)).normalized();  // some frames unchanged
     const Vec3 h = vec(k % 4 == 0 ? 1e-2 : 1e-5);
     history0[k] = k % 11 == 3 ? Vec3::Zero() : Vec3(h - h.dot(frame0[k]) * frame0[k]);
-    if (block.has_contact[k] == 0.0)
-      history0[k].setZero();
-    block.hx[k] = history0[k].x(), block.hy[k] = history0[k].y(), block.hz[k] = history0[k].z();
+    if (gap > 0.0)
+      history0[k].setZero();  // apart: no history
+    r.hx[k] = history0[k].x(), r.hy[k] = history0[k].y(), r.hz[k] = history0[k].z();
+    r.touching[k] = gap > 0.0 ? 0.0 : 1.0;
     const BondSection section = bondSection(0.5 * std::min(ri, rj));
     area[k] = section.area_m2, j_tt[k] = section.bending_inertia_m4, j_nn[k] = section.polar_inertia_m4;
     inv_a[k] = section.inverse_area_per_m2, inv_ar[k] = section.inverse_area_radius_per_m3;
@@ -160,18 +163,18 @@ Counts compareOnRandomBlock(bool clamp, bool compression_counts, unsigned seed)
     const Vec3 wi(block.wix[k], block.wiy[k], block.wiz[k]), wj(block.wjx[k], block.wjy[k], block.wjz[k]);
     const Vec3 v_rel = Vec3(block.dvx[k], block.dvy[k], block.dvz[k]) - (ai * wi + aj * wj).cross(normal);
     expectClose(block.arm_i[k], ai, "arm_i", k);
-    const bool touch = block.has_contact[k] != 0.0 && overlap > 0.0;
-    EXPECT_EQ(block.touching[k] != 0.0, touch) << k;
+    const bool touch = overlap > 0.0;
+    EXPECT_EQ(r.touching[k] != 0.0, touch) << k;
     if (touch)
     {
-      ContactInput in{ normal, overlap, v_rel, block.radius_eff[k], block.mass_eff[k] };
+      ContactInput in{ normal, overlap, v_rel, r.radius_eff[k], r.mass_eff[k] };
       Vec3 history = history0[k];
       const ContactOutput out = hertzMindlinContact(hm, in, history, dt);
       const double force_scale = 1.0 + std::abs(out.normal_force_n);
       EXPECT_NEAR(block.contact_normal_force[k], out.normal_force_n, 1e-11 * force_scale) << k;
       const Vec3 ft(block.ftx[k], block.fty[k], block.ftz[k]);
       EXPECT_LT((ft - out.tangential_force_n).norm(), 1e-11 * force_scale) << k;
-      EXPECT_LT((Vec3(block.hx[k], block.hy[k], block.hz[k]) - history).norm(), 1e-11 * (1.0 + history.norm())) << k;
+      EXPECT_LT((Vec3(r.hx[k], r.hy[k], r.hz[k]) - history).norm(), 1e-11 * (1.0 + history.norm())) << k;
       expectClose(block.rolling[k] * ai, rollingResistanceNm(hm.rolling_friction, out.elastic_normal_force_n, ai),
                   "rolling", k);
       EXPECT_NEAR(block.elastic_energy[k], out.elastic_energy_j, 1e-10 * (1.0 + out.elastic_energy_j)) << k;
@@ -184,7 +187,7 @@ Counts compareOnRandomBlock(bool clamp, bool compression_counts, unsigned seed)
     else
     {
       EXPECT_EQ(block.contact_normal_force[k], 0.0);
-      EXPECT_EQ(block.hx[k], 0.0);
+      EXPECT_EQ(r.hx[k], 0.0);
       ++counts.apart;
     }
     BondTrial t = trial0[k];
@@ -247,11 +250,8 @@ using Column = double (PairBondBlock::*)[kBondBlock];
 const Column kBlockInputs[] = { &PairBondBlock::dx, &PairBondBlock::dy, &PairBondBlock::dz, &PairBondBlock::radius_i,
                                 &PairBondBlock::radius_j, &PairBondBlock::dvx, &PairBondBlock::dvy, &PairBondBlock::dvz,
                                 &PairBondBlock::wix, &PairBondBlock::wiy, &PairBondBlock::wiz, &PairBondBlock::wjx,
-                                &PairBondBlock::wjy, &PairBondBlock::wjz, &PairBondBlock::has_contact,
-                                &PairBondBlock::radius_eff, &PairBondBlock::mass_eff, &PairBondBlock::hx,
-                                &PairBondBlock::hy, &PairBondBlock::hz };
-const Column kBlockOutputs[] = { &PairBondBlock::hx, &PairBondBlock::hy, &PairBondBlock::hz,
-                                 &PairBondBlock::touching, &PairBondBlock::contact_normal_force, &PairBondBlock::ftx,
+                                &PairBondBlock::wjy, &PairBondBlock::wjz };
+const Column kBlockOutputs[] = { &PairBondBlock::contact_normal_force, &PairBondBlock::ftx,
                                  &PairBondBlock::fty, &PairBondBlock::ftz, &PairBondBlock::rolling,
                                  &PairBondBlock::elastic_energy, &PairBondBlock::damping_power,
                                  &PairBondBlock::friction_power, &PairBondBlock::arm_i, &PairBondBlock::arm_j,
@@ -287,6 +287,9 @@ TEST(PairBondKernel, ALaneGivesTheSameBitsWhereverItSits)
       EXPECT_EQ(shifted.bz[k], full.bz[k]);
       EXPECT_EQ(shifted.tw[k], full.tw[k]);
       EXPECT_EQ(shifted.oy[k], full.oy[k]);
+      EXPECT_EQ(shifted.hx[k], full.hx[k]);
+      EXPECT_EQ(shifted.hz[k], full.hz[k]);
+      EXPECT_EQ(shifted.touching[k], full.touching[k]);
     }
     EXPECT_EQ(shifted.nf[offset + count], part.nf[offset + count]);  // nothing past the count
   }
@@ -319,7 +322,7 @@ TEST(PairBondKernel, CombiningALaneAgainGivesTheKernelsBits)
     const Vec3 contact_force = kernel.contact_normal_force[q] * n + ft;
     EXPECT_EQ(Vec3(r.block.fx[q], r.block.fy[q], r.block.fz[q]), contact_force) << "lane " << q;
     EXPECT_EQ(Vec3(r.block.tix[q], r.block.tiy[q], r.block.tiz[q]), kernel.arm_i[q] * ft.cross(n)) << "lane " << q;
-    touching += kernel.touching[q] != 0.0 ? 1 : 0;
+    touching += r.touching[q] != 0.0 ? 1 : 0;
   }
   EXPECT_GT(touching, 10);  // the contact-only case was really exercised
 }

@@ -85,7 +85,7 @@ TEST(BondedContact, ABondedPairInCompressionCarriesHertzAndTheBond)
     mass = world.particles().mass_kg[1];
     dt = world.timeStepS();
     world.step();
-    touching[bonded] = world.contacts().touchingCount();
+    touching[bonded] = world.touchingContactCount();
     force[bonded] = world.particles().force_n[1];
   }
   EXPECT_EQ(touching[0], 1u);
@@ -119,7 +119,7 @@ TEST(BondedContact, ABrokenBondHandsItsContactBack)
   const ParticleStore& p = world.particles();
   const double delta = 2.0 * r - (p.x_m[1] - p.x_m[0]).norm();
   const double hertz = hertzNormalForceN(effectiveYoungsModulusPa(ice, ice), 0.5 * r, delta);
-  EXPECT_EQ(world.contacts().touchingCount(), 1u);
+  EXPECT_EQ(world.touchingContactCount(), 1u);
   EXPECT_NEAR(p.force_n[1].x(), hertz, 0.01 * hertz);
 }
 
@@ -419,6 +419,62 @@ TEST(ContactHistory, TheFirstStepAddsOneIncrementNotTwo)
   const PairContacts& c = world.contacts().pairs;
   ASSERT_EQ(c.size(), 1u);
   EXPECT_NEAR(c.tangential_history_m[0].norm(), 0.02 * 1e-5, 0.02 * 0.02 * 1e-5);
+}
+}  // namespace
+}  // namespace ice_ridge_dem
+
+namespace ice_ridge_dem
+{
+namespace
+{
+TEST(BondedContact, TheBondHoldsItsPairsContactStateAndHandsItBack)
+{
+  // A pair in contact slides tangentially at a steady rate (a kinematic block drags a free block a
+  // thousand times heavier, which barely moves): its Mindlin history grows by v_t dt a step. A bond formed mid-run takes that history over, carries it on
+  // while it holds, and on failure hands it back to the contact loop: after N steps the history
+  // is N v_t dt whoever held it (to a tenth of a step: the bond tugs the heavy block a little).
+  // A restart at the formation or at the failure would lose ten steps or more.
+  WorldSettings s;
+  s.gravity_mps2 = Vec3::Zero();
+  s.time_step_s = 1e-5;
+  World world(s);
+  ParticleSpec a, b;
+  a.id = 0;
+  a.radius_m = 3.0;  // a thousand times heavier: it barely moves
+  b.radius_m = 0.3;
+  b.id = 1;
+  b.position_m = Vec3(3.2999, 0.0, 0.0);  // 0.1 mm overlap
+  b.velocity_mps = Vec3(0.0, 0.02, 0.0);
+  b.kinematic = true;
+  world.addParticle(a);
+  world.addParticle(b);
+  const double per_step = 0.02 * s.time_step_s;
+  int steps = 0;
+  for (; steps < 10; ++steps)
+    world.step();
+  EXPECT_NEAR(world.contacts().pairs.tangential_history_m[0].norm(), steps * per_step, 0.1 * per_step);
+
+  BondParams bond;
+  bond.strength_pa = 200.0;                // S_t A v_t dt = 20 Pa of shear a step: fails in about ten steps
+  bond.dissipation_distance_m = 1e-12;     // brittle: broken at the onset
+  ASSERT_EQ(world.formBonds(bond, 0.0), 1u);
+  EXPECT_EQ(world.pairBonds().touching[0], 1.0);
+  EXPECT_EQ(world.pairBonds().history(0), world.contacts().pairs.tangential_history_m[0]);
+  world.step();
+  ++steps;
+  EXPECT_EQ(world.touchingContactCount(), 1u);
+  EXPECT_EQ(world.contacts().unbondedTouchingCount(), 0u);  // the bond holds the contact
+  EXPECT_NEAR(world.pairBonds().history(0).norm(), steps * per_step, 0.1 * per_step);
+
+  for (; world.brokenBonds().empty() && steps < 200; ++steps)
+    world.step();
+  ASSERT_EQ(world.brokenBonds().size(), 1u);
+  EXPECT_GT(steps, 13);  // it held for a few steps
+  EXPECT_EQ(world.contacts().unbondedTouchingCount(), 1u);
+  EXPECT_NEAR(world.contacts().pairs.tangential_history_m[0].norm(), steps * per_step, 0.1 * per_step);
+  world.step();
+  ++steps;
+  EXPECT_NEAR(world.contacts().pairs.tangential_history_m[0].norm(), steps * per_step, 0.1 * per_step);
 }
 }  // namespace
 }  // namespace ice_ridge_dem

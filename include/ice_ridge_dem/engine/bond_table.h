@@ -36,12 +36,18 @@ struct BondTable
   /// Cohesive state (BondDamage, by column).
   std::vector<double> max_separation_m, damage;
   std::vector<BondStatus> state;
+  /// The bonded pair's Hertz-Mindlin contact, which the bond loops evaluate with the bond and
+  /// whose state the bond holds while it lasts: R* and m* (for a geometry bond R_i and m_i), the
+  /// tangential history, and whether it touches (1 or 0).
+  std::vector<double> contact_radius_eff_m, contact_mass_eff_kg;
+  std::vector<double> history_x_m, history_y_m, history_z_m, touching;
   /// Index of the bonded pair in the contact candidates (-1: not a candidate, so not touching),
-  /// kept by ContactTable::linkBonds; the bond loops evaluate that contact with the bond.
+  /// kept by ContactTable::linkBonds: where a failed bond hands its contact state back.
   std::vector<int> contact;
 
   std::size_t size() const { return i.size(); }
-  void add(int a, int b, const BondSection& bond_section, double strength, const Vec3& frame_normal);
+  void add(int a, int b, const BondSection& bond_section, double strength, const Vec3& frame_normal,
+           double contact_radius_eff_m, double contact_mass_eff_kg);
   /// Removes the bonds in state Broken, keeping the others in order; returns how many went.
   std::size_t removeBroken();
 
@@ -51,6 +57,9 @@ struct BondTable
   void setFrameNormal(std::size_t k, const Vec3& n);
   BondDamage damageState(std::size_t k) const;
   void setDamageState(std::size_t k, const BondDamage& d);
+  Vec3 history(std::size_t k) const { return Vec3(history_x_m[k], history_y_m[k], history_z_m[k]); }
+  /// Takes over (at formation) or sets the pair's contact state.
+  void setContactState(std::size_t k, bool is_touching, const Vec3& history_m);
 
 private:
   std::vector<std::size_t> kept_scratch_;  ///< removeBroken's list of survivors

@@ -9,7 +9,19 @@
 
 namespace ice_ridge_dem
 {
-/// Candidate particle pairs with their per-pair constants and tangential history. A pair's
+/// R* = R_a R_b / (R_a + R_b) of a pair, as the contact tables store it.
+inline double pairRadiusEffM(double radius_a_m, double radius_b_m)
+{
+  return radius_a_m * radius_b_m / (radius_a_m + radius_b_m);
+}
+/// m* = 1 / (1/m_a + 1/m_b) (a kinematic body's inverse mass is 0), as the contact tables store it.
+inline double pairMassEffKg(double inv_mass_a_per_kg, double inv_mass_b_per_kg)
+{
+  return 1.0 / (inv_mass_a_per_kg + inv_mass_b_per_kg);
+}
+
+/// Candidate particle pairs with their per-pair constants and tangential history. A bonded
+/// candidate's contact state is held by its bond (BondTable) until the bond fails. A pair's
 /// history exists while it touches: created on first touch and erased when it separates.
 struct PairContacts
 {
@@ -49,8 +61,9 @@ public:
   /// those candidates bonded; after every change of the candidates or the bonds. Both tables
   /// must be sorted by (i, j).
   void linkBonds(BondTable& pair_bonds, BondTable& wall_bonds);
-  /// Number of pairs and wall contacts touching now.
-  std::size_t touchingCount() const;
+  /// Number of unbonded pairs and wall contacts touching now (World::touchingContactCount adds
+  /// the bonded ones).
+  std::size_t unbondedTouchingCount() const;
 
 private:
   PairContacts next_pairs_;

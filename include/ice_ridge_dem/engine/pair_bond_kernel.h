@@ -15,17 +15,13 @@ constexpr std::size_t kBondBlock = 64;
 /// One block's columns: inputs gathered per bond, outputs per bond.
 struct alignas(64) PairBondBlock
 {
-  // Inputs: x_i - x_j, radii, v_i - v_j, angular velocities, and the contact candidate.
+  // Inputs: x_i - x_j, radii, v_i - v_j, angular velocities.
   double dx[kBondBlock], dy[kBondBlock], dz[kBondBlock];
   double radius_i[kBondBlock], radius_j[kBondBlock];
   double dvx[kBondBlock], dvy[kBondBlock], dvz[kBondBlock];
   double wix[kBondBlock], wiy[kBondBlock], wiz[kBondBlock];
   double wjx[kBondBlock], wjy[kBondBlock], wjz[kBondBlock];
-  double has_contact[kBondBlock];  ///< 1: the pair is a contact candidate, 0: it cannot touch
-  double radius_eff[kBondBlock], mass_eff[kBondBlock];
-  double hx[kBondBlock], hy[kBondBlock], hz[kBondBlock];  ///< tangential history, in and out
   // Outputs of the contact (zero when not touching).
-  double touching[kBondBlock];
   double contact_normal_force[kBondBlock];  ///< F_N along n
   double ftx[kBondBlock], fty[kBondBlock], ftz[kBondBlock];
   double rolling[kBondBlock];  ///< mu_r F_n, times the lever arm gives the rolling resistance
@@ -56,12 +52,15 @@ struct PairBondKernelParams
 };
 
 /// The bond table's columns from the block's first bond on (see BondTable); updated in place.
+/// The contact's history and touching flag are the bonded pair's contact state (in and out).
 struct PairBondColumns
 {
   double *normal_force, *twist, *shear_x, *shear_y, *shear_z, *bend_x, *bend_y, *bend_z;
   double *frame_x, *frame_y, *frame_z;
   const double *area, *bending_inertia, *polar_inertia, *inverse_area, *inverse_area_radius;
   const double *max_separation, *damage, *strength;
+  const double *radius_eff, *mass_eff;
+  double *history_x, *history_y, *history_z, *touching;
 };
 
 /// Lane q's pair loads (fx ... rolling_j) from its contact and bond loads and the frame normal n, as

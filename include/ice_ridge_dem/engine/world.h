@@ -90,6 +90,9 @@ public:
   const BondTable& wallBonds() const { return wall_bonds_; }   ///< j is the wall index
   const std::vector<BrokenBond>& brokenBonds() const { return broken_bonds_; }
   BondCounts bondCounts() const;
+  /// Number of contacts touching now: unbonded candidates and bonded pairs (whose bond holds the
+  /// contact state).
+  std::size_t touchingContactCount() const;
 
 private:
   /// Energy terms of one chunk's contact evaluations.
