@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -38,6 +39,10 @@ nlohmann::json yamlToJson(const YAML::Node& node)
   if (text == "true" || text == "false")
     return text == "true";
   char* end = nullptr;
+  // Integers (a seed, a thread count) as JSON integers, other numbers as doubles.
+  const long long integer = std::strtoll(text.c_str(), &end, 10);
+  if (!text.empty() && end && *end == '\0')
+    return integer;
   const double v = std::strtod(text.c_str(), &end);
   if (!text.empty() && end && *end == '\0')
     return v;

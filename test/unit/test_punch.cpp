@@ -104,6 +104,8 @@ TEST(PunchQuick, RunsEndToEndWithSaneOutputs)
                            "real_time_factor", "seed", "config", "particle_count" })
     EXPECT_TRUE(s.contains(key)) << key;
   EXPECT_EQ(s["config"]["run"]["indenter_velocity_mps"], 0.03);
+  EXPECT_TRUE(s["config"]["run"]["seed"].is_number_integer());  // 1, not 1.0
+  EXPECT_TRUE(s["config"]["run"]["threads"].is_number_integer());
   const CsvTable f = run.csv("force.csv");
   EXPECT_EQ(f.header, (std::vector<std::string>{ "time_s", "displacement_m", "force_n", "bonds_intact",
                                                  "bonds_softening", "bonds_broken" }));
