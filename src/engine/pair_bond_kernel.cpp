@@ -154,17 +154,6 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
     hist_y[k] = touch ? hy : 0.0;
     hist_z[k] = touch ? hz : 0.0;
 
-    b.nx[k] = nx, b.ny[k] = ny, b.nz[k] = nz;
-    b.vn[k] = vn;
-    b.vtx[k] = vtx, b.vty[k] = vty, b.vtz[k] = vtz;
-  }
-
-  // The bond in a second loop over the block, so that fewer values are live at once.
-#pragma omp simd
-  for (std::size_t k = 0; k < count; ++k)
-  {
-    const double nx = b.nx[k], ny = b.ny[k], nz = b.nz[k];
-    const double vn = b.vn[k], vtx = b.vtx[k], vty = b.vty[k], vtz = b.vtz[k];
     // Bond: rigid rotation of the stored frame (rotateBondTrial), without a square root.
     const double wx = oy[k] * nz - oz[k] * ny, wy = oz[k] * nx - ox[k] * nz, wz = ox[k] * ny - oy[k] * nx;
     const double c = ox[k] * nx + oy[k] * ny + oz[k] * nz;

@@ -31,9 +31,6 @@ struct alignas(64) PairBondBlock
   double fbx[kBondBlock], fby[kBondBlock], fbz[kBondBlock];
   double mx[kBondBlock], my[kBondBlock], mz[kBondBlock];
   double needs_exact[kBondBlock];
-  // Scratch between the kernel's contact and bond loops: the normal and the relative velocity.
-  double nx[kBondBlock], ny[kBondBlock], nz[kBondBlock], vn[kBondBlock];
-  double vtx[kBondBlock], vty[kBondBlock], vtz[kBondBlock];
   // The pair's loads, contact and bond together: the force on i (j gets its negative), the torques
   // on i and j about their centres, and the rolling resistances mu_r F_n times each arm.
   double fx[kBondBlock], fy[kBondBlock], fz[kBondBlock];
