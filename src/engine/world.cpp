@@ -73,10 +73,7 @@ void World::kickAndDrift()
   const double dt = settings_.time_step_s, h = 0.5 * dt;
   const double t_mid = time_s_ + h;
   ParticleStore& p = particles_;
-  // The particle passes split where the interactions do: each thread updates the particles whose
-  // interactions it evaluates.
-  const std::size_t split = std::min(split_particle_, p.size());
-  forEachRange(p.size(), split, settings_.threads, [&](int, std::size_t begin, std::size_t end) {
+  forEachChunk(p.size(), settings_.threads, [&](int, std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i)
     {
       if (p.kinematic[i])
@@ -118,7 +115,7 @@ void World::computeForces(bool then_kick)
   const auto walls = split(contacts_.walls.particle), wall_bonds = split(wall_bonds_.i);
   // The first evaluation (t = 0) adds no history or bond increment: nothing has moved yet.
   const double increment_dt = then_kick ? settings_.time_step_s : 0.0;
-  forEachChunk(settings_.threads, [&](int c) {
+  forEachChunk(kWorkChunks, settings_.threads, [&](int c, std::size_t, std::size_t) {
     LoadBuffer& out = loads_[c];
     out.reset(c == 0 ? 0 : first, n, walls_.size());
     addPairContacts(pairs[c], pairs[c + 1], out, increment_dt);
@@ -372,8 +369,7 @@ void World::gatherLoadsAndKick(bool kick)
   const Vec3 g = settings_.gravity_mps2;
   const double g_down = -g.z();
   LoadBuffer &first = loads_[0], &second = loads_[1];
-  const std::size_t split = std::min(split_particle_, p.size());
-  forEachRange(p.size(), split, settings_.threads, [&](int chunk, std::size_t begin, std::size_t end) {
+  forEachChunk(p.size(), settings_.threads, [&](int chunk, std::size_t begin, std::size_t end) {
     PassResult result;
     for (std::size_t i = begin; i < end; ++i)
     {

@@ -429,12 +429,11 @@ namespace
 {
 TEST(BondedContact, TheBondHoldsItsPairsContactStateAndHandsItBack)
 {
-  // A pair in contact slides tangentially at a steady rate (a kinematic block drags a free block
-  // a thousand times heavier, which barely moves): its Mindlin history grows by v_t dt a step.
-  // A bond formed mid-run takes that history over, carries it on while it holds, and on failure
-  // hands it back to the contact loop: after N steps the history is N v_t dt whoever held it (to
-  // a tenth of a step: the bond tugs the heavy block a little). A restart at the formation or at
-  // the failure would lose ten steps or more.
+  // A pair in contact slides tangentially at a steady rate (a kinematic block drags a free block a
+  // thousand times heavier, which barely moves): its Mindlin history grows by v_t dt a step. A bond formed mid-run takes that history over, carries it on
+  // while it holds, and on failure hands it back to the contact loop: after N steps the history
+  // is N v_t dt whoever held it (to a tenth of a step: the bond tugs the heavy block a little).
+  // A restart at the formation or at the failure would lose ten steps or more.
   WorldSettings s;
   s.gravity_mps2 = Vec3::Zero();
   s.time_step_s = 1e-5;
