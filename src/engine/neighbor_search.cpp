@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace ice_ridge_dem
 {
@@ -10,13 +11,26 @@ NeighborSearch::NeighborSearch(double skin_m) : skin_m_(skin_m) {}
 
 bool NeighborSearch::needsRebuild(const ParticleStore& particles, double max_wall_travel_m) const
 {
-  if (x_at_build_m_.size() != particles.size())
+  return needsRebuild(particles.size(), maxDisplacementSqM2(particles, 0, particles.size()), max_wall_travel_m);
+}
+
+bool NeighborSearch::needsRebuild(std::size_t particle_count, double max_displacement_sq_m2,
+                                  double max_wall_travel_m) const
+{
+  if (x_at_build_m_.size() != particle_count)
     return true;
-  double max_sq = 0.0;
-  for (std::size_t i = 0; i < particles.size(); ++i)
-    max_sq = std::max(max_sq, (particles.x_m[i] - x_at_build_m_[i]).squaredNorm());
   const double budget = 0.5 * skin_m_ - max_wall_travel_m;
-  return budget <= 0.0 || max_sq > budget * budget;
+  return budget <= 0.0 || max_displacement_sq_m2 > budget * budget;
+}
+
+double NeighborSearch::maxDisplacementSqM2(const ParticleStore& particles, std::size_t begin, std::size_t end) const
+{
+  if (x_at_build_m_.size() != particles.size())
+    return std::numeric_limits<double>::infinity();
+  double max_sq = 0.0;
+  for (std::size_t i = begin; i < end; ++i)
+    max_sq = std::max(max_sq, (particles.x_m[i] - x_at_build_m_[i]).squaredNorm());
+  return max_sq;
 }
 
 void NeighborSearch::proposePairs(const ParticleStore& particles, std::vector<ParticlePair>& pairs,

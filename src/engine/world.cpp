@@ -73,7 +73,7 @@ void World::kickAndDrift()
   const double dt = settings_.time_step_s, h = 0.5 * dt;
   const double t_mid = time_s_ + h;
   ParticleStore& p = particles_;
-  forEachChunk(p.size(), settings_.threads, [&](int, std::size_t begin, std::size_t end) {
+  forEachChunk(p.size(), settings_.threads, [&](int chunk, std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i)
     {
       if (p.kinematic[i])
@@ -87,7 +87,10 @@ void World::kickAndDrift()
       }
       p.x_m[i] += dt * p.v_mps[i];
     }
+    // The rebuild test's displacements, while the positions are at hand in this thread's cache.
+    drift_[chunk].max_sq_m2 = neighbors_.maxDisplacementSqM2(p, begin, end);
   });
+  drift_current_ = true;
   double max_travel = 0.0;
   for (std::size_t k = 0; k < walls_.size(); ++k)
   {
@@ -153,7 +156,12 @@ void World::LoadBuffer::reset(std::size_t first_particle, std::size_t particle_c
 
 void World::updateNeighbors()
 {
-  if (!neighbors_.needsRebuild(particles_, wall_travel_since_build_m_))
+  const bool rebuild =
+      drift_current_ ? neighbors_.needsRebuild(particles_.size(), std::max(drift_[0].max_sq_m2, drift_[1].max_sq_m2),
+                                               wall_travel_since_build_m_)
+                     : neighbors_.needsRebuild(particles_, wall_travel_since_build_m_);
+  drift_current_ = false;
+  if (!rebuild)
     return;
   neighbors_.proposePairs(particles_, proposed_);
   contacts_.replacePairs(proposed_, particles_);

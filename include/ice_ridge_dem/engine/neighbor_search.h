@@ -22,6 +22,12 @@ public:
   double skinM() const { return skin_m_; }
   /// True when the last proposal may have missed a contact.
   bool needsRebuild(const ParticleStore& particles, double max_wall_travel_m) const;
+  /// The same from the largest squared displacement since the build, found by the caller (over
+  /// every particle, e.g. in the pass that moves them).
+  bool needsRebuild(std::size_t particle_count, double max_displacement_sq_m2, double max_wall_travel_m) const;
+  /// Largest squared displacement since the build of particles [begin, end), m^2 (infinite when
+  /// the particle count changed since the build).
+  double maxDisplacementSqM2(const ParticleStore& particles, std::size_t begin, std::size_t end) const;
   /// Proposes all candidate pairs, sorted by (i, j), and records positions at the build. Pairs of
   /// two kinematic particles never touch dynamically and are left out unless asked for.
   void proposePairs(const ParticleStore& particles, std::vector<ParticlePair>& pairs,

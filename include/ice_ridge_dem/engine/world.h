@@ -168,6 +168,14 @@ private:
   std::vector<double> split_work_;
   LoadBuffer loads_[2];
   PassResult passes_[2];
+  /// Largest squared displacement since the neighbour build, per chunk of the drift pass, so that
+  /// the rebuild test need not read every position again on one thread.
+  struct alignas(64) Drift
+  {
+    double max_sq_m2 = 0.0;
+  };
+  Drift drift_[2];
+  bool drift_current_ = false;  ///< set by kickAndDrift, used once by updateNeighbors
   std::vector<ParticlePair> proposed_;
   bool forces_current_ = false;
   double time_s_ = 0.0;
