@@ -28,6 +28,118 @@ inline void combine(PairBondBlock& b, std::size_t k, double nx, double ny, doubl
   b.rolling_i[k] = b.rolling[k] * b.arm_i[k];
   b.rolling_j[k] = b.rolling[k] * b.arm_j[k];
 }
+
+/// The kinematics of a pair at its contact point (World's pairKinematics): i's centre is at d
+/// from j's, dv = v_i - v_j, w the angular velocities.
+struct LaneKinematics
+{
+  double dist_sq, nx, ny, nz, overlap, ai, aj, vn, vtx, vty, vtz;
+};
+
+[[gnu::always_inline]] inline LaneKinematics laneKinematics(double dx, double dy, double dz, double radius_i,
+                                                            double radius_j, double dvx, double dvy, double dvz,
+                                                            double wix, double wiy, double wiz, double wjx,
+                                                            double wjy, double wjz)
+{
+  LaneKinematics k;
+  k.dist_sq = dx * dx + dy * dy + dz * dz;
+  const double dist = std::sqrt(k.dist_sq);
+  const double inv_dist = 1.0 / dist;
+  k.nx = dx * inv_dist, k.ny = dy * inv_dist, k.nz = dz * inv_dist;
+  k.overlap = radius_i + radius_j - dist;
+  k.ai = radius_i - 0.5 * k.overlap, k.aj = radius_j - 0.5 * k.overlap;
+  const double ax = k.ai * wix + k.aj * wjx;
+  const double ay = k.ai * wiy + k.aj * wjy;
+  const double az = k.ai * wiz + k.aj * wjz;
+  const double vx = dvx - (ay * k.nz - az * k.ny);
+  const double vy = dvy - (az * k.nx - ax * k.nz);
+  const double vz = dvz - (ax * k.ny - ay * k.nx);
+  k.vn = vx * k.nx + vy * k.ny + vz * k.nz;
+  k.vtx = vx - k.vn * k.nx, k.vty = vy - k.vn * k.ny, k.vtz = vz - k.vn * k.nz;
+  return k;
+}
+
+/// The contact constants of a kernel.
+struct ContactConstants
+{
+  explicit ContactConstants(const PairBondKernelParams& p)
+    : e_eff(p.youngs_modulus_eff_pa)
+    , g_eff(p.shear_modulus_eff_pa)
+    , damping_factor(p.damping_factor)
+    , tangential_ratio(p.tangential_damping_ratio)
+    , mu(p.friction)
+    , mu_r(p.rolling_friction)
+    // A loop-invariant switch as a number, so that the loop stays one vectorisable select chain:
+    // the normal force is clamped below `clamp_below` (-inf: never).
+    , clamp_below(p.clamp_normal_force ? 0.0 : -std::numeric_limits<double>::infinity())
+    , dt(p.increment_dt_s)
+  {
+  }
+  double e_eff, g_eff, damping_factor, tangential_ratio, mu, mu_r, clamp_below, dt;
+};
+
+/// One lane's Hertz-Mindlin contact (hertzMindlinContact), every branch as a select; all zero
+/// (and the history forgotten) when it does not touch.
+struct LaneContact
+{
+  double normal_force, ftx, fty, ftz, rolling, elastic, damping_power, friction_power, hx, hy, hz;
+};
+
+[[gnu::always_inline]] inline LaneContact laneContact(const ContactConstants& cc, const LaneKinematics& kin,
+                                                      bool touch, double radius_eff, double mass_eff, double hx0,
+                                                      double hy0, double hz0)
+{
+  const double nx = kin.nx, ny = kin.ny, nz = kin.nz, vn = kin.vn, vtx = kin.vtx, vty = kin.vty, vtz = kin.vtz;
+  const double delta = touch ? kin.overlap : 0.0;
+  const double sqrt_r_delta = std::sqrt(radius_eff * delta);
+  const double stiff_n = 2.0 * cc.e_eff * sqrt_r_delta, stiff_t = 8.0 * cc.g_eff * sqrt_r_delta;
+  const double c_n = cc.damping_factor * std::sqrt(stiff_n * mass_eff);
+  const double c_t = c_n * cc.tangential_ratio;
+  const double f_elastic = (2.0 / 3.0) * stiff_n * delta;
+  const double f_damped = f_elastic - c_n * vn;
+  const bool clamped = f_damped < cc.clamp_below;
+  const double f_normal = clamped ? 0.0 : f_damped;
+  const double normal_damping_power = clamped ? f_elastic * vn : c_n * vn * vn;
+  // History rotated rigidly into the tangent plane, then incremented.
+  const double h_sq = hx0 * hx0 + hy0 * hy0 + hz0 * hz0;
+  const double h_n = hx0 * nx + hy0 * ny + hz0 * nz;
+  const double px = hx0 - h_n * nx, py = hy0 - h_n * ny, pz = hz0 - h_n * nz;
+  const double p_sq = px * px + py * py + pz * pz;
+  const double keep = p_sq > 0.0 ? std::sqrt(h_sq / (p_sq > 0.0 ? p_sq : 1.0)) : 0.0;
+  double hx = px * keep + vtx * cc.dt, hy = py * keep + vty * cc.dt, hz = pz * keep + vtz * cc.dt;
+  double ftx = -stiff_t * hx, fty = -stiff_t * hy, ftz = -stiff_t * hz;
+  const double cap = cc.mu * std::abs(f_normal);
+  const double ft_sq = ftx * ftx + fty * fty + ftz * ftz;
+  const bool sliding = ft_sq > cap * cap;
+  const double to_cap = sliding ? cap / std::sqrt(sliding ? ft_sq : 1.0) : 1.0;
+  ftx *= to_cap;
+  fty *= to_cap;
+  ftz *= to_cap;
+  const double stiff_t_or_1 = stiff_t > 0.0 ? stiff_t : 1.0;  // no division by zero in any lane
+  hx = sliding ? -ftx / stiff_t_or_1 : hx;
+  hy = sliding ? -fty / stiff_t_or_1 : hy;
+  hz = sliding ? -ftz / stiff_t_or_1 : hz;
+  const double elastic = 0.4 * f_elastic * delta + 0.5 * stiff_t * (hx * hx + hy * hy + hz * hz);
+  const double friction_power = sliding ? -(ftx * vtx + fty * vty + ftz * vtz) : 0.0;
+  const double damping_power =
+      sliding ? normal_damping_power : normal_damping_power + c_t * (vtx * vtx + vty * vty + vtz * vtz);
+  ftx = sliding ? ftx : ftx - c_t * vtx;
+  fty = sliding ? fty : fty - c_t * vty;
+  ftz = sliding ? ftz : ftz - c_t * vtz;
+  LaneContact out;
+  out.normal_force = touch ? f_normal : 0.0;
+  out.ftx = touch ? ftx : 0.0;
+  out.fty = touch ? fty : 0.0;
+  out.ftz = touch ? ftz : 0.0;
+  out.rolling = touch && f_elastic > 0.0 ? cc.mu_r * f_elastic : 0.0;
+  out.elastic = touch ? elastic : 0.0;
+  out.damping_power = touch ? damping_power : 0.0;
+  out.friction_power = touch ? friction_power : 0.0;
+  out.hx = touch ? hx : 0.0;  // a contact that does not touch forgets its history
+  out.hy = touch ? hy : 0.0;
+  out.hz = touch ? hz : 0.0;
+  return out;
+}
 }  // namespace
 
 void combinePairLoads(PairBondBlock& block, std::size_t q, double nx, double ny, double nz)
@@ -39,13 +151,9 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
                     std::size_t count)
 {
   PairBondBlock& b = block;
-  const double e_eff = params.youngs_modulus_eff_pa, g_eff = params.shear_modulus_eff_pa;
-  const double damping_factor = params.damping_factor, tangential_ratio = params.tangential_damping_ratio;
-  const double mu = params.friction, mu_r = params.rolling_friction;
-  // Loop-invariant switches as numbers, so that the loop stays one vectorisable select chain:
-  // the normal force is clamped below `clamp_below` (-inf: never), and a compressive normal force
-  // counts -compression_sign times (1: |F_n|, 0: max(F_n, 0)).
-  const double clamp_below = params.clamp_normal_force ? 0.0 : -std::numeric_limits<double>::infinity();
+  const ContactConstants cc(params);
+  // A loop-invariant switch as a number: a compressive normal force counts -compression_sign
+  // times (1: |F_n|, 0: max(F_n, 0)).
   const double compression_sign = params.compression_counts ? 1.0 : 0.0;
   const double s_n = params.bond_normal_stiffness_npm3, s_t = params.bond_shear_stiffness_npm3;
   const double inv_beta_sq = params.inverse_shear_factor_sq;
@@ -80,79 +188,30 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
 #pragma omp simd
   for (std::size_t k = 0; k < count; ++k)
   {
-    // Kinematics at the contact point (World's pairKinematics).
-    const double dist_sq = b.dx[k] * b.dx[k] + b.dy[k] * b.dy[k] + b.dz[k] * b.dz[k];
-    const double dist = std::sqrt(dist_sq);
-    const double inv_dist = 1.0 / dist;
-    const double nx = b.dx[k] * inv_dist, ny = b.dy[k] * inv_dist, nz = b.dz[k] * inv_dist;
-    const double overlap = b.radius_i[k] + b.radius_j[k] - dist;
-    const double ai = b.radius_i[k] - 0.5 * overlap, aj = b.radius_j[k] - 0.5 * overlap;
-    const double ax = ai * b.wix[k] + aj * b.wjx[k];
-    const double ay = ai * b.wiy[k] + aj * b.wjy[k];
-    const double az = ai * b.wiz[k] + aj * b.wjz[k];
-    const double vx = b.dvx[k] - (ay * nz - az * ny);
-    const double vy = b.dvy[k] - (az * nx - ax * nz);
-    const double vz = b.dvz[k] - (ax * ny - ay * nx);
-    const double vn = vx * nx + vy * ny + vz * nz;
-    const double vtx = vx - vn * nx, vty = vy - vn * ny, vtz = vz - vn * nz;
-    b.arm_i[k] = ai;
-    b.arm_j[k] = aj;
-
-    // Hertz-Mindlin (hertzMindlinContact), every branch as a select.
+    const LaneKinematics kin = laneKinematics(b.dx[k], b.dy[k], b.dz[k], b.radius_i[k], b.radius_j[k], b.dvx[k],
+                                              b.dvy[k], b.dvz[k], b.wix[k], b.wiy[k], b.wiz[k], b.wjx[k],
+                                              b.wjy[k], b.wjz[k]);
+    const double nx = kin.nx, ny = kin.ny, nz = kin.nz, vn = kin.vn, vtx = kin.vtx, vty = kin.vty, vtz = kin.vtz;
+    b.arm_i[k] = kin.ai;
+    b.arm_j[k] = kin.aj;
     // The pair contact loop's test, so that a contact handed back by a failed bond agrees with it
     // (for a wall, r - distance > 0 there: the same up to the last bit of |d|). A bonded pair
     // that is not a contact candidate is farther apart than the skin: it fails this test too.
     const double r_sum = b.radius_i[k] + b.radius_j[k];
-    const bool touch = dist_sq < r_sum * r_sum;
-    const double delta = touch ? overlap : 0.0;
-    const double sqrt_r_delta = std::sqrt(radius_eff[k] * delta);
-    const double stiff_n = 2.0 * e_eff * sqrt_r_delta, stiff_t = 8.0 * g_eff * sqrt_r_delta;
-    const double c_n = damping_factor * std::sqrt(stiff_n * mass_eff[k]);
-    const double c_t = c_n * tangential_ratio;
-    const double f_elastic = (2.0 / 3.0) * stiff_n * delta;
-    const double f_damped = f_elastic - c_n * vn;
-    const bool clamped = f_damped < clamp_below;
-    const double f_normal = clamped ? 0.0 : f_damped;
-    const double normal_damping_power = clamped ? f_elastic * vn : c_n * vn * vn;
-    // History rotated rigidly into the tangent plane, then incremented.
-    const double hx0 = hist_x[k], hy0 = hist_y[k], hz0 = hist_z[k];
-    const double h_sq = hx0 * hx0 + hy0 * hy0 + hz0 * hz0;
-    const double h_n = hx0 * nx + hy0 * ny + hz0 * nz;
-    const double px = hx0 - h_n * nx, py = hy0 - h_n * ny, pz = hz0 - h_n * nz;
-    const double p_sq = px * px + py * py + pz * pz;
-    const double keep = p_sq > 0.0 ? std::sqrt(h_sq / (p_sq > 0.0 ? p_sq : 1.0)) : 0.0;
-    double hx = px * keep + vtx * dt, hy = py * keep + vty * dt, hz = pz * keep + vtz * dt;
-    double ftx = -stiff_t * hx, fty = -stiff_t * hy, ftz = -stiff_t * hz;
-    const double cap = mu * std::abs(f_normal);
-    const double ft_sq = ftx * ftx + fty * fty + ftz * ftz;
-    const bool sliding = ft_sq > cap * cap;
-    const double to_cap = sliding ? cap / std::sqrt(sliding ? ft_sq : 1.0) : 1.0;
-    ftx *= to_cap;
-    fty *= to_cap;
-    ftz *= to_cap;
-    const double stiff_t_or_1 = stiff_t > 0.0 ? stiff_t : 1.0;  // no division by zero in any lane
-    hx = sliding ? -ftx / stiff_t_or_1 : hx;
-    hy = sliding ? -fty / stiff_t_or_1 : hy;
-    hz = sliding ? -ftz / stiff_t_or_1 : hz;
-    const double elastic = 0.4 * f_elastic * delta + 0.5 * stiff_t * (hx * hx + hy * hy + hz * hz);
-    const double friction_power = sliding ? -(ftx * vtx + fty * vty + ftz * vtz) : 0.0;
-    const double damping_power =
-        sliding ? normal_damping_power : normal_damping_power + c_t * (vtx * vtx + vty * vty + vtz * vtz);
-    ftx = sliding ? ftx : ftx - c_t * vtx;
-    fty = sliding ? fty : fty - c_t * vty;
-    ftz = sliding ? ftz : ftz - c_t * vtz;
+    const bool touch = kin.dist_sq < r_sum * r_sum;
+    const LaneContact con = laneContact(cc, kin, touch, radius_eff[k], mass_eff[k], hist_x[k], hist_y[k], hist_z[k]);
     touching[k] = touch ? 1.0 : 0.0;
-    b.contact_normal_force[k] = touch ? f_normal : 0.0;
-    b.ftx[k] = touch ? ftx : 0.0;
-    b.fty[k] = touch ? fty : 0.0;
-    b.ftz[k] = touch ? ftz : 0.0;
-    b.rolling[k] = touch && f_elastic > 0.0 ? mu_r * f_elastic : 0.0;
-    b.elastic_energy[k] = touch ? elastic : 0.0;
-    b.damping_power[k] = touch ? damping_power : 0.0;
-    b.friction_power[k] = touch ? friction_power : 0.0;
-    hist_x[k] = touch ? hx : 0.0;  // a contact that does not touch forgets its history
-    hist_y[k] = touch ? hy : 0.0;
-    hist_z[k] = touch ? hz : 0.0;
+    b.contact_normal_force[k] = con.normal_force;
+    b.ftx[k] = con.ftx;
+    b.fty[k] = con.fty;
+    b.ftz[k] = con.ftz;
+    b.rolling[k] = con.rolling;
+    b.elastic_energy[k] = con.elastic;
+    b.damping_power[k] = con.damping_power;
+    b.friction_power[k] = con.friction_power;
+    hist_x[k] = con.hx;
+    hist_y[k] = con.hy;
+    hist_z[k] = con.hz;
 
     // Bond: rigid rotation of the stored frame (rotateBondTrial), without a square root.
     const double wx = oy[k] * nz - oz[k] * ny, wy = oz[k] * nx - ox[k] * nz, wz = ox[k] * ny - oy[k] * nx;
@@ -211,6 +270,36 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
     b.my[k] = intact * (twist * ny + bey);
     b.mz[k] = intact * (twist * nz + bez);
     combine(b, k, nx, ny, nz);
+  }
+}
+
+void pairContactKernel(const PairBondKernelParams& params, PairContactBlock& block, std::size_t count)
+{
+  PairContactBlock& b = block;
+  const ContactConstants cc(params);
+#pragma omp simd
+  for (std::size_t k = 0; k < count; ++k)
+  {
+    const LaneKinematics kin = laneKinematics(b.dx[k], b.dy[k], b.dz[k], b.radius_i[k], b.radius_j[k], b.dvx[k],
+                                              b.dvy[k], b.dvz[k], b.wix[k], b.wiy[k], b.wiz[k], b.wjx[k],
+                                              b.wjy[k], b.wjz[k]);
+    const LaneContact con = laneContact(cc, kin, true, b.radius_eff[k], b.mass_eff[k], b.hx[k], b.hy[k], b.hz[k]);
+    b.hx[k] = con.hx;
+    b.hy[k] = con.hy;
+    b.hz[k] = con.hz;
+    // World::LoadBuffer::addPairContact: F = F_N n + F_t; (-arm n) x F_t = arm F_t x n on each side.
+    b.fx[k] = con.normal_force * kin.nx + con.ftx;
+    b.fy[k] = con.normal_force * kin.ny + con.fty;
+    b.fz[k] = con.normal_force * kin.nz + con.ftz;
+    const double px = con.fty * kin.nz - con.ftz * kin.ny, py = con.ftz * kin.nx - con.ftx * kin.nz,
+                 pz = con.ftx * kin.ny - con.fty * kin.nx;
+    b.tix[k] = kin.ai * px, b.tiy[k] = kin.ai * py, b.tiz[k] = kin.ai * pz;
+    b.tjx[k] = kin.aj * px, b.tjy[k] = kin.aj * py, b.tjz[k] = kin.aj * pz;
+    b.rolling_i[k] = con.rolling * kin.ai;
+    b.rolling_j[k] = con.rolling * kin.aj;
+    b.elastic_energy[k] = con.elastic;
+    b.damping_power[k] = con.damping_power;
+    b.friction_power[k] = con.friction_power;
   }
 }
 }  // namespace ice_ridge_dem

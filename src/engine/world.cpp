@@ -311,34 +311,6 @@ inline void separate(std::vector<std::uint8_t>& touching, std::vector<Vec3>& tan
   sums.friction_power_w += contact.friction_power_w;
 }
 
-void World::addPairContacts(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt)
-{
-  const ParticleStore& p = particles_;
-  PairContacts& c = contacts_.pairs;
-  const std::size_t first = out.first;
-  ContactSums sums;
-  for (std::size_t k = begin; k < end; ++k)
-  {
-    if (c.bonded[k])
-      continue;  // evaluated by the bond loop
-    const int i = c.i[k], j = c.j[k];
-    const Vec3 d = p.x_m[i] - p.x_m[j];
-    const double r_sum = p.radius_m[i] + p.radius_m[j];
-    const double dist_sq = d.squaredNorm();
-    if (dist_sq >= r_sum * r_sum)
-    {
-      separate(c.touching, c.tangential_history_m, k);
-      continue;
-    }
-    c.touching[k] = 1;
-    const PairKinematics kin = pairKinematics(p, i, j, d, std::sqrt(dist_sq));
-    const ContactInput in{ kin.normal, kin.overlap_m, kin.relative_velocity_mps, c.radius_eff_m[k], c.mass_eff_kg[k] };
-    out.addPairContact(static_cast<std::size_t>(i) - first, static_cast<std::size_t>(j) - first, pair_params_, in,
-                       kin.arm_i_m, kin.arm_j_m, c.tangential_history_m[k], increment_dt, sums);
-  }
-  out.contact += sums;
-}
-
 void World::addWallContacts(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt)
 {
   const ParticleStore& p = particles_;
@@ -665,8 +637,9 @@ inline void finishLaneExactly(PairBondBlock& block, std::size_t q, BondTable& b,
 }
 
 /// Fills lane q of the kernel's block: the pair's offset, radii, relative velocity and spins.
-inline void setLane(PairBondBlock& block, std::size_t q, const Vec3& d, double radius_i_m, double radius_j_m,
-                    const Vec3& dv, const Vec3& wi, const Vec3& wj)
+template <typename Block>
+inline void setLane(Block& block, std::size_t q, const Vec3& d, double radius_i_m, double radius_j_m, const Vec3& dv,
+                    const Vec3& wi, const Vec3& wj)
 {
   block.dx[q] = d.x(), block.dy[q] = d.y(), block.dz[q] = d.z();
   block.radius_i[q] = radius_i_m, block.radius_j[q] = radius_j_m;
@@ -694,6 +667,70 @@ void takeOverContacts(BondTable& bonds, const std::vector<std::uint8_t>& touchin
       bonds.setContactState(k, touching[c] != 0, tangential_history_m[c]);
 }
 }  // namespace
+
+// Touching pairs go to the SIMD contact kernel (pair_bond_kernel.h) in blocks, and their loads
+// are added in candidate order.
+void World::addPairContacts(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt)
+{
+  const ParticleStore& p = particles_;
+  PairContacts& c = contacts_.pairs;
+  const std::size_t first = out.first;
+  const PairBondKernelParams kernel = kernelParams(pair_params_, BondConstants(bond_params_), increment_dt);
+  if (out.contact_block.empty())
+    out.contact_block.resize(1);
+  PairContactBlock& block = out.contact_block.front();
+  std::array<std::size_t, kBondBlock> candidate;
+  std::size_t count = 0;
+  ContactSums sums;
+  const auto flush = [&]() {
+    pairContactKernel(kernel, block, count);
+    for (std::size_t q = 0; q < count; ++q)
+    {
+      const std::size_t k = candidate[q];
+      c.tangential_history_m[k] = Vec3(block.hx[q], block.hy[q], block.hz[q]);
+      const std::size_t a = static_cast<std::size_t>(c.i[k]) - first, e = static_cast<std::size_t>(c.j[k]) - first;
+      double* force_i = out.force_n[a].data();
+      double* force_j = out.force_n[e].data();
+      double* torque_i = out.torque_nm[a].data();
+      double* torque_j = out.torque_nm[e].data();
+      force_i[0] += block.fx[q], force_i[1] += block.fy[q], force_i[2] += block.fz[q];
+      force_j[0] -= block.fx[q], force_j[1] -= block.fy[q], force_j[2] -= block.fz[q];
+      torque_i[0] += block.tix[q], torque_i[1] += block.tiy[q], torque_i[2] += block.tiz[q];
+      torque_j[0] += block.tjx[q], torque_j[1] += block.tjy[q], torque_j[2] += block.tjz[q];
+      out.rolling_resistance_nm[a] += block.rolling_i[q];
+      out.rolling_resistance_nm[e] += block.rolling_j[q];
+      sums.elastic_energy_j += block.elastic_energy[q];
+      sums.damping_power_w += block.damping_power[q];
+      sums.friction_power_w += block.friction_power[q];
+    }
+    count = 0;
+  };
+  for (std::size_t k = begin; k < end; ++k)
+  {
+    if (c.bonded[k])
+      continue;  // evaluated by the bond loop
+    const int i = c.i[k], j = c.j[k];
+    const Vec3 d = p.x_m[i] - p.x_m[j];
+    const double r_sum = p.radius_m[i] + p.radius_m[j];
+    if (d.squaredNorm() >= r_sum * r_sum)
+    {
+      separate(c.touching, c.tangential_history_m, k);
+      continue;
+    }
+    c.touching[k] = 1;
+    setLane(block, count, d, p.radius_m[i], p.radius_m[j], p.v_mps[i] - p.v_mps[j], p.omega_radps[i],
+            p.omega_radps[j]);
+    block.radius_eff[count] = c.radius_eff_m[k];
+    block.mass_eff[count] = c.mass_eff_kg[k];
+    const Vec3& h = c.tangential_history_m[k];
+    block.hx[count] = h.x(), block.hy[count] = h.y(), block.hz[count] = h.z();
+    candidate[count++] = k;
+    if (count == kBondBlock)
+      flush();
+  }
+  flush();
+  out.contact += sums;
+}
 
 std::size_t World::formBonds(const BondParams& params, double gap_m)
 {

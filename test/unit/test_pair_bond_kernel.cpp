@@ -344,3 +344,82 @@ TEST(PairBondKernel, TheFirstEvaluationOnlyRotates)
 }
 }  // namespace
 }  // namespace ice_ridge_dem
+
+namespace ice_ridge_dem
+{
+namespace
+{
+TEST(PairContactKernel, MatchesTheScalarContactLawBitForBit)
+{
+  // Random touching pairs, some sliding, some with a fresh history: the contact kernel must give
+  // the scalar law's loads (hertzMindlinContact and World's pair loads) to the last bit, so that
+  // results do not depend on which path a contact takes.
+  for (bool clamp : { false, true })
+  {
+    Material ice;
+    const HertzMindlinParams hm = makeHertzMindlinParams(ice, ice, clamp);
+    const double dt = 1.5e-4;
+    const PairBondKernelParams params{ hm.youngs_modulus_eff_pa, hm.shear_modulus_eff_pa, hm.damping_factor,
+                                       hm.tangential_damping_ratio, hm.friction, hm.rolling_friction, clamp, 0.0,
+                                       0.0, 0.0, true, dt, kBondBoundMargin };
+    std::mt19937 rng(clamp ? 21u : 20u);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const auto vec = [&](double scale) { return Vec3(scale * u(rng), scale * u(rng), scale * u(rng)); };
+    PairContactBlock block;
+    std::vector<Vec3> history0(kBondBlock);
+    for (std::size_t k = 0; k < kBondBlock; ++k)
+    {
+      const double ri = 0.25 + 0.2 * std::abs(u(rng)), rj = 0.25 + 0.2 * std::abs(u(rng));
+      const Vec3 dir = vec(1.0).normalized();
+      // One in eight barely touching and separating fast (the clamp's case).
+      const bool barely = k % 8 == 1;
+      const Vec3 d = (ri + rj - (barely ? 1e-7 : 2e-3 * std::abs(u(rng)) + 1e-7)) * dir;
+      const Vec3 dv = barely ? Vec3(0.1 * dir) : vec(k % 3 == 0 ? 2.0 : 0.02);
+      const Vec3 wi = vec(0.5), wj = vec(0.5);
+      block.dx[k] = d.x(), block.dy[k] = d.y(), block.dz[k] = d.z();
+      block.radius_i[k] = ri, block.radius_j[k] = rj;
+      block.dvx[k] = dv.x(), block.dvy[k] = dv.y(), block.dvz[k] = dv.z();
+      block.wix[k] = wi.x(), block.wiy[k] = wi.y(), block.wiz[k] = wi.z();
+      block.wjx[k] = wj.x(), block.wjy[k] = wj.y(), block.wjz[k] = wj.z();
+      block.radius_eff[k] = effectiveRadiusM(ri, rj);
+      block.mass_eff[k] = effectiveMassKg(920.0 * 4.18879 * ri * ri * ri, 920.0 * 4.18879 * rj * rj * rj);
+      const Vec3 h = vec(k % 4 == 0 ? 1e-2 : 1e-5);
+      history0[k] = k % 11 == 3 ? Vec3::Zero() : Vec3(h - 0.5 * h.dot(dir) * dir);
+      block.hx[k] = history0[k].x(), block.hy[k] = history0[k].y(), block.hz[k] = history0[k].z();
+    }
+    pairContactKernel(params, block, kBondBlock);
+    int sliding = 0, clamped = 0;
+    for (std::size_t k = 0; k < kBondBlock; ++k)
+    {
+      // World's scalar path: pairKinematics, hertzMindlinContact, LoadBuffer::addPairContact.
+      const Vec3 d(block.dx[k], block.dy[k], block.dz[k]);
+      const double dist = std::sqrt(d.squaredNorm());
+      const Vec3 n = d * (1.0 / dist);
+      const double overlap = block.radius_i[k] + block.radius_j[k] - dist;
+      const double ai = block.radius_i[k] - 0.5 * overlap, aj = block.radius_j[k] - 0.5 * overlap;
+      const Vec3 wi(block.wix[k], block.wiy[k], block.wiz[k]), wj(block.wjx[k], block.wjy[k], block.wjz[k]);
+      const Vec3 v = Vec3(block.dvx[k], block.dvy[k], block.dvz[k]) - (ai * wi + aj * wj).cross(n);
+      Vec3 history = history0[k];
+      const ContactOutput out =
+          hertzMindlinContact(hm, ContactInput{ n, overlap, v, block.radius_eff[k], block.mass_eff[k] }, history, dt);
+      const Vec3 force = out.normal_force_n * n + out.tangential_force_n;
+      const Vec3 torque_per_arm = out.tangential_force_n.cross(n);
+      EXPECT_EQ(Vec3(block.fx[k], block.fy[k], block.fz[k]), force) << "lane " << k;
+      EXPECT_EQ(Vec3(block.tix[k], block.tiy[k], block.tiz[k]), ai * torque_per_arm) << "lane " << k;
+      EXPECT_EQ(Vec3(block.tjx[k], block.tjy[k], block.tjz[k]), aj * torque_per_arm) << "lane " << k;
+      EXPECT_EQ(Vec3(block.hx[k], block.hy[k], block.hz[k]), history) << "lane " << k;
+      EXPECT_EQ(block.rolling_i[k], rollingResistanceNm(hm.rolling_friction, out.elastic_normal_force_n, ai));
+      EXPECT_EQ(block.rolling_j[k], rollingResistanceNm(hm.rolling_friction, out.elastic_normal_force_n, aj));
+      EXPECT_EQ(block.elastic_energy[k], out.elastic_energy_j) << "lane " << k;
+      EXPECT_EQ(block.damping_power[k], out.damping_power_w) << "lane " << k;
+      EXPECT_EQ(block.friction_power[k], out.friction_power_w) << "lane " << k;
+      sliding += out.sliding ? 1 : 0;
+      clamped += out.normal_force_n == 0.0 ? 1 : 0;
+    }
+    EXPECT_GT(sliding, 5);  // the Coulomb branch was visited
+    if (clamp)
+      EXPECT_GT(clamped, 2);  // and the clamp
+  }
+}
+}  // namespace
+}  // namespace ice_ridge_dem

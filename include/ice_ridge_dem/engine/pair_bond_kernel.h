@@ -63,10 +63,32 @@ struct PairBondColumns
   double *history_x, *history_y, *history_z, *touching;
 };
 
+/// A block of touching unbonded pairs for pairContactKernel: the same inputs as PairBondBlock and
+/// the contact's R*, m* and tangential history (in and out); out, the pair's loads and energy terms.
+struct alignas(64) PairContactBlock
+{
+  double dx[kBondBlock], dy[kBondBlock], dz[kBondBlock];
+  double radius_i[kBondBlock], radius_j[kBondBlock];
+  double dvx[kBondBlock], dvy[kBondBlock], dvz[kBondBlock];
+  double wix[kBondBlock], wiy[kBondBlock], wiz[kBondBlock];
+  double wjx[kBondBlock], wjy[kBondBlock], wjz[kBondBlock];
+  double radius_eff[kBondBlock], mass_eff[kBondBlock];
+  double hx[kBondBlock], hy[kBondBlock], hz[kBondBlock];
+  double fx[kBondBlock], fy[kBondBlock], fz[kBondBlock];
+  double tix[kBondBlock], tiy[kBondBlock], tiz[kBondBlock];
+  double tjx[kBondBlock], tjy[kBondBlock], tjz[kBondBlock];
+  double rolling_i[kBondBlock], rolling_j[kBondBlock];
+  double elastic_energy[kBondBlock], damping_power[kBondBlock], friction_power[kBondBlock];
+};
+
 /// Lane q's pair loads (fx ... rolling_j) from its contact and bond loads and the frame normal n, as
 /// the kernel forms them: for a lane whose bond loads changed after the kernel (the exact damage path).
 void combinePairLoads(PairBondBlock& block, std::size_t q, double nx, double ny, double nz);
 
 void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, const PairBondColumns& bonds,
                     std::size_t count);
+
+/// The Hertz-Mindlin contacts of a block of pairs that all touch (the contact loop's test), as
+/// hertzMindlinContact and World's pair loads form them; the bond constants of `params` unused.
+void pairContactKernel(const PairBondKernelParams& params, PairContactBlock& block, std::size_t count);
 }  // namespace ice_ridge_dem

@@ -116,7 +116,8 @@ private:
     std::vector<double> rolling_resistance_nm;
     std::vector<Vec3> wall_force_n, wall_torque_nm;  ///< loads on the walls, torque about their reference
     ContactSums contact;
-    std::vector<PairBondBlock> bond_block;  ///< scratch of the pair bond loop (one block)
+    std::vector<PairBondBlock> bond_block;        ///< scratch of the pair bond loop (one block)
+    std::vector<PairContactBlock> contact_block;  ///< scratch of the pair contact loop (one block)
     double bond_dissipated_j = 0.0;
     std::size_t bonds_broken = 0;  ///< bonds that failed in this evaluation
     void reset(std::size_t first_particle, std::size_t particle_count, std::size_t wall_count);
