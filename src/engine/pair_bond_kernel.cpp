@@ -29,7 +29,7 @@ inline void combine(PairBondBlock& b, std::size_t k, double nx, double ny, doubl
   b.rolling_j[k] = b.rolling[k] * b.arm_j[k];
 }
 
-/// The kinematics of a pair at its contact point (World's pairKinematics): i's centre is at d
+/// The kinematics of a pair at its contact point (physics.md section 1): i's centre is at d
 /// from j's, dv = v_i - v_j, w the angular velocities.
 struct LaneKinematics
 {
@@ -287,7 +287,7 @@ void pairContactKernel(const PairBondKernelParams& params, PairContactBlock& blo
     b.hx[k] = con.hx;
     b.hy[k] = con.hy;
     b.hz[k] = con.hz;
-    // World::LoadBuffer::addPairContact: F = F_N n + F_t; (-arm n) x F_t = arm F_t x n on each side.
+    // The pair's loads: F = F_N n + F_t on i; (-arm n) x F_t = arm F_t x n on each side.
     b.fx[k] = con.normal_force * kin.nx + con.ftx;
     b.fy[k] = con.normal_force * kin.ny + con.fty;
     b.fz[k] = con.normal_force * kin.nz + con.ftz;

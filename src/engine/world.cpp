@@ -210,28 +210,6 @@ void World::updateNeighbors()
 
 namespace
 {
-/// Kinematics of a pair at its contact (or bond) point: i's centre is at `d` from j's.
-struct PairKinematics
-{
-  Vec3 normal;                 ///< from j to i
-  double overlap_m = 0.0;      ///< negative across a gap
-  double arm_i_m = 0.0, arm_j_m = 0.0;  ///< centre to the contact point
-  Vec3 relative_velocity_mps;  ///< of i relative to j at the contact point
-};
-
-[[gnu::always_inline]] inline PairKinematics pairKinematics(const ParticleStore& p, int i, int j, const Vec3& d,
-                                                            double dist)
-{
-  PairKinematics k;
-  k.normal = d * (1.0 / dist);
-  k.overlap_m = p.radius_m[i] + p.radius_m[j] - dist;
-  k.arm_i_m = p.radius_m[i] - 0.5 * k.overlap_m;
-  k.arm_j_m = p.radius_m[j] - 0.5 * k.overlap_m;
-  k.relative_velocity_mps =
-      p.v_mps[i] - p.v_mps[j] - (k.arm_i_m * p.omega_radps[i] + k.arm_j_m * p.omega_radps[j]).cross(k.normal);
-  return k;
-}
-
 /// The loads on particle i summed in registers while consecutive bonds share it (the tables
 /// are sorted by i), written once: no chain of read-modify-writes through one memory slot.
 /// Plain doubles, filled from the kernel's columns: no vector built from scalars on the stack.
@@ -272,26 +250,6 @@ inline void separate(std::vector<std::uint8_t>& touching, std::vector<Vec3>& tan
   }
 }
 }  // namespace
-
-[[gnu::always_inline]] inline void World::LoadBuffer::addPairContact(std::size_t a, std::size_t b,
-                                                                     const HertzMindlinParams& params,
-                                                                     const ContactInput& input, double arm_i_m,
-                                                                     double arm_j_m, Vec3& tangential_history_m,
-                                                                     double increment_dt, ContactSums& sums)
-{
-  const ContactOutput contact = hertzMindlinContact(params, input, tangential_history_m, increment_dt);
-  const Vec3 force = contact.normal_force_n * input.normal + contact.tangential_force_n;
-  const Vec3 torque_per_arm = contact.tangential_force_n.cross(input.normal);  // = -n x F_t
-  force_n[a] += force;
-  force_n[b] -= force;
-  torque_nm[a] += arm_i_m * torque_per_arm;
-  torque_nm[b] += arm_j_m * torque_per_arm;
-  rolling_resistance_nm[a] += rollingResistanceNm(params.rolling_friction, contact.elastic_normal_force_n, arm_i_m);
-  rolling_resistance_nm[b] += rollingResistanceNm(params.rolling_friction, contact.elastic_normal_force_n, arm_j_m);
-  sums.elastic_energy_j += contact.elastic_energy_j;
-  sums.damping_power_w += contact.damping_power_w;
-  sums.friction_power_w += contact.friction_power_w;
-}
 
 [[gnu::always_inline]] inline void World::LoadBuffer::addWallContact(std::size_t a, int w,
                                                                      const HertzMindlinParams& params,

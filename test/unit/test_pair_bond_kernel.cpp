@@ -352,8 +352,8 @@ namespace
 TEST(PairContactKernel, MatchesTheScalarContactLawBitForBit)
 {
   // Random touching pairs, some sliding, some with a fresh history: the contact kernel must give
-  // the scalar law's loads (hertzMindlinContact and World's pair loads) to the last bit, so that
-  // results do not depend on which path a contact takes.
+  // the scalar law's loads (hertzMindlinContact, F = F_N n + F_t, torques arm F_t x n) to the last
+  // bit, as the contact loop's scalar path gave them before the kernel.
   for (bool clamp : { false, true })
   {
     Material ice;
@@ -391,7 +391,7 @@ TEST(PairContactKernel, MatchesTheScalarContactLawBitForBit)
     int sliding = 0, clamped = 0;
     for (std::size_t k = 0; k < kBondBlock; ++k)
     {
-      // World's scalar path: pairKinematics, hertzMindlinContact, LoadBuffer::addPairContact.
+      // The scalar path: the contact point's kinematics, hertzMindlinContact, the pair's loads.
       const Vec3 d(block.dx[k], block.dy[k], block.dz[k]);
       const double dist = std::sqrt(d.squaredNorm());
       const Vec3 n = d * (1.0 / dist);

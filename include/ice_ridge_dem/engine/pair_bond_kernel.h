@@ -9,7 +9,8 @@ namespace ice_ridge_dem
 /// cheap stress bound (rotation, increment, bound, transmitted loads at the current damage).
 /// World gathers the inputs into a block, runs the kernel, then finishes each bond in order
 /// (the exact stress and damage where the bound asks for it, the scatter to the particles).
-/// Plain double columns only, so that this file alone is compiled for the host's vector unit.
+/// Plain double columns only, so that the loops vectorise; pairContactKernel does the same for
+/// the contacts of unbonded pairs.
 constexpr std::size_t kBondBlock = 64;
 
 /// One block's columns: inputs gathered per bond, outputs per bond.
@@ -89,6 +90,7 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
                     std::size_t count);
 
 /// The Hertz-Mindlin contacts of a block of pairs that all touch (the contact loop's test), as
-/// hertzMindlinContact and World's pair loads form them; the bond constants of `params` unused.
+/// hertzMindlinContact gives them, with the pair's loads F = F_N n + F_t on i and arm F_t x n on
+/// each side; the bond constants of `params` unused.
 void pairContactKernel(const PairBondKernelParams& params, PairContactBlock& block, std::size_t count);
 }  // namespace ice_ridge_dem

@@ -121,10 +121,6 @@ private:
     double bond_dissipated_j = 0.0;
     std::size_t bonds_broken = 0;  ///< bonds that failed in this evaluation
     void reset(std::size_t first_particle, std::size_t particle_count, std::size_t wall_count);
-    /// One touching pair contact between the buffer's slots a and b (particles i and j).
-    void addPairContact(std::size_t a, std::size_t b, const HertzMindlinParams& params, const ContactInput& input,
-                        double arm_i_m, double arm_j_m, Vec3& tangential_history_m, double increment_dt,
-                        ContactSums& sums);
     /// One touching wall contact of slot a with wall w; `lever_m` runs from the wall's reference
     /// point to the contact point.
     void addWallContact(std::size_t a, int w, const HertzMindlinParams& params, const ContactInput& input,
