@@ -42,16 +42,17 @@ target_include_directories(ridge_engine PUBLIC include)
 target_link_libraries(ridge_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 # sqrt inlines as one instruction when it need not set errno; no result changes.
 target_compile_options(ridge_engine PRIVATE -fno-math-errno)
-# The engine (above all the pair bond kernel) runs on the host's full vector width (the scripts
+# The engine (above all the SIMD kernels) runs on the host's full vector width (the scripts
 # build on the machine that runs; turn RIDGE_NATIVE_KERNEL off to build a binary for other
-# machines); no fused multiply-adds, so that every SIMD lane rounds as scalar code does, whatever
-# the thread count, and results are the same with the option on or off.
+# machines). No fused multiply-adds anywhere the engine's code compiles, its inline laws in the
+# tests and tools included (PUBLIC): every SIMD lane rounds as scalar code does, whatever the
+# thread count, and results are the same with the option on or off (checked: the paper keel's
+# force.csv is byte-identical).
 option(RIDGE_NATIVE_KERNEL "Compile the engine for this machine's vector unit" ON)
-set(RIDGE_KERNEL_OPTIONS "-ffp-contract=off")
+target_compile_options(ridge_engine PUBLIC -ffp-contract=off)
 if(RIDGE_NATIVE_KERNEL)
-  list(APPEND RIDGE_KERNEL_OPTIONS "-march=native")
+  target_compile_options(ridge_engine PRIVATE -march=native)
 endif()
-target_compile_options(ridge_engine PRIVATE ${RIDGE_KERNEL_OPTIONS})
 
 # Configuration loader: the only place that reads YAML.
 file(GLOB CONFIG_SOURCES CONFIGURE_DEPENDS src/config/*.cpp)

@@ -1,5 +1,6 @@
 // ridge_dem punch: the paper's punch-through test on a packed keel.
 #include <chrono>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -40,8 +41,9 @@ nlohmann::json yamlToJson(const YAML::Node& node)
     return text == "true";
   char* end = nullptr;
   // Integers (a seed, a thread count) as JSON integers, other numbers as doubles.
+  errno = 0;
   const long long integer = std::strtoll(text.c_str(), &end, 10);
-  if (!text.empty() && end && *end == '\0')
+  if (!text.empty() && end && *end == '\0' && errno != ERANGE)
     return integer;
   const double v = std::strtod(text.c_str(), &end);
   if (!text.empty() && end && *end == '\0')

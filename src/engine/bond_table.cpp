@@ -15,14 +15,14 @@ void BondTable::forEachColumn(F&& f)
        { &normal_force_n, &twist_moment_nm, &shear_force_x_n, &shear_force_y_n, &shear_force_z_n, &bending_moment_x_nm,
          &bending_moment_y_nm, &bending_moment_z_nm, &normal_x, &normal_y, &normal_z, &area_m2, &bending_inertia_m4,
          &polar_inertia_m4, &inverse_area_per_m2, &inverse_area_radius_per_m3, &max_separation_m, &damage,
-         &contact_radius_eff_m, &contact_mass_eff_kg, &history_x_m, &history_y_m, &history_z_m, &touching })
+         &has_contact, &contact_radius_eff_m, &contact_mass_eff_kg, &history_x_m, &history_y_m, &history_z_m, &touching })
     f(*column);
   f(state);
   f(contact);
 }
 
 void BondTable::add(int a, int b, const BondSection& bond_section, double strength, const Vec3& frame_normal,
-                    double radius_eff_m, double mass_eff_kg)
+                    bool pair_has_contact, double radius_eff_m, double mass_eff_kg)
 {
   forEachColumn([](auto& column) { column.emplace_back(); });
   const std::size_t k = size() - 1;
@@ -38,6 +38,7 @@ void BondTable::add(int a, int b, const BondSection& bond_section, double streng
   setTrial(k, BondTrial());
   setFrameNormal(k, frame_normal);
   setDamageState(k, BondDamage());
+  has_contact[k] = pair_has_contact ? 1.0 : 0.0;
   contact_radius_eff_m[k] = radius_eff_m;
   contact_mass_eff_kg[k] = mass_eff_kg;
   setContactState(k, false, Vec3::Zero());

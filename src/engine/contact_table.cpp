@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "ice_ridge_dem/engine/contact_law.h"
+
 namespace ice_ridge_dem
 {
 namespace
@@ -39,7 +41,7 @@ void ContactTable::replacePairs(const std::vector<ParticlePair>& proposed, const
     next.i[k] = a;
     next.j[k] = b;
     const double ra = particles.radius_m[a], rb = particles.radius_m[b];
-    next.radius_eff_m[k] = pairRadiusEffM(ra, rb);
+    next.radius_eff_m[k] = effectiveRadiusM(ra, rb);
     next.mass_eff_kg[k] = pairMassEffKg(particles.inv_mass_per_kg[a], particles.inv_mass_per_kg[b]);
   }
   mergeSorted(

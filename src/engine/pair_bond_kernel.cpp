@@ -178,6 +178,7 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
   const double* __restrict max_sep = bonds.max_separation;
   const double* __restrict damage = bonds.damage;
   const double* __restrict strength = bonds.strength;
+  const double* __restrict has_contact = bonds.has_contact;
   const double* __restrict radius_eff = bonds.radius_eff;
   const double* __restrict mass_eff = bonds.mass_eff;
   double* __restrict hist_x = bonds.history_x;
@@ -196,9 +197,11 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
     b.arm_j[k] = kin.aj;
     // The pair contact loop's test, so that a contact handed back by a failed bond agrees with it
     // (for a wall, r - distance > 0 there: the same up to the last bit of |d|). A bonded pair
-    // that is not a contact candidate is farther apart than the skin: it fails this test too.
+    // that is not a contact candidate is farther apart than the skin and fails it too, unless
+    // both bodies are kinematic (no contact at all, as in the contact loops).
     const double r_sum = b.radius_i[k] + b.radius_j[k];
-    const bool touch = kin.dist_sq < r_sum * r_sum;
+    // (& rather than &&: no branch, so that the loop still vectorises)
+    const bool touch = (has_contact[k] != 0.0) & (kin.dist_sq < r_sum * r_sum);
     const LaneContact con = laneContact(cc, kin, touch, radius_eff[k], mass_eff[k], hist_x[k], hist_y[k], hist_z[k]);
     touching[k] = touch ? 1.0 : 0.0;
     b.contact_normal_force[k] = con.normal_force;

@@ -156,10 +156,12 @@ void World::LoadBuffer::reset(std::size_t first_particle, std::size_t particle_c
 
 void World::updateNeighbors()
 {
-  const bool rebuild =
-      drift_current_ ? neighbors_.needsRebuild(particles_.size(), std::max(drift_[0].max_sq_m2, drift_[1].max_sq_m2),
-                                               wall_travel_since_build_m_)
-                     : neighbors_.needsRebuild(particles_, wall_travel_since_build_m_);
+  double max_drift_sq = 0.0;
+  for (const Drift& drift : drift_)
+    max_drift_sq = std::max(max_drift_sq, drift.max_sq_m2);
+  const bool rebuild = drift_current_
+                           ? neighbors_.needsRebuild(particles_.size(), max_drift_sq, wall_travel_since_build_m_)
+                           : neighbors_.needsRebuild(particles_, wall_travel_since_build_m_);
   drift_current_ = false;
   if (!rebuild)
     return;
@@ -564,6 +566,7 @@ PairBondColumns bondColumns(BondTable& b, std::size_t start)
                           b.max_separation_m.data() + start,
                           b.damage.data() + start,
                           b.strength_pa.data() + start,
+                          b.has_contact.data() + start,
                           b.contact_radius_eff_m.data() + start,
                           b.contact_mass_eff_kg.data() + start,
                           b.history_x_m.data() + start,
@@ -613,6 +616,19 @@ inline void addLaneEnergy(const PairBondBlock& block, std::size_t q, Sums& sums)
   sums.elastic_energy_j += block.elastic_energy[q];
   sums.damping_power_w += block.damping_power[q];
   sums.friction_power_w += block.friction_power[q];
+}
+
+/// A bond's contact state goes back to its pair's candidate (without one, the pair is beyond the
+/// skin and its state is empty), and the candidate back to the contact loop.
+template <typename Contacts>
+void handContactBack(const BondTable& bonds, std::size_t k, Contacts& contacts)
+{
+  if (const int c = bonds.contact[k]; c >= 0)
+  {
+    contacts.bonded[c] = 0;
+    contacts.touching[c] = bonds.touching[k] != 0.0 ? 1 : 0;
+    contacts.tangential_history_m[c] = bonds.history(k);
+  }
 }
 
 /// A new bond takes over the contact state of its pair's candidate (if any): a touching pair
@@ -693,6 +709,12 @@ void World::addPairContacts(std::size_t begin, std::size_t end, LoadBuffer& out,
 std::size_t World::formBonds(const BondParams& params, double gap_m)
 {
   bond_params_ = params;
+  // Bonds formed before hand their pairs' contacts back first (those bonded again take them over
+  // again below).
+  for (std::size_t k = 0; k < pair_bonds_.size(); ++k)
+    handContactBack(pair_bonds_, k, contacts_.pairs);
+  for (std::size_t k = 0; k < wall_bonds_.size(); ++k)
+    handContactBack(wall_bonds_, k, contacts_.walls);
   pair_bonds_ = BondTable();
   wall_bonds_ = BondTable();
   const double tolerance_m = 1e-9;  // pairs placed exactly touching still bond despite round-off
@@ -705,7 +727,8 @@ std::size_t World::formBonds(const BondParams& params, double gap_m)
     const Vec3 d = p.x_m[pair.first] - p.x_m[pair.second];
     const double r_min = std::min(p.radius_m[pair.first], p.radius_m[pair.second]);
     pair_bonds_.add(pair.first, pair.second, bondSection(params.disk_scale * r_min), params.strength_pa, d.normalized(),
-                    pairRadiusEffM(p.radius_m[pair.first], p.radius_m[pair.second]),
+                    !(p.kinematic[pair.first] && p.kinematic[pair.second]),
+                    effectiveRadiusM(p.radius_m[pair.first], p.radius_m[pair.second]),
                     pairMassEffKg(p.inv_mass_per_kg[pair.first], p.inv_mass_per_kg[pair.second]));
   }
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -717,8 +740,8 @@ std::size_t World::formBonds(const BondParams& params, double gap_m)
       const WallProximity prox = wallProximity(walls_[w], wall_offset_m_[w], p.x_m[i]);
       if (prox.distance_m - p.radius_m[i] <= gap_m + tolerance_m)
         wall_bonds_.add(static_cast<int>(i), static_cast<int>(w), bondSection(params.disk_scale * p.radius_m[i]),
-                        params.geometry_strength_factor * params.strength_pa, prox.normal, p.radius_m[i],
-                        p.mass_kg[i]);
+                        params.geometry_strength_factor * params.strength_pa, prox.normal, !p.kinematic[i],
+                        p.radius_m[i], p.mass_kg[i]);
     }
   }
   contacts_.linkBonds(pair_bonds_, wall_bonds_);
@@ -885,15 +908,16 @@ void World::addWallBondScalar(std::size_t k, LoadBuffer& out, double increment_d
   const Vec3 v_rel = p.v_mps[i] - wall_velocity_mps_[w] - arm * p.omega_radps[i].cross(prox.normal);
   const Vec3 lever = p.x_m[i] - arm * prox.normal - (walls_[w].point_m + wall_offset_m_[w]);
   // The bond holds its pair's contact state (a geometry bond with no wall candidate is beyond
-  // the skin: it does not touch).
+  // the skin and does not touch, unless its particle is kinematic: no contact at all).
   Vec3 history = Vec3::Zero();
-  if (overlap > 0.0)
+  const bool touching = overlap > 0.0 && b.has_contact[k] != 0.0;
+  if (touching)
   {
     history = b.history(k);
     const ContactInput in{ prox.normal, overlap, v_rel, b.contact_radius_eff_m[k], b.contact_mass_eff_kg[k] };
     out.addWallContact(a, w, wall_params_[w], in, arm, lever, history, increment_dt, sums);
   }
-  b.setContactState(k, overlap > 0.0, history);
+  b.setContactState(k, touching, history);
   const BondLoads loads = updateBond(b, k, constants, prox.normal, v_rel, p.omega_radps[i], increment_dt);
   dissipated_j += loads.dissipated_j;
   if (loads.broken)
@@ -914,21 +938,14 @@ void World::removeBrokenBonds()
     return;  // the bond loops count failures, so a step without one scans nothing
   // Each failed bond is recorded and hands its contact back to the contact loops.
   const auto record = [&](const BondTable& table, bool pairs) {
-    std::vector<std::uint8_t>& bonded = pairs ? contacts_.pairs.bonded : contacts_.walls.bonded;
-    std::vector<std::uint8_t>& touching = pairs ? contacts_.pairs.touching : contacts_.walls.touching;
-    std::vector<Vec3>& history = pairs ? contacts_.pairs.tangential_history_m : contacts_.walls.tangential_history_m;
     for (std::size_t k = 0; k < table.size(); ++k)
     {
       if (table.state[k] != BondStatus::Broken)
         continue;
-      if (const int c = table.contact[k]; c >= 0)
-      {
-        // The contact state goes back to the candidate (without one, the pair is beyond the
-        // skin and its state is empty).
-        bonded[c] = 0;
-        touching[c] = table.touching[k] != 0.0 ? 1 : 0;
-        history[c] = table.history(k);
-      }
+      if (pairs)
+        handContactBack(table, k, contacts_.pairs);
+      else
+        handContactBack(table, k, contacts_.walls);
       BrokenBond broken;
       broken.id_a = particles_.id[table.i[k]];
       broken.id_b = pairs ? particles_.id[table.j[k]] : -1;

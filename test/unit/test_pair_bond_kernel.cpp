@@ -39,7 +39,7 @@ struct RandomBonds
   PairBondBlock block;
   std::vector<double> nf, tw, sx, sy, sz, bx, by, bz, ox, oy, oz;
   std::vector<double> area, j_tt, j_nn, inv_a, inv_ar, max_sep, damage, strength;
-  std::vector<double> radius_eff, mass_eff, hx, hy, hz, touching;  // the pair's contact state
+  std::vector<double> has_contact, radius_eff, mass_eff, hx, hy, hz, touching;  // the pair's contact
   std::vector<BondTrial> trial0;
   std::vector<Vec3> frame0, history0;
   PairBondColumns columns(std::size_t from)
@@ -49,7 +49,7 @@ struct RandomBonds
                             ox.data() + from,     oy.data() + from,      oz.data() + from,     area.data() + from,
                             j_tt.data() + from,   j_nn.data() + from,    inv_a.data() + from,  inv_ar.data() + from,
                             max_sep.data() + from, damage.data() + from, strength.data() + from,
-                            radius_eff.data() + from, mass_eff.data() + from, hx.data() + from,
+                            has_contact.data() + from, radius_eff.data() + from, mass_eff.data() + from, hx.data() + from,
                             hy.data() + from, hz.data() + from, touching.data() + from };
   }
 };
@@ -77,7 +77,7 @@ RandomBonds makeRandomBonds(bool clamp, bool compression_counts, unsigned seed)
   PairBondBlock& block = r.block;
   for (std::vector<double>* column : { &r.nf, &r.tw, &r.sx, &r.sy, &r.sz, &r.bx, &r.by, &r.bz, &r.ox, &r.oy, &r.oz,
                                        &r.area, &r.j_tt, &r.j_nn, &r.inv_a, &r.inv_ar, &r.max_sep, &r.damage,
-                                       &r.strength, &r.radius_eff, &r.mass_eff, &r.hx, &r.hy, &r.hz, &r.touching })
+                                       &r.strength, &r.has_contact, &r.radius_eff, &r.mass_eff, &r.hx, &r.hy, &r.hz, &r.touching })
     column->assign(n, 0.0);
   r.trial0.resize(n);
   r.frame0.resize(n);
@@ -102,6 +102,7 @@ RandomBonds makeRandomBonds(bool clamp, bool compression_counts, unsigned seed)
     block.dvx[k] = dv.x(), block.dvy[k] = dv.y(), block.dvz[k] = dv.z();
     block.wix[k] = wi.x(), block.wiy[k] = wi.y(), block.wiz[k] = wi.z();
     block.wjx[k] = wj.x(), block.wjy[k] = wj.y(), block.wjz[k] = wj.z();
+    r.has_contact[k] = k % 7 == 0 ? 0.0 : 1.0;  // some lanes two kinematic bodies: no contact
     r.radius_eff[k] = effectiveRadiusM(ri, rj);
     r.mass_eff[k] = effectiveMassKg(920.0 * 4.18879 * ri * ri * ri, 920.0 * 4.18879 * rj * rj * rj);
     // Histories tangent to the stored frame (a step old), so that the rotation into the new
@@ -111,10 +112,10 @@ RandomBonds makeRandomBonds(bool clamp, bool compression_counts, unsigned seed)
     frame0[k] = k % 6 == 0 ? dir : Vec3(dir + vec(3e-2)).normalized();  // some frames unchanged
     const Vec3 h = vec(k % 4 == 0 ? 1e-2 : 1e-5);
     history0[k] = k % 11 == 3 ? Vec3::Zero() : Vec3(h - h.dot(frame0[k]) * frame0[k]);
-    if (gap > 0.0)
-      history0[k].setZero();  // apart: no history
+    if (gap > 0.0 || r.has_contact[k] == 0.0)
+      history0[k].setZero();  // apart, or no contact: no history
     r.hx[k] = history0[k].x(), r.hy[k] = history0[k].y(), r.hz[k] = history0[k].z();
-    r.touching[k] = gap > 0.0 ? 0.0 : 1.0;
+    r.touching[k] = gap > 0.0 || r.has_contact[k] == 0.0 ? 0.0 : 1.0;
     const BondSection section = bondSection(0.5 * std::min(ri, rj));
     area[k] = section.area_m2, j_tt[k] = section.bending_inertia_m4, j_nn[k] = section.polar_inertia_m4;
     inv_a[k] = section.inverse_area_per_m2, inv_ar[k] = section.inverse_area_radius_per_m3;
@@ -163,7 +164,7 @@ Counts compareOnRandomBlock(bool clamp, bool compression_counts, unsigned seed)
     const Vec3 wi(block.wix[k], block.wiy[k], block.wiz[k]), wj(block.wjx[k], block.wjy[k], block.wjz[k]);
     const Vec3 v_rel = Vec3(block.dvx[k], block.dvy[k], block.dvz[k]) - (ai * wi + aj * wj).cross(normal);
     expectClose(block.arm_i[k], ai, "arm_i", k);
-    const bool touch = overlap > 0.0;
+    const bool touch = r.has_contact[k] != 0.0 && overlap > 0.0;
     EXPECT_EQ(r.touching[k] != 0.0, touch) << k;
     if (touch)
     {

@@ -448,11 +448,19 @@ TEST(BondedContact, TheBondHoldsItsPairsContactStateAndHandsItBack)
   b.kinematic = true;
   world.addParticle(a);
   world.addParticle(b);
+  ParticleSpec fast;  // far away and fast: neighbour rebuilds while the bond holds the contact
+  fast.id = 2;
+  fast.radius_m = 0.3;
+  fast.position_m = Vec3(-20.0, 0.0, 0.0);
+  fast.velocity_mps = Vec3(0.0, 0.0, -1000.0);  // a skin's half every few steps
+  fast.kinematic = true;
+  world.addParticle(fast);
   const double per_step = 0.02 * s.time_step_s;
   int steps = 0;
   for (; steps < 10; ++steps)
     world.step();
   EXPECT_NEAR(world.contacts().pairs.tangential_history_m[0].norm(), steps * per_step, 0.1 * per_step);
+  const auto builds_before_bond = world.neighborSearch().buildCount();
 
   BondParams bond;
   bond.strength_pa = 200.0;                // S_t A v_t dt = 20 Pa of shear a step: fails in about ten steps
@@ -470,11 +478,83 @@ TEST(BondedContact, TheBondHoldsItsPairsContactStateAndHandsItBack)
     world.step();
   ASSERT_EQ(world.brokenBonds().size(), 1u);
   EXPECT_GT(steps, 13);  // it held for a few steps
+  EXPECT_GT(world.neighborSearch().buildCount(), builds_before_bond + 2);  // and through rebuilds
   EXPECT_EQ(world.contacts().unbondedTouchingCount(), 1u);
   EXPECT_NEAR(world.contacts().pairs.tangential_history_m[0].norm(), steps * per_step, 0.1 * per_step);
   world.step();
   ++steps;
   EXPECT_NEAR(world.contacts().pairs.tangential_history_m[0].norm(), steps * per_step, 0.1 * per_step);
+}
+}  // namespace
+}  // namespace ice_ridge_dem
+
+namespace ice_ridge_dem
+{
+namespace
+{
+TEST(BondedContact, FormingBondsAgainHandsTheLiveContactBack)
+{
+  // A pair sliding in contact is bonded, then bonds are formed again with a gap that bonds
+  // nothing: the pair's contact goes back to the contact loop with the history the bond carried
+  // on, not the one frozen at the first formation.
+  WorldSettings s;
+  s.gravity_mps2 = Vec3::Zero();
+  s.time_step_s = 1e-5;
+  World world(s);
+  ParticleSpec a, b;
+  a.id = 0;
+  a.radius_m = 3.0;
+  b.id = 1;
+  b.radius_m = 0.3;
+  b.position_m = Vec3(3.2999, 0.0, 0.0);
+  b.velocity_mps = Vec3(0.0, 0.02, 0.0);
+  b.kinematic = true;
+  world.addParticle(a);
+  world.addParticle(b);
+  const double per_step = 0.02 * s.time_step_s;
+  for (int k = 0; k < 10; ++k)
+    world.step();
+  BondParams strong;
+  strong.strength_pa = 1e9;
+  ASSERT_EQ(world.formBonds(strong, 0.0), 1u);
+  for (int k = 0; k < 10; ++k)
+    world.step();
+  ASSERT_EQ(world.formBonds(strong, -1.0), 0u);
+  EXPECT_EQ(world.contacts().unbondedTouchingCount(), 1u);
+  EXPECT_NEAR(world.contacts().pairs.tangential_history_m[0].norm(), 20 * per_step, 0.1 * per_step);
+  world.step();
+  EXPECT_NEAR(world.contacts().pairs.tangential_history_m[0].norm(), 21 * per_step, 0.1 * per_step);
+}
+
+TEST(BondedContact, KinematicBodiesBondedTogetherHaveNoContact)
+{
+  // Two kinematic blocks overlapping at rest and both overlapping a floor, all bonded: the contact loops never pair kinematic bodies with each other or with walls, and the
+  // bond loops must not either. At rest the bonds carry nothing, so no load at all.
+  WorldSettings s;
+  s.gravity_mps2 = Vec3::Zero();
+  s.time_step_s = 1e-5;
+  World world(s);
+  WallSpec floor;
+  floor.type = WallType::Plane;
+  floor.point_m = Vec3(0.0, 0.0, -0.2999);  // 0.1 mm into both blocks
+  floor.bonded = true;
+  floor.material = s.particle_material;
+  world.addWall(floor);
+  ParticleSpec a, b;
+  a.id = 0;
+  a.radius_m = b.radius_m = 0.3;
+  a.kinematic = b.kinematic = true;
+  b.id = 1;
+  b.position_m = Vec3(0.5999, 0.0, 0.0);  // 0.1 mm overlap with block 0
+  world.addParticle(a);
+  world.addParticle(b);
+  ASSERT_EQ(world.formBonds(BondParams(), 0.0), 3u);  // the pair, and each block to the floor
+  ASSERT_EQ(world.pairBonds().size(), 1u);
+  world.step();
+  EXPECT_EQ(world.touchingContactCount(), 0u);
+  EXPECT_EQ(world.particles().force_n[0], Vec3::Zero());
+  EXPECT_EQ(world.particles().force_n[1], Vec3::Zero());
+  EXPECT_EQ(world.wallForceN(0), Vec3::Zero());
 }
 }  // namespace
 }  // namespace ice_ridge_dem

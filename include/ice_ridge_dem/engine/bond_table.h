@@ -37,9 +37,10 @@ struct BondTable
   std::vector<double> max_separation_m, damage;
   std::vector<BondStatus> state;
   /// The bonded pair's Hertz-Mindlin contact, which the bond loops evaluate with the bond and
-  /// whose state the bond holds while it lasts: R* and m* (for a geometry bond R_i and m_i), the
-  /// tangential history, and whether it touches (1 or 0).
-  std::vector<double> contact_radius_eff_m, contact_mass_eff_kg;
+  /// whose state the bond holds while it lasts: whether there is one (1, or 0 for two kinematic
+  /// bodies, which the contact loops leave out too), R* and m* (for a geometry bond R_i and m_i),
+  /// the tangential history, and whether it touches (1 or 0).
+  std::vector<double> has_contact, contact_radius_eff_m, contact_mass_eff_kg;
   std::vector<double> history_x_m, history_y_m, history_z_m, touching;
   /// Index of the bonded pair in the contact candidates (-1: not a candidate, so not touching),
   /// kept by ContactTable::linkBonds: where a failed bond hands its contact state back.
@@ -47,7 +48,7 @@ struct BondTable
 
   std::size_t size() const { return i.size(); }
   void add(int a, int b, const BondSection& bond_section, double strength, const Vec3& frame_normal,
-           double contact_radius_eff_m, double contact_mass_eff_kg);
+           bool has_contact, double contact_radius_eff_m, double contact_mass_eff_kg);
   /// Removes the bonds in state Broken, keeping the others in order; returns how many went.
   std::size_t removeBroken();
 

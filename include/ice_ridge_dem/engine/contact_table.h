@@ -9,11 +9,6 @@
 
 namespace ice_ridge_dem
 {
-/// R* = R_a R_b / (R_a + R_b) of a pair, as the contact tables store it.
-inline double pairRadiusEffM(double radius_a_m, double radius_b_m)
-{
-  return radius_a_m * radius_b_m / (radius_a_m + radius_b_m);
-}
 /// m* = 1 / (1/m_a + 1/m_b) (a kinematic body's inverse mass is 0), as the contact tables store it.
 inline double pairMassEffKg(double inv_mass_a_per_kg, double inv_mass_b_per_kg)
 {
@@ -21,7 +16,8 @@ inline double pairMassEffKg(double inv_mass_a_per_kg, double inv_mass_b_per_kg)
 }
 
 /// Candidate particle pairs with their per-pair constants and tangential history. A bonded
-/// candidate's contact state is held by its bond (BondTable) until the bond fails. A pair's
+/// candidate's contact state is held by its bond (BondTable) until the bond fails: its own
+/// touching flag and history are stale meanwhile (ContactTable::unbondedTouchingCount skips it). A pair's
 /// history exists while it touches: created on first touch and erased when it separates.
 struct PairContacts
 {

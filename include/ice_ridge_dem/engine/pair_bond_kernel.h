@@ -60,7 +60,7 @@ struct PairBondColumns
   double *frame_x, *frame_y, *frame_z;
   const double *area, *bending_inertia, *polar_inertia, *inverse_area, *inverse_area_radius;
   const double *max_separation, *damage, *strength;
-  const double *radius_eff, *mass_eff;
+  const double *has_contact, *radius_eff, *mass_eff;
   double *history_x, *history_y, *history_z, *touching;
 };
 
