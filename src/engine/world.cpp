@@ -610,12 +610,34 @@ inline void setLane(Block& block, std::size_t q, const Vec3& d, double radius_i_
 }
 
 /// Lane q's contact energy terms into the sums.
-template <typename Sums>
-inline void addLaneEnergy(const PairBondBlock& block, std::size_t q, Sums& sums)
+template <typename Block, typename Sums>
+inline void addLaneEnergy(const Block& block, std::size_t q, Sums& sums)
 {
   sums.elastic_energy_j += block.elastic_energy[q];
   sums.damping_power_w += block.damping_power[q];
   sums.friction_power_w += block.friction_power[q];
+}
+
+/// Lane q's loads from a kernel's columns onto buffer slot a of particle i ...
+template <typename Buffer, typename Block>
+inline void addLaneLoadsOnI(Buffer& out, std::size_t a, const Block& block, std::size_t q)
+{
+  double* force = out.force_n[a].data();
+  double* torque = out.torque_nm[a].data();
+  force[0] += block.fx[q], force[1] += block.fy[q], force[2] += block.fz[q];
+  torque[0] += block.tix[q], torque[1] += block.tiy[q], torque[2] += block.tiz[q];
+  out.rolling_resistance_nm[a] += block.rolling_i[q];
+}
+
+/// ... and onto slot e of its partner j (the force reversed).
+template <typename Buffer, typename Block>
+inline void addLaneLoadsOnJ(Buffer& out, std::size_t e, const Block& block, std::size_t q)
+{
+  double* force = out.force_n[e].data();
+  double* torque = out.torque_nm[e].data();
+  force[0] -= block.fx[q], force[1] -= block.fy[q], force[2] -= block.fz[q];
+  torque[0] += block.tjx[q], torque[1] += block.tjy[q], torque[2] += block.tjz[q];
+  out.rolling_resistance_nm[e] += block.rolling_j[q];
 }
 
 /// A bond's contact state goes back to its pair's candidate (without one, the pair is beyond the
@@ -662,20 +684,9 @@ void World::addPairContacts(std::size_t begin, std::size_t end, LoadBuffer& out,
     {
       const std::size_t k = candidate[q];
       c.tangential_history_m[k] = Vec3(block.hx[q], block.hy[q], block.hz[q]);
-      const std::size_t a = static_cast<std::size_t>(c.i[k]) - first, e = static_cast<std::size_t>(c.j[k]) - first;
-      double* force_i = out.force_n[a].data();
-      double* force_j = out.force_n[e].data();
-      double* torque_i = out.torque_nm[a].data();
-      double* torque_j = out.torque_nm[e].data();
-      force_i[0] += block.fx[q], force_i[1] += block.fy[q], force_i[2] += block.fz[q];
-      force_j[0] -= block.fx[q], force_j[1] -= block.fy[q], force_j[2] -= block.fz[q];
-      torque_i[0] += block.tix[q], torque_i[1] += block.tiy[q], torque_i[2] += block.tiz[q];
-      torque_j[0] += block.tjx[q], torque_j[1] += block.tjy[q], torque_j[2] += block.tjz[q];
-      out.rolling_resistance_nm[a] += block.rolling_i[q];
-      out.rolling_resistance_nm[e] += block.rolling_j[q];
-      sums.elastic_energy_j += block.elastic_energy[q];
-      sums.damping_power_w += block.damping_power[q];
-      sums.friction_power_w += block.friction_power[q];
+      addLaneLoadsOnI(out, static_cast<std::size_t>(c.i[k]) - first, block, q);
+      addLaneLoadsOnJ(out, static_cast<std::size_t>(c.j[k]) - first, block, q);
+      addLaneEnergy(block, q, sums);
     }
     count = 0;
   };
@@ -817,12 +828,7 @@ void World::addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
       if (b.i[k] != on_i.particle)
         on_i.flushInto(out, first, b.i[k]);
       on_i.add(block, q);
-      const std::size_t e = static_cast<std::size_t>(b.j[k]) - first;
-      double* force_j = out.force_n[e].data();
-      double* torque_j = out.torque_nm[e].data();
-      force_j[0] -= block.fx[q], force_j[1] -= block.fy[q], force_j[2] -= block.fz[q];
-      torque_j[0] += block.tjx[q], torque_j[1] += block.tjy[q], torque_j[2] += block.tjz[q];
-      out.rolling_resistance_nm[e] += block.rolling_j[q];
+      addLaneLoadsOnJ(out, static_cast<std::size_t>(b.j[k]) - first, block, q);
     }
   }
   on_i.flushInto(out, first, -1);
@@ -878,11 +884,8 @@ void World::addWallBonds(std::size_t begin, std::size_t end, LoadBuffer& out, do
       if (block.needs_exact[q] != 0.0)
         finishLaneExactly(block, q, b, k, constants, dissipated_j, broken);
       addLaneEnergy(block, q, sums);
+      addLaneLoadsOnI(out, static_cast<std::size_t>(i) - out.first, block, q);
       const Vec3 force(block.fx[q], block.fy[q], block.fz[q]);
-      const std::size_t a = static_cast<std::size_t>(i) - out.first;
-      out.force_n[a] += force;
-      out.torque_nm[a] += Vec3(block.tix[q], block.tiy[q], block.tiz[q]);
-      out.rolling_resistance_nm[a] += block.rolling_i[q];
       const Vec3 lever = p.x_m[i] - block.arm_i[q] * b.frameNormal(k) - wall_reference(w);
       out.wall_force_n[w] -= force;
       out.wall_torque_nm[w] -= lever.cross(force) + Vec3(block.mx[q], block.my[q], block.mz[q]);
