@@ -486,7 +486,7 @@ inline BondLoads finishBond(BondTable& table, std::size_t k, const BondConstants
                             const Vec3& normal)
 {
   BondLoads out;
-  const BondSection& section = table.section[k];
+  const BondSection section = table.section(k);
   const BondParams& params = bc.params;
   const double threshold = bondDamageThresholdPa(table.damageState(k), bc.s_n, table.strength_pa[k]);
   if (!bondStressSurelyAtMost(trial, section, bc.inverse_shear_factor_sq, params.compression_counts, threshold))
@@ -520,7 +520,7 @@ inline BondLoads updateBond(BondTable& table, std::size_t k, const BondConstants
   BondTrial trial = table.trial(k);
   rotateBondTrial(trial, table.frameNormal(k), normal);
   table.setFrameNormal(k, normal);
-  incrementBondTrial(trial, table.section[k], bc.s_n, bc.s_t, normal, relative_velocity_mps,
+  incrementBondTrial(trial, table.section(k), bc.s_n, bc.s_t, normal, relative_velocity_mps,
                      relative_angular_velocity_radps, increment_dt);
   table.setTrial(k, trial);
   return finishBond(table, k, bc, trial, normal);
@@ -770,7 +770,7 @@ double World::bondStableTimeStepS() const
   const auto add = [&](const BondTable& table, bool pairs) {
     for (std::size_t k = 0; k < table.size(); ++k)
     {
-      const double k_sum = (s_n + 3.5 * s_t) * table.section[k].area_m2;
+      const double k_sum = (s_n + 3.5 * s_t) * table.area_m2[k];
       stiffness[table.i[k]] += k_sum;
       if (pairs)
         stiffness[table.j[k]] += k_sum;
@@ -1003,7 +1003,7 @@ EnergyReport World::energy() const
   e.bond_elastic_j = 0.0;
   for (const BondTable* table : { &pair_bonds_, &wall_bonds_ })
     for (std::size_t k = 0; k < table->size(); ++k)
-      e.bond_elastic_j += bondElasticEnergyJ(table->trial(k), table->section[k], s_n, s_t, table->damage[k]);
+      e.bond_elastic_j += bondElasticEnergyJ(table->trial(k), table->section(k), s_n, s_t, table->damage[k]);
 
   return e;
 }

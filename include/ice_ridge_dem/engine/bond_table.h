@@ -19,11 +19,11 @@ struct BrokenBond
 /// Freeze bonds, a table of their own (not a flag on contacts). For particle pairs, i < j are
 /// particle indices, sorted; for geometry bonds j is the wall index. The state the step updates
 /// is stored column by column (structure of arrays), so that the pair bond kernel runs on SIMD
-/// lanes; trial(), damageState() and frameNormal() give a bond's state as the bond-law structs.
+/// lanes; section(), trial(), damageState() and frameNormal() give a bond's state as the
+/// bond-law structs.
 struct BondTable
 {
   std::vector<int> i, j;
-  std::vector<BondSection> section;
   std::vector<double> strength_pa;
   /// Undamaged loads on particle i in the frame of the stored normal (BondTrial, by column).
   std::vector<double> normal_force_n, twist_moment_nm;
@@ -31,8 +31,8 @@ struct BondTable
   std::vector<double> bending_moment_x_nm, bending_moment_y_nm, bending_moment_z_nm;
   /// Contact normal (from j to i) of the stored frame.
   std::vector<double> normal_x, normal_y, normal_z;
-  /// The section's constants the step uses (copies of `section`, by column).
-  std::vector<double> area_m2, bending_inertia_m4, polar_inertia_m4, inverse_area_per_m2, inverse_area_radius_per_m3;
+  /// The section (BondSection, by column; section(k) gives it whole).
+  std::vector<double> radius_m, area_m2, bending_inertia_m4, polar_inertia_m4, inverse_area_per_m2, inverse_area_radius_per_m3;
   /// Cohesive state (BondDamage, by column).
   std::vector<double> max_separation_m, damage;
   std::vector<BondStatus> state;
@@ -52,6 +52,7 @@ struct BondTable
   /// Removes the bonds in state Broken, keeping the others in order; returns how many went.
   std::size_t removeBroken();
 
+  BondSection section(std::size_t k) const;
   BondTrial trial(std::size_t k) const;
   void setTrial(std::size_t k, const BondTrial& trial);
   Vec3 frameNormal(std::size_t k) const { return Vec3(normal_x[k], normal_y[k], normal_z[k]); }
