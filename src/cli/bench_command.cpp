@@ -77,7 +77,7 @@ int runBenchCommand(const std::vector<std::string>& args)
     World world(settings);
     for (const WallSpec& wall : packingWalls(spec, spec.material))
       world.addWall(wall);
-    for (const ParticleSpec& p : packing.particles)
+    for (const ParticleSpec& p : orderedAlongX(packing.particles))
       world.addParticle(p);
     for (int s = 0; s < 200; ++s)  // let the real stiffness take over from the soft packing
       world.step();

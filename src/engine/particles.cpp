@@ -1,7 +1,17 @@
 #include "ice_ridge_dem/engine/particles.h"
 
+#include <algorithm>
+
 namespace ice_ridge_dem
 {
+std::vector<ParticleSpec> orderedAlongX(std::vector<ParticleSpec> specs)
+{
+  std::sort(specs.begin(), specs.end(), [](const ParticleSpec& a, const ParticleSpec& b) {
+    return a.position_m.x() != b.position_m.x() ? a.position_m.x() < b.position_m.x() : a.id < b.id;
+  });
+  return specs;
+}
+
 std::size_t ParticleStore::add(const ParticleSpec& spec, double density_kgpm3)
 {
   constexpr double kPi = 3.14159265358979323846;

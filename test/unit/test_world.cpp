@@ -320,6 +320,21 @@ TEST(BondedContact, LinksStayRightThroughRebuildsBreaksAndLateFormation)
   expectBondLinksConsistent(world);
 }
 
+TEST(Particles, OrderedAlongXSortsByXThenIdAndKeepsEveryParticle)
+{
+  std::vector<ParticleSpec> specs;
+  specs.push_back(sphere(7, 0.3, Vec3(2.0, 0.0, 0.0)));
+  specs.push_back(sphere(3, 0.4, Vec3(-1.0, 5.0, -2.0)));
+  specs.push_back(sphere(9, 0.3, Vec3(0.5, -1.0, 0.0)));
+  specs.push_back(sphere(4, 0.3, Vec3(0.5, 3.0, 1.0)));  // same x as id 9: the lower id first
+  const std::vector<ParticleSpec> ordered = orderedAlongX(specs);
+  ASSERT_EQ(ordered.size(), specs.size());
+  const std::vector<int> ids{ ordered[0].id, ordered[1].id, ordered[2].id, ordered[3].id };
+  EXPECT_EQ(ids, (std::vector<int>{ 3, 4, 9, 7 }));
+  EXPECT_EQ(ordered[1].position_m, Vec3(0.5, 3.0, 1.0));  // the whole spec moves with its id
+  EXPECT_EQ(ordered[0].radius_m, 0.4);
+}
+
 TEST(Determinism, OneThreadAndTwoThreadsGiveBitwiseIdenticalStates)
 {
   BuoyantPackingSpec spec;

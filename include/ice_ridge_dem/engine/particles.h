@@ -21,6 +21,12 @@ struct ParticleSpec
   VelocitySchedule schedule;             ///< used only when kinematic; initial_mps = velocity_mps
 };
 
+/// The particles sorted by x (ties by id): the order to add a wide, flat assembly such as a keel in.
+/// The threads take the particles in halves by index, so their halves are then the two sides of a
+/// vertical plane, and only the pairs across that plane read data the other core wrote. Which
+/// order the particles are added in decides the order of the sums, so it is part of the run.
+std::vector<ParticleSpec> orderedAlongX(std::vector<ParticleSpec> specs);
+
 /// Particles in structure-of-arrays form. Index i is an array slot; id[i] is the stable id.
 /// force/torque hold contact plus bond loads (what particles.csv reports); body loads are separate.
 struct ParticleStore
