@@ -115,10 +115,9 @@ struct LaneContact
   ftx *= to_cap;
   fty *= to_cap;
   ftz *= to_cap;
-  const double stiff_t_or_1 = stiff_t > 0.0 ? stiff_t : 1.0;  // no division by zero in any lane
-  hx = sliding ? -ftx / stiff_t_or_1 : hx;
-  hy = sliding ? -fty / stiff_t_or_1 : hy;
-  hz = sliding ? -ftz / stiff_t_or_1 : hz;
+  hx *= to_cap;  // sliding: the history that gives the capped force; else times 1, unchanged
+  hy *= to_cap;
+  hz *= to_cap;
   const double elastic = 0.4 * f_elastic * delta + 0.5 * stiff_t * (hx * hx + hy * hy + hz * hz);
   const double friction_power = sliding ? -(ftx * vtx + fty * vty + ftz * vtz) : 0.0;
   const double damping_power =

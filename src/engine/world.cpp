@@ -309,6 +309,13 @@ void World::gatherLoadsAndKick(bool kick)
   const Vec3 g = settings_.gravity_mps2;
   const double g_down = -g.z();
   LoadBuffer &first = loads_[0], &second = loads_[1];
+  if (spin_stop_nms_.size() != p.size() || spin_stop_time_step_s_ != dt)
+  {
+    spin_stop_nms_.resize(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i)
+      spin_stop_nms_[i] = p.inertia_kgm2[i] / dt;
+    spin_stop_time_step_s_ = dt;
+  }
   forEachChunk(p.size(), settings_.threads, [&](int chunk, std::size_t begin, std::size_t end) {
     PassResult result;
     for (std::size_t i = begin; i < end; ++i)
@@ -331,7 +338,7 @@ void World::gatherLoadsAndKick(bool kick)
       }
       if (rolling > 0.0 && !p.kinematic[i])
       {
-        const Vec3 tau = rollingFrictionTorqueNm(rolling, p.omega_radps[i], p.inertia_kgm2[i], dt);
+        const Vec3 tau = rollingFrictionTorqueNm(rolling, p.omega_radps[i], spin_stop_nms_[i]);
         torque += tau;
         result.rolling_power_w -= tau.dot(p.omega_radps[i]);
       }

@@ -66,15 +66,22 @@ inline double rollingResistanceNm(double rolling_friction, double elastic_normal
 }
 /// ... and this gives the particle's torque from the sum: -M omega/|omega|, limited so that it
 /// cannot reverse omega within one step (anti-chatter guard: |tau| dt / I <= |omega|).
-inline Vec3 rollingFrictionTorqueNm(double resistance_nm, const Vec3& angular_velocity_radps, double inertia_kgm2,
-                                    double time_step_s)
+inline Vec3 rollingFrictionTorqueNm(double resistance_nm, const Vec3& angular_velocity_radps,
+                                    double spin_stop_nms)
 {
   const double omega_sq = angular_velocity_radps.squaredNorm();
   if (omega_sq == 0.0 || resistance_nm <= 0.0)
     return Vec3::Zero();
   // min(M, I |omega| / dt) / |omega| with one square root and one division on the chain.
   const double inverse_omega = 1.0 / std::sqrt(omega_sq);
-  return -std::min(resistance_nm * inverse_omega, inertia_kgm2 / time_step_s) * angular_velocity_radps;
+  return -std::min(resistance_nm * inverse_omega, spin_stop_nms) * angular_velocity_radps;
+}
+/// The same with I / dt (the torque per rad/s that stops a spin within one step, `spin_stop_nms`
+/// above, which the step keeps per particle) formed here.
+inline Vec3 rollingFrictionTorqueNm(double resistance_nm, const Vec3& angular_velocity_radps, double inertia_kgm2,
+                                    double time_step_s)
+{
+  return rollingFrictionTorqueNm(resistance_nm, angular_velocity_radps, inertia_kgm2 / time_step_s);
 }
 
 /// Rayleigh time step pi R sqrt(rho/G) / (0.1631 nu + 0.8766), s.
@@ -149,9 +156,11 @@ inline Vec3 rotateIntoTangentPlane(const Vec3& history_m, const Vec3& normal)
   const double f_spring_sq = f_t.squaredNorm();
   if (f_spring_sq > f_cap * f_cap)
   {
-    // Coulomb: cap the spring force, reset the history to match, no tangential damping.
-    f_t *= f_cap / std::sqrt(f_spring_sq);
-    tangential_history_m = -f_t / s_t;
+    // Coulomb: cap the spring force, reset the history to match (-f_t / s_t, the same scale),
+    // no tangential damping.
+    const double to_cap = f_cap / std::sqrt(f_spring_sq);
+    f_t *= to_cap;
+    tangential_history_m *= to_cap;
     out.sliding = true;
     out.damping_power_w = damping_power;
     out.friction_power_w = -f_t.dot(v_t);

@@ -165,6 +165,9 @@ private:
   std::vector<double> split_work_;
   LoadBuffer loads_[2];
   PassResult passes_[2];
+  /// I / dt per particle for the rolling friction's guard, formed again when dt or the particles change.
+  std::vector<double> spin_stop_nms_;
+  double spin_stop_time_step_s_ = 0.0;
   /// Largest squared displacement since the neighbour build, per chunk of the drift pass, so that
   /// the rebuild test need not read every position again on one thread.
   struct alignas(64) Drift
