@@ -76,6 +76,28 @@ TEST(PunchGeometry, LayerFloatsAtItsFreeboardAndTheBlockCountFillsTheKeel)
   const double mean_volume = kPi * (std::pow(b, 4) - std::pow(a, 4)) / (3.0 * (b - a));
   EXPECT_EQ(keelBlockCount(spec), std::lround(0.6 * kPi * 100.0 * 4.6 / mean_volume));
 }
+
+TEST(PunchGeometry, TheWorldHoldsTheKeelsBlocksInOrderOfX)
+{
+  // The threads split the particles by index: in x order their halves are the keel's two sides.
+  PunchSpec spec;
+  spec.form_bonds = false;
+  Keel keel;
+  const double z = layerUndersideZM(spec) - 0.5;
+  for (const auto& [id, x] : std::vector<std::pair<int, double>>{ { 4, 3.0 }, { 1, -2.0 }, { 7, 0.5 }, { 2, -6.0 } })
+  {
+    ParticleSpec block;
+    block.id = id;
+    block.radius_m = 0.3;
+    block.position_m = Vec3(x, 1.0, z);
+    keel.blocks.push_back(block);
+  }
+  const PunchRun run(spec, keel);
+  const ParticleStore& p = run.world().particles();
+  EXPECT_EQ(p.id, (std::vector<int>{ 2, 1, 7, 4 }));
+  EXPECT_EQ(p.x_m[0], Vec3(-6.0, 1.0, z));
+  EXPECT_EQ(keel.blocks[0].id, 4);  // the keel itself (what keel.csv saves) keeps its order
+}
 }  // namespace
 }  // namespace ice_ridge_dem
 

@@ -320,6 +320,43 @@ TEST(BondedContact, LinksStayRightThroughRebuildsBreaksAndLateFormation)
   expectBondLinksConsistent(world);
 }
 
+TEST(RollingFriction, TheSpinGuardFollowsTheTimeStepAndNewParticles)
+{
+  // A block resting on a floor spins about the contact normal (no sliding, only rolling
+  // friction), with so much rolling friction that the guard binds: each kick removes h/dt of the
+  // spin the torque was formed with, tau = -(I/dt) omega. The step keeps I/dt per particle; it must
+  // follow a change of dt and a particle added later.
+  WorldSettings settings;
+  settings.time_step_s = 1e-5;
+  settings.particle_material.rolling_friction = 1.0;
+  World world(settings);
+  WallSpec floor;
+  floor.type = WallType::Plane;
+  floor.material = settings.particle_material;
+  world.addWall(floor);
+  const double r = 0.3, omega0 = 1e-5;
+  ParticleSpec spinning = sphere(0, r, Vec3(0.0, 0.0, r - 1e-4));
+  spinning.angular_velocity_radps = Vec3(0.0, 0.0, omega0);
+  world.addParticle(spinning);
+  const auto spin = [&](std::size_t i) { return world.particles().omega_radps[i].z(); };
+  // dt: omega0 - (h/dt) omega0 = omega0/2 after the first kick, half of that after the second.
+  world.step();
+  EXPECT_NEAR(spin(0), omega0 / 4.0, 1e-9 * omega0);
+  // dt/3: the first kick still uses the torque formed at dt, -(I/dt) omega0/2, so
+  // omega0/4 - (1/6) omega0/2 = omega0/6; the second the new I/(dt/3): omega0/12 (a guard left
+  // at I/dt would give 5 omega0/36).
+  world.setTimeStepS(settings.time_step_s / 3.0);
+  world.step();
+  EXPECT_NEAR(spin(0), omega0 / 12.0, 1e-9 * omega0);
+  // A block added now, larger, far away: its own I/(dt/3) from its first step on.
+  ParticleSpec late = sphere(1, 0.45, Vec3(3.0, 0.0, 0.45 - 1e-4));
+  late.angular_velocity_radps = Vec3(0.0, 0.0, omega0);
+  world.addParticle(late);
+  world.step();
+  EXPECT_NEAR(spin(1), omega0 / 4.0, 1e-9 * omega0);
+  EXPECT_GT(world.particles().force_n[1].z(), 0.0);  // it rests on the floor: the guard had a load
+}
+
 TEST(Particles, OrderedAlongXSortsByXThenIdAndKeepsEveryParticle)
 {
   std::vector<ParticleSpec> specs;

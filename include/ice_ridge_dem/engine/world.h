@@ -165,7 +165,8 @@ private:
   std::vector<double> split_work_;
   LoadBuffer loads_[2];
   PassResult passes_[2];
-  /// I / dt per particle for the rolling friction's guard, formed again when dt or the particles change.
+  /// I / dt per particle for the rolling friction's guard, formed again when dt or the particle
+  /// count changes (particles are only ever appended; a way to remove them must clear it too).
   std::vector<double> spin_stop_nms_;
   double spin_stop_time_step_s_ = 0.0;
   /// Largest squared displacement since the neighbour build, per chunk of the drift pass, so that
