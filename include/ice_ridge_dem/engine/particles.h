@@ -24,8 +24,8 @@ struct ParticleSpec
 /// The particles sorted by x (ties by id): the order to add a wide, flat assembly such as a keel in.
 /// The two threads take the particles as two ranges of index (split at one particle), so their
 /// ranges are then the two sides of a vertical plane, and only the pairs across that plane read
-/// data the other core wrote. Which
-/// order the particles are added in decides the order of the sums, so it is part of the run.
+/// data the other core wrote. The order the particles are added in decides the order of the
+/// sums, so it is part of the run.
 std::vector<ParticleSpec> orderedAlongX(std::vector<ParticleSpec> specs);
 
 /// Particles in structure-of-arrays form. Index i is an array slot; id[i] is the stable id.
