@@ -2,7 +2,10 @@
 // the same Hertz-Mindlin contact and the same bond increment, lane by lane, on random states
 // that visit every branch (apart, touching, sliding, clamped, rotating frames, both switches).
 #include <cmath>
+#include <cstdio>
+#include <memory>
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -420,6 +423,60 @@ TEST(PairContactKernel, MatchesTheScalarContactLawBitForBit)
     EXPECT_GT(sliding, 5);  // the Coulomb branch was visited
     if (clamp)
       EXPECT_GT(clamped, 2);  // and the clamp
+  }
+}
+
+/// The instructions of one function of the engine library, as objdump (binutils) prints them.
+std::string disassembly(const std::string& function)
+{
+  const std::string command = std::string("objdump -d --no-show-raw-insn -C '") + RIDGE_ENGINE_LIBRARY + "'";
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
+  if (!pipe)
+    return "";
+  const std::string head = "<ice_ridge_dem::" + function + "(";
+  std::string body, line;
+  bool inside = false;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe.get()))
+  {
+    line = buffer;
+    if (!inside)  // the function's own label, not its PLT stub ("...)@plt>:")
+      inside = line.find(head) != std::string::npos && line.find(")>:") != std::string::npos;
+    else if (line == "\n")
+      break;
+    else
+      body += line;
+  }
+  return body;
+}
+
+int occurrences(const std::string& text, const std::string& word)
+{
+  int n = 0;
+  for (std::size_t at = text.find(word); at != std::string::npos; at = text.find(word, at + 1))
+    ++n;
+  return n;
+}
+
+TEST(PairBondKernel, BothKernelLoopsAreVectorised)
+{
+#if !defined(__x86_64__)
+  GTEST_SKIP() << "the instruction names checked are x86-64's";
+#endif
+#if !defined(RIDGE_NATIVE_KERNEL)
+  GTEST_SKIP() << "built with RIDGE_NATIVE_KERNEL off: for plain SSE2 the compiler keeps the lanes scalar";
+#endif
+  // A branch in a lane (&& instead of &) once stopped the bond kernel vectorising: the same bits,
+  // twice the time, and nothing but the instructions to show it. A vectorised loop does its
+  // multiplies on packed doubles (mulpd at any width; its scalar remainder adds as many mulsd),
+  // an unvectorised one on scalars only.
+  for (const char* function : { "pairBondKernel", "pairContactKernel" })
+  {
+    const std::string code = disassembly(function);
+    ASSERT_GT(code.size(), 1000u) << function << " not found in " << RIDGE_ENGINE_LIBRARY << " by objdump";
+    const int packed = occurrences(code, "mulpd"), scalar = occurrences(code, "mulsd");
+    EXPECT_GE(2 * packed, scalar) << function << ": " << packed << " packed and " << scalar
+                                  << " scalar double multiplies: the loop no longer vectorises";
   }
 }
 }  // namespace
