@@ -47,13 +47,20 @@ struct RandomBonds
   std::vector<Vec3> frame0, history0;
   PairBondColumns columns(std::size_t from)
   {
-    return PairBondColumns{ nf.data() + from,     tw.data() + from,      sx.data() + from,     sy.data() + from,
-                            sz.data() + from,     bx.data() + from,      by.data() + from,     bz.data() + from,
-                            ox.data() + from,     oy.data() + from,      oz.data() + from,     area.data() + from,
-                            j_tt.data() + from,   j_nn.data() + from,    inv_a.data() + from,  inv_ar.data() + from,
-                            max_sep.data() + from, damage.data() + from, strength.data() + from,
-                            has_contact.data() + from, radius_eff.data() + from, mass_eff.data() + from, hx.data() + from,
-                            hy.data() + from, hz.data() + from, touching.data() + from };
+    // Field by field, by name: a column added to PairBondColumns cannot shift the others.
+    PairBondColumns c{};
+    c.normal_force = nf.data() + from, c.twist = tw.data() + from;
+    c.shear_x = sx.data() + from, c.shear_y = sy.data() + from, c.shear_z = sz.data() + from;
+    c.bend_x = bx.data() + from, c.bend_y = by.data() + from, c.bend_z = bz.data() + from;
+    c.frame_x = ox.data() + from, c.frame_y = oy.data() + from, c.frame_z = oz.data() + from;
+    c.area = area.data() + from, c.bending_inertia = j_tt.data() + from, c.polar_inertia = j_nn.data() + from;
+    c.inverse_area = inv_a.data() + from, c.inverse_area_radius = inv_ar.data() + from;
+    c.max_separation = max_sep.data() + from, c.damage = damage.data() + from, c.strength = strength.data() + from;
+    c.has_contact = has_contact.data() + from, c.radius_eff = radius_eff.data() + from;
+    c.mass_eff = mass_eff.data() + from;
+    c.history_x = hx.data() + from, c.history_y = hy.data() + from, c.history_z = hz.data() + from;
+    c.touching = touching.data() + from;
+    return c;
   }
 };
 
