@@ -1,10 +1,29 @@
 #include "ice_ridge_dem/config/punch_config.h"
 
+#include <charconv>
+#include <string>
+
 #include "ice_ridge_dem/config/material_config.h"
 #include "ice_ridge_dem/config/yaml_reader.h"
 
 namespace ice_ridge_dem
 {
+namespace
+{
+/// A real number as a YAML scalar that reads back as one, in the shortest form that gives the same
+/// double (1e+08, 0.03, 2.0): summary.json's echo of the config then keeps it a JSON real, not an
+/// integer.
+std::string real(double value)
+{
+  char text[32];
+  const std::to_chars_result written = std::to_chars(text, text + sizeof text, value);
+  std::string out(text, written.ptr);
+  if (out.find_first_of(".en") == std::string::npos)  // no point, exponent, inf or nan
+    out += ".0";
+  return out;
+}
+}  // namespace
+
 PunchConfig loadPunchFile(const std::string& file, const std::vector<std::string>& overrides)
 {
   YAML::Node root = loadYamlFile(file);
@@ -74,46 +93,46 @@ YAML::Node punchConfigToYaml(const PunchConfig& config)
 {
   const PunchSpec& s = config.spec;
   YAML::Node n;
-  n["material"]["density_kgpm3"] = s.material.density_kgpm3;
-  n["material"]["youngs_modulus_pa"] = s.material.youngs_modulus_pa;
-  n["material"]["poisson_ratio"] = s.material.poisson_ratio;
-  n["material"]["restitution"] = s.material.restitution;
-  n["material"]["friction"] = s.material.friction;
-  n["material"]["rolling_friction"] = s.material.rolling_friction;
-  n["water"]["level_m"] = s.water.level_m;
-  n["water"]["density_kgpm3"] = s.water.density_kgpm3;
-  n["water"]["drag_coefficient"] = s.water.drag_coefficient;
-  n["geometry"]["domain_radius_m"] = s.geometry.domain_radius_m;
-  n["geometry"]["keel"]["thickness_m"] = s.geometry.keel_thickness_m;
-  n["geometry"]["keel"]["radius_min_m"] = s.geometry.block_radius_min_m;
-  n["geometry"]["keel"]["radius_max_m"] = s.geometry.block_radius_max_m;
-  n["geometry"]["consolidated_layer"]["thickness_m"] = s.geometry.layer_thickness_m;
-  n["geometry"]["indenter"]["diameter_m"] = s.geometry.indenter_diameter_m;
-  n["packing"]["porosity_guess"] = s.porosity_guess;
-  n["packing"]["drag_coefficient"] = s.packing_drag_coefficient;
-  n["packing"]["friction"] = s.packing_friction;
-  n["packing"]["max_time_s"] = s.packing_max_time_s;
+  n["material"]["density_kgpm3"] = real(s.material.density_kgpm3);
+  n["material"]["youngs_modulus_pa"] = real(s.material.youngs_modulus_pa);
+  n["material"]["poisson_ratio"] = real(s.material.poisson_ratio);
+  n["material"]["restitution"] = real(s.material.restitution);
+  n["material"]["friction"] = real(s.material.friction);
+  n["material"]["rolling_friction"] = real(s.material.rolling_friction);
+  n["water"]["level_m"] = real(s.water.level_m);
+  n["water"]["density_kgpm3"] = real(s.water.density_kgpm3);
+  n["water"]["drag_coefficient"] = real(s.water.drag_coefficient);
+  n["geometry"]["domain_radius_m"] = real(s.geometry.domain_radius_m);
+  n["geometry"]["keel"]["thickness_m"] = real(s.geometry.keel_thickness_m);
+  n["geometry"]["keel"]["radius_min_m"] = real(s.geometry.block_radius_min_m);
+  n["geometry"]["keel"]["radius_max_m"] = real(s.geometry.block_radius_max_m);
+  n["geometry"]["consolidated_layer"]["thickness_m"] = real(s.geometry.layer_thickness_m);
+  n["geometry"]["indenter"]["diameter_m"] = real(s.geometry.indenter_diameter_m);
+  n["packing"]["porosity_guess"] = real(s.porosity_guess);
+  n["packing"]["drag_coefficient"] = real(s.packing_drag_coefficient);
+  n["packing"]["friction"] = real(s.packing_friction);
+  n["packing"]["max_time_s"] = real(s.packing_max_time_s);
   n["packing"]["file"] = config.packing_file;
   n["bond"]["create"] = s.form_bonds ? "touching" : "none";
-  n["bond"]["gap_m"] = s.bond_gap_m;
-  n["bond"]["normal_stiffness_npm3"] = s.bond.normal_stiffness_npm3;
-  n["bond"]["shear_factor"] = s.bond.shear_factor;
-  n["bond"]["strength_pa"] = s.bond.strength_pa;
-  n["bond"]["geometry_strength_factor"] = s.bond.geometry_strength_factor;
-  n["bond"]["disk_scale"] = s.bond.disk_scale;
-  n["bond"]["dissipation_distance_m"] = s.bond.dissipation_distance_m;
+  n["bond"]["gap_m"] = real(s.bond_gap_m);
+  n["bond"]["normal_stiffness_npm3"] = real(s.bond.normal_stiffness_npm3);
+  n["bond"]["shear_factor"] = real(s.bond.shear_factor);
+  n["bond"]["strength_pa"] = real(s.bond.strength_pa);
+  n["bond"]["geometry_strength_factor"] = real(s.bond.geometry_strength_factor);
+  n["bond"]["disk_scale"] = real(s.bond.disk_scale);
+  n["bond"]["dissipation_distance_m"] = real(s.bond.dissipation_distance_m);
   n["bond"]["compression_counts"] = s.bond.compression_counts;
   n["bond"]["bond_to_layer"] = s.bond_to_layer;
   n["bond"]["bond_to_indenter"] = s.bond_to_indenter;
   n["bond"]["bond_to_wall"] = s.bond_to_wall;
-  n["run"]["time_step_fraction"] = s.time_step_fraction;
-  n["run"]["time_step_bond_fraction"] = s.time_step_bond_fraction;
-  n["run"]["indenter_velocity_mps"] = s.indenter_velocity_mps;
-  n["run"]["final_displacement_m"] = s.final_displacement_m;
+  n["run"]["time_step_fraction"] = real(s.time_step_fraction);
+  n["run"]["time_step_bond_fraction"] = real(s.time_step_bond_fraction);
+  n["run"]["indenter_velocity_mps"] = real(s.indenter_velocity_mps);
+  n["run"]["final_displacement_m"] = real(s.final_displacement_m);
   n["run"]["seed"] = s.seed;
-  n["run"]["output_interval_s"] = s.output_interval_s;
+  n["run"]["output_interval_s"] = real(s.output_interval_s);
   n["run"]["threads"] = s.threads;
-  n["run"]["skin_m"] = s.skin_m;
+  n["run"]["skin_m"] = real(s.skin_m);
   return n;
 }
 }  // namespace ice_ridge_dem

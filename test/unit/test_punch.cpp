@@ -128,6 +128,10 @@ TEST(PunchQuick, RunsEndToEndWithSaneOutputs)
   EXPECT_EQ(s["config"]["run"]["indenter_velocity_mps"], 0.03);
   EXPECT_TRUE(s["config"]["run"]["seed"].is_number_integer());  // 1, not 1.0
   EXPECT_TRUE(s["config"]["run"]["threads"].is_number_integer());
+  // Reals stay reals, also where their value is a whole number (920, 1e8).
+  EXPECT_TRUE(s["config"]["material"]["density_kgpm3"].is_number_float());
+  EXPECT_EQ(s["config"]["material"]["density_kgpm3"], 920.0);
+  EXPECT_TRUE(s["config"]["bond"]["normal_stiffness_npm3"].is_number_float());
   const CsvTable f = run.csv("force.csv");
   EXPECT_EQ(f.header, (std::vector<std::string>{ "time_s", "displacement_m", "force_n", "bonds_intact",
                                                  "bonds_softening", "bonds_broken" }));
