@@ -554,32 +554,24 @@ PairBondKernelParams kernelParams(const HertzMindlinParams& contact, const BondC
 /// The bond table's columns from bond `start` on.
 PairBondColumns bondColumns(BondTable& b, std::size_t start)
 {
-  return PairBondColumns{ b.normal_force_n.data() + start,
-                          b.twist_moment_nm.data() + start,
-                          b.shear_force_x_n.data() + start,
-                          b.shear_force_y_n.data() + start,
-                          b.shear_force_z_n.data() + start,
-                          b.bending_moment_x_nm.data() + start,
-                          b.bending_moment_y_nm.data() + start,
-                          b.bending_moment_z_nm.data() + start,
-                          b.normal_x.data() + start,
-                          b.normal_y.data() + start,
-                          b.normal_z.data() + start,
-                          b.area_m2.data() + start,
-                          b.bending_inertia_m4.data() + start,
-                          b.polar_inertia_m4.data() + start,
-                          b.inverse_area_per_m2.data() + start,
-                          b.inverse_area_radius_per_m3.data() + start,
-                          b.max_separation_m.data() + start,
-                          b.damage.data() + start,
-                          b.strength_pa.data() + start,
-                          b.has_contact.data() + start,
-                          b.contact_radius_eff_m.data() + start,
-                          b.contact_mass_eff_kg.data() + start,
-                          b.history_x_m.data() + start,
-                          b.history_y_m.data() + start,
-                          b.history_z_m.data() + start,
-                          b.touching.data() + start };
+  // Field by field, by name: a column added to PairBondColumns cannot shift the others.
+  PairBondColumns c{};
+  c.normal_force = b.normal_force_n.data() + start, c.twist = b.twist_moment_nm.data() + start;
+  c.shear_x = b.shear_force_x_n.data() + start, c.shear_y = b.shear_force_y_n.data() + start;
+  c.shear_z = b.shear_force_z_n.data() + start;
+  c.bend_x = b.bending_moment_x_nm.data() + start, c.bend_y = b.bending_moment_y_nm.data() + start;
+  c.bend_z = b.bending_moment_z_nm.data() + start;
+  c.frame_x = b.normal_x.data() + start, c.frame_y = b.normal_y.data() + start, c.frame_z = b.normal_z.data() + start;
+  c.area = b.area_m2.data() + start, c.bending_inertia = b.bending_inertia_m4.data() + start;
+  c.polar_inertia = b.polar_inertia_m4.data() + start, c.inverse_area = b.inverse_area_per_m2.data() + start;
+  c.inverse_area_radius = b.inverse_area_radius_per_m3.data() + start;
+  c.max_separation = b.max_separation_m.data() + start, c.damage = b.damage.data() + start;
+  c.strength = b.strength_pa.data() + start;
+  c.has_contact = b.has_contact.data() + start, c.radius_eff = b.contact_radius_eff_m.data() + start;
+  c.mass_eff = b.contact_mass_eff_kg.data() + start;
+  c.history_x = b.history_x_m.data() + start, c.history_y = b.history_y_m.data() + start;
+  c.history_z = b.history_z_m.data() + start, c.touching = b.touching.data() + start;
+  return c;
 }
 
 bool sameContactLaw(const HertzMindlinParams& a, const HertzMindlinParams& b)
