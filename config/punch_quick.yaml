@@ -35,4 +35,5 @@ run:
   final_displacement_m: 0.3
   seed: 1
   output_interval_s: 0.05        # force.csv sampling; the peak is taken from every step
-  threads: 2
+  threads: 2                     # [1, 64]; results do not depend on it
+  work_chunks: 16                # the step's slabs of the keel, [1, 256]: part of the run (the order of sums)

@@ -49,6 +49,7 @@ int runBenchCommand(const std::vector<std::string>& args)
   BuoyantPackingSpec spec;
   spec.count = static_cast<int>(particles);
   spec.seed = static_cast<std::uint64_t>(seed);
+  spec.threads = static_cast<int>(threads);
   std::fprintf(stderr, "ridge_dem bench: packing %ld blocks (radius %.4f-%.4f m) in a %.0f m cylinder...\n", particles,
                spec.radius_min_m, spec.radius_max_m, spec.domain_radius_m);
   const auto pack_start = std::chrono::steady_clock::now();

@@ -5,6 +5,7 @@
 
 #include "ice_ridge_dem/config/material_config.h"
 #include "ice_ridge_dem/config/yaml_reader.h"
+#include "ice_ridge_dem/engine/parallel.h"
 
 namespace ice_ridge_dem
 {
@@ -82,7 +83,8 @@ PunchConfig loadPunchFile(const std::string& file, const std::vector<std::string
       run.number("final_displacement_m", Range{ 0.0, g.keel_thickness_m + g.layer_thickness_m, true, false, false });
   s.seed = static_cast<std::uint64_t>(run.integer("seed", 0, 2147483647L));
   s.output_interval_s = run.number("output_interval_s", Range{ 0.0, 10.0, true, false, false });
-  s.threads = static_cast<int>(run.integer("threads", 1, 64, s.threads));
+  s.threads = static_cast<int>(run.integer("threads", 1, kMaxThreads, s.threads));
+  s.work_chunks = static_cast<int>(run.integer("work_chunks", 1, kMaxWorkChunks, s.work_chunks));
   s.skin_m = run.number("skin_m", Range{ 0.0, 1.0, true, false, false }, s.skin_m);
   run.finish();
   top.finish();
@@ -132,6 +134,7 @@ YAML::Node punchConfigToYaml(const PunchConfig& config)
   n["run"]["seed"] = s.seed;
   n["run"]["output_interval_s"] = real(s.output_interval_s);
   n["run"]["threads"] = s.threads;
+  n["run"]["work_chunks"] = s.work_chunks;
   n["run"]["skin_m"] = real(s.skin_m);
   return n;
 }

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "ice_ridge_dem/config/material_config.h"
+#include "ice_ridge_dem/engine/parallel.h"
 #include "ice_ridge_dem/config/yaml_reader.h"
 
 namespace ice_ridge_dem
@@ -149,6 +150,8 @@ SceneConfig loadSceneFile(const std::string& file, const std::vector<std::string
     world.skin_m = solver.number("skin_m", Range::positive(), world.skin_m);
     world.clamp_normal_force = solver.boolean("clamp_normal_force", world.clamp_normal_force);
     world.max_speed_mps = solver.number("max_speed_mps", Range::positive(), world.max_speed_mps);
+    world.threads = static_cast<int>(solver.integer("threads", 1, kMaxThreads, world.threads));
+    world.work_chunks = static_cast<int>(solver.integer("work_chunks", 1, kMaxWorkChunks, world.work_chunks));
     solver.finish();
   }
   top.accept("solver");

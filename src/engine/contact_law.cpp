@@ -43,11 +43,6 @@ double effectiveRadiusM(double radius_i_m, double radius_j_m)
   return radius_i_m * radius_j_m / (radius_i_m + radius_j_m);
 }
 
-double effectiveMassKg(double mass_i_kg, double mass_j_kg)
-{
-  return mass_i_kg * mass_j_kg / (mass_i_kg + mass_j_kg);
-}
-
 double dampingRatio(double restitution)
 {
   const double log_e = std::log(restitution);
@@ -67,26 +62,6 @@ HertzMindlinParams makeHertzMindlinParams(const Material& particle, const Materi
   p.clamp_normal_force = clamp_normal_force;
   p.tangential_damping_ratio = std::sqrt(4.0 * p.shear_modulus_eff_pa / p.youngs_modulus_eff_pa);
   return p;
-}
-
-double hertzNormalForceN(double youngs_modulus_eff_pa, double radius_eff_m, double overlap_m)
-{
-  return 4.0 / 3.0 * youngs_modulus_eff_pa * std::sqrt(radius_eff_m) * overlap_m * std::sqrt(overlap_m);
-}
-
-double hertzNormalStiffnessNpm(double youngs_modulus_eff_pa, double radius_eff_m, double overlap_m)
-{
-  return 2.0 * youngs_modulus_eff_pa * std::sqrt(radius_eff_m * overlap_m);
-}
-
-double mindlinTangentialStiffnessNpm(double shear_modulus_eff_pa, double radius_eff_m, double overlap_m)
-{
-  return 8.0 * shear_modulus_eff_pa * std::sqrt(radius_eff_m * overlap_m);
-}
-
-double dampingCoefficientNspm(double damping_factor, double stiffness_npm, double mass_eff_kg)
-{
-  return damping_factor * std::sqrt(stiffness_npm * mass_eff_kg);
 }
 
 double rayleighTimeStepS(double radius_m, const Material& material)

@@ -44,12 +44,17 @@ bool settleStage(const BuoyantPackingSpec& spec, double softening, double fricti
   settings.water->drag_coefficient = spec.drag_coefficient;
   settings.skin_m = 0.1 * spec.radius_min_m;
   settings.time_step_s = recommendedTimeStepS(particles, settings.particle_material, 0.2);
+  settings.threads = spec.threads;
+  settings.work_chunks = spec.work_chunks;
 
   World world(settings);
   for (const WallSpec& wall : packingWalls(spec, settings.particle_material))
     world.addWall(wall);
-  for (const ParticleSpec& p : particles)
-    world.addParticle(p);
+  // In order of x, so that the step's chunks are slabs (work_split.h); world index k is
+  // particles[order[k]].
+  const std::vector<std::size_t> order = orderAlongX(particles);
+  for (std::size_t k : order)
+    world.addParticle(particles[k]);
 
   const double check_interval_s = 0.25;
   const auto steps_per_check = static_cast<std::uint64_t>(std::ceil(check_interval_s / settings.time_step_s));
@@ -65,11 +70,12 @@ bool settleStage(const BuoyantPackingSpec& spec, double softening, double fricti
     settled = world.timeS() >= min_time_s && rms_speed < spec.settle_speed_mps;
     out.final_rms_speed_mps = rms_speed;
   }
-  for (std::size_t i = 0; i < particles.size(); ++i)
+  for (std::size_t k = 0; k < order.size(); ++k)
   {
-    particles[i].position_m = world.particles().x_m[i];
-    particles[i].velocity_mps = Vec3::Zero();
-    particles[i].angular_velocity_radps = Vec3::Zero();
+    ParticleSpec& p = particles[order[k]];
+    p.position_m = world.particles().x_m[k];
+    p.velocity_mps = Vec3::Zero();
+    p.angular_velocity_radps = Vec3::Zero();
   }
   out.sim_time_s += world.timeS();
   out.steps += world.stepCount();

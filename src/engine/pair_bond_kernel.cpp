@@ -4,7 +4,9 @@
 #include "ice_ridge_dem/engine/pair_bond_kernel.h"
 
 #include <cmath>
-#include <limits>
+
+#include "ice_ridge_dem/engine/bond_law.h"
+#include "ice_ridge_dem/engine/contact_law.h"
 
 namespace ice_ridge_dem
 {
@@ -59,85 +61,46 @@ struct LaneKinematics
   return k;
 }
 
-/// The contact constants of a kernel.
-struct ContactConstants
+/// Lane k's bond (bond_law.h): the rigid rotation of the stored frame onto the pair's normal, the
+/// increment, the cheap bound on the stress, and the loads at the current damage; the columns
+/// updated in place. (A function of its own, so that its structs are not the simd loop's
+/// privatised locals: they stay in registers and the loop vectorises.)
+[[gnu::always_inline]] inline void bondLane(PairBondBlock& b, const PairBondColumns& bonds, std::size_t k,
+                                            const LaneKinematics& kin, double s_n, double s_t, double inv_beta_sq,
+                                            double compression_sign, double bound_margin, double dt)
 {
-  explicit ContactConstants(const PairBondKernelParams& p)
-    : e_eff(p.youngs_modulus_eff_pa)
-    , g_eff(p.shear_modulus_eff_pa)
-    , damping_factor(p.damping_factor)
-    , tangential_ratio(p.tangential_damping_ratio)
-    , mu(p.friction)
-    , mu_r(p.rolling_friction)
-    // A loop-invariant switch as a number, so that the loop stays one vectorisable select chain:
-    // the normal force is clamped below `clamp_below` (-inf: never).
-    , clamp_below(p.clamp_normal_force ? 0.0 : -std::numeric_limits<double>::infinity())
-    , dt(p.increment_dt_s)
-  {
-  }
-  double e_eff, g_eff, damping_factor, tangential_ratio, mu, mu_r, clamp_below, dt;
-};
-
-/// One lane's Hertz-Mindlin contact (hertzMindlinContact), every branch as a select; all zero
-/// (and the history forgotten) when it does not touch.
-struct LaneContact
-{
-  double normal_force, ftx, fty, ftz, rolling, elastic, damping_power, friction_power, hx, hy, hz;
-};
-
-[[gnu::always_inline]] inline LaneContact laneContact(const ContactConstants& cc, const LaneKinematics& kin,
-                                                      bool touch, double radius_eff, double mass_eff, double hx0,
-                                                      double hy0, double hz0)
-{
-  const double nx = kin.nx, ny = kin.ny, nz = kin.nz, vn = kin.vn, vtx = kin.vtx, vty = kin.vty, vtz = kin.vtz;
-  const double delta = touch ? kin.overlap : 0.0;
-  const double sqrt_r_delta = std::sqrt(radius_eff * delta);
-  const double stiff_n = 2.0 * cc.e_eff * sqrt_r_delta, stiff_t = 8.0 * cc.g_eff * sqrt_r_delta;
-  const double c_n = cc.damping_factor * std::sqrt(stiff_n * mass_eff);
-  const double c_t = c_n * cc.tangential_ratio;
-  const double f_elastic = (2.0 / 3.0) * stiff_n * delta;
-  const double f_damped = f_elastic - c_n * vn;
-  const bool clamped = f_damped < cc.clamp_below;
-  const double f_normal = clamped ? 0.0 : f_damped;
-  const double normal_damping_power = clamped ? f_elastic * vn : c_n * vn * vn;
-  // History rotated rigidly into the tangent plane, then incremented.
-  const double h_sq = hx0 * hx0 + hy0 * hy0 + hz0 * hz0;
-  const double h_n = hx0 * nx + hy0 * ny + hz0 * nz;
-  const double px = hx0 - h_n * nx, py = hy0 - h_n * ny, pz = hz0 - h_n * nz;
-  const double p_sq = px * px + py * py + pz * pz;
-  const double keep = p_sq > 0.0 ? std::sqrt(h_sq / (p_sq > 0.0 ? p_sq : 1.0)) : 0.0;
-  double hx = px * keep + vtx * cc.dt, hy = py * keep + vty * cc.dt, hz = pz * keep + vtz * cc.dt;
-  double ftx = -stiff_t * hx, fty = -stiff_t * hy, ftz = -stiff_t * hz;
-  const double cap = cc.mu * std::abs(f_normal);
-  const double ft_sq = ftx * ftx + fty * fty + ftz * ftz;
-  const bool sliding = ft_sq > cap * cap;
-  const double to_cap = sliding ? cap / std::sqrt(sliding ? ft_sq : 1.0) : 1.0;
-  ftx *= to_cap;
-  fty *= to_cap;
-  ftz *= to_cap;
-  hx *= to_cap;  // sliding: the history that gives the capped force; else times 1, unchanged
-  hy *= to_cap;
-  hz *= to_cap;
-  const double elastic = 0.4 * f_elastic * delta + 0.5 * stiff_t * (hx * hx + hy * hy + hz * hz);
-  const double friction_power = sliding ? -(ftx * vtx + fty * vty + ftz * vtz) : 0.0;
-  const double damping_power =
-      sliding ? normal_damping_power : normal_damping_power + c_t * (vtx * vtx + vty * vty + vtz * vtz);
-  ftx = sliding ? ftx : ftx - c_t * vtx;
-  fty = sliding ? fty : fty - c_t * vty;
-  ftz = sliding ? ftz : ftz - c_t * vtz;
-  LaneContact out;
-  out.normal_force = touch ? f_normal : 0.0;
-  out.ftx = touch ? ftx : 0.0;
-  out.fty = touch ? fty : 0.0;
-  out.ftz = touch ? ftz : 0.0;
-  out.rolling = touch && f_elastic > 0.0 ? cc.mu_r * f_elastic : 0.0;
-  out.elastic = touch ? elastic : 0.0;
-  out.damping_power = touch ? damping_power : 0.0;
-  out.friction_power = touch ? friction_power : 0.0;
-  out.hx = touch ? hx : 0.0;  // a contact that does not touch forgets its history
-  out.hy = touch ? hy : 0.0;
-  out.hz = touch ? hz : 0.0;
-  return out;
+  const Vec3Of<double> n{ kin.nx, kin.ny, kin.nz }, vt{ kin.vtx, kin.vty, kin.vtz };
+  const BondLoadsOf<double> stored{ bonds.normal_force[k],
+                                    { bonds.shear_x[k], bonds.shear_y[k], bonds.shear_z[k] },
+                                    bonds.twist[k],
+                                    { bonds.bend_x[k], bonds.bend_y[k], bonds.bend_z[k] } };
+  const BondLoadsOf<double> rotated =
+      rotatedBondLoads(stored, Vec3Of<double>{ bonds.frame_x[k], bonds.frame_y[k], bonds.frame_z[k] }, n);
+  bonds.frame_x[k] = n.x;
+  bonds.frame_y[k] = n.y;
+  bonds.frame_z[k] = n.z;
+  const Vec3Of<double> spin{ b.wix[k] - b.wjx[k], b.wiy[k] - b.wjy[k], b.wiz[k] - b.wjz[k] };
+  const BondLoadsOf<double> loads = incrementedBondLoads(rotated, bonds.area[k], bonds.bending_inertia[k],
+                                                         bonds.polar_inertia[k], s_n, s_t, n, kin.vn, vt, spin, dt);
+  bonds.normal_force[k] = loads.normal_force_n;
+  bonds.twist[k] = loads.twist_moment_nm;
+  bonds.shear_x[k] = loads.shear_force_n.x;
+  bonds.shear_y[k] = loads.shear_force_n.y;
+  bonds.shear_z[k] = loads.shear_force_n.z;
+  bonds.bend_x[k] = loads.bending_moment_nm.x;
+  bonds.bend_y[k] = loads.bending_moment_nm.y;
+  bonds.bend_z[k] = loads.bending_moment_nm.z;
+  const double threshold = bondDamageThresholdPa(bonds.max_separation[k], s_n, bonds.strength[k]);
+  const double bound_sq =
+      bondStressBoundSqPa2(loads, bonds.inverse_area[k], bonds.inverse_area_radius[k], inv_beta_sq, compression_sign);
+  b.needs_exact[k] = bound_sq <= bound_margin * threshold * threshold ? 0.0 : 1.0;
+  const TransmittedBondLoads<double> transmitted = transmittedBondLoads(loads, n, bonds.damage[k]);
+  b.fbx[k] = transmitted.force_n.x;
+  b.fby[k] = transmitted.force_n.y;
+  b.fbz[k] = transmitted.force_n.z;
+  b.mx[k] = transmitted.moment_nm.x;
+  b.my[k] = transmitted.moment_nm.y;
+  b.mz[k] = transmitted.moment_nm.z;
 }
 }  // namespace
 
@@ -150,33 +113,14 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
                     std::size_t count)
 {
   PairBondBlock& b = block;
-  const ContactConstants cc(params);
-  // A loop-invariant switch as a number: a compressive normal force counts -compression_sign
+  const HertzMindlinParams& contact = params.contact;
+  // A loop-invariant switch as a number: a compressive normal force counts compression_sign
   // times (1: |F_n|, 0: max(F_n, 0)).
   const double compression_sign = params.compression_counts ? 1.0 : 0.0;
   const double s_n = params.bond_normal_stiffness_npm3, s_t = params.bond_shear_stiffness_npm3;
   const double inv_beta_sq = params.inverse_shear_factor_sq;
   const double dt = params.increment_dt_s;
   const double bound_margin = params.bound_margin;
-  double* __restrict nf = bonds.normal_force;
-  double* __restrict tw = bonds.twist;
-  double* __restrict sx = bonds.shear_x;
-  double* __restrict sy = bonds.shear_y;
-  double* __restrict sz = bonds.shear_z;
-  double* __restrict bx = bonds.bend_x;
-  double* __restrict by = bonds.bend_y;
-  double* __restrict bz = bonds.bend_z;
-  double* __restrict ox = bonds.frame_x;
-  double* __restrict oy = bonds.frame_y;
-  double* __restrict oz = bonds.frame_z;
-  const double* __restrict area = bonds.area;
-  const double* __restrict j_tt = bonds.bending_inertia;
-  const double* __restrict j_nn = bonds.polar_inertia;
-  const double* __restrict inv_a = bonds.inverse_area;
-  const double* __restrict inv_ar = bonds.inverse_area_radius;
-  const double* __restrict max_sep = bonds.max_separation;
-  const double* __restrict damage = bonds.damage;
-  const double* __restrict strength = bonds.strength;
   const double* __restrict has_contact = bonds.has_contact;
   const double* __restrict radius_eff = bonds.radius_eff;
   const double* __restrict mass_eff = bonds.mass_eff;
@@ -191,7 +135,6 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
     const LaneKinematics kin = laneKinematics(b.dx[k], b.dy[k], b.dz[k], b.radius_i[k], b.radius_j[k], b.dvx[k],
                                               b.dvy[k], b.dvz[k], b.wix[k], b.wiy[k], b.wiz[k], b.wjx[k],
                                               b.wjy[k], b.wjz[k]);
-    const double nx = kin.nx, ny = kin.ny, nz = kin.nz, vn = kin.vn, vtx = kin.vtx, vty = kin.vty, vtz = kin.vtz;
     b.arm_i[k] = kin.ai;
     b.arm_j[k] = kin.aj;
     // The pair contact loop's test, so that a contact handed back by a failed bond agrees with it
@@ -201,107 +144,61 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
     const double r_sum = b.radius_i[k] + b.radius_j[k];
     // (& rather than &&: no branch, so that the loop still vectorises)
     const bool touch = (has_contact[k] != 0.0) & (kin.dist_sq < r_sum * r_sum);
-    const LaneContact con = laneContact(cc, kin, touch, radius_eff[k], mass_eff[k], hist_x[k], hist_y[k], hist_z[k]);
+    const HertzMindlinResult<double, bool> con =
+        hertzMindlinLaw(contact, touch, kin.overlap, Vec3Of<double>{ kin.nx, kin.ny, kin.nz }, kin.vn,
+                        Vec3Of<double>{ kin.vtx, kin.vty, kin.vtz }, radius_eff[k], mass_eff[k],
+                        Vec3Of<double>{ hist_x[k], hist_y[k], hist_z[k] }, dt);
     touching[k] = touch ? 1.0 : 0.0;
-    b.contact_normal_force[k] = con.normal_force;
-    b.ftx[k] = con.ftx;
-    b.fty[k] = con.fty;
-    b.ftz[k] = con.ftz;
-    b.rolling[k] = con.rolling;
-    b.elastic_energy[k] = con.elastic;
-    b.damping_power[k] = con.damping_power;
-    b.friction_power[k] = con.friction_power;
-    hist_x[k] = con.hx;
-    hist_y[k] = con.hy;
-    hist_z[k] = con.hz;
+    b.contact_normal_force[k] = con.normal_force_n;
+    b.ftx[k] = con.tangential_force_n.x;
+    b.fty[k] = con.tangential_force_n.y;
+    b.ftz[k] = con.tangential_force_n.z;
+    b.rolling[k] = rollingResistancePerArmN(contact.rolling_friction, con.elastic_normal_force_n);
+    b.elastic_energy[k] = con.elastic_energy_j;
+    b.damping_power[k] = con.damping_power_w;
+    b.friction_power[k] = con.friction_power_w;
+    hist_x[k] = con.history_m.x;
+    hist_y[k] = con.history_m.y;
+    hist_z[k] = con.history_m.z;
 
-    // Bond: rigid rotation of the stored frame (rotateBondTrial), without a square root.
-    const double wx = oy[k] * nz - oz[k] * ny, wy = oz[k] * nx - ox[k] * nz, wz = ox[k] * ny - oy[k] * nx;
-    const double c = ox[k] * nx + oy[k] * ny + oz[k] * nz;
-    const bool rotate = (wx * wx + wy * wy + wz * wz) != 0.0 && c > -1.0;
-    const double f = 1.0 / (rotate ? 1.0 + c : 1.0);
-    const double ws = f * (wx * sx[k] + wy * sy[k] + wz * sz[k]);
-    const double s1x = c * sx[k] + (wy * sz[k] - wz * sy[k]) + ws * wx;
-    const double s1y = c * sy[k] + (wz * sx[k] - wx * sz[k]) + ws * wy;
-    const double s1z = c * sz[k] + (wx * sy[k] - wy * sx[k]) + ws * wz;
-    const double wb = f * (wx * bx[k] + wy * by[k] + wz * bz[k]);
-    const double b1x = c * bx[k] + (wy * bz[k] - wz * by[k]) + wb * wx;
-    const double b1y = c * by[k] + (wz * bx[k] - wx * bz[k]) + wb * wy;
-    const double b1z = c * bz[k] + (wx * by[k] - wy * bx[k]) + wb * wz;
-    double shx = rotate ? s1x : sx[k], shy = rotate ? s1y : sy[k], shz = rotate ? s1z : sz[k];
-    double bex = rotate ? b1x : bx[k], bey = rotate ? b1y : by[k], bez = rotate ? b1z : bz[k];
-    ox[k] = nx;
-    oy[k] = ny;
-    oz[k] = nz;
-    // Potyondy-Cundall increment (incrementBondTrial).
-    const double rx = b.wix[k] - b.wjx[k], ry = b.wiy[k] - b.wjy[k], rz = b.wiz[k] - b.wjz[k];
-    const double rn = rx * nx + ry * ny + rz * nz;
-    const double rtx = rx - rn * nx, rty = ry - rn * ny, rtz = rz - rn * nz;
-    const double normal_force = nf[k] + s_n * area[k] * vn * dt;
-    const double shear_step = s_t * area[k] * dt;
-    shx -= shear_step * vtx;
-    shy -= shear_step * vty;
-    shz -= shear_step * vtz;
-    const double twist = tw[k] - s_t * j_nn[k] * rn * dt;
-    const double bend_step = s_n * j_tt[k] * dt;
-    bex -= bend_step * rtx;
-    bey -= bend_step * rty;
-    bez -= bend_step * rtz;
-    nf[k] = normal_force;
-    tw[k] = twist;
-    sx[k] = shx;
-    sy[k] = shy;
-    sz[k] = shz;
-    bx[k] = bex;
-    by[k] = bey;
-    bz[k] = bez;
-    // The 1-norm bound of bondStressSurelyAtMost against bondDamageThresholdPa.
-    const double onset_or_max = s_n * max_sep[k];  // std::max by value: no reference to vectorise
-    const double threshold = onset_or_max > strength[k] ? onset_or_max : strength[k];
-    const double counted_compression = -compression_sign * normal_force;
-    const double normal_part = normal_force > counted_compression ? normal_force : counted_compression;
-    const double sigma = inv_a[k] * normal_part + 4.0 * inv_ar[k] * (std::abs(bex) + std::abs(bey) + std::abs(bez));
-    const double tau = inv_a[k] * (std::abs(shx) + std::abs(shy) + std::abs(shz)) + 2.0 * inv_ar[k] * std::abs(twist);
-    b.needs_exact[k] = sigma * sigma + inv_beta_sq * tau * tau <= bound_margin * threshold * threshold ? 0.0 : 1.0;
-    // Transmitted loads at the current damage.
-    const double intact = 1.0 - damage[k];
-    b.fbx[k] = intact * (shx - normal_force * nx);
-    b.fby[k] = intact * (shy - normal_force * ny);
-    b.fbz[k] = intact * (shz - normal_force * nz);
-    b.mx[k] = intact * (twist * nx + bex);
-    b.my[k] = intact * (twist * ny + bey);
-    b.mz[k] = intact * (twist * nz + bez);
-    combine(b, k, nx, ny, nz);
+    bondLane(b, bonds, k, kin, s_n, s_t, inv_beta_sq, compression_sign, bound_margin, dt);
+    combine(b, k, kin.nx, kin.ny, kin.nz);
   }
 }
 
 void pairContactKernel(const PairBondKernelParams& params, PairContactBlock& block, std::size_t count)
 {
   PairContactBlock& b = block;
-  const ContactConstants cc(params);
+  const HertzMindlinParams& contact = params.contact;
+  const double dt = params.increment_dt_s;
 #pragma omp simd
   for (std::size_t k = 0; k < count; ++k)
   {
     const LaneKinematics kin = laneKinematics(b.dx[k], b.dy[k], b.dz[k], b.radius_i[k], b.radius_j[k], b.dvx[k],
                                               b.dvy[k], b.dvz[k], b.wix[k], b.wiy[k], b.wiz[k], b.wjx[k],
                                               b.wjy[k], b.wjz[k]);
-    const LaneContact con = laneContact(cc, kin, true, b.radius_eff[k], b.mass_eff[k], b.hx[k], b.hy[k], b.hz[k]);
-    b.hx[k] = con.hx;
-    b.hy[k] = con.hy;
-    b.hz[k] = con.hz;
+    const HertzMindlinResult<double, bool> con = hertzMindlinLaw(
+        contact, true, kin.overlap, Vec3Of<double>{ kin.nx, kin.ny, kin.nz }, kin.vn,
+        Vec3Of<double>{ kin.vtx, kin.vty, kin.vtz }, b.radius_eff[k], b.mass_eff[k],
+        Vec3Of<double>{ b.hx[k], b.hy[k], b.hz[k] }, dt);
+    b.hx[k] = con.history_m.x;
+    b.hy[k] = con.history_m.y;
+    b.hz[k] = con.history_m.z;
     // The pair's loads: F = F_N n + F_t on i; (-arm n) x F_t = arm F_t x n on each side.
-    b.fx[k] = con.normal_force * kin.nx + con.ftx;
-    b.fy[k] = con.normal_force * kin.ny + con.fty;
-    b.fz[k] = con.normal_force * kin.nz + con.ftz;
-    const double px = con.fty * kin.nz - con.ftz * kin.ny, py = con.ftz * kin.nx - con.ftx * kin.nz,
-                 pz = con.ftx * kin.ny - con.fty * kin.nx;
+    const Vec3Of<double>& ft = con.tangential_force_n;
+    b.fx[k] = con.normal_force_n * kin.nx + ft.x;
+    b.fy[k] = con.normal_force_n * kin.ny + ft.y;
+    b.fz[k] = con.normal_force_n * kin.nz + ft.z;
+    const double px = ft.y * kin.nz - ft.z * kin.ny, py = ft.z * kin.nx - ft.x * kin.nz,
+                 pz = ft.x * kin.ny - ft.y * kin.nx;
     b.tix[k] = kin.ai * px, b.tiy[k] = kin.ai * py, b.tiz[k] = kin.ai * pz;
     b.tjx[k] = kin.aj * px, b.tjy[k] = kin.aj * py, b.tjz[k] = kin.aj * pz;
-    b.rolling_i[k] = con.rolling * kin.ai;
-    b.rolling_j[k] = con.rolling * kin.aj;
-    b.elastic_energy[k] = con.elastic;
-    b.damping_power[k] = con.damping_power;
-    b.friction_power[k] = con.friction_power;
+    const double rolling = rollingResistancePerArmN(contact.rolling_friction, con.elastic_normal_force_n);
+    b.rolling_i[k] = rolling * kin.ai;
+    b.rolling_j[k] = rolling * kin.aj;
+    b.elastic_energy[k] = con.elastic_energy_j;
+    b.damping_power[k] = con.damping_power_w;
+    b.friction_power[k] = con.friction_power_w;
   }
 }
 }  // namespace ice_ridge_dem

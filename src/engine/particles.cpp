@@ -1,15 +1,28 @@
 #include "ice_ridge_dem/engine/particles.h"
 
 #include <algorithm>
+#include <numeric>
 
 namespace ice_ridge_dem
 {
+std::vector<std::size_t> orderAlongX(const std::vector<ParticleSpec>& specs)
+{
+  std::vector<std::size_t> order(specs.size());
+  std::iota(order.begin(), order.end(), std::size_t{ 0 });
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const ParticleSpec &pa = specs[a], &pb = specs[b];
+    return pa.position_m.x() != pb.position_m.x() ? pa.position_m.x() < pb.position_m.x() : pa.id < pb.id;
+  });
+  return order;
+}
+
 std::vector<ParticleSpec> orderedAlongX(std::vector<ParticleSpec> specs)
 {
-  std::sort(specs.begin(), specs.end(), [](const ParticleSpec& a, const ParticleSpec& b) {
-    return a.position_m.x() != b.position_m.x() ? a.position_m.x() < b.position_m.x() : a.id < b.id;
-  });
-  return specs;
+  std::vector<ParticleSpec> ordered;
+  ordered.reserve(specs.size());
+  for (std::size_t k : orderAlongX(specs))
+    ordered.push_back(std::move(specs[k]));
+  return ordered;
 }
 
 std::size_t ParticleStore::add(const ParticleSpec& spec, double density_kgpm3)

@@ -47,6 +47,7 @@ World buildPunchWorld(const PunchSpec& spec, const Keel& keel, std::size_t& inde
   settings.water = spec.water;
   settings.skin_m = spec.skin_m;
   settings.threads = spec.threads;
+  settings.work_chunks = spec.work_chunks;
   settings.time_step_s = recommendedTimeStepS(keel.blocks, spec.material, spec.time_step_fraction);
   World world(settings);
 
@@ -168,6 +169,8 @@ Keel packKeelOnce(const PunchSpec& spec, int count)
   packing.drag_coefficient = spec.packing_drag_coefficient;
   packing.friction = spec.packing_friction;
   packing.max_time_s = spec.packing_max_time_s;
+  packing.threads = spec.threads;
+  packing.work_chunks = spec.work_chunks;
   const BuoyantPacking packed = packUnderLid(packing);
   Keel keel = describeKeel(spec, packed.particles);
   keel.pack_sim_time_s = packed.sim_time_s;

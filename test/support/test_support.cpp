@@ -1,5 +1,7 @@
 #include "test_support.h"
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -74,7 +76,9 @@ nlohmann::json CliRun::summary() const
 
 std::string freshDirectory(const std::string& name)
 {
-  const fs::path dir = fs::temp_directory_path() / "ice_ridge_dem_tests" / name;
+  // One tree per test process: suites of two checkouts (or two runs) may run at once.
+  static const fs::path base = fs::temp_directory_path() / ("ice_ridge_dem_tests_" + std::to_string(::getpid()));
+  const fs::path dir = base / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir.string();

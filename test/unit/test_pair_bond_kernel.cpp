@@ -75,10 +75,8 @@ RandomBonds makeRandomBonds(bool clamp, bool compression_counts, unsigned seed)
   bond.shear_factor = 0.7;
   bond.compression_counts = compression_counts;
   const double s_n = bond.normal_stiffness_npm3, s_t = bond.shear_factor * s_n, dt = 1.5e-4;
-  r.params = PairBondKernelParams{ hm.youngs_modulus_eff_pa, hm.shear_modulus_eff_pa, hm.damping_factor,
-                                     hm.tangential_damping_ratio, hm.friction, hm.rolling_friction, clamp, s_n, s_t,
-                                     1.0 / (bond.shear_factor * bond.shear_factor), compression_counts, dt,
-                                     kBondBoundMargin };
+  r.params = PairBondKernelParams{ hm, s_n, s_t, 1.0 / (bond.shear_factor * bond.shear_factor), compression_counts,
+                                   dt, kBondBoundMargin };
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const auto vec = [&](double scale) { return Vec3(scale * u(rng), scale * u(rng), scale * u(rng)); };
@@ -114,7 +112,7 @@ RandomBonds makeRandomBonds(bool clamp, bool compression_counts, unsigned seed)
     block.wjx[k] = wj.x(), block.wjy[k] = wj.y(), block.wjz[k] = wj.z();
     r.has_contact[k] = k % 7 == 0 ? 0.0 : 1.0;  // some lanes two kinematic bodies: no contact
     r.radius_eff[k] = effectiveRadiusM(ri, rj);
-    r.mass_eff[k] = effectiveMassKg(920.0 * 4.18879 * ri * ri * ri, 920.0 * 4.18879 * rj * rj * rj);
+    r.mass_eff[k] = pairMassEffKg(1.0 / (920.0 * 4.18879 * ri * ri * ri), 1.0 / (920.0 * 4.18879 * rj * rj * rj));
     // Histories tangent to the stored frame (a step old), so that the rotation into the new
     // tangent plane matters; some large enough to slide, some zero (a fresh touch). (History
     // along the new normal would be a quarter turn in one step; its rescaled round-off has no
@@ -370,9 +368,7 @@ TEST(PairContactKernel, MatchesTheScalarContactLawBitForBit)
     Material ice;
     const HertzMindlinParams hm = makeHertzMindlinParams(ice, ice, clamp);
     const double dt = 1.5e-4;
-    const PairBondKernelParams params{ hm.youngs_modulus_eff_pa, hm.shear_modulus_eff_pa, hm.damping_factor,
-                                       hm.tangential_damping_ratio, hm.friction, hm.rolling_friction, clamp, 0.0,
-                                       0.0, 0.0, true, dt, kBondBoundMargin };
+    const PairBondKernelParams params{ hm, 0.0, 0.0, 0.0, true, dt, kBondBoundMargin };
     std::mt19937 rng(clamp ? 21u : 20u);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     const auto vec = [&](double scale) { return Vec3(scale * u(rng), scale * u(rng), scale * u(rng)); };
@@ -393,7 +389,7 @@ TEST(PairContactKernel, MatchesTheScalarContactLawBitForBit)
       block.wix[k] = wi.x(), block.wiy[k] = wi.y(), block.wiz[k] = wi.z();
       block.wjx[k] = wj.x(), block.wjy[k] = wj.y(), block.wjz[k] = wj.z();
       block.radius_eff[k] = effectiveRadiusM(ri, rj);
-      block.mass_eff[k] = effectiveMassKg(920.0 * 4.18879 * ri * ri * ri, 920.0 * 4.18879 * rj * rj * rj);
+      block.mass_eff[k] = pairMassEffKg(1.0 / (920.0 * 4.18879 * ri * ri * ri), 1.0 / (920.0 * 4.18879 * rj * rj * rj));
       const Vec3 h = vec(k % 4 == 0 ? 1e-2 : 1e-5);
       history0[k] = k % 11 == 3 ? Vec3::Zero() : Vec3(h - 0.5 * h.dot(dir) * dir);
       block.hx[k] = history0[k].x(), block.hy[k] = history0[k].y(), block.hz[k] = history0[k].z();

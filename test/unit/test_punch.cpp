@@ -79,7 +79,7 @@ TEST(PunchGeometry, LayerFloatsAtItsFreeboardAndTheBlockCountFillsTheKeel)
 
 TEST(PunchGeometry, TheWorldHoldsTheKeelsBlocksInOrderOfX)
 {
-  // The threads split the particles by index: in x order their halves are the keel's two sides.
+  // The step's chunks are ranges of particle index: in x order they are slabs of the keel.
   PunchSpec spec;
   spec.form_bonds = false;
   Keel keel;
@@ -197,6 +197,7 @@ TEST(PunchConfig, BadKeysAndValuesAreRejected)
     { "run.seed.x=3", "holds a value" },
     { "packing.file=/nonexistent/keel.csv", "cannot read" },
     { "run.threads=0", "[1, 64]" },
+    { "run.work_chunks=0", "[1, 256]" },
     { "material.poisson_ratio=0.5", "[0, 0.5)" },
   };
   for (std::size_t k = 0; k < cases.size(); ++k)

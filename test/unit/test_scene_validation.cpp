@@ -78,6 +78,9 @@ TEST(SceneValidation, BadValuesAreRejectedWithTheirKeyAndRange)
     { { "walls=[{type: ring, axis_point_m: [0, 0, 0], inner_radius_m: 3, outer_radius_m: 2, bottom_m: 0, top_m: 1}]" },
       "walls.0.outer_radius_m", "> 3" },
     { { "solver.skin_m=-0.01" }, "solver.skin_m", "> 0" },
+    { { "solver.threads=0" }, "solver.threads", "[1, 64]" },
+    { { "solver.threads=65" }, "solver.threads", "[1, 64]" },
+    { { "solver.work_chunks=257" }, "solver.work_chunks", "[1, 256]" },
     { { "particles=[]" }, "particles", "at least one particle" },
     { { "gravity_mps2=down" }, "gravity_mps2", "three numbers" },
   };

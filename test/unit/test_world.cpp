@@ -303,7 +303,7 @@ TEST(BondedContact, LinksStayRightThroughRebuildsBreaksAndLateFormation)
   for (const ParticleSpec& p : packing.particles)
     world.addParticle(p);
   BondParams bonds;
-  bonds.strength_pa = 2e3;
+  bonds.strength_pa = 1e3;  // the paper's weakest: the packing's residual motion breaks some
   ASSERT_GT(world.formBonds(bonds, 0.01), 100u);
   ASSERT_GT(world.wallBonds().size(), 0u);
   for (int k = 0; k < 1500; ++k)
@@ -372,35 +372,66 @@ TEST(Particles, OrderedAlongXSortsByXThenIdAndKeepsEveryParticle)
   EXPECT_EQ(ordered[0].radius_m, 0.4);
 }
 
-TEST(Determinism, OneThreadAndTwoThreadsGiveBitwiseIdenticalStates)
+TEST(Determinism, OneToFourThreadsGiveBitwiseIdenticalStates)
 {
+  // Bonds to the lid and the wall too, weak enough that some fail while the packing shifts:
+  // rebuilds, failures and the geometry bonds all run on every thread count.
   BuoyantPackingSpec spec;
   spec.count = 150;
   spec.domain_radius_m = 2.5;
   spec.seed = 5;
   const BuoyantPacking packing = packUnderLid(spec);
-  std::vector<Vec3> final_positions[2];
-  for (int threads : { 1, 2 })
+  struct Final
+  {
+    std::vector<Vec3> x, v, omega;
+    std::size_t broken = 0;
+    Vec3 lid_force = Vec3::Zero();
+    double balance_j = 0.0;
+  };
+  std::vector<Final> finals;
+  for (int threads : { 1, 2, 3, 4 })
   {
     WorldSettings s;
     s.water = Water();
     s.time_step_s = 1.2e-4;
     s.threads = threads;
     World world(s);
-    for (const WallSpec& wall : packingWalls(spec, s.particle_material))
+    for (WallSpec wall : packingWalls(spec, s.particle_material))
+    {
+      wall.bonded = true;
       world.addWall(wall);
-    for (const ParticleSpec& p : packing.particles)
+    }
+    for (const ParticleSpec& p : orderedAlongX(packing.particles))
       world.addParticle(p);
     BondParams bonds;
-    bonds.strength_pa = 2e3;  // weak: some break while the packing shifts
+    bonds.strength_pa = 1e3;  // the paper's weakest: some break while the packing shifts
     ASSERT_GT(world.formBonds(bonds, 0.01), 100u);
-    for (int k = 0; k < 3000; ++k)
+    for (int k = 0; k < 800; ++k)
       world.step();
-    final_positions[threads - 1] = world.particles().x_m;
+    // The split is real: more than two chunks hold work, so several run at once.
+    const std::vector<std::size_t>& cuts = world.chunkCuts();
+    int busy = 0;
+    for (std::size_t c = 0; c + 1 < cuts.size(); ++c)
+      busy += cuts[c + 1] > cuts[c] ? 1 : 0;
+    EXPECT_GT(busy, 4);
+    const ParticleStore& p = world.particles();
+    finals.push_back({ p.x_m, p.v_mps, p.omega_radps, world.brokenBonds().size(), world.wallForceN(0),
+                       world.energy().balanceJ() });
   }
-  ASSERT_EQ(final_positions[0].size(), 150u);
-  for (std::size_t i = 0; i < 150; ++i)
-    EXPECT_EQ(final_positions[0][i], final_positions[1][i]) << "particle " << i;
+  EXPECT_GT(finals[0].broken, 0u);
+  for (std::size_t t = 1; t < finals.size(); ++t)
+  {
+    SCOPED_TRACE("threads " + std::to_string(t + 1));
+    EXPECT_EQ(finals[t].broken, finals[0].broken);
+    EXPECT_EQ(finals[t].lid_force, finals[0].lid_force);
+    EXPECT_EQ(finals[t].balance_j, finals[0].balance_j);
+    for (std::size_t i = 0; i < finals[0].x.size(); ++i)
+    {
+      EXPECT_EQ(finals[t].x[i], finals[0].x[i]) << "particle " << i;
+      EXPECT_EQ(finals[t].v[i], finals[0].v[i]) << "particle " << i;
+      EXPECT_EQ(finals[t].omega[i], finals[0].omega[i]) << "particle " << i;
+    }
+  }
 }
 }  // namespace
 }  // namespace ice_ridge_dem

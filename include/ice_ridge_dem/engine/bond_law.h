@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "ice_ridge_dem/engine/lane_math.h"
 #include "ice_ridge_dem/engine/vector.h"
 
 namespace ice_ridge_dem
@@ -83,10 +84,7 @@ inline BondDamage updateBondDamage(const BondDamage& previous, double effective_
                             double strength_pa, double dissipation_distance_m);
 
 /// Effective stress below which `damage` does not change: max(S_Bn delta_max, sigma_cr), Pa.
-inline double bondDamageThresholdPa(const BondDamage& damage, double normal_stiffness_npm3, double strength_pa)
-{
-  return std::max(normal_stiffness_npm3 * damage.max_separation_m, strength_pa);
-}
+inline double bondDamageThresholdPa(const BondDamage& damage, double normal_stiffness_npm3, double strength_pa);
 
 /// 1 - 16 ulp: see bondStressSurelyAtMost.
 constexpr double kBondBoundMargin = 1.0 - 16.0 * 2.220446049250313e-16;
@@ -95,36 +93,147 @@ constexpr double kBondBoundMargin = 1.0 - 16.0 * 2.220446049250313e-16;
 /// root: the 1-norm bounds each vector's length (|v| <= |v|_1 <= sqrt(3) |v|). False means
 /// "evaluate sigma* exactly", never "above". `inverse_shear_factor_sq` is 1/beta^2 (0 for beta = 0).
 inline bool bondStressSurelyAtMost(const BondTrial& trial, const BondSection& section, double inverse_shear_factor_sq,
-                                   bool compression_counts, double threshold_pa)
-{
-  const auto norm1 = [](const Vec3& v) { return std::abs(v.x()) + std::abs(v.y()) + std::abs(v.z()); };
-  const double normal = compression_counts ? std::abs(trial.normal_force_n) : std::max(trial.normal_force_n, 0.0);
-  const double sigma = section.inverse_area_per_m2 * normal +
-                       4.0 * section.inverse_area_radius_per_m3 * norm1(trial.bending_moment_nm);
-  const double tau = section.inverse_area_per_m2 * norm1(trial.shear_force_n) +
-                     2.0 * section.inverse_area_radius_per_m3 * std::abs(trial.twist_moment_nm);
-  // The margin covers the rounding of the bound itself (1/beta^2 rounded, a 1-norm as tight as the
-  // 2-norm for loads along an axis): "at most" never rests on the last bits.
-  return sigma * sigma + inverse_shear_factor_sq * tau * tau <= kBondBoundMargin * threshold_pa * threshold_pa;
-}
+                                   bool compression_counts, double threshold_pa);
 
 /// Energy stored in a bond with damage D: (1 - D)/2 times the trial loads over their stiffnesses.
 double bondElasticEnergyJ(const BondTrial& trial, const BondSection& section, double normal_stiffness_npm3,
                           double shear_stiffness_npm3, double damage);
 
-// The bond pipeline of the step loops is defined here so that it inlines into them.
+// The bond pipeline, written once as templates over the number type (lane_math.h): the SIMD
+// kernel (pair_bond_kernel.cpp) runs them on its lanes, and the BondTrial functions above wrap
+// them for one bond. Loads by component: the normal force (tension positive; on i it is
+// -normal_force n), the shear force and bending moment in the tangent plane, the twist about n.
+template <typename Real>
+struct BondLoadsOf
+{
+  Real normal_force_n;
+  Vec3Of<Real> shear_force_n;
+  Real twist_moment_nm;
+  Vec3Of<Real> bending_moment_nm;
+};
+
+inline BondLoadsOf<double> bondLoadsOf(const BondTrial& t)
+{
+  const Vec3& s = t.shear_force_n;
+  const Vec3& b = t.bending_moment_nm;
+  return { t.normal_force_n, { s.x(), s.y(), s.z() }, t.twist_moment_nm, { b.x(), b.y(), b.z() } };
+}
+
+inline BondTrial bondTrialOf(const BondLoadsOf<double>& l)
+{
+  BondTrial t;
+  t.normal_force_n = l.normal_force_n;
+  t.shear_force_n = Vec3(l.shear_force_n.x, l.shear_force_n.y, l.shear_force_n.z);
+  t.twist_moment_nm = l.twist_moment_nm;
+  t.bending_moment_nm = Vec3(l.bending_moment_nm.x, l.bending_moment_nm.y, l.bending_moment_nm.z);
+  return t;
+}
+
+inline Vec3Of<double> componentsOf(const Vec3& v)
+{
+  return { v.x(), v.y(), v.z() };
+}
+
+/// The rigid rotation of rotateBondTrial. Rodrigues for unit vectors a -> b without a square root:
+/// with w = a x b and c = a.b, v' = c v + w x v + w (w.v) / (1 + c); unchanged when a = b (and
+/// for antiparallel normals, which cannot occur between two steps).
+template <typename Real, typename Mask>
+[[gnu::always_inline]] inline Vec3Of<Real> rodriguesTurn(Vec3Of<Real> v, Vec3Of<Real> w, Real c,
+                                                         Real f, Mask rotate)
+{
+  const Real wv = f * dot(w, v);
+  const Vec3Of<Real> wxv = cross(w, v);
+  return { select(rotate, c * v.x + wxv.x + wv * w.x, v.x), select(rotate, c * v.y + wxv.y + wv * w.y, v.y),
+           select(rotate, c * v.z + wxv.z + wv * w.z, v.z) };
+}
+
+template <typename Real>
+[[gnu::always_inline]] inline BondLoadsOf<Real> rotatedBondLoads(BondLoadsOf<Real> loads,
+                                                                 Vec3Of<Real> old_normal,
+                                                                 Vec3Of<Real> new_normal)
+{
+  const Vec3Of<Real> w = cross(old_normal, new_normal);
+  const Real c = dot(old_normal, new_normal);
+  const bool rotate = (dot(w, w) != 0.0) & (c > -1.0);
+  const Real f = 1.0 / select(rotate, 1.0 + c, Real(1.0));
+  return { loads.normal_force_n, rodriguesTurn(loads.shear_force_n, w, c, f, rotate), loads.twist_moment_nm,
+           rodriguesTurn(loads.bending_moment_nm, w, c, f, rotate) };
+}
+
+/// The Potyondy-Cundall increment of incrementBondTrial: v_n, v_t the relative velocity of i at
+/// the bond split along n, w_rel = omega_i - omega_j; the section's A_B, J_tt, J_nn.
+template <typename Real>
+[[gnu::always_inline]] inline BondLoadsOf<Real> incrementedBondLoads(
+    BondLoadsOf<Real> loads, Real area_m2, Real bending_inertia_m4, Real polar_inertia_m4,
+    double normal_stiffness_npm3, double shear_stiffness_npm3, Vec3Of<Real> normal,
+    Real normal_velocity_mps, Vec3Of<Real> tangential_velocity_mps,
+    Vec3Of<Real> relative_angular_velocity_radps, double time_step_s)
+{
+  Vec3Of<Real> r = relative_angular_velocity_radps;
+  Vec3Of<Real> vt = tangential_velocity_mps;
+  Vec3Of<Real> s = loads.shear_force_n;
+  Vec3Of<Real> b = loads.bending_moment_nm;
+  const Real rn = dot(r, normal);
+  const Vec3Of<Real> rt{ r.x - rn * normal.x, r.y - rn * normal.y, r.z - rn * normal.z };
+  const Real shear_step = shear_stiffness_npm3 * area_m2 * time_step_s;
+  const Real bend_step = normal_stiffness_npm3 * bending_inertia_m4 * time_step_s;
+  return { loads.normal_force_n + normal_stiffness_npm3 * area_m2 * normal_velocity_mps * time_step_s,
+           { s.x - shear_step * vt.x, s.y - shear_step * vt.y, s.z - shear_step * vt.z },
+           loads.twist_moment_nm - shear_stiffness_npm3 * polar_inertia_m4 * rn * time_step_s,
+           { b.x - bend_step * rt.x, b.y - bend_step * rt.y, b.z - bend_step * rt.z } };
+}
+
+/// Effective stress below which the damage does not change: max(S_Bn delta_max, sigma_cr), Pa.
+template <typename Real>
+inline Real bondDamageThresholdPa(Real max_separation_m, double normal_stiffness_npm3, Real strength_pa)
+{
+  const Real onset_or_max = normal_stiffness_npm3 * max_separation_m;
+  return select(onset_or_max > strength_pa, onset_or_max, strength_pa);
+}
+
+/// The square of the cheap bound of bondStressSurelyAtMost: (sigma_1^2 + tau_1^2 / beta^2) with
+/// the 1-norms of the vectors (|v| <= |v|_1 <= sqrt(3) |v|); `compression_sign` 1 counts a
+/// compressive normal force (|F_n|), 0 does not (max(F_n, 0)).
+template <typename Real>
+[[gnu::always_inline]] inline Real bondStressBoundSqPa2(BondLoadsOf<Real> loads, Real inverse_area_per_m2,
+                                                        Real inverse_area_radius_per_m3,
+                                                        double inverse_shear_factor_sq, double compression_sign)
+{
+  using std::abs;
+  const auto norm1 = [](Vec3Of<Real> v) { return abs(v.x) + abs(v.y) + abs(v.z); };
+  const Real f = loads.normal_force_n;
+  const Real counted_compression = -compression_sign * f;
+  const Real normal = select(f > counted_compression, f, counted_compression);
+  // J_tt = A r^2 / 4 and J_nn = A r^2 / 2, so r/J_tt = 4/(A r) and r/J_nn = 2/(A r).
+  const Real sigma = inverse_area_per_m2 * normal + 4.0 * inverse_area_radius_per_m3 * norm1(loads.bending_moment_nm);
+  const Real tau = inverse_area_per_m2 * norm1(loads.shear_force_n) + 2.0 * inverse_area_radius_per_m3 * abs(loads.twist_moment_nm);
+  return sigma * sigma + inverse_shear_factor_sq * tau * tau;
+}
+
+/// The loads a bond with damage D transmits to i, (1 - D) times the trial loads: the force at the
+/// bond centre and the pure moment.
+template <typename Real>
+struct TransmittedBondLoads
+{
+  Vec3Of<Real> force_n, moment_nm;
+};
+
+template <typename Real>
+[[gnu::always_inline]] inline TransmittedBondLoads<Real> transmittedBondLoads(BondLoadsOf<Real> loads,
+                                                                              Vec3Of<Real> normal,
+                                                                              Real damage)
+{
+  const Real intact = 1.0 - damage;
+  Vec3Of<Real> s = loads.shear_force_n;
+  Vec3Of<Real> b = loads.bending_moment_nm;
+  const Real f = loads.normal_force_n, t = loads.twist_moment_nm;
+  return { { intact * (s.x - f * normal.x), intact * (s.y - f * normal.y), intact * (s.z - f * normal.z) },
+           { intact * (t * normal.x + b.x), intact * (t * normal.y + b.y), intact * (t * normal.z + b.z) } };
+}
+
 inline void rotateBondTrial(BondTrial& trial, const Vec3& old_normal, const Vec3& new_normal)
 {
-  // Rodrigues for unit vectors a -> b without a square root: with w = a x b and c = a.b,
-  // v' = c v + w x v + w (w.v) / (1 + c).
-  const Vec3 w = old_normal.cross(new_normal);
-  const double c = old_normal.dot(new_normal);
-  if (w.squaredNorm() == 0.0 || c <= -1.0)
-    return;  // unchanged (antiparallel normals cannot occur between two steps)
-  const double f = 1.0 / (1.0 + c);
-  trial.shear_force_n = c * trial.shear_force_n + w.cross(trial.shear_force_n) + (f * w.dot(trial.shear_force_n)) * w;
-  trial.bending_moment_nm =
-      c * trial.bending_moment_nm + w.cross(trial.bending_moment_nm) + (f * w.dot(trial.bending_moment_nm)) * w;
+  trial = bondTrialOf(rotatedBondLoads(bondLoadsOf(trial), componentsOf(old_normal), componentsOf(new_normal)));
 }
 
 inline void incrementBondTrial(BondTrial& trial, const BondSection& section, double normal_stiffness_npm3,
@@ -133,12 +242,25 @@ inline void incrementBondTrial(BondTrial& trial, const BondSection& section, dou
 {
   const double v_n = relative_velocity_mps.dot(normal);
   const Vec3 v_t = relative_velocity_mps - v_n * normal;
-  const double w_n = relative_angular_velocity_radps.dot(normal);
-  const Vec3 w_t = relative_angular_velocity_radps - w_n * normal;
-  trial.normal_force_n += normal_stiffness_npm3 * section.area_m2 * v_n * time_step_s;  // tension > 0
-  trial.shear_force_n -= (shear_stiffness_npm3 * section.area_m2 * time_step_s) * v_t;
-  trial.twist_moment_nm -= shear_stiffness_npm3 * section.polar_inertia_m4 * w_n * time_step_s;
-  trial.bending_moment_nm -= (normal_stiffness_npm3 * section.bending_inertia_m4 * time_step_s) * w_t;
+  trial = bondTrialOf(incrementedBondLoads(bondLoadsOf(trial), section.area_m2, section.bending_inertia_m4,
+                                            section.polar_inertia_m4, normal_stiffness_npm3, shear_stiffness_npm3,
+                                            componentsOf(normal), v_n, componentsOf(v_t),
+                                            componentsOf(relative_angular_velocity_radps), time_step_s));
+}
+
+inline double bondDamageThresholdPa(const BondDamage& damage, double normal_stiffness_npm3, double strength_pa)
+{
+  return bondDamageThresholdPa(damage.max_separation_m, normal_stiffness_npm3, strength_pa);
+}
+
+inline bool bondStressSurelyAtMost(const BondTrial& trial, const BondSection& section, double inverse_shear_factor_sq,
+                                   bool compression_counts, double threshold_pa)
+{
+  // The margin covers the rounding of the bound itself (1/beta^2 rounded, a 1-norm as tight as the
+  // 2-norm for loads along an axis): "at most" never rests on the last bits.
+  return bondStressBoundSqPa2(bondLoadsOf(trial), section.inverse_area_per_m2, section.inverse_area_radius_per_m3,
+                              inverse_shear_factor_sq, compression_counts ? 1.0 : 0.0) <=
+         kBondBoundMargin * threshold_pa * threshold_pa;
 }
 
 inline double bondEffectiveStressPa(const BondTrial& trial, const BondSection& section, double shear_factor,

@@ -4,17 +4,12 @@
 #include <vector>
 
 #include "ice_ridge_dem/engine/bond_table.h"
+#include "ice_ridge_dem/engine/contact_law.h"
 #include "ice_ridge_dem/engine/neighbor_search.h"
 #include "ice_ridge_dem/engine/particles.h"
 
 namespace ice_ridge_dem
 {
-/// m* = 1 / (1/m_a + 1/m_b) (a kinematic body's inverse mass is 0), as the contact tables store it.
-inline double pairMassEffKg(double inv_mass_a_per_kg, double inv_mass_b_per_kg)
-{
-  return 1.0 / (inv_mass_a_per_kg + inv_mass_b_per_kg);
-}
-
 /// Candidate particle pairs with their per-pair constants and tangential history. A bonded
 /// candidate's contact state is held by its bond (BondTable) until the bond fails: its own
 /// touching flag and history are stale meanwhile (ContactTable::unbondedTouchingCount skips it). A pair's

@@ -30,6 +30,8 @@ struct BuoyantPackingSpec
                                    ///< the final stage at the real stiffness has the material's
   double settle_speed_mps = 0.01;  ///< packed when the RMS block speed is below this
   double max_time_s = 60.0;        ///< simulated time limit of the packing
+  int threads = 2;                 ///< threads of the packing's step (the packing does not depend on it)
+  int work_chunks = 16;            ///< chunks of the packing's step (it does depend on them)
 };
 
 struct BuoyantPacking

@@ -2,11 +2,14 @@
 
 #include <cstddef>
 
+#include "ice_ridge_dem/engine/contact_law.h"
+
 namespace ice_ridge_dem
 {
-/// The arithmetic of the pair bond loop on SIMD lanes: for a block of bonded pairs, their
-/// Hertz-Mindlin contact (the law of contact_law.h) and the bond pipeline of bond_law.h up to the
-/// cheap stress bound (rotation, increment, bound, transmitted loads at the current damage).
+/// The pair bond loop on SIMD lanes: for a block of bonded pairs, their Hertz-Mindlin contact
+/// (hertzMindlinLaw of contact_law.h) and the bond pipeline of bond_law.h up to the cheap stress
+/// bound (rotation, increment, bound, transmitted loads at the current damage), instantiated on
+/// the lanes: the kernel adds only the pair's kinematics and the combination of the loads.
 /// World gathers the inputs into a block, runs the kernel, then finishes each bond in order
 /// (the exact stress and damage where the bound asks for it, the scatter to the particles).
 /// Plain double columns only, so that the loops vectorise; pairContactKernel does the same for
@@ -43,9 +46,7 @@ struct alignas(64) PairBondBlock
 /// Contact and bond constants of the kernel.
 struct PairBondKernelParams
 {
-  double youngs_modulus_eff_pa, shear_modulus_eff_pa, damping_factor, tangential_damping_ratio;
-  double friction, rolling_friction;
-  bool clamp_normal_force;
+  HertzMindlinParams contact;
   double bond_normal_stiffness_npm3, bond_shear_stiffness_npm3, inverse_shear_factor_sq;
   bool compression_counts;
   double increment_dt_s;  ///< 0 at the t = 0 evaluation

@@ -22,11 +22,12 @@ struct ParticleSpec
 };
 
 /// The particles sorted by x (ties by id): the order to add a wide, flat assembly such as a keel in.
-/// The two threads take the particles as two ranges of index (split at one particle), so their
-/// ranges are then the two sides of a vertical plane, and only the pairs across that plane read
-/// data the other core wrote. The order the particles are added in decides the order of the
+/// The step splits the interactions into chunks of consecutive particles (work_split.h), which
+/// are then slabs of the assembly, and a chunk's pairs reach only into the next chunks. The order the particles are added in decides the order of the
 /// sums, so it is part of the run.
 std::vector<ParticleSpec> orderedAlongX(std::vector<ParticleSpec> specs);
+/// The same order as indices into `specs`: orderedAlongX(specs)[k] is specs[order[k]].
+std::vector<std::size_t> orderAlongX(const std::vector<ParticleSpec>& specs);
 
 /// Particles in structure-of-arrays form. Index i is an array slot; id[i] is the stable id.
 /// force/torque hold contact plus bond loads (what particles.csv reports); body loads are separate.

@@ -44,6 +44,7 @@ struct PunchSpec
   std::uint64_t seed = 1;
   double output_interval_s = 0.05;      ///< force history sampling
   int threads = 2;
+  int work_chunks = 16;  ///< chunks of the step (WorldSettings::work_chunks): part of the run, not of the machine
   double skin_m = 0.05;
 };
 

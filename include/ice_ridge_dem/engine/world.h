@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -15,6 +16,7 @@
 #include "ice_ridge_dem/engine/pair_bond_kernel.h"
 #include "ice_ridge_dem/engine/particles.h"
 #include "ice_ridge_dem/engine/walls.h"
+#include "ice_ridge_dem/engine/work_split.h"
 
 namespace ice_ridge_dem
 {
@@ -29,7 +31,10 @@ struct WorldSettings
   bool clamp_normal_force = false;         ///< false: LIGGGHTS default, F_N may turn attractive
   double max_speed_mps = 100.0;            ///< a faster particle means the run went unstable
   int energy_check_interval = 64;          ///< steps between checks of the energy ledger (0: off)
-  int threads = 2;                         ///< OpenMP threads of the step; results do not depend on it
+  int threads = 2;                         ///< OpenMP threads of the step, [1, kMaxThreads]; results do not depend on it
+  /// Chunks the interactions are split into (work_split.h), [1, kMaxWorkChunks]: part of the
+  /// run like the order of the particles (the order of the sums follows it), not of the machine.
+  int work_chunks = 16;
 };
 
 /// Thrown when a run becomes unstable: a non-finite state, a runaway speed, or energy created
@@ -85,11 +90,15 @@ public:
   /// Resultant torque about the wall's current reference point, N m.
   const Vec3& wallTorqueNm(std::size_t k) const { return wall_torque_nm_[k]; }
   EnergyReport energy() const;
+  /// The ledger at the first force evaluation (none before it), the reference of the blow-up guard.
+  const std::optional<EnergyReport>& initialEnergy() const { return initial_energy_; }
   const BondParams& bondParams() const { return bond_params_; }
   const BondTable& pairBonds() const { return pair_bonds_; }   ///< i < j particle indices
   const BondTable& wallBonds() const { return wall_bonds_; }   ///< j is the wall index
   const std::vector<BrokenBond>& brokenBonds() const { return broken_bonds_; }
   BondCounts bondCounts() const;
+  /// Cut points of the interaction chunks since the last neighbour rebuild (work_split.h).
+  const std::vector<std::size_t>& chunkCuts() const { return chunk_cuts_; }
   /// Number of contacts touching now: unbonded candidates and bonded pairs (whose bond holds the
   /// contact state).
   std::size_t touchingContactCount() const;
@@ -107,26 +116,26 @@ private:
       return *this;
     }
   };
-  /// Loads one chunk of interactions adds up: particles [first, N) of the store, and the walls.
-  /// One cache line or more each, so that the two threads never write to a shared line.
-  struct alignas(64) LoadBuffer
+  /// What one chunk of interactions adds up besides the particles' loads (which it adds onto the
+  /// particles themselves, see work_split.h): the loads on the walls (torque about their
+  /// reference point), energy terms and failures. The step adds the chunks' sums in chunk order.
+  /// One cache line or more each, so that two threads never write to a shared line.
+  struct alignas(64) ChunkSums
   {
-    std::size_t first = 0;
-    std::vector<Vec3> force_n, torque_nm;
-    std::vector<double> rolling_resistance_nm;
-    std::vector<Vec3> wall_force_n, wall_torque_nm;  ///< loads on the walls, torque about their reference
+    std::vector<Vec3> wall_force_n, wall_torque_nm;
     ContactSums contact;
-    std::vector<PairBondBlock> bond_block;        ///< scratch of the pair bond loop (one block)
-    std::vector<PairContactBlock> contact_block;  ///< scratch of the pair contact loop (one block)
-    double bond_dissipated_j = 0.0;
-    std::size_t bonds_broken = 0;  ///< bonds that failed in this evaluation
-    void reset(std::size_t first_particle, std::size_t particle_count, std::size_t wall_count);
-    /// One touching wall contact of slot a with wall w; `lever_m` runs from the wall's reference
-    /// point to the contact point.
-    void addWallContact(std::size_t a, int w, const HertzMindlinParams& params, const ContactInput& input,
-                        double arm_m, const Vec3& lever_m, Vec3& tangential_history_m, double increment_dt,
-                        ContactSums& sums);
+    double bond_dissipated_j = 0.0;  ///< released by damage and failures in this evaluation
+    std::size_t bonds_broken = 0;    ///< bonds that failed in this evaluation
+    void reset(std::size_t wall_count);
   };
+  /// A thread's blocks for the SIMD kernels (their contents never outlive one block of bonds).
+  struct alignas(64) KernelScratch
+  {
+    PairBondBlock bond_block;
+    PairContactBlock contact_block;
+  };
+  /// Where one chunk's interaction loops add their loads (step_loads.h).
+  struct ChunkLoads;
   /// Per-chunk results of the particle passes.
   struct alignas(64) PassResult
   {
@@ -134,23 +143,32 @@ private:
     double drag_power_w = 0.0, rolling_power_w = 0.0, boundary_power_w = 0.0;
     bool finite = true;
   };
+  /// Largest squared displacement since the neighbour build, per chunk of the drift pass, so that
+  /// the rebuild test need not read every position again on one thread.
+  struct alignas(64) Drift
+  {
+    double max_sq_m2 = 0.0;
+  };
 
-  // Stages of a step, in order. The four interaction loops run per chunk over [begin, end) of
-  // their (particle-sorted) table; a bond loop also evaluates the contact of its bonded pair.
-  void kickAndDrift();
-  void computeForces(bool then_kick);
-  void updateNeighbors();
-  void addPairContacts(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt);
-  void addPairBonds(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt);
-  void addWallContacts(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt);
-  void addWallBonds(std::size_t begin, std::size_t end, LoadBuffer& out, double increment_dt);
+  // The stages of a step, in the order World::step calls them, each in a file of its own.
+  void kickAndDrift();                               // step_integration.cpp
+  void updateNeighbors();                            // step_neighbors.cpp
+  void balanceChunks();                              // step_neighbors.cpp
+  void addInteractionLoads(double increment_dt);     // step_interactions.cpp
+  void addBodyLoadsAndKick(bool kick);               // step_integration.cpp
+  void removeBrokenBonds();                          // step_bonds.cpp
+  void checkStability();                             // step_checks.cpp
+  void checkEnergyGrowth();                          // step_checks.cpp
+  /// The forces at the current state without a step (t = 0, or after particles were added).
+  void evaluateForcesNow();
+  // The interaction loops of one chunk, over [begin, end) of their (particle-sorted) table;
+  // a bond loop also evaluates the contact of its bonded pair.
+  void addPairContacts(std::size_t begin, std::size_t end, ChunkLoads& out, double increment_dt);  // step_contacts.cpp
+  void addWallContacts(std::size_t begin, std::size_t end, ChunkLoads& out, double increment_dt);  // step_contacts.cpp
+  void addPairBonds(std::size_t begin, std::size_t end, ChunkLoads& out, double increment_dt);     // step_bonds.cpp
+  void addWallBonds(std::size_t begin, std::size_t end, ChunkLoads& out, double increment_dt);     // step_bonds.cpp
   /// One geometry bond by the scalar laws (a particle centre inside the wall).
-  void addWallBondScalar(std::size_t k, LoadBuffer& out, double increment_dt, ContactSums& sums,
-                         double& dissipated_j, std::size_t& broken);
-  void removeBrokenBonds();
-  void gatherLoadsAndKick(bool kick);
-  void checkStability();
-  void checkEnergyGrowth();
+  void addWallBondScalar(std::size_t k, ChunkLoads& out, double increment_dt);
 
   WorldSettings settings_;
   HertzMindlinParams pair_params_;
@@ -161,21 +179,18 @@ private:
   double wall_travel_since_build_m_ = 0.0;
   NeighborSearch neighbors_;
   ContactTable contacts_;
-  std::size_t split_particle_ = 0;  ///< chunk 1's interactions touch only particles from this one on
-  std::vector<double> split_work_;
-  LoadBuffer loads_[2];
-  PassResult passes_[2];
+  /// Cut points of the interaction chunks (work_split.h), set at every neighbour rebuild.
+  std::vector<std::size_t> chunk_cuts_;
+  std::vector<double> chunk_cost_;         ///< scratch of balanceChunks
+  std::vector<std::size_t> chunk_reach_;   ///< scratch of balanceChunks
+  std::vector<ChunkSums> chunk_sums_;
+  std::vector<std::unique_ptr<KernelScratch>> scratch_;  ///< one per thread
+  std::vector<PassResult> passes_;  ///< one per chunk of the particle passes
+  std::vector<Drift> drift_;        ///< one per chunk of the drift pass
   /// I / dt per particle for the rolling friction's guard, formed again when dt or the particle
   /// count changes (particles are only ever appended; a way to remove them must clear it too).
   std::vector<double> spin_stop_nms_;
   double spin_stop_time_step_s_ = 0.0;
-  /// Largest squared displacement since the neighbour build, per chunk of the drift pass, so that
-  /// the rebuild test need not read every position again on one thread.
-  struct alignas(64) Drift
-  {
-    double max_sq_m2 = 0.0;
-  };
-  Drift drift_[2];
   bool drift_current_ = false;  ///< set by kickAndDrift, used once by updateNeighbors
   std::vector<ParticlePair> proposed_;
   bool forces_current_ = false;

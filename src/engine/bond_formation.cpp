@@ -1,0 +1,91 @@
+// Freeze-bond formation (the formation instant) and the stability bound bonds set on the step.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "ice_ridge_dem/engine/world.h"
+#include "step_loads.h"
+
+namespace ice_ridge_dem
+{
+namespace
+{
+/// A new bond takes over the contact state of its pair's candidate (if any): a touching pair
+/// keeps its Mindlin history across the formation.
+void takeOverContacts(BondTable& bonds, const std::vector<std::uint8_t>& touching,
+                      const std::vector<Vec3>& tangential_history_m)
+{
+  for (std::size_t k = 0; k < bonds.size(); ++k)
+    if (const int c = bonds.contact[k]; c >= 0)
+      bonds.setContactState(k, touching[c] != 0, tangential_history_m[c]);
+}
+}  // namespace
+
+std::size_t World::formBonds(const BondParams& params, double gap_m)
+{
+  bond_params_ = params;
+  // Bonds formed before hand their pairs' contacts back first (those bonded again take them over
+  // again below).
+  for (std::size_t k = 0; k < pair_bonds_.size(); ++k)
+    step::handContactBack(pair_bonds_, k, contacts_.pairs);
+  for (std::size_t k = 0; k < wall_bonds_.size(); ++k)
+    step::handContactBack(wall_bonds_, k, contacts_.walls);
+  pair_bonds_ = BondTable();
+  wall_bonds_ = BondTable();
+  const double tolerance_m = 1e-9;  // pairs placed exactly touching still bond despite round-off
+  const ParticleStore& p = particles_;
+  NeighborSearch search(gap_m + tolerance_m);
+  std::vector<ParticlePair> pairs;
+  search.proposePairs(p, pairs, true);
+  for (const ParticlePair& pair : pairs)
+  {
+    const Vec3 d = p.x_m[pair.first] - p.x_m[pair.second];
+    const double r_min = std::min(p.radius_m[pair.first], p.radius_m[pair.second]);
+    pair_bonds_.add(pair.first, pair.second, bondSection(params.disk_scale * r_min), params.strength_pa, d.normalized(),
+                    !(p.kinematic[pair.first] && p.kinematic[pair.second]),
+                    effectiveRadiusM(p.radius_m[pair.first], p.radius_m[pair.second]),
+                    pairMassEffKg(p.inv_mass_per_kg[pair.first], p.inv_mass_per_kg[pair.second]));
+  }
+  for (std::size_t i = 0; i < p.size(); ++i)
+  {
+    for (std::size_t w = 0; w < walls_.size(); ++w)
+    {
+      if (!walls_[w].bonded)
+        continue;
+      const WallProximity prox = wallProximity(walls_[w], wall_offset_m_[w], p.x_m[i]);
+      if (prox.distance_m - p.radius_m[i] <= gap_m + tolerance_m)
+        wall_bonds_.add(static_cast<int>(i), static_cast<int>(w), bondSection(params.disk_scale * p.radius_m[i]),
+                        params.geometry_strength_factor * params.strength_pa, prox.normal, !p.kinematic[i],
+                        p.radius_m[i], p.mass_kg[i]);
+    }
+  }
+  contacts_.linkBonds(pair_bonds_, wall_bonds_);
+  takeOverContacts(pair_bonds_, contacts_.pairs.touching, contacts_.pairs.tangential_history_m);
+  takeOverContacts(wall_bonds_, contacts_.walls.touching, contacts_.walls.tangential_history_m);
+  balanceChunks();  // bonds add work, and may reach partners beyond the skin
+  forces_current_ = false;
+  return pair_bonds_.size() + wall_bonds_.size();
+}
+
+double World::bondStableTimeStepS() const
+{
+  const ParticleStore& p = particles_;
+  const double s_n = bond_params_.normal_stiffness_npm3, s_t = bond_params_.shear_factor * s_n;
+  std::vector<double> stiffness(p.size(), 0.0);
+  const auto add = [&](const BondTable& table, bool pairs) {
+    for (std::size_t k = 0; k < table.size(); ++k)
+    {
+      const double k_sum = (s_n + 3.5 * s_t) * table.area_m2[k];
+      stiffness[table.i[k]] += k_sum;
+      if (pairs)
+        stiffness[table.j[k]] += k_sum;
+    }
+  };
+  add(pair_bonds_, true);
+  add(wall_bonds_, false);
+  double omega_sq_max = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    omega_sq_max = std::max(omega_sq_max, 2.0 * p.inv_mass_per_kg[i] * stiffness[i]);
+  return omega_sq_max > 0.0 ? 2.0 / std::sqrt(omega_sq_max) : std::numeric_limits<double>::infinity();
+}
+}  // namespace ice_ridge_dem

@@ -1,0 +1,292 @@
+// Stage "bond forces": the freeze bonds of particle pairs (SIMD kernel) and of particles to
+// geometry, per chunk; and the stage "broken bonds", which removes the bonds that failed.
+#include <algorithm>
+
+#include "ice_ridge_dem/engine/pair_bond_kernel.h"
+#include "ice_ridge_dem/engine/world.h"
+#include "step_loads.h"
+
+namespace ice_ridge_dem
+{
+using step::addLaneEnergy;
+using step::addLaneLoadsOnI;
+using step::addLaneLoadsOnJ;
+using step::BondConstants;
+using step::setLane;
+
+namespace
+{
+/// Loads one bond transmits to particle i after this step's update.
+struct BondLoads
+{
+  Vec3 force_n = Vec3::Zero();   ///< on i, at the bond centre
+  Vec3 moment_nm = Vec3::Zero(); ///< pure moment on i (twist and bending)
+  double dissipated_j = 0.0;     ///< released by this step's damage (all that was left on failure)
+  bool broken = false;
+};
+
+/// The end of the bond pipeline once the trial loads have their increment: the effective stress
+/// and cohesive damage, then the damaged loads the bond transmits along `normal`. The exact stress
+/// (three square roots) is evaluated only when the cheap bound cannot rule out damage.
+inline BondLoads finishBond(BondTable& table, std::size_t k, const BondConstants& bc, const BondTrial& trial,
+                            const Vec3& normal)
+{
+  BondLoads out;
+  const BondSection section = table.section(k);
+  const BondParams& params = bc.params;
+  const double threshold = bondDamageThresholdPa(table.damageState(k), bc.s_n, table.strength_pa[k]);
+  if (!bondStressSurelyAtMost(trial, section, bc.inverse_shear_factor_sq, params.compression_counts, threshold))
+  {
+    const double stress = bondEffectiveStressPa(trial, section, params.shear_factor, params.compression_counts);
+    const BondDamage before = table.damageState(k);
+    const BondDamage after =
+        updateBondDamage(before, stress, bc.s_n, table.strength_pa[k], params.dissipation_distance_m);
+    table.setDamageState(k, after);
+    // Secant damage at fixed deformation releases (D_new - D_old) of the undamaged energy.
+    if (after.damage != before.damage)
+      out.dissipated_j = (after.damage - before.damage) * bondElasticEnergyJ(trial, section, bc.s_n, bc.s_t, 0.0);
+    if (after.state == BondStatus::Broken)
+    {
+      out.broken = true;
+      return out;
+    }
+  }
+  const TransmittedBondLoads<double> transmitted =
+      transmittedBondLoads(bondLoadsOf(trial), componentsOf(normal), table.damage[k]);
+  out.force_n = Vec3(transmitted.force_n.x, transmitted.force_n.y, transmitted.force_n.z);
+  out.moment_nm = Vec3(transmitted.moment_nm.x, transmitted.moment_nm.y, transmitted.moment_nm.z);
+  return out;
+}
+
+/// The whole bond pipeline of one bond (the scalar path, for geometry bonds): rotate the stored
+/// loads with the contact, add this step's increment, then finishBond.
+inline BondLoads updateBond(BondTable& table, std::size_t k, const BondConstants& bc, const Vec3& normal,
+                            const Vec3& relative_velocity_mps, const Vec3& relative_angular_velocity_radps,
+                            double increment_dt)
+{
+  BondTrial trial = table.trial(k);
+  rotateBondTrial(trial, table.frameNormal(k), normal);
+  table.setFrameNormal(k, normal);
+  incrementBondTrial(trial, table.section(k), bc.s_n, bc.s_t, normal, relative_velocity_mps,
+                     relative_angular_velocity_radps, increment_dt);
+  table.setTrial(k, trial);
+  return finishBond(table, k, bc, trial, normal);
+}
+
+/// The bond table's columns from bond `start` on.
+PairBondColumns bondColumns(BondTable& b, std::size_t start)
+{
+  // Field by field, by name: a column added to PairBondColumns cannot shift the others.
+  PairBondColumns c{};
+  c.normal_force = b.normal_force_n.data() + start, c.twist = b.twist_moment_nm.data() + start;
+  c.shear_x = b.shear_force_x_n.data() + start, c.shear_y = b.shear_force_y_n.data() + start;
+  c.shear_z = b.shear_force_z_n.data() + start;
+  c.bend_x = b.bending_moment_x_nm.data() + start, c.bend_y = b.bending_moment_y_nm.data() + start;
+  c.bend_z = b.bending_moment_z_nm.data() + start;
+  c.frame_x = b.normal_x.data() + start, c.frame_y = b.normal_y.data() + start, c.frame_z = b.normal_z.data() + start;
+  c.area = b.area_m2.data() + start, c.bending_inertia = b.bending_inertia_m4.data() + start;
+  c.polar_inertia = b.polar_inertia_m4.data() + start, c.inverse_area = b.inverse_area_per_m2.data() + start;
+  c.inverse_area_radius = b.inverse_area_radius_per_m3.data() + start;
+  c.max_separation = b.max_separation_m.data() + start, c.damage = b.damage.data() + start;
+  c.strength = b.strength_pa.data() + start;
+  c.has_contact = b.has_contact.data() + start, c.radius_eff = b.contact_radius_eff_m.data() + start;
+  c.mass_eff = b.contact_mass_eff_kg.data() + start;
+  c.history_x = b.history_x_m.data() + start, c.history_y = b.history_y_m.data() + start;
+  c.history_z = b.history_z_m.data() + start, c.touching = b.touching.data() + start;
+  return c;
+}
+
+bool sameContactLaw(const HertzMindlinParams& a, const HertzMindlinParams& b)
+{
+  return a.youngs_modulus_eff_pa == b.youngs_modulus_eff_pa && a.shear_modulus_eff_pa == b.shear_modulus_eff_pa &&
+         a.damping_factor == b.damping_factor && a.friction == b.friction &&
+         a.rolling_friction == b.rolling_friction && a.clamp_normal_force == b.clamp_normal_force &&
+         a.tangential_damping_ratio == b.tangential_damping_ratio;
+}
+
+/// Lane q after the kernel, where the bound asked for the exact stress: the damage update, and
+/// the lane's bond loads and pair loads formed again from the damaged (or, broken, zero) bond.
+inline void finishLaneExactly(PairBondBlock& block, std::size_t q, BondTable& b, std::size_t k,
+                              const BondConstants& bc, double& dissipated_j, std::size_t& broken)
+{
+  const Vec3 n = b.frameNormal(k);
+  const BondLoads loads = finishBond(b, k, bc, b.trial(k), n);
+  dissipated_j += loads.dissipated_j;
+  broken += loads.broken ? 1 : 0;
+  block.fbx[q] = loads.force_n.x(), block.fby[q] = loads.force_n.y(), block.fbz[q] = loads.force_n.z();
+  block.mx[q] = loads.moment_nm.x(), block.my[q] = loads.moment_nm.y(), block.mz[q] = loads.moment_nm.z();
+  combinePairLoads(block, q, n.x(), n.y(), n.z());
+}
+
+}  // namespace
+
+// Particle pairs hold most bonds, so their loop runs the SIMD kernel (pair_bond_kernel.h) in
+// blocks: gather the pairs' state, the kernel, then each bond finished and scattered in order.
+void World::addPairBonds(std::size_t begin, std::size_t end, ChunkLoads& out, double increment_dt)
+{
+  const ParticleStore& p = particles_;
+  BondTable& b = pair_bonds_;
+  const BondConstants constants(bond_params_);
+  const PairBondKernelParams kernel = step::kernelParams(pair_params_, constants, increment_dt);
+  PairBondBlock& block = out.scratch.bond_block;
+  // Chunk sums in locals, written once at the end.
+  double dissipated_j = 0.0;
+  std::size_t broken = 0;
+  ContactSums sums;
+  step::RunningLoads on_i;
+  for (std::size_t start = begin; start < end; start += kBondBlock)
+  {
+    const std::size_t count = std::min(kBondBlock, end - start);
+    for (std::size_t q = 0; q < count; ++q)
+    {
+      const std::size_t k = start + q;
+      const int i = b.i[k], j = b.j[k];
+      const Vec3 d = p.x_m[i] - p.x_m[j], dv = p.v_mps[i] - p.v_mps[j];
+      setLane(block, q, d, p.radius_m[i], p.radius_m[j], dv, p.omega_radps[i], p.omega_radps[j]);
+    }
+    pairBondKernel(kernel, block, bondColumns(b, start), count);
+    for (std::size_t q = 0; q < count; ++q)
+    {
+      const std::size_t k = start + q;
+      if (block.needs_exact[q] != 0.0)
+        finishLaneExactly(block, q, b, k, constants, dissipated_j, broken);
+      addLaneEnergy(block, q, sums);
+      if (b.i[k] != on_i.particle)
+        on_i.flushInto(out, b.i[k]);
+      on_i.add(block, q);
+      addLaneLoadsOnJ(out, static_cast<std::size_t>(b.j[k]), block, q);
+    }
+  }
+  on_i.flushInto(out, -1);
+  out.sums.contact += sums;
+  out.sums.bond_dissipated_j += dissipated_j;
+  out.sums.bonds_broken += broken;
+}
+
+// Geometry bonds run the pair kernel too, with the wall as a partner of radius 0 at the centre's
+// distance along the wall normal: runs of bonds with one contact law (one wall material) and the
+// particle centre outside the wall. A centre inside the solid or within a micrometre of its surface
+// (a wrecked run) takes the scalar path.
+void World::addWallBonds(std::size_t begin, std::size_t end, ChunkLoads& out, double increment_dt)
+{
+  const ParticleStore& p = particles_;
+  BondTable& b = wall_bonds_;
+  const BondConstants constants(bond_params_);
+  PairBondBlock& block = out.scratch.bond_block;
+  // Chunk sums in locals, written once at the end.
+  double dissipated_j = 0.0;
+  std::size_t broken = 0;
+  ContactSums sums;
+  const auto wall_reference = [&](int w) { return Vec3(walls_[w].point_m + wall_offset_m_[w]); };
+  for (std::size_t start = begin; start < end;)
+  {
+    const HertzMindlinParams& law = wall_params_[b.j[start]];
+    std::size_t count = 0;
+    for (; count < kBondBlock && start + count < end; ++count)
+    {
+      const std::size_t k = start + count;
+      const int i = b.i[k], w = b.j[k];
+      if (!sameContactLaw(wall_params_[w], law))
+        break;
+      const WallProximity prox = wallProximity(walls_[w], wall_offset_m_[w], p.x_m[i]);
+      if (!(prox.distance_m > 1e-6 * p.radius_m[i]))
+        break;  // the centre at or inside the surface: the normal is not |d|'s to give
+      const Vec3 d = prox.distance_m * prox.normal, dv = p.v_mps[i] - wall_velocity_mps_[w];
+      setLane(block, count, d, p.radius_m[i], 0.0, dv, p.omega_radps[i], Vec3::Zero());
+    }
+    if (count == 0)
+    {
+      addWallBondScalar(start, out, increment_dt);
+      ++start;
+      continue;
+    }
+    pairBondKernel(step::kernelParams(law, constants, increment_dt), block, bondColumns(b, start), count);
+    for (std::size_t q = 0; q < count; ++q)
+    {
+      const std::size_t k = start + q;
+      const int i = b.i[k], w = b.j[k];
+      if (block.needs_exact[q] != 0.0)
+        finishLaneExactly(block, q, b, k, constants, dissipated_j, broken);
+      addLaneEnergy(block, q, sums);
+      addLaneLoadsOnI(out, static_cast<std::size_t>(i), block, q);
+      const Vec3 force(block.fx[q], block.fy[q], block.fz[q]);
+      const Vec3 lever = p.x_m[i] - block.arm_i[q] * b.frameNormal(k) - wall_reference(w);
+      out.sums.wall_force_n[w] -= force;
+      out.sums.wall_torque_nm[w] -= lever.cross(force) + Vec3(block.mx[q], block.my[q], block.mz[q]);
+    }
+    start += count;
+  }
+  out.sums.contact += sums;
+  out.sums.bond_dissipated_j += dissipated_j;
+  out.sums.bonds_broken += broken;
+}
+
+void World::addWallBondScalar(std::size_t k, ChunkLoads& out, double increment_dt)
+{
+  const ParticleStore& p = particles_;
+  BondTable& b = wall_bonds_;
+  const BondConstants constants(bond_params_);
+  const int i = b.i[k], w = b.j[k];
+  const std::size_t a = static_cast<std::size_t>(i);
+  const WallProximity prox = wallProximity(walls_[w], wall_offset_m_[w], p.x_m[i]);
+  const double overlap = p.radius_m[i] - prox.distance_m;
+  const double arm = p.radius_m[i] - 0.5 * overlap;
+  const Vec3 v_rel = p.v_mps[i] - wall_velocity_mps_[w] - arm * p.omega_radps[i].cross(prox.normal);
+  const Vec3 lever = p.x_m[i] - arm * prox.normal - (walls_[w].point_m + wall_offset_m_[w]);
+  // The bond holds its pair's contact state (a geometry bond with no wall candidate is beyond
+  // the skin and does not touch, unless its particle is kinematic: no contact at all).
+  Vec3 history = Vec3::Zero();
+  const bool touching = overlap > 0.0 && b.has_contact[k] != 0.0;
+  if (touching)
+  {
+    history = b.history(k);
+    const ContactInput in{ prox.normal, overlap, v_rel, b.contact_radius_eff_m[k], b.contact_mass_eff_kg[k] };
+    step::addWallContact(out, a, w, wall_params_[w], in, arm, lever, history, increment_dt, out.sums.contact);
+  }
+  b.setContactState(k, touching, history);
+  const BondLoads loads = updateBond(b, k, constants, prox.normal, v_rel, p.omega_radps[i], increment_dt);
+  out.sums.bond_dissipated_j += loads.dissipated_j;
+  if (loads.broken)
+  {
+    ++out.sums.bonds_broken;
+    return;
+  }
+  out.force_n[a] += loads.force_n;
+  out.torque_nm[a] += loads.moment_nm + arm * loads.force_n.cross(prox.normal);
+  out.sums.wall_force_n[w] -= loads.force_n;
+  out.sums.wall_torque_nm[w] -= lever.cross(loads.force_n) + loads.moment_nm;
+}
+
+// Bonds that failed in this step leave the tables here, at the end of the step, and only here.
+void World::removeBrokenBonds()
+{
+  std::size_t failed = 0;
+  for (const ChunkSums& sums : chunk_sums_)
+    failed += sums.bonds_broken;
+  if (failed == 0)
+    return;  // the bond loops count failures, so a step without one scans nothing
+  // Each failed bond is recorded and hands its contact back to the contact loops.
+  const auto record = [&](const BondTable& table, bool pairs) {
+    for (std::size_t k = 0; k < table.size(); ++k)
+    {
+      if (table.state[k] != BondStatus::Broken)
+        continue;
+      if (pairs)
+        step::handContactBack(table, k, contacts_.pairs);
+      else
+        step::handContactBack(table, k, contacts_.walls);
+      BrokenBond broken;
+      broken.id_a = particles_.id[table.i[k]];
+      broken.id_b = pairs ? particles_.id[table.j[k]] : -1;
+      broken.wall = pairs ? -1 : table.j[k];
+      broken.time_s = time_s_;
+      broken_bonds_.push_back(broken);
+    }
+  };
+  record(pair_bonds_, true);
+  record(wall_bonds_, false);
+  pair_bonds_.removeBroken();
+  wall_bonds_.removeBroken();
+}
+
+}  // namespace ice_ridge_dem

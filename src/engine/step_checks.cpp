@@ -1,0 +1,88 @@
+// Stage "stability check": a non-finite state, a runaway speed, or energy created; and the
+// energy ledger it reads.
+#include <cmath>
+#include <sstream>
+
+#include "ice_ridge_dem/engine/world.h"
+
+namespace ice_ridge_dem
+{
+void World::checkStability()
+{
+  const ParticleStore& p = particles_;
+  const double max_sq = settings_.max_speed_mps * settings_.max_speed_mps;
+  bool ok = true;
+  for (const PassResult& pass : passes_)
+    ok = ok && pass.finite && pass.max_speed_sq <= max_sq;
+  for (std::size_t i = 0; !ok && i < p.size(); ++i)
+  {
+    const double speed_sq = p.v_mps[i].squaredNorm();
+    const bool finite = p.x_m[i].allFinite() && std::isfinite(speed_sq) && p.omega_radps[i].allFinite();
+    if (finite && speed_sq <= max_sq)
+      continue;
+    std::ostringstream msg;
+    msg << "unstable run at t = " << time_s_ << " s (step " << step_count_ << "): particle " << p.id[i];
+    if (!finite)
+      msg << " has a non-finite position or velocity";
+    else
+      msg << " moves at " << std::sqrt(speed_sq) << " m/s, above max_speed_mps = " << settings_.max_speed_mps;
+    msg << "; the time step " << settings_.time_step_s << " s is probably too large for the stiffness";
+    throw InstabilityError(msg.str());
+  }
+  if (settings_.energy_check_interval > 0 && step_count_ % settings_.energy_check_interval == 0)
+    checkEnergyGrowth();
+}
+
+// An integrator that has gone unstable creates energy. The guard allows the ledger's balance to
+// grow by at most every legitimate energy flow together (initial kinetic energy, potential energy
+// released, energy dissipated, boundary work) plus 1 J: far beyond integration error and the
+// small non-conservation of the total-form Mindlin spring, far below a blow-up.
+void World::checkEnergyGrowth()
+{
+  const EnergyReport now = energy();
+  if (!initial_energy_)
+  {
+    initial_energy_ = now;
+    return;
+  }
+  const EnergyReport& e0 = *initial_energy_;
+  const double created = now.balanceJ() - e0.balanceJ();
+  const double dissipated = now.damping_dissipated_j + now.friction_dissipated_j + now.rolling_dissipated_j +
+                            now.drag_dissipated_j;
+  const double allowance =
+      1.0 + e0.kinetic_j + std::abs(now.potential_j - e0.potential_j) + dissipated + std::abs(now.boundary_work_j);
+  if (std::isfinite(created) && created <= allowance)
+    return;
+  std::ostringstream msg;
+  msg << "unstable run at t = " << time_s_ << " s (step " << step_count_ << "): the energy grew by " << created
+      << " J, more than the " << allowance << " J that entered or was released; the time step "
+      << settings_.time_step_s << " s is probably too large for the stiffness";
+  throw InstabilityError(msg.str());
+}
+
+EnergyReport World::energy() const
+{
+  EnergyReport e = accumulated_;
+  const ParticleStore& p = particles_;
+  const Vec3& g = settings_.gravity_mps2;
+  e.kinetic_j = 0.0;
+  e.potential_j = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+  {
+    if (p.kinematic[i])
+      continue;
+    e.kinetic_j += 0.5 * p.mass_kg[i] * p.v_mps[i].squaredNorm() + 0.5 * p.inertia_kgm2[i] * p.omega_radps[i].squaredNorm();
+    e.potential_j -= (p.mass_kg[i] * g + p.external_force_n[i]).dot(p.x_m[i]);
+    if (settings_.water)
+      e.potential_j += buoyancyPotentialJ(*settings_.water, -g.z(), p.x_m[i].z(), p.radius_m[i]);
+  }
+  e.elastic_j = elastic_energy_j_;
+  const double s_n = bond_params_.normal_stiffness_npm3, s_t = bond_params_.shear_factor * s_n;
+  e.bond_elastic_j = 0.0;
+  for (const BondTable* table : { &pair_bonds_, &wall_bonds_ })
+    for (std::size_t k = 0; k < table->size(); ++k)
+      e.bond_elastic_j += bondElasticEnergyJ(table->trial(k), table->section(k), s_n, s_t, table->damage[k]);
+
+  return e;
+}
+}  // namespace ice_ridge_dem

@@ -1,0 +1,93 @@
+// Stage "contact forces": the Hertz-Mindlin contacts of unbonded candidates, per chunk.
+#include <array>
+
+#include "ice_ridge_dem/engine/world.h"
+#include "step_loads.h"
+
+namespace ice_ridge_dem
+{
+using step::addLaneEnergy;
+using step::addLaneLoadsOnI;
+using step::addLaneLoadsOnJ;
+using step::separate;
+using step::setLane;
+
+// Touching pairs go to the SIMD contact kernel (pair_bond_kernel.h) in blocks, and their loads
+// are added in candidate order.
+void World::addPairContacts(std::size_t begin, std::size_t end, ChunkLoads& out, double increment_dt)
+{
+  const ParticleStore& p = particles_;
+  PairContacts& c = contacts_.pairs;
+  const PairBondKernelParams kernel =
+      step::kernelParams(pair_params_, step::BondConstants(bond_params_), increment_dt);
+  PairContactBlock& block = out.scratch.contact_block;
+  std::array<std::size_t, kBondBlock> candidate;
+  std::size_t count = 0;
+  ContactSums sums;
+  const auto flush = [&]() {
+    pairContactKernel(kernel, block, count);
+    for (std::size_t q = 0; q < count; ++q)
+    {
+      const std::size_t k = candidate[q];
+      c.tangential_history_m[k] = Vec3(block.hx[q], block.hy[q], block.hz[q]);
+      addLaneLoadsOnI(out, static_cast<std::size_t>(c.i[k]), block, q);
+      addLaneLoadsOnJ(out, static_cast<std::size_t>(c.j[k]), block, q);
+      addLaneEnergy(block, q, sums);
+    }
+    count = 0;
+  };
+  for (std::size_t k = begin; k < end; ++k)
+  {
+    if (c.bonded[k])
+      continue;  // evaluated by the bond loop
+    const int i = c.i[k], j = c.j[k];
+    const Vec3 d = p.x_m[i] - p.x_m[j];
+    const double r_sum = p.radius_m[i] + p.radius_m[j];
+    if (d.squaredNorm() >= r_sum * r_sum)
+    {
+      separate(c.touching, c.tangential_history_m, k);
+      continue;
+    }
+    c.touching[k] = 1;
+    setLane(block, count, d, p.radius_m[i], p.radius_m[j], p.v_mps[i] - p.v_mps[j], p.omega_radps[i],
+            p.omega_radps[j]);
+    block.radius_eff[count] = c.radius_eff_m[k];
+    block.mass_eff[count] = c.mass_eff_kg[k];
+    const Vec3& h = c.tangential_history_m[k];
+    block.hx[count] = h.x(), block.hy[count] = h.y(), block.hz[count] = h.z();
+    candidate[count++] = k;
+    if (count == kBondBlock)
+      flush();
+  }
+  flush();
+  out.sums.contact += sums;
+}
+
+void World::addWallContacts(std::size_t begin, std::size_t end, ChunkLoads& out, double increment_dt)
+{
+  const ParticleStore& p = particles_;
+  WallContacts& c = contacts_.walls;
+  ContactSums sums;
+  for (std::size_t k = begin; k < end; ++k)
+  {
+    if (c.bonded[k])
+      continue;  // evaluated by the wall bond loop
+    const int i = c.particle[k], w = c.wall[k];
+    const WallProximity prox = wallProximity(walls_[w], wall_offset_m_[w], p.x_m[i]);
+    const double overlap = p.radius_m[i] - prox.distance_m;
+    if (overlap <= 0.0)
+    {
+      separate(c.touching, c.tangential_history_m, k);
+      continue;
+    }
+    c.touching[k] = 1;
+    const double arm = p.radius_m[i] - 0.5 * overlap;
+    const Vec3 v_rel = p.v_mps[i] - wall_velocity_mps_[w] - arm * p.omega_radps[i].cross(prox.normal);
+    const ContactInput in{ prox.normal, overlap, v_rel, p.radius_m[i], p.mass_kg[i] };
+    const Vec3 lever = p.x_m[i] - arm * prox.normal - (walls_[w].point_m + wall_offset_m_[w]);
+    step::addWallContact(out, static_cast<std::size_t>(i), w, wall_params_[w], in, arm, lever,
+                         c.tangential_history_m[k], increment_dt, sums);
+  }
+  out.sums.contact += sums;
+}
+}  // namespace ice_ridge_dem

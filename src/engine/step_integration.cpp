@@ -1,0 +1,143 @@
+// Stages "integration" (velocity Verlet: half kick and drift, then the closing half kick) and
+// "body forces" (rolling friction's torque, gravity, buoyancy, drag, external loads), fused into
+// the two passes over the particles.
+#include <cmath>
+
+#include "ice_ridge_dem/engine/parallel.h"
+#include "ice_ridge_dem/engine/world.h"
+
+namespace ice_ridge_dem
+{
+namespace
+{
+/// Gravity, buoyancy, drag and the external force on particle i, and the drag's power.
+struct BodyLoads
+{
+  Vec3 force_n;
+  Vec3 torque_nm = Vec3::Zero();
+  double drag_power_w = 0.0;
+};
+
+[[gnu::always_inline]] inline BodyLoads bodyLoads(const WorldSettings& settings, const ParticleStore& p, std::size_t i)
+{
+  const Vec3& g = settings.gravity_mps2;
+  BodyLoads out;
+  out.force_n = p.mass_kg[i] * g + p.external_force_n[i];
+  if (settings.water)
+  {
+    const Water& water = *settings.water;
+    const double z = p.x_m[i].z(), r = p.radius_m[i];
+    out.force_n.z() += buoyancyForceN(water, -g.z(), z, r);
+    if (water.drag_coefficient > 0.0)
+    {
+      const Vec3 drag = dragForceN(water, z, r, p.v_mps[i]);
+      out.torque_nm = dragTorqueNm(water, z, r, p.omega_radps[i]);
+      out.force_n += drag;
+      out.drag_power_w = -(drag.dot(p.v_mps[i]) + out.torque_nm.dot(p.omega_radps[i]));
+    }
+  }
+  return out;
+}
+
+/// v += h F / m and omega += h T / I for a dynamic particle.
+[[gnu::always_inline]] inline void halfKick(ParticleStore& p, std::size_t i, double h, const Vec3& force_n,
+                                            const Vec3& torque_nm)
+{
+  p.v_mps[i] += (h * p.inv_mass_per_kg[i]) * force_n;
+  p.omega_radps[i] += (h * p.inv_inertia_per_kgm2[i]) * torque_nm;
+}
+}  // namespace
+
+// The first half kick with the loads of the previous evaluation, the drift, and the loads
+// cleared for the next evaluation (its loops add onto them).
+void World::kickAndDrift()
+{
+  const double dt = settings_.time_step_s, h = 0.5 * dt;
+  const double t_mid = time_s_ + h;
+  ParticleStore& p = particles_;
+  drift_.resize(static_cast<std::size_t>(settings_.work_chunks));
+  forEachChunk(p.size(), settings_.work_chunks, settings_.threads, [&](int chunk, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i)
+    {
+      if (p.kinematic[i])
+        p.v_mps[i] = p.schedules[p.schedule_index[i]].velocityAt(t_mid);
+      else
+        halfKick(p, i, h, p.force_n[i] + p.body_force_n[i], p.torque_nm[i] + p.body_torque_nm[i]);
+      p.x_m[i] += dt * p.v_mps[i];
+      p.force_n[i].setZero();
+      p.torque_nm[i].setZero();
+      p.rolling_resistance_nm[i] = 0.0;
+    }
+    // The rebuild test's displacements, while the positions are at hand in this thread's cache.
+    drift_[chunk].max_sq_m2 = neighbors_.maxDisplacementSqM2(p, begin, end);
+  });
+  drift_current_ = true;
+  double max_travel = 0.0;
+  for (std::size_t k = 0; k < walls_.size(); ++k)
+  {
+    wall_velocity_mps_[k] = walls_[k].motion.velocityAt(t_mid);
+    wall_offset_m_[k] += dt * wall_velocity_mps_[k];
+    max_travel = std::max(max_travel, dt * wall_velocity_mps_[k].norm());
+  }
+  wall_travel_since_build_m_ += max_travel;
+  time_s_ += dt;
+}
+
+// One pass per particle after the interactions: the summed rolling resistance becomes a torque
+// that cannot reverse the spin within a step (anti-chatter guard), the body loads are formed,
+// and the closing half kick is given.
+void World::addBodyLoadsAndKick(bool kick)
+{
+  ParticleStore& p = particles_;
+  const double dt = settings_.time_step_s, h = 0.5 * dt;
+  if (spin_stop_nms_.size() != p.size() || spin_stop_time_step_s_ != dt)
+  {
+    spin_stop_nms_.resize(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i)
+      spin_stop_nms_[i] = p.inertia_kgm2[i] / dt;
+    spin_stop_time_step_s_ = dt;
+  }
+  passes_.resize(static_cast<std::size_t>(settings_.work_chunks));
+  forEachChunk(p.size(), settings_.work_chunks, settings_.threads, [&](int chunk, std::size_t begin, std::size_t end) {
+    PassResult result;
+    for (std::size_t i = begin; i < end; ++i)
+    {
+      const double rolling = p.rolling_resistance_nm[i];
+      if (rolling > 0.0 && !p.kinematic[i])
+      {
+        const Vec3 tau = rollingFrictionTorqueNm(rolling, p.omega_radps[i], spin_stop_nms_[i]);
+        p.torque_nm[i] += tau;
+        result.rolling_power_w -= tau.dot(p.omega_radps[i]);
+      }
+      const BodyLoads body = bodyLoads(settings_, p, i);
+      p.body_force_n[i] = body.force_n;
+      p.body_torque_nm[i] = body.torque_nm;
+      if (p.kinematic[i])
+      {
+        // The work a kinematic body does on the rest, through its motion and its spin.
+        result.boundary_power_w -= p.force_n[i].dot(p.v_mps[i]) + p.torque_nm[i].dot(p.omega_radps[i]);
+        continue;
+      }
+      result.drag_power_w += body.drag_power_w;
+      if (kick)
+        halfKick(p, i, h, p.force_n[i] + body.force_n, p.torque_nm[i] + body.torque_nm);
+      const double speed_sq = p.v_mps[i].squaredNorm();
+      result.finite = result.finite && std::isfinite(speed_sq) && p.x_m[i].allFinite() && p.omega_radps[i].allFinite();
+      result.max_speed_sq = std::max(result.max_speed_sq, speed_sq);
+    }
+    passes_[chunk] = result;
+  });
+  if (!kick)
+    return;  // the t = 0 evaluation: no step has passed, no energy has flowed
+  double drag_power = 0.0, rolling_power = 0.0, boundary_power = 0.0;
+  for (const PassResult& pass : passes_)
+  {
+    drag_power += pass.drag_power_w;
+    rolling_power += pass.rolling_power_w;
+    boundary_power += pass.boundary_power_w;
+  }
+  accumulated_.rolling_dissipated_j += rolling_power * dt;
+  accumulated_.drag_dissipated_j += drag_power * dt;
+  accumulated_.boundary_work_j += boundary_power * dt;
+}
+}  // namespace ice_ridge_dem
