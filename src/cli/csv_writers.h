@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "ice_ridge_dem/engine/world.h"
 
 namespace ice_ridge_dem
@@ -36,4 +38,6 @@ void writeBondsRows(std::FILE* out, const World& world);
 /// energy.csv rows: the energy ledger (see EnergyReport).
 void writeEnergyHeader(std::FILE* out);
 void writeEnergyRow(std::FILE* out, const World& world);
+/// The energy ledger as JSON (every EnergyReport term and the balance), for summary.json.
+nlohmann::json energyJson(const EnergyReport& e);
 }  // namespace ice_ridge_dem

@@ -188,6 +188,11 @@ int runPunchCommand(const CommandLine& cmd)
   summary["threads"] = spec.threads;
   summary["seed"] = spec.seed;
   summary["config"] = yamlToJson(punchConfigToYaml(config));
+  // The ledger at the first force evaluation and now: their balances differ by the energy the
+  // integration created or lost (a few per cent of the indenter's work for a sound step).
+  if (world.initialEnergy())
+    summary["energy_initial"] = energyJson(*world.initialEnergy());
+  summary["energy"] = energyJson(world.energy());
   std::ofstream(cmd.out_dir + "/summary.json") << summary.dump(2) << "\n";
   if (!plotForce(cmd.out_dir, run.peakForceN(), run.displacementAtPeakM(), failureModeName(mode), run.bondsFormed()))
     std::fprintf(stderr, "ridge_dem punch: warning: gnuplot is missing, force.png not written\n");

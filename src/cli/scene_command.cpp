@@ -15,23 +15,6 @@
 
 namespace ice_ridge_dem
 {
-namespace
-{
-nlohmann::json energyJson(const EnergyReport& e)
-{
-  return { { "kinetic_j", e.kinetic_j },
-           { "potential_j", e.potential_j },
-           { "elastic_j", e.elastic_j },
-           { "damping_dissipated_j", e.damping_dissipated_j },
-           { "friction_dissipated_j", e.friction_dissipated_j },
-           { "rolling_dissipated_j", e.rolling_dissipated_j },
-           { "drag_dissipated_j", e.drag_dissipated_j },
-           { "boundary_work_j", e.boundary_work_j },
-           { "bond_elastic_j", e.bond_elastic_j },
-           { "bond_dissipated_j", e.bond_dissipated_j },
-           { "balance_j", e.balanceJ() } };
-}
-}  // namespace
 
 int runSceneCommand(const CommandLine& cmd)
 {

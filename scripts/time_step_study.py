@@ -1,0 +1,139 @@
+#!/usr/bin/env python3
+"""The time-step study of docs/time_step_study.md: the punch on several seeds at several fractions of
+the Rayleigh step, plus the head-on restitution and the bonded pair's peak at the same steps.
+
+Usage: scripts/time_step_study.py OUT_DIR [--config config/punch_paper.yaml] [--seeds 1,2,3,4,5]
+       [--fractions 0.1,0.2,0.3,0.4,0.6] [--displacement-m 0.1] [--threads 2] [--markdown FILE]
+
+Each seed's keel is packed once (in its run at the first fraction) and reused by the other
+fractions through packing.file: the packing does not depend on the run's time step. Runs whose
+summary.json exists are not run again, so the study resumes where it stopped. Every run is
+`ridge_dem punch` or `ridge_dem scene` called with an argument list (no shell).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+RIDGE_DEM = os.path.join(ROOT, "scripts", "ridge_dem")
+RAYLEIGH_SMALLEST_S = 7.342e-4  # T_R of the smallest paper block (physics.md, section 1)
+
+
+def run(args, out_dir):
+    summary = os.path.join(out_dir, "summary.json")
+    if not os.path.exists(summary):
+        result = subprocess.run([RIDGE_DEM] + args + ["--out", out_dir], stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True)
+        if result.returncode not in (0, 3):  # 3: unstable, reported in the summary
+            sys.exit("error: ridge_dem %s failed (%d): %s" % (" ".join(args), result.returncode,
+                                                              result.stderr.strip().splitlines()[-1:]))
+    with open(summary) as f:
+        return json.load(f)
+
+
+def punch_row(summary):
+    e0, e1 = summary.get("energy_initial", {}), summary.get("energy", {})
+    created = e1.get("balance_j", math.nan) - e0.get("balance_j", math.nan)
+    work = e1.get("boundary_work_j", math.nan)
+    return {
+        "peak_kn": summary.get("peak_force_n", math.nan) / 1e3,
+        "at_mm": summary.get("displacement_at_peak_m", math.nan) * 1e3,
+        "mode": summary.get("failure_mode", summary.get("status")),
+        "broken": summary.get("bonds_broken", 0),
+        "dt_s": summary.get("time_step_s", math.nan),
+        "wall_s": summary.get("wall_s", math.nan),
+        "rtf": summary.get("real_time_factor", math.nan),
+        "ledger": created / work if work else math.nan,
+        "status": summary.get("status"),
+    }
+
+
+def restitution(out_dir, dt_s):
+    run(["scene", os.path.join(ROOT, "test", "data", "pair_collision.yaml"), "--set", "time_step_s=%.6g" % dt_s],
+        out_dir)
+    with open(os.path.join(out_dir, "particles.csv")) as f:
+        rows = list(csv.DictReader(f))
+    first = [r for r in rows if r["time_s"] == rows[0]["time_s"]]  # after the first step, still apart
+    last = [r for r in rows if float(r["time_s"]) == float(rows[-1]["time_s"])]
+    approach = float(first[0]["vx_mps"]) - float(first[1]["vx_mps"])
+    separation = float(last[1]["vx_mps"]) - float(last[0]["vx_mps"])
+    return separation / approach
+
+
+def bonded_pair_peak_n(out_dir, dt_s):
+    run(["scene", os.path.join(ROOT, "test", "data", "bonded_pair.yaml"), "--set", "time_step_s=%.6g" % dt_s,
+         "--set", "output_interval_s=%.6g" % dt_s], out_dir)
+    with open(os.path.join(out_dir, "bonds.csv")) as f:
+        return max(abs(float(r["normal_force_n"])) for r in csv.DictReader(f))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("out_dir")
+    parser.add_argument("--config", default=os.path.join(ROOT, "config", "punch_paper.yaml"))
+    parser.add_argument("--seeds", default="1,2,3,4,5")
+    parser.add_argument("--fractions", default="0.1,0.2,0.3,0.4,0.6")
+    parser.add_argument("--displacement-m", type=float, default=0.1)
+    parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--markdown", help="write the tables to this file")
+    a = parser.parse_args()
+    seeds = [int(s) for s in a.seeds.split(",")]
+    fractions = [float(x) for x in a.fractions.split(",")]
+    if not (1 <= len(seeds) <= 100 and 1 <= len(fractions) <= 20):
+        sys.exit("error: --seeds takes 1 to 100 seeds and --fractions 1 to 20 values")
+    if any(not (0.0 < x < 1.0) for x in fractions):
+        sys.exit("error: --fractions must lie in (0, 1), the range of run.time_step_fraction")
+
+    rows = {}
+    for seed in seeds:
+        keel = None
+        for fraction in fractions:
+            out = os.path.join(a.out_dir, "seed%d_f%g" % (seed, fraction))
+            args = ["punch", a.config, "--set", "run.seed=%d" % seed, "--set", "run.time_step_fraction=%g" % fraction,
+                    "--set", "run.final_displacement_m=%g" % a.displacement_m, "--set", "run.threads=%d" % a.threads]
+            if keel:
+                args += ["--set", "packing.file=" + keel]
+            rows[(seed, fraction)] = punch_row(run(args, out))
+            keel = keel or os.path.join(out, "keel.csv")
+            r = rows[(seed, fraction)]
+            print("seed %d  fraction %.2f  dt %.3g s  peak %.1f kN at %.1f mm  %s  broken %d  %.1f s" %
+                  (seed, fraction, r["dt_s"], r["peak_kn"], r["at_mm"], r["mode"], r["broken"], r["wall_s"]),
+                  flush=True)
+
+    lines = ["| fraction | dt (s) | mean peak (kN) | vs 0.1 | seed min-max (kN) | at peak (mm) | modes | broken "
+             "(mean) | ledger drift / work | wall (s, mean) | restitution | bonded-pair peak (N) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    reference = None
+    for fraction in fractions:
+        group = [rows[(s, fraction)] for s in seeds]
+        peaks = [r["peak_kn"] for r in group]
+        mean = statistics.mean(peaks)
+        reference = reference if reference is not None else mean
+        dt = group[0]["dt_s"]
+        cor = restitution(os.path.join(a.out_dir, "restitution_f%g" % fraction), fraction * RAYLEIGH_SMALLEST_S)
+        pair = bonded_pair_peak_n(os.path.join(a.out_dir, "bonded_pair_f%g" % fraction), fraction * RAYLEIGH_SMALLEST_S)
+        modes = "/".join(sorted(set(r["mode"] for r in group)))
+        lines.append("| %.1f | %.3g | %.1f | %+.1f %% | %.1f-%.1f | %.1f | %s | %.0f | %.2g | %.1f | %.4f | %.1f |" % (
+            fraction, dt, mean, 100.0 * (mean / reference - 1.0), min(peaks), max(peaks),
+            statistics.mean(r["at_mm"] for r in group), modes, statistics.mean(r["broken"] for r in group),
+            statistics.mean(r["ledger"] for r in group), statistics.mean(r["wall_s"] for r in group), cor, pair))
+    lines.append("")
+    lines.append("| seed | " + " | ".join("%.1f" % f for f in fractions) + " |")
+    lines.append("|---|" + "---|" * len(fractions))
+    for seed in seeds:
+        lines.append("| %d | " % seed + " | ".join("%.1f %s" % (rows[(seed, f)]["peak_kn"], rows[(seed, f)]["mode"][:4])
+                                                for f in fractions) + " |")
+    text = "\n".join(lines) + "\n"
+    print(text)
+    if a.markdown:
+        with open(a.markdown, "w") as f:
+            f.write(text)
+
+
+if __name__ == "__main__":
+    main()
