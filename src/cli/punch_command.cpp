@@ -154,6 +154,7 @@ int runPunchCommand(const CommandLine& cmd)
                     run.world().brokenBonds().size());
       progress.update(run.displacementM() / spec.final_displacement_m, detail);
     }
+    run.world().checkEnergyNow();  // a run shorter than the guard's interval is checked too
   }
   catch (const InstabilityError& e)
   {

@@ -74,6 +74,7 @@ int runSceneCommand(const CommandLine& cmd)
     }
     if (world.stepCount() % output_every != 0)
       write_outputs();  // the final state is always in the outputs
+    world.checkEnergyNow();  // a run shorter than the guard's interval is checked too
   }
   catch (const InstabilityError& e)
   {

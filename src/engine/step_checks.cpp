@@ -39,12 +39,19 @@ void World::checkStability()
 // small non-conservation of the total-form Mindlin spring, far below a blow-up.
 void World::checkEnergyGrowth()
 {
-  const EnergyReport now = energy();
   if (!initial_energy_)
   {
-    initial_energy_ = now;
+    initial_energy_ = energy();
     return;
   }
+  checkEnergyNow();
+}
+
+void World::checkEnergyNow() const
+{
+  if (!initial_energy_ || settings_.energy_check_interval <= 0)
+    return;
+  const EnergyReport now = energy();
   const EnergyReport& e0 = *initial_energy_;
   const double created = now.balanceJ() - e0.balanceJ();
   const double dissipated = now.damping_dissipated_j + now.friction_dissipated_j + now.rolling_dissipated_j +

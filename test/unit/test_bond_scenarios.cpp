@@ -211,6 +211,21 @@ TEST(BondChain, HoldsBelowItsStrengthAndBreaksAboveIt)
   EXPECT_LT(q.last()[q.column("z_m")], -1.75 - 1.0);  // falls freely: 4.9 m in 1 s
 }
 
+TEST(BondStability, AShortRunThatCreatesEnergyIsUnstable)
+{
+  // The raft at 0.01 s, nine times its bonds' bound, for 50 steps (shorter than the guard's
+  // interval of 64): the ledger's balance went from 185 to 3505 J (bond damage soaking up what
+  // the integration created) while the run reported ok.
+  const CliRun run = runCli("scene", example("bonded_raft.yaml"),
+                            { "duration_s=0.5", "time_step_s=0.01", "accept_unstable_time_step=true" }, "raft_short");
+  EXPECT_EQ(run.exit_code, 3) << run.stderr_text;
+  EXPECT_NE(run.stderr_text.find("energy grew"), std::string::npos) << run.stderr_text;
+  EXPECT_EQ(run.summary()["status"], "unstable");
+  // The same run at the default step is fine.
+  const CliRun stable = runCli("scene", example("bonded_raft.yaml"), { "duration_s=0.5" }, "raft_short_stable");
+  EXPECT_EQ(stable.exit_code, 0) << stable.stderr_text;
+}
+
 TEST(BondStability, StableAtHalfTheBoundDivergingAboveIt)
 {
   const double bound = 1.737e-4;  // physics.md: "unstable above about 1.8e-4 s"

@@ -74,6 +74,10 @@ public:
 
   /// Advances the world by one time step.
   void step();
+  /// The energy guard of the step (it runs every energy_check_interval steps), now: throws
+  /// InstabilityError when the run created energy. A run calls it after its last step, so that
+  /// a short run is checked too.
+  void checkEnergyNow() const;
 
   double timeS() const { return time_s_; }
   std::uint64_t stepCount() const { return step_count_; }
