@@ -31,6 +31,8 @@ std::vector<WallSpec> packingWalls(const BuoyantPackingSpec& spec, const Materia
 
 namespace
 {
+constexpr double kSoftRestitution = 0.2;
+
 /// Runs one settling stage with the modulus divided by `softening`; updates the positions and
 /// returns true when every block got slower than the settle speed (after `min_time_s`).
 bool settleStage(const BuoyantPackingSpec& spec, double softening, double friction, double min_time_s,
@@ -40,10 +42,17 @@ bool settleStage(const BuoyantPackingSpec& spec, double softening, double fricti
   settings.particle_material = spec.material;
   settings.particle_material.youngs_modulus_pa /= softening;
   settings.particle_material.friction = friction;
+  // The soft stages' contacts strongly damped (restitution at most kSoftRestitution): the blocks
+  // come to rest sooner, and only where they rest is kept. (The last stage, at the real stiffness
+  // and friction, keeps the real restitution: damped, it settled no faster.)
+  if (softening > 1.0)
+    settings.particle_material.restitution = std::min(settings.particle_material.restitution, kSoftRestitution);
   settings.water = spec.water;
   settings.water->drag_coefficient = spec.drag_coefficient;
   settings.skin_m = 0.1 * spec.radius_min_m;
-  settings.time_step_s = recommendedTimeStepS(particles, settings.particle_material, 0.2);
+  // The soft stages take a larger fraction of their (longer) Rayleigh step: their contacts are
+  // strongly damped and only the packed geometry is kept.
+  settings.time_step_s = recommendedTimeStepS(particles, settings.particle_material, softening > 1.0 ? 0.35 : 0.2);
   settings.threads = spec.threads;
   settings.work_chunks = spec.work_chunks;
 
@@ -67,7 +76,9 @@ bool settleStage(const BuoyantPackingSpec& spec, double softening, double fricti
     for (const Vec3& v : world.particles().v_mps)
       sum_sq += v.squaredNorm();
     const double rms_speed = std::sqrt(sum_sq / static_cast<double>(particles.size()));
-    settled = world.timeS() >= min_time_s && rms_speed < spec.settle_speed_mps;
+    // The soft stages only bring the blocks near rest (the final stage checks rest at the real
+    // stiffness): three times the settle speed.
+    settled = world.timeS() >= min_time_s && rms_speed < (softening > 1.0 ? 3.0 : 1.0) * spec.settle_speed_mps;
     out.final_rms_speed_mps = rms_speed;
   }
   for (std::size_t k = 0; k < order.size(); ++k)
@@ -86,18 +97,25 @@ bool settleStage(const BuoyantPackingSpec& spec, double softening, double fricti
 BuoyantPacking packUnderLid(const BuoyantPackingSpec& spec)
 {
   std::mt19937_64 rng(spec.seed);
-  // Square lattice rows below the lid, cut to the cylinder, filled until `count` blocks.
+  // A face-centred cubic lattice below the lid (triangular rows, layers offset), cut to the
+  // cylinder and filled until `count` blocks: neighbours 2.02 R_max apart, so no two blocks touch,
+  // and the lattice is as dense as that allows (0.74 of the spheres of radius R_max), which
+  // keeps the rise to the lid short.
   const double spacing = 2.02 * spec.radius_max_m;
+  const double row = spacing * std::sqrt(3.0) / 2.0, layer_height = spacing * std::sqrt(2.0 / 3.0);
   const double reach = spec.domain_radius_m - spec.radius_max_m;
+  const int n_x = static_cast<int>(reach / spacing) + 1, n_y = static_cast<int>(reach / row) + 1;
   std::vector<ParticleSpec> seeded;
   for (int layer = 0; static_cast<int>(seeded.size()) < spec.count; ++layer)
   {
-    const double z = spec.lid_z_m - spec.radius_max_m - layer * spacing;
-    const int n = static_cast<int>(reach / spacing);
-    for (int a = -n; a <= n && static_cast<int>(seeded.size()) < spec.count; ++a)
-      for (int b = -n; b <= n && static_cast<int>(seeded.size()) < spec.count; ++b)
+    const double z = spec.lid_z_m - spec.radius_max_m - layer * layer_height;
+    // ABC stacking: each layer shifted by a third of the triangle's height.
+    const double shift_x = (layer % 3) * 0.5 * spacing, shift_y = (layer % 3) * row / 3.0;
+    for (int b = -n_y; b <= n_y && static_cast<int>(seeded.size()) < spec.count; ++b)
+      for (int a = -n_x; a <= n_x && static_cast<int>(seeded.size()) < spec.count; ++a)
       {
-        const double x = a * spacing + (layer % 2) * 0.25 * spacing, y = b * spacing;
+        const double x = a * spacing + (b % 2 != 0 ? 0.5 * spacing : 0.0) + shift_x - (layer % 3 == 2 ? spacing : 0.0);
+        const double y = b * row + shift_y;
         if (x * x + y * y > reach * reach)
           continue;
         ParticleSpec p;
@@ -113,8 +131,9 @@ BuoyantPacking packUnderLid(const BuoyantPackingSpec& spec)
   // The soft stages slide with spec.friction (dense when low); the last one has the material's.
   // Packed means at rest at the real stiffness, in the final stage.
   settleStage(spec, spec.modulus_softening, spec.friction, 1.0, spec.max_time_s, seeded, out);
+  // The intermediate stiffnesses are a ramp, not a settling: 0.5 s each.
   for (double softening = spec.modulus_softening / 10.0; softening > 1.0; softening /= 10.0)
-    settleStage(spec, softening, spec.friction, 0.5, 5.0, seeded, out);
+    settleStage(spec, softening, spec.friction, 0.5, 0.5, seeded, out);
   out.settled = settleStage(spec, 1.0, spec.material.friction, 0.5, 5.0, seeded, out);
   out.particles = seeded;
   return out;
