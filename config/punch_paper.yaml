@@ -20,7 +20,7 @@ bond:
   gap_m: 0.005               # pairs closer than this freeze together
   normal_stiffness_npm3: 1.0e8   # S_Bn, paper range [1e3, 1e9]
   shear_factor: 1.0              # beta, [0, 5]
-  strength_pa: 1.67e5            # sigma_cr,pp, [1e3, 1e9]; calibrated to 792 kN (docs/punch_runs.md)
+  strength_pa: 2.04e5            # sigma_cr,pp, [1e3, 1e9]; calibrated to 792 kN, seeds 1-3 (docs/punch_runs.md)
   geometry_strength_factor: 2.0  # sigma_cr,pg = 2 sigma_cr,pp
   disk_scale: 0.5                # BDS, [0.1, 1]
   dissipation_distance_m: 2.0e-5 # 20 um
@@ -29,7 +29,7 @@ bond:
   bond_to_indenter: true
   bond_to_wall: true
 run:
-  time_step_fraction: 0.2        # of the Rayleigh step of the smallest block
+  time_step_fraction: 0.4        # of the Rayleigh step of the smallest block; 0.4 from the study in docs/time_step_study.md
   time_step_bond_fraction: 0.5   # of the bonded stability bound
   indenter_velocity_mps: 0.03
   final_displacement_m: 1.0
