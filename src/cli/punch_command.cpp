@@ -14,6 +14,8 @@
 #include "ice_ridge_dem/config/punch_config.h"
 #include "ice_ridge_dem/config/yaml_reader.h"
 #include "packing_io.h"
+#include "plug_shear.h"
+#include "process.h"
 #include "progress.h"
 
 namespace ice_ridge_dem
@@ -61,30 +63,33 @@ void writeForceCsv(const std::string& path, const std::vector<PunchSample>& hist
 }
 
 /// force.png with gnuplot (Debian's gnuplot-nox): force against displacement, the peak marked,
-/// broken bonds on the second axis. Returns false when gnuplot is not there.
+/// broken bonds on the second axis. gnuplot runs in the output directory on a script that names
+/// no path (it would expand backquotes in one). Returns false when gnuplot is not there.
 bool plotForce(const std::string& dir, double peak_n, double at_m, const std::string& mode, std::size_t bonds)
 {
-  std::FILE* gp = popen("gnuplot 2>/dev/null", "w");
-  if (!gp)
-    return false;
-  std::fprintf(gp,
-               "set terminal pngcairo size 1000,600 font ',11'\n"
-               "set output '%s/force.png'\n"
-               "set datafile separator ','\n"
-               "set key top right\n"
-               "set grid\n"
-               "set xlabel 'indenter displacement (m)'\n"
-               "set ylabel 'indenter force (kN)'\n"
-               "set y2label 'bonds broken'\n"
-               "set y2tics\n"
-               "set ytics nomirror\n"
-               "set title 'peak %.1f kN at %.3f m, %s breakage (%zu bonds formed)'\n"
-               "set label 1 sprintf('peak %.1f kN', %.6g) at %.6g,%.6g point pt 7 ps 1.5 offset 1,0.5\n"
-               "plot '%s/force.csv' skip 1 using 2:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'force', "
-               "'' skip 1 using 2:6 axes x1y2 with lines lw 1 lc rgb '#d62728' title 'bonds broken'\n",
-               dir.c_str(), peak_n / 1e3, at_m, mode.c_str(), bonds, peak_n / 1e3, peak_n / 1e3, at_m, peak_n / 1e3,
-               dir.c_str());
-  return pclose(gp) == 0;
+  const std::string script = dir + "/force.gp";
+  {
+    OutputFile gp(script);
+    std::fprintf(gp.get(),
+                 "set terminal pngcairo size 1000,600 font ',11'\n"
+                 "set output 'force.png'\n"
+                 "set datafile separator ','\n"
+                 "set key top right\n"
+                 "set grid\n"
+                 "set xlabel 'indenter displacement (m)'\n"
+                 "set ylabel 'indenter force (kN)'\n"
+                 "set y2label 'bonds broken'\n"
+                 "set y2tics\n"
+                 "set ytics nomirror\n"
+                 "set title 'peak %.1f kN at %.3f m, %s breakage (%zu bonds formed)'\n"
+                 "set label 1 sprintf('peak %.1f kN', %.6g) at %.6g,%.6g point pt 7 ps 1.5 offset 1,0.5\n"
+                 "plot 'force.csv' skip 1 using 2:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'force', "
+                 "'' skip 1 using 2:6 axes x1y2 with lines lw 1 lc rgb '#d62728' title 'bonds broken'\n",
+                 peak_n / 1e3, at_m, mode.c_str(), bonds, peak_n / 1e3, peak_n / 1e3, at_m, peak_n / 1e3);
+  }
+  const bool plotted = runProgram({ "gnuplot", "force.gp" }, dir, true) == 0;
+  std::filesystem::remove(script);
+  return plotted;
 }
 }  // namespace
 
@@ -176,6 +181,7 @@ int runPunchCommand(const CommandLine& cmd)
   summary["porosity"] = keel.porosity;
   summary["keel_thickness_m"] = keel.thickness_m;
   summary["keel_settled"] = keel.settled;
+  summary["plug_shear_stress_pa"] = plugShearStressPa(run.peakForceN(), spec.geometry.indenter_diameter_m, keel.thickness_m);
   summary["packing_wall_s"] = pack_wall_s;
   summary["bond_count_initial"] = run.bondsFormed();
   summary["bonds_broken"] = world.brokenBonds().size();
@@ -194,7 +200,9 @@ int runPunchCommand(const CommandLine& cmd)
   if (world.initialEnergy())
     summary["energy_initial"] = energyJson(*world.initialEnergy());
   summary["energy"] = energyJson(world.energy());
-  std::ofstream(cmd.out_dir + "/summary.json") << summary.dump(2) << "\n";
+  // Written whole, then renamed: a run killed while writing leaves no summary (a sweep redoes it).
+  std::ofstream(cmd.out_dir + "/summary.json.partial") << summary.dump(2) << "\n";
+  std::filesystem::rename(cmd.out_dir + "/summary.json.partial", cmd.out_dir + "/summary.json");
   if (!plotForce(cmd.out_dir, run.peakForceN(), run.displacementAtPeakM(), failureModeName(mode), run.bondsFormed()))
     std::fprintf(stderr, "ridge_dem punch: warning: gnuplot is missing, force.png not written\n");
   std::snprintf(detail, sizeof detail, "peak %.1f kN at %.3f m, %s breakage", run.peakForceN() / 1e3,
