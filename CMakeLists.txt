@@ -59,10 +59,14 @@ file(GLOB CONFIG_SOURCES CONFIGURE_DEPENDS src/config/*.cpp)
 add_library(ridge_config ${CONFIG_SOURCES})
 target_link_libraries(ridge_config PUBLIC ridge_engine yaml-cpp)
 
-# Headless CLI.
+# Headless CLI: its commands in a library (the tests call the pure parts), main() apart.
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
-add_executable(ridge_dem ${CLI_SOURCES})
-target_link_libraries(ridge_dem ridge_config nlohmann_json::nlohmann_json)
+list(REMOVE_ITEM CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/main.cpp)
+add_library(ridge_cli STATIC ${CLI_SOURCES})
+target_include_directories(ridge_cli PUBLIC src/cli)
+target_link_libraries(ridge_cli PUBLIC ridge_config nlohmann_json::nlohmann_json)
+add_executable(ridge_dem src/cli/main.cpp)
+target_link_libraries(ridge_dem ridge_cli)
 set_target_properties(ridge_dem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ROS node: a thin layer over the engine (the only target that includes ROS).
@@ -93,7 +97,7 @@ if(CATKIN_ENABLE_TESTING)
   foreach(test_source ${UNIT_TESTS})
     get_filename_component(test_name ${test_source} NAME_WE)
     catkin_add_gtest(${test_name} ${test_source} test/support/test_support.cpp)
-    target_link_libraries(${test_name} ridge_config gtest_main)
+    target_link_libraries(${test_name} ridge_cli gtest_main)
     target_include_directories(${test_name} PRIVATE test/support)
     target_compile_definitions(${test_name} PRIVATE ${RIDGE_TEST_DEFS})
     add_dependencies(${test_name} ridge_dem)

@@ -25,4 +25,5 @@ enum ExitCode
 int runSceneCommand(const CommandLine& cmd);
 int runPunchCommand(const CommandLine& cmd);
 int runBenchCommand(const std::vector<std::string>& args);
+int runSweepCommand(const std::vector<std::string>& args);
 }  // namespace ice_ridge_dem

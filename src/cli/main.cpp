@@ -12,6 +12,8 @@ namespace
 const char* const kUsage =
     "usage: ridge_dem scene SCENE.yaml --out DIR [--set key=value]...\n"
     "       ridge_dem punch CONFIG.yaml --out DIR [--set key=value]...\n"
+    "       ridge_dem sweep SWEEP.yaml --out DIR [--jobs N] [--slurm]\n"
+    "       ridge_dem sweep --collect DIR\n"
     "       ridge_dem bench [--particles N] [--steps N]\n";
 
 bool parseCommandLine(const std::vector<std::string>& args, ice_ridge_dem::CommandLine& cmd)
@@ -41,6 +43,8 @@ int main(int argc, char** argv)
   {
     if (sub == "bench")
       return ice_ridge_dem::runBenchCommand(args);
+    if (sub == "sweep")
+      return ice_ridge_dem::runSweepCommand(args);
     ice_ridge_dem::CommandLine cmd;
     if (sub == "scene" && parseCommandLine(args, cmd))
       return ice_ridge_dem::runSceneCommand(cmd);

@@ -7,7 +7,9 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <fcntl.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace ice_ridge_dem::test
 {
@@ -118,6 +120,53 @@ CliRun runCli(const std::string& subcommand, const std::string& input, const std
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   run.stderr_text = readText(err_path);
   return run;
+}
+
+namespace
+{
+int spawnBinary(const std::vector<std::string>& args, const std::string& stderr_path, bool own_group)
+{
+  std::vector<std::string> argv = { RIDGE_DEM_BINARY };
+  argv.insert(argv.end(), args.begin(), args.end());
+  std::vector<char*> c_args;
+  for (std::string& a : argv)
+    c_args.push_back(a.data());
+  c_args.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0)
+  {
+    if (own_group)
+      setpgid(0, 0);
+    const int err = open(stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int null = open("/dev/null", O_RDWR);
+    dup2(err, 2);
+    dup2(null, 1);
+    dup2(null, 0);
+    execv(c_args[0], c_args.data());
+    _exit(127);
+  }
+  if (own_group)
+    setpgid(pid, pid);
+  return pid;
+}
+}  // namespace
+
+int waitForProcess(int pid)
+{
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0)
+    return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+int runBinary(const std::vector<std::string>& args, const std::string& stderr_path)
+{
+  return waitForProcess(spawnBinary(args, stderr_path, false));
+}
+
+int startBinaryGroup(const std::vector<std::string>& args, const std::string& stderr_path)
+{
+  return spawnBinary(args, stderr_path, true);
 }
 
 std::string testData(const std::string& name)

@@ -41,6 +41,13 @@ std::string writeTempFile(const std::string& name, const std::string& text);
 /// Runs `ridge_dem SUBCOMMAND INPUT --out DIR [--set ...]` with the given overrides.
 CliRun runCli(const std::string& subcommand, const std::string& input, const std::vector<std::string>& overrides,
               const std::string& run_name);
+/// Runs the real ridge_dem with exactly these arguments (no shell between), stderr captured in
+/// `stderr_path`; returns its exit code (-1 when it did not exit normally).
+int runBinary(const std::vector<std::string>& args, const std::string& stderr_path);
+/// Starts ridge_dem with these arguments in a process group of its own (stderr to `stderr_path`);
+/// returns the group's id, to kill with kill(-id, SIGKILL) and reap with waitForProcess.
+int startBinaryGroup(const std::vector<std::string>& args, const std::string& stderr_path);
+int waitForProcess(int pid);
 /// Path of a file in test/data.
 std::string testData(const std::string& name);
 /// Path of a file in examples/.

@@ -1,0 +1,17 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace ice_ridge_dem
+{
+/// Command-line values checked as the config's keys are: a bad one throws ConfigError
+/// "command line: OPTION: what is allowed".
+long parseIntegerOption(const std::string& option, const std::string& text, long lo, long hi);
+double parseNumberOption(const std::string& option, const std::string& text, double lo, double hi);
+/// A comma-separated list of distinct seeds, e.g. "1,2,3" (at most kMaxSweepSeeds).
+std::vector<std::uint64_t> parseSeedsOption(const std::string& option, const std::string& text);
+/// Default --jobs: as many jobs as the machine has cores for `threads_per_run` threads each.
+int defaultJobs(int threads_per_run);
+}  // namespace ice_ridge_dem

@@ -1,0 +1,75 @@
+// runs.csv: one row per run of a sweep, from the runs' summary.json.
+#include <filesystem>
+#include <fstream>
+
+#include "sweep_runner.h"
+
+namespace ice_ridge_dem
+{
+namespace
+{
+namespace fs = std::filesystem;
+
+/// A CSV field (RFC 4180): quoted when it holds a comma, a quote or a line break.
+std::string csvField(const std::string& text)
+{
+  if (text.find_first_of(",\"\n\r") == std::string::npos)
+    return text;
+  std::string out = "\"";
+  for (char c : text)
+    out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string jsonField(const nlohmann::json& summary, const char* key)
+{
+  if (!summary.contains(key))
+    return "";
+  const nlohmann::json& v = summary[key];
+  return v.is_string() ? v.get<std::string>() : v.dump();  // dump: shortest round-trip form of a double
+}
+}  // namespace
+
+std::vector<nlohmann::json> sweepSummaries(const std::string& out_dir, const SweepPlan& plan)
+{
+  std::vector<nlohmann::json> out;
+  for (const SweepRun& run : plan.runs)
+  {
+    nlohmann::json s = nlohmann::json::parse(std::ifstream(sweepRunDir(out_dir, run.index) + "/summary.json"),
+                                             nullptr, false);
+    out.push_back(s.is_discarded() ? nlohmann::json() : s);
+  }
+  return out;
+}
+
+int collectSweep(const std::string& out_dir, const SweepPlan& plan)
+{
+  const std::vector<nlohmann::json> summaries = sweepSummaries(out_dir, plan);
+  const std::string path = out_dir + "/runs.csv";
+  std::ofstream out(path + ".partial");
+  for (const std::string& key : plan.keys)
+    out << csvField(key) << ",";
+  out << "seed,peak_force_n,displacement_at_peak_m,failure_mode,bonds_broken,plug_shear_stress_pa,wall_s,status\n";
+  int missing = 0;
+  for (const SweepRun& run : plan.runs)
+  {
+    const nlohmann::json& s = summaries[static_cast<std::size_t>(run.index)];
+    for (const std::string& value : run.values)
+      out << csvField(value) << ",";
+    out << run.seed;
+    for (const char* key : { "peak_force_n", "displacement_at_peak_m", "failure_mode", "bonds_broken",
+                             "plug_shear_stress_pa", "wall_s" })
+      out << "," << csvField(jsonField(s, key));
+    std::string status = jsonField(s, "status");
+    if (s.is_null())
+    {
+      ++missing;
+      status = fs::exists(sweepRunDir(out_dir, run.index) + "/run.log") ? "not finished (see run.log)" : "not run";
+    }
+    out << "," << csvField(status) << "\n";
+  }
+  out.close();
+  fs::rename(path + ".partial", path);
+  return missing;
+}
+}  // namespace ice_ridge_dem

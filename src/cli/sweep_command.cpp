@@ -1,0 +1,106 @@
+// ridge_dem sweep: a grid of punch runs over seeds, through GNU parallel or a Slurm job array.
+#include <cstdio>
+#include <filesystem>
+
+#include "cli_options.h"
+#include "commands.h"
+#include "ice_ridge_dem/config/yaml_reader.h"
+#include "sweep_runner.h"
+
+namespace ice_ridge_dem
+{
+namespace
+{
+namespace fs = std::filesystem;
+
+struct SweepCommandLine
+{
+  std::string sweep_file;
+  std::string out_dir;
+  std::string collect_dir;
+  std::string task_dir;
+  int task_index = -1;
+  int jobs = 0;  ///< 0: one job per core's worth of run.threads
+  bool slurm = false;
+};
+
+SweepCommandLine parseSweepCommandLine(const std::vector<std::string>& args)
+{
+  SweepCommandLine cmd;
+  auto value = [&](std::size_t& k) -> const std::string& {
+    if (k + 1 >= args.size())
+      throw ConfigError("command line", args[k], "needs a value");
+    return args[++k];
+  };
+  for (std::size_t k = 0; k < args.size(); ++k)
+  {
+    if (args[k] == "--out")
+      cmd.out_dir = value(k);
+    else if (args[k] == "--jobs")
+      cmd.jobs = static_cast<int>(parseIntegerOption("--jobs", value(k), 1, kMaxSweepJobs));
+    else if (args[k] == "--slurm")
+      cmd.slurm = true;
+    else if (args[k] == "--collect")
+      cmd.collect_dir = value(k);
+    else if (args[k] == "--run-one")
+    {
+      cmd.task_dir = value(k);
+      cmd.task_index = static_cast<int>(parseIntegerOption("--run-one", value(k), 0, kMaxSweepRuns - 1));
+    }
+    else if (cmd.sweep_file.empty() && args[k].rfind("--", 0) != 0)
+      cmd.sweep_file = args[k];
+    else
+      throw ConfigError("command line", args[k], "unknown argument");
+  }
+  const int modes = !cmd.sweep_file.empty() + !cmd.collect_dir.empty() + !cmd.task_dir.empty();
+  if (modes != 1 || (!cmd.sweep_file.empty() && cmd.out_dir.empty()))
+    throw ConfigError("command line", "", "expected SWEEP.yaml --out DIR [--jobs N] [--slurm], or --collect DIR");
+  return cmd;
+}
+
+/// An absolute path: the tasks (and Slurm's nodes) may start in another directory.
+std::string absolute(const std::string& path)
+{
+  return fs::absolute(path).lexically_normal().string();
+}
+}  // namespace
+
+int runSweepCommand(const std::vector<std::string>& args)
+{
+  SweepCommandLine cmd;
+  SweepPlan plan;
+  std::string out_dir;
+  try
+  {
+    cmd = parseSweepCommandLine(args);
+    if (!cmd.task_dir.empty())
+      return runSweepTask(absolute(cmd.task_dir), cmd.task_index);
+    if (!cmd.collect_dir.empty())
+    {
+      out_dir = absolute(cmd.collect_dir);
+      plan = readSweepPlan(out_dir);
+      const int missing = collectSweep(out_dir, plan);
+      std::fprintf(stderr, "ridge_dem sweep: %zu of %zu runs done; table %s/runs.csv\n", plan.runs.size() - missing,
+                   plan.runs.size(), out_dir.c_str());
+      return kExitOk;
+    }
+    out_dir = absolute(cmd.out_dir);
+    plan = makeSweepPlan(readSweepFile(cmd.sweep_file), cmd.sweep_file, out_dir + "/keels");
+    writeSweepPlan(out_dir, plan);
+  }
+  catch (const ConfigError& e)
+  {
+    std::fprintf(stderr, "ridge_dem sweep: %s\n", e.what());
+    return kExitBadInput;
+  }
+  if (cmd.slurm)
+  {
+    const std::string script = writeSlurmScript(out_dir, plan, cmd.jobs);
+    std::printf("%s\n", script.c_str());
+    std::fprintf(stderr, "ridge_dem sweep: %zu runs as a Slurm array: sbatch %s; then ridge_dem sweep --collect %s\n",
+                 plan.runs.size(), script.c_str(), out_dir.c_str());
+    return kExitOk;
+  }
+  return runSweepLocal(out_dir, plan, cmd.jobs > 0 ? cmd.jobs : defaultJobs(plan.threads_per_run));
+}
+}  // namespace ice_ridge_dem

@@ -1,0 +1,237 @@
+#include "sweep_plan.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <set>
+
+#include "ice_ridge_dem/config/punch_config.h"
+#include "ice_ridge_dem/config/yaml_reader.h"
+
+namespace ice_ridge_dem
+{
+namespace
+{
+namespace fs = std::filesystem;
+
+std::vector<std::string> splitDotted(const std::string& key)
+{
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  for (std::size_t dot; (dot = key.find('.', start)) != std::string::npos; start = dot + 1)
+    parts.push_back(key.substr(start, dot - start));
+  parts.push_back(key.substr(start));
+  return parts;
+}
+
+/// The value of a dotted key in a resolved config (a const walk: it adds nothing to the tree).
+std::string resolvedValue(const YAML::Node& node, const std::vector<std::string>& parts, std::size_t depth = 0)
+{
+  if (depth == parts.size())
+    return node.IsScalar() ? node.Scalar() : std::string();
+  return resolvedValue(node[parts[depth]], parts, depth + 1);
+}
+
+/// Loads the base with the overrides; a ConfigError is re-thrown naming the sweep file and `key`.
+PunchConfig loadRun(const SweepGrid& grid, const std::vector<std::string>& overrides, const std::string& error_file,
+                    const std::string& key)
+{
+  try
+  {
+    return loadPunchFile(grid.base_config, overrides);
+  }
+  catch (const ConfigError& e)
+  {
+    throw ConfigError(error_file, key, e.what());
+  }
+}
+
+/// The value combinations: every grid point, or one key at a time (-1: the base's value).
+std::vector<std::vector<int>> combinations(const SweepGrid& grid)
+{
+  std::vector<std::vector<int>> out;
+  const std::size_t n = grid.keys.size();
+  if (grid.one_at_a_time)
+  {
+    for (std::size_t k = 0; k < n; ++k)
+      for (std::size_t v = 0; v < grid.values[k].size(); ++v)
+      {
+        std::vector<int> combo(n, -1);
+        combo[k] = static_cast<int>(v);
+        out.push_back(combo);
+      }
+    return out;
+  }
+  std::vector<int> combo(n, 0);
+  while (true)
+  {
+    out.push_back(combo);
+    if (out.size() > static_cast<std::size_t>(kMaxSweepRuns))
+      return out;  // the caller rejects it; stop before the product grows further
+    std::size_t k = n;
+    while (k > 0 && ++combo[k - 1] == static_cast<int>(grid.values[k - 1].size()))
+      combo[--k] = 0;
+    if (k == 0)
+      return out;
+  }
+}
+}  // namespace
+
+std::string punchConfigValue(const PunchConfig& config, const std::string& dotted_key)
+{
+  return resolvedValue(punchConfigToYaml(config), splitDotted(dotted_key));
+}
+
+bool keyChangesTheKeel(const std::string& key)
+{
+  for (const char* prefix : { "material.", "water.", "geometry.", "packing." })
+    if (key.rfind(prefix, 0) == 0)
+      return true;
+  return false;
+}
+
+SweepGrid readSweepFile(const std::string& file)
+{
+  const YAML::Node root = loadYamlFile(file);
+  const YamlMap top(root, file, "");
+  for (const char* key : { "base", "set", "seeds", "design" })
+    top.accept(key);
+  top.finish();  // a misspelt key first, with its "did you mean", before it is missed as required
+  SweepGrid grid;
+  if (!top.has("base"))
+    top.fail("base", "missing required key: the punch config the sweep starts from");
+  const fs::path base = top.text("base", "");
+  grid.base_config = (base.is_absolute() ? base : fs::absolute(file).parent_path() / base).lexically_normal().string();
+  if (!fs::is_regular_file(grid.base_config))
+    top.fail("base", "cannot read the config " + grid.base_config);
+  grid.one_at_a_time = top.choice("design", { "grid", "one_at_a_time" }, "grid") == "one_at_a_time";
+
+  const YamlMap set = top.map("set");
+  for (const auto& entry : root["set"])
+  {
+    const std::string key = entry.first.as<std::string>();
+    if (key == "run.seed")
+      set.fail(key, "the seeds are the sweep's own key: list them under 'seeds'");
+    const std::vector<YAML::Node> values = set.sequence(key);
+    if (values.empty())
+      set.fail(key, "an empty list: give at least one value");
+    if (values.size() > static_cast<std::size_t>(kMaxSweepValues))
+      set.fail(key, std::to_string(values.size()) + " values, at most " + std::to_string(kMaxSweepValues) + " allowed");
+    std::vector<std::string> texts;
+    for (std::size_t v = 0; v < values.size(); ++v)
+    {
+      if (!values[v].IsScalar())
+        set.fail(key, "value " + std::to_string(v + 1) + " is not a single value");
+      texts.push_back(values[v].Scalar());
+    }
+    grid.keys.push_back(key);
+    grid.values.push_back(texts);
+  }
+  if (grid.keys.empty())
+    top.fail("set", "no keys to sweep: give at least one dotted key with a list of values");
+  if (grid.keys.size() > static_cast<std::size_t>(kMaxSweepKeys))
+    top.fail("set", std::to_string(grid.keys.size()) + " keys, at most " + std::to_string(kMaxSweepKeys) + " allowed");
+
+  if (!top.has("seeds"))
+    top.fail("seeds", "missing required key: a list of seeds, e.g. [1, 2, 3]");
+  const std::vector<YAML::Node> seeds = top.sequence("seeds");
+  if (seeds.empty() || seeds.size() > static_cast<std::size_t>(kMaxSweepSeeds))
+    top.fail("seeds", std::to_string(seeds.size()) + " seeds: give 1 to " + std::to_string(kMaxSweepSeeds));
+  for (const YAML::Node& node : seeds)
+  {
+    long seed = -1;
+    if (!node.IsScalar() || !YAML::convert<long>::decode(node, seed) || seed < 0 || seed > kMaxSeed)
+      top.fail("seeds", "'" + (node.IsScalar() ? node.Scalar() : std::string("a list")) +
+                            "' is not an integer in [0, " + std::to_string(kMaxSeed) + "]");
+    if (std::find(grid.seeds.begin(), grid.seeds.end(), static_cast<std::uint64_t>(seed)) != grid.seeds.end())
+      top.fail("seeds", std::to_string(seed) + " is listed twice");
+    grid.seeds.push_back(static_cast<std::uint64_t>(seed));
+  }
+  return grid;
+}
+
+SweepPlan makeSweepPlan(const SweepGrid& grid, const std::string& error_file, const std::string& keel_dir)
+{
+  SweepPlan plan;
+  plan.base_config = grid.base_config;
+  plan.keys = grid.keys;
+  const PunchConfig base = loadRun(grid, grid.base_overrides, error_file, "base");
+  plan.threads_per_run = base.spec.threads;
+  const bool keel_changes = std::any_of(grid.keys.begin(), grid.keys.end(), keyChangesTheKeel);
+  plan.keel_dir = keel_changes || !base.packing_file.empty() ? std::string() : keel_dir;
+
+  // Each value alone first, so that a bad value is reported with its own key.
+  for (std::size_t k = 0; k < grid.keys.size(); ++k)
+  {
+    std::set<std::string> seen;
+    for (const std::string& value : grid.values[k])
+    {
+      std::vector<std::string> overrides = grid.base_overrides;
+      overrides.push_back(grid.keys[k] + "=" + value);
+      const PunchConfig config = loadRun(grid, overrides, error_file, "set." + grid.keys[k]);
+      const std::string resolved = punchConfigValue(config, grid.keys[k]);
+      if (resolved.empty())
+        throw ConfigError(error_file, "set." + grid.keys[k], "not a single value of the punch config");
+      if (!seen.insert(resolved).second)
+        throw ConfigError(error_file, "set." + grid.keys[k], "the value " + value + " is listed twice");
+    }
+  }
+
+  const std::vector<std::vector<int>> combos = combinations(grid);
+  if (combos.size() * grid.seeds.size() > static_cast<std::size_t>(kMaxSweepRuns))
+    throw ConfigError(error_file, "set", "more than " + std::to_string(kMaxSweepRuns) + " runs (values x seeds)");
+  std::set<std::string> resolved_configs;  // one_at_a_time: the base point once, not once per key
+  for (const std::vector<int>& combo : combos)
+  {
+    std::vector<std::string> overrides = grid.base_overrides;
+    for (std::size_t k = 0; k < grid.keys.size(); ++k)
+      if (combo[k] >= 0)
+        overrides.push_back(grid.keys[k] + "=" + grid.values[k][static_cast<std::size_t>(combo[k])]);
+    const YAML::Node resolved = punchConfigToYaml(loadRun(grid, overrides, error_file, "set"));
+    if (!resolved_configs.insert(YAML::Dump(resolved)).second)
+      continue;
+    std::vector<std::string> values;
+    for (const std::string& key : grid.keys)
+      values.push_back(resolvedValue(resolved, splitDotted(key)));
+    for (const std::uint64_t seed : grid.seeds)
+    {
+      SweepRun run;
+      run.index = static_cast<int>(plan.runs.size());
+      run.seed = seed;
+      run.values = values;
+      run.overrides = overrides;
+      run.overrides.push_back("run.seed=" + std::to_string(seed));
+      plan.runs.push_back(run);
+    }
+  }
+  return plan;
+}
+
+nlohmann::json sweepPlanToJson(const SweepPlan& plan)
+{
+  nlohmann::json runs = nlohmann::json::array();
+  for (const SweepRun& run : plan.runs)
+    runs.push_back({ { "index", run.index }, { "seed", run.seed }, { "values", run.values },
+                     { "overrides", run.overrides } });
+  return { { "base_config", plan.base_config }, { "keys", plan.keys },   { "keel_dir", plan.keel_dir },
+           { "threads_per_run", plan.threads_per_run }, { "runs", runs } };
+}
+
+SweepPlan sweepPlanFromJson(const nlohmann::json& json)
+{
+  SweepPlan plan;
+  plan.base_config = json.at("base_config").get<std::string>();
+  plan.keys = json.at("keys").get<std::vector<std::string>>();
+  plan.keel_dir = json.at("keel_dir").get<std::string>();
+  plan.threads_per_run = json.at("threads_per_run").get<int>();
+  for (const nlohmann::json& entry : json.at("runs"))
+  {
+    SweepRun run;
+    run.index = entry.at("index").get<int>();
+    run.seed = entry.at("seed").get<std::uint64_t>();
+    run.values = entry.at("values").get<std::vector<std::string>>();
+    run.overrides = entry.at("overrides").get<std::vector<std::string>>();
+    plan.runs.push_back(run);
+  }
+  return plan;
+}
+}  // namespace ice_ridge_dem

@@ -1,0 +1,215 @@
+// Running a sweep: one task per run, locally through GNU parallel or as a Slurm array task.
+#include "sweep_runner.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include "commands.h"
+#include "ice_ridge_dem/config/punch_config.h"
+#include "ice_ridge_dem/config/yaml_reader.h"
+#include "ice_ridge_dem/engine/punch.h"
+#include "packing_io.h"
+#include "process.h"
+
+namespace ice_ridge_dem
+{
+namespace
+{
+namespace fs = std::filesystem;
+
+std::string planPath(const std::string& out_dir)
+{
+  return out_dir + "/sweep.json";
+}
+
+std::string selfPath()
+{
+  return fs::read_symlink("/proc/self/exe").string();
+}
+
+/// A word for a POSIX shell, single-quoted: nothing in it is expanded or ends the word.
+std::string shellWord(const std::string& s)
+{
+  std::string out = "'";
+  for (char c : s)
+    out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+/// An exclusive flock on a file, released when this goes out of scope.
+class FileLock
+{
+public:
+  explicit FileLock(const std::string& path) : fd_(::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644))
+  {
+    if (fd_ < 0 || ::flock(fd_, LOCK_EX) != 0)
+      throw std::runtime_error("cannot lock " + path);
+  }
+  ~FileLock() { ::close(fd_); }
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
+
+private:
+  int fd_;
+};
+
+/// The seed's keel in the plan's keel directory, packed by the first task that needs it; the
+/// other tasks of the seed wait on the lock and then load it.
+std::string sharedKeel(const SweepPlan& plan, const SweepRun& run)
+{
+  const std::string keel = plan.keel_dir + "/seed_" + std::to_string(run.seed) + ".csv";
+  fs::create_directories(plan.keel_dir);
+  const FileLock lock(keel + ".lock");
+  if (fs::exists(keel))
+    return keel;
+  const PunchConfig config = loadPunchFile(plan.base_config, run.overrides);
+  std::fprintf(stderr, "ridge_dem sweep: packing the keel of seed %llu for every run of that seed...\n",
+               static_cast<unsigned long long>(run.seed));
+  const Keel packed = packKeel(config.spec);
+  std::fprintf(stderr, "ridge_dem sweep: keel of seed %llu: %zu blocks, thickness %.2f m, porosity %.3f%s\n",
+               static_cast<unsigned long long>(run.seed), packed.blocks.size(), packed.thickness_m, packed.porosity,
+               packed.settled ? "" : " (NOT settled)");
+  writePackingCsv(keel + ".partial", packed.blocks);
+  fs::rename(keel + ".partial", keel);  // a task killed while packing leaves no half keel
+  return keel;
+}
+
+}  // namespace
+
+std::string sweepRunDir(const std::string& out_dir, int index)
+{
+  char name[16];
+  std::snprintf(name, sizeof name, "%04d", index);
+  return out_dir + "/runs/" + name;
+}
+
+void writeSweepPlan(const std::string& out_dir, const SweepPlan& plan)
+{
+  const nlohmann::json json = sweepPlanToJson(plan);
+  if (fs::exists(planPath(out_dir)))
+  {
+    if (nlohmann::json::parse(std::ifstream(planPath(out_dir)), nullptr, false) == json)
+      return;
+    throw ConfigError(planPath(out_dir), "", "this directory holds another sweep; give another --out");
+  }
+  fs::create_directories(out_dir + "/runs");
+  std::ofstream(planPath(out_dir) + ".partial") << json.dump(1) << "\n";
+  fs::rename(planPath(out_dir) + ".partial", planPath(out_dir));
+}
+
+SweepPlan readSweepPlan(const std::string& out_dir)
+{
+  const nlohmann::json json = nlohmann::json::parse(std::ifstream(planPath(out_dir)), nullptr, false);
+  if (json.is_discarded())
+    throw ConfigError(planPath(out_dir), "", "missing or unreadable: not a sweep directory");
+  return sweepPlanFromJson(json);
+}
+
+int runSweepTask(const std::string& out_dir, int index)
+{
+  const SweepPlan plan = readSweepPlan(out_dir);
+  if (index < 0 || index >= static_cast<int>(plan.runs.size()))
+    throw ConfigError(planPath(out_dir), "", "no run " + std::to_string(index) + " (the sweep has " +
+                                                 std::to_string(plan.runs.size()) + ")");
+  const SweepRun& run = plan.runs[static_cast<std::size_t>(index)];
+  const std::string dir = sweepRunDir(out_dir, index);
+  char label[64];
+  std::snprintf(label, sizeof label, "run %d/%zu (seed %llu)", index + 1, plan.runs.size(),
+                static_cast<unsigned long long>(run.seed));
+  if (fs::exists(dir + "/summary.json"))
+  {
+    std::fprintf(stderr, "ridge_dem sweep: %s finished before, skipped\n", label);
+    return kExitOk;
+  }
+  fs::create_directories(dir);
+
+  // The run's own messages go to its run.log; this task prints one line when it is done.
+  const int terminal = ::dup(fileno(stderr));
+  if (!std::freopen((dir + "/run.log").c_str(), "w", stderr))
+    throw std::runtime_error("cannot write " + dir + "/run.log");
+  CommandLine cmd{ plan.base_config, dir, run.overrides };
+  int code = kExitFailure;
+  try
+  {
+    if (!plan.keel_dir.empty())
+      cmd.overrides.push_back("packing.file=" + sharedKeel(plan, run));
+    code = runPunchCommand(cmd);
+  }
+  catch (const std::exception& e)
+  {
+    std::fprintf(stderr, "ridge_dem sweep: %s\n", e.what());
+  }
+  std::fflush(stderr);
+  ::dup2(terminal, fileno(stderr));
+  ::close(terminal);
+
+  const nlohmann::json summary = nlohmann::json::parse(std::ifstream(dir + "/summary.json"), nullptr, false);
+  if (summary.is_discarded())
+  {
+    std::fprintf(stderr, "ridge_dem sweep: %s failed (exit %d), see %s/run.log\n", label, code, dir.c_str());
+    return code == kExitOk ? kExitFailure : code;
+  }
+  std::fprintf(stderr, "ridge_dem sweep: %s %s: peak %.1f kN at %.3f m, %s, %.1f s\n", label,
+               summary.value("status", "").c_str(), summary.value("peak_force_n", 0.0) / 1e3,
+               summary.value("displacement_at_peak_m", 0.0), summary.value("failure_mode", "").c_str(),
+               summary.value("wall_s", 0.0));
+  return kExitOk;
+}
+
+int runSweepLocal(const std::string& out_dir, const SweepPlan& plan, int jobs)
+{
+  const std::string tasks = out_dir + "/tasks.txt";
+  {
+    std::ofstream out(tasks);
+    for (const SweepRun& run : plan.runs)
+      out << run.index << "\n";
+  }
+  // -q quotes every word of the command for the shell parallel starts it with: the paths are
+  // passed as they are, whatever characters they hold. --resume-failed skips the tasks the joblog
+  // has as done and redoes those that failed or were killed (a task skips a finished run itself too).
+  std::vector<std::string> argv = { "parallel", "--will-cite", "-q", "--jobs", std::to_string(jobs),
+                                    "--joblog", out_dir + "/parallel.joblog", "--resume-failed",
+                                    "--arg-file", tasks };
+  if (::isatty(fileno(stderr)))
+    argv.push_back("--bar");
+  for (const std::string& word : { selfPath(), std::string("sweep"), std::string("--run-one"), out_dir,
+                                   std::string("{}") })
+    argv.push_back(word);
+  std::fprintf(stderr, "ridge_dem sweep: %zu runs, %d at a time, %d thread(s) each (joblog %s/parallel.joblog)\n",
+               plan.runs.size(), jobs, plan.threads_per_run, out_dir.c_str());
+  const int code = runProgram(argv);
+  if (code == 127)
+  {
+    std::fprintf(stderr, "ridge_dem sweep: cannot start GNU parallel (Debian package 'parallel')\n");
+    return kExitFailure;
+  }
+  const int missing = collectSweep(out_dir, plan);
+  std::fprintf(stderr, "ridge_dem sweep: %zu of %zu runs done; table %s/runs.csv\n", plan.runs.size() - missing,
+               plan.runs.size(), out_dir.c_str());
+  return missing == 0 ? kExitOk : kExitFailure;
+}
+
+std::string writeSlurmScript(const std::string& out_dir, const SweepPlan& plan, int jobs)
+{
+  const std::string path = out_dir + "/sweep.sbatch";
+  std::ofstream out(path);
+  out << "#!/bin/bash\n"
+      << "# A Slurm job array written by `ridge_dem sweep --slurm`: one punch run per task, into the\n"
+      << "# sweep directory's runs/NNNN. Submit with `sbatch sweep.sbatch` (resubmitting skips finished\n"
+      << "# runs) and build runs.csv afterwards with `ridge_dem sweep --collect DIR`.\n"
+      << "#SBATCH --job-name=ridge_dem_sweep\n"
+      << "#SBATCH --array=0-" << plan.runs.size() - 1 << (jobs > 0 ? "%" + std::to_string(jobs) : "") << "\n"
+      << "#SBATCH --ntasks=1\n"
+      << "#SBATCH --cpus-per-task=" << plan.threads_per_run << "\n"
+      << "exec " << shellWord(selfPath()) << " sweep --run-one " << shellWord(out_dir)
+      << " \"${SLURM_ARRAY_TASK_ID}\"\n";
+  out.close();
+  fs::permissions(path, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
+  return path;
+}
+}  // namespace ice_ridge_dem
