@@ -12,6 +12,7 @@ RIDGE_PACKAGES=(
   python3-std-srvs python3-visualization-msgs ros-message-generation
   libeigen3-dev libyaml-cpp-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev
   python3-matplotlib python3-yaml python3-numpy gnuplot-nox
+  parallel slurmctld slurmd slurm-client munge
 )
 
 # Installs whichever of RIDGE_PACKAGES (and any extra arguments) is missing.
