@@ -26,4 +26,5 @@ int runSceneCommand(const CommandLine& cmd);
 int runPunchCommand(const CommandLine& cmd);
 int runBenchCommand(const std::vector<std::string>& args);
 int runSweepCommand(const std::vector<std::string>& args);
+int runCalibrateCommand(const std::vector<std::string>& args);
 }  // namespace ice_ridge_dem

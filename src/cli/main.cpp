@@ -14,6 +14,8 @@ const char* const kUsage =
     "       ridge_dem punch CONFIG.yaml --out DIR [--set key=value]...\n"
     "       ridge_dem sweep SWEEP.yaml --out DIR [--jobs N] [--slurm]\n"
     "       ridge_dem sweep --collect DIR\n"
+    "       ridge_dem calibrate CONFIG.yaml --target-peak-n F --out DIR [--parameter KEY] [--seeds 1,2,3]\n"
+    "                 [--tolerance 0.03] [--jobs N] [--set key=value]...\n"
     "       ridge_dem bench [--particles N] [--steps N]\n";
 
 bool parseCommandLine(const std::vector<std::string>& args, ice_ridge_dem::CommandLine& cmd)
@@ -45,6 +47,8 @@ int main(int argc, char** argv)
       return ice_ridge_dem::runBenchCommand(args);
     if (sub == "sweep")
       return ice_ridge_dem::runSweepCommand(args);
+    if (sub == "calibrate")
+      return ice_ridge_dem::runCalibrateCommand(args);
     ice_ridge_dem::CommandLine cmd;
     if (sub == "scene" && parseCommandLine(args, cmd))
       return ice_ridge_dem::runSceneCommand(cmd);

@@ -26,8 +26,12 @@ std::vector<std::string> splitDotted(const std::string& key)
 /// The value of a dotted key in a resolved config (a const walk: it adds nothing to the tree).
 std::string resolvedValue(const YAML::Node& node, const std::vector<std::string>& parts, std::size_t depth = 0)
 {
+  if (!node.IsDefined())
+    return "";
   if (depth == parts.size())
     return node.IsScalar() ? node.Scalar() : std::string();
+  if (!node.IsMap() || !node[parts[depth]])
+    return "";
   return resolvedValue(node[parts[depth]], parts, depth + 1);
 }
 

@@ -1,0 +1,152 @@
+// Calibration to a target peak: the secant/bisection step on synthetic monotone trends, and
+// `ridge_dem calibrate` end to end on the tiny punch.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+
+#include <gtest/gtest.h>
+
+#include "calibration.h"
+#include "test_support.h"
+
+namespace ice_ridge_dem
+{
+namespace
+{
+/// Steps of the calibration until the peak is within `tolerance` of the target (at most 12).
+int stepsToConverge(const std::function<double(double)>& peak_of, double start, double target, double tolerance,
+                    double* found = nullptr)
+{
+  std::vector<CalibrationPoint> points;
+  double value = start;
+  for (int step = 1; step <= 12; ++step)
+  {
+    points.push_back({ value, peak_of(value) });
+    if (std::abs(points.back().peak_mean_n / target - 1.0) <= tolerance)
+    {
+      if (found)
+        *found = value;
+      return step;
+    }
+    value = nextCalibrationValue(points, target);
+    EXPECT_GT(value, 0.0);
+  }
+  return 99;
+}
+
+TEST(Calibration, AProportionalTrendIsHitByTheFirstScaledStep)
+{
+  // The peak proportional to the strength (physics.md section 5): 1.3e5 x 792/616 in one step.
+  double found = 0.0;
+  EXPECT_EQ(stepsToConverge([](double s) { return 616e3 * s / 1.3e5; }, 1.3e5, 792e3, 1e-3, &found), 2);
+  EXPECT_NEAR(found, 1.3e5 * 792.0 / 616.0, 100.0);
+}
+
+TEST(Calibration, ThePowerLawsAndOffsetsOfFigure4ConvergeInAFewSteps)
+{
+  // Rising less than proportionally, with a cohesionless offset (strength, disk scale) ...
+  EXPECT_LE(stepsToConverge([](double s) { return 1.3e5 + 4e3 * std::pow(s / 1e3, 0.9); }, 1e5, 792e3, 0.01), 6);
+  EXPECT_LE(stepsToConverge([](double b) { return 2e6 * b * b; }, 0.25, 792e3, 0.01), 6);
+  // ... and falling with the value (stiffness: 1128 / 786 / 499 kN over 1e7 / 1e8 / 1e9).
+  EXPECT_LE(stepsToConverge([](double k) { return 786e3 * std::pow(k / 1e8, -0.18); }, 1e8, 600e3, 0.01), 6);
+}
+
+TEST(Calibration, ABracketIsKeptAndBisectedWhenTheTrendIsNotSmooth)
+{
+  // A staircase (one keel's peak is not smooth at the 5 % level): the secant overshoots, the
+  // bracket holds it, and bisection still lands inside the tolerance.
+  const auto stairs = [](double s) { return 8e3 * std::floor(s / 1e4) + 100e3; };
+  double found = 0.0;
+  EXPECT_LT(stepsToConverge(stairs, 1e5, 700e3, 0.02, &found), 12);
+  EXPECT_NEAR(stairs(found), 700e3, 0.02 * 700e3);
+  // Every step stays strictly inside the bracket once there is one.
+  const std::vector<CalibrationPoint> bracketed = { { 1e5, 500e3 }, { 2e5, 900e3 } };
+  const double next = nextCalibrationValue(bracketed, 700e3);
+  EXPECT_GT(next, 1e5);
+  EXPECT_LT(next, 2e5);
+}
+
+TEST(Calibration, StepsAreRoundedToFourDigitsAndBoundedToAFactorOfTen)
+{
+  EXPECT_EQ(nextCalibrationValue({ { 1.3e5, 616e3 } }, 792e3), 1.671e5);
+  EXPECT_EQ(nextCalibrationValue({ { 1e5, 1.0 } }, 792e3), 1e6);  // a peak of ~0: at most x10
+  EXPECT_EQ(nextCalibrationValue({ { 1e5, 0.0 } }, 792e3), 2e5);
+}
+}  // namespace
+}  // namespace ice_ridge_dem
+
+namespace ice_ridge_dem::test
+{
+namespace
+{
+namespace fs = std::filesystem;
+
+TEST(CalibrateCommand, FindsTheStrengthOfATargetPeakOnTheTinyPunch)
+{
+  const std::string out = freshDirectory("calibrate_tiny") + "/out";
+  const double target = 12e3, tolerance = 0.02;
+  ASSERT_EQ(runBinary({ "calibrate", testData("punch_tiny.yaml"), "--target-peak-n", "12e3", "--seeds", "1,3",
+                        "--tolerance", "0.02", "--out", out, "--set", "run.final_displacement_m=0.1" },
+                      out + ".stderr"),
+            0)
+      << readText(out + ".stderr");
+  const nlohmann::json c = nlohmann::json::parse(std::ifstream(out + "/calibration.json"));
+  EXPECT_EQ(c["parameter"], "bond.strength_pa");
+  EXPECT_TRUE(c["converged"].get<bool>());
+  EXPECT_EQ(c["target_peak_n"].get<double>(), target);
+  EXPECT_EQ(c["seeds"], (std::vector<int>{ 1, 3 }));
+  EXPECT_NEAR(c["peak_mean_n"].get<double>(), target, tolerance * target);
+  const double value = c["value"].get<double>();
+  EXPECT_GT(value, 1.3e5);  // the tiny keel's default 1.3e5 gives about 7 kN: stronger bonds needed
+  // runs: each step's value for both seeds; the answer's mean, min and max are its two runs.
+  const nlohmann::json& runs = c["runs"];
+  ASSERT_GE(runs.size(), 4u);
+  ASSERT_EQ(runs.size(), 2 * c["steps"].size());
+  const nlohmann::json& a = runs[runs.size() - 2];
+  const nlohmann::json& b = runs[runs.size() - 1];
+  EXPECT_EQ(a["value"].get<double>(), value);
+  EXPECT_EQ(b["value"].get<double>(), value);
+  const double pa = a["peak_force_n"].get<double>(), pb = b["peak_force_n"].get<double>();
+  EXPECT_DOUBLE_EQ(c["peak_mean_n"].get<double>(), 0.5 * (pa + pb));
+  EXPECT_EQ(c["peak_min_n"].get<double>(), std::min(pa, pb));
+  EXPECT_EQ(c["peak_max_n"].get<double>(), std::max(pa, pb));
+  // Every step packed nothing anew: one keel per seed for the whole calibration.
+  EXPECT_TRUE(fs::exists(out + "/keels/seed_1.csv"));
+  EXPECT_TRUE(fs::exists(out + "/keels/seed_3.csv"));
+  // The answer's runs are real punch runs with that strength.
+  const nlohmann::json s = nlohmann::json::parse(
+      std::ifstream(out + "/steps/" + (c["steps"].size() < 11 ? "0" : "") + std::to_string(c["steps"].size() - 1) +
+                    "/runs/0000/summary.json"));
+  EXPECT_EQ(s["config"]["bond"]["strength_pa"].get<double>(), value);
+  EXPECT_EQ(s["peak_force_n"].get<double>(), pa);
+}
+
+TEST(CalibrateCommand, BadArgumentsExitTwoNamingTheKeyAndWriteNothing)
+{
+  const std::string dir = freshDirectory("calibrate_bad");
+  const std::string config = testData("punch_tiny.yaml");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+    { { "--target-peak-n", "1e5", "--parameter", "bond.strengh_pa" }, "did you mean 'strength_pa'" },
+    { { "--target-peak-n", "1e5", "--parameter", "bond.create" }, "not a positive number" },
+    { { "--target-peak-n", "-5" }, "--target-peak-n: '-5' is not a number in (0, 1e+10]" },
+    { { "--target-peak-n", "1e5", "--tolerance", "0" }, "--tolerance: '0' is not a number in (0, 0.5]" },
+    { { "--target-peak-n", "1e5", "--seeds", "1,x" }, "--seeds: 'x' is not an integer" },
+    { { "--target-peak-n", "1e5", "--seeds", "1,1" }, "seed 1 is listed twice" },
+    { { "--target-peak-n", "1e5", "--jobs", "100" }, "--jobs: '100' is not an integer in [1, 64]" },
+    { { "--target-peak-n", "1e5", "--set", "bond.strength_pa=-1" }, "bond.strength_pa" },
+    { {}, "expected CONFIG.yaml --target-peak-n F --out DIR" },
+  };
+  for (const auto& [extra, message] : cases)
+  {
+    std::vector<std::string> args = { "calibrate", config, "--out", dir + "/out" };
+    args.insert(args.end(), extra.begin(), extra.end());
+    EXPECT_EQ(runBinary(args, dir + "/stderr.txt"), 2) << message;
+    const std::string text = readText(dir + "/stderr.txt");
+    EXPECT_EQ(text.find('\n'), text.size() - 1) << text;
+    EXPECT_NE(text.find(message), std::string::npos) << text;
+    EXPECT_FALSE(fs::exists(dir + "/out")) << message;
+  }
+}
+}  // namespace
+}  // namespace ice_ridge_dem::test
