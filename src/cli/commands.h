@@ -11,6 +11,7 @@ struct CommandLine
   std::string input;                   ///< the YAML file
   std::string out_dir;                 ///< --out
   std::vector<std::string> overrides;  ///< --set key=value, in order
+  bool snapshots = false;              ///< punch --snapshots: bond snapshots at the peak and the end
 };
 
 /// Exit codes shared by all subcommands.

@@ -11,14 +11,14 @@ namespace
 {
 const char* const kUsage =
     "usage: ridge_dem scene SCENE.yaml --out DIR [--set key=value]...\n"
-    "       ridge_dem punch CONFIG.yaml --out DIR [--set key=value]...\n"
+    "       ridge_dem punch CONFIG.yaml --out DIR [--set key=value]... [--snapshots]\n"
     "       ridge_dem sweep SWEEP.yaml --out DIR [--jobs N] [--slurm]\n"
     "       ridge_dem sweep --collect DIR\n"
     "       ridge_dem calibrate CONFIG.yaml --target-peak-n F --out DIR [--parameter KEY] [--seeds 1,2,3]\n"
     "                 [--tolerance 0.03] [--jobs N] [--set key=value]...\n"
     "       ridge_dem bench [--particles N] [--steps N]\n";
 
-bool parseCommandLine(const std::vector<std::string>& args, ice_ridge_dem::CommandLine& cmd)
+bool parseCommandLine(const std::vector<std::string>& args, ice_ridge_dem::CommandLine& cmd, bool allow_snapshots)
 {
   for (std::size_t k = 0; k < args.size(); ++k)
   {
@@ -28,6 +28,8 @@ bool parseCommandLine(const std::vector<std::string>& args, ice_ridge_dem::Comma
       cmd.out_dir = args[++k];
     else if (args[k] == "--set")
       cmd.overrides.push_back(args[++k]);
+    else if (args[k] == "--snapshots" && allow_snapshots)
+      cmd.snapshots = true;
     else if (cmd.input.empty() && args[k].rfind("--", 0) != 0)
       cmd.input = args[k];
     else
@@ -50,9 +52,9 @@ int main(int argc, char** argv)
     if (sub == "calibrate")
       return ice_ridge_dem::runCalibrateCommand(args);
     ice_ridge_dem::CommandLine cmd;
-    if (sub == "scene" && parseCommandLine(args, cmd))
+    if (sub == "scene" && parseCommandLine(args, cmd, false))
       return ice_ridge_dem::runSceneCommand(cmd);
-    if (sub == "punch" && parseCommandLine(args, cmd))
+    if (sub == "punch" && parseCommandLine(args, cmd, true))
       return ice_ridge_dem::runPunchCommand(cmd);
   }
   catch (const std::exception& e)

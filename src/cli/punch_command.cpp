@@ -17,6 +17,7 @@
 #include "plug_shear.h"
 #include "process.h"
 #include "progress.h"
+#include "punch_snapshots.h"
 
 namespace ice_ridge_dem
 {
@@ -144,6 +145,7 @@ int runPunchCommand(const CommandLine& cmd)
   PunchRun run(spec, keel);
   const double dt = run.world().timeStepS();
   Progress progress("ridge_dem punch");
+  PunchSnapshots snapshots;
   nlohmann::json summary;
   summary["status"] = "ok";
   int exit_code = kExitOk;
@@ -154,6 +156,8 @@ int runPunchCommand(const CommandLine& cmd)
     while (!run.finished())
     {
       run.step();
+      if (cmd.snapshots)
+        snapshots.afterStep(run);
       std::snprintf(detail, sizeof detail, "d = %.3f m, F = %.1f kN, peak %.1f kN, bonds broken %zu",
                     run.displacementM(), run.forceN() / 1e3, run.peakForceN() / 1e3,
                     run.world().brokenBonds().size());
@@ -174,6 +178,8 @@ int runPunchCommand(const CommandLine& cmd)
   const double particle_steps = static_cast<double>(world.stepCount()) * static_cast<double>(world.particles().size());
 
   writeForceCsv(cmd.out_dir + "/force.csv", run.history());
+  if (cmd.snapshots)
+    snapshots.write(cmd.out_dir, run);
   summary["peak_force_n"] = run.peakForceN();
   summary["displacement_at_peak_m"] = run.displacementAtPeakM();
   summary["failure_mode"] = failureModeName(mode);

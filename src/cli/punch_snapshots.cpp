@@ -1,0 +1,57 @@
+#include "punch_snapshots.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+
+#include "csv_writers.h"
+
+namespace ice_ridge_dem
+{
+namespace
+{
+/// What a CSV writer prints, as a string (held until the run's end).
+std::string capture(void (*header)(std::FILE*), void (*rows)(std::FILE*, const World&), const World& world)
+{
+  char* buffer = nullptr;
+  std::size_t size = 0;
+  std::FILE* memory = open_memstream(&buffer, &size);
+  if (!memory)
+    throw std::runtime_error("out of memory for a bond snapshot");
+  header(memory);
+  rows(memory, world);
+  std::fclose(memory);
+  std::string text(buffer, size);
+  std::free(buffer);
+  return text;
+}
+
+void writeText(const std::string& path, const std::string& text)
+{
+  OutputFile out(path);
+  std::fwrite(text.data(), 1, text.size(), out.get());
+}
+}  // namespace
+
+void PunchSnapshots::afterStep(const PunchRun& run)
+{
+  if (run.history().size() == samples_seen_)
+    return;
+  samples_seen_ = run.history().size();
+  if (!peak_bonds_.empty() && run.history().back().force_n <= peak_force_n_)
+    return;
+  peak_force_n_ = run.history().back().force_n;
+  peak_bonds_ = capture(writeBondsHeader, writeBondsRows, run.world());
+  peak_particles_ = capture(writeParticlesHeader, writeParticlesRows, run.world());
+}
+
+void PunchSnapshots::write(const std::string& dir, const PunchRun& run) const
+{
+  writeText(dir + "/snapshot_peak_bonds.csv", peak_bonds_);
+  writeText(dir + "/snapshot_peak_particles.csv", peak_particles_);
+  writeText(dir + "/snapshot_end_bonds.csv", capture(writeBondsHeader, writeBondsRows, run.world()));
+  writeText(dir + "/snapshot_end_particles.csv", capture(writeParticlesHeader, writeParticlesRows, run.world()));
+  OutputFile properties(dir + "/particle_properties.csv");
+  writeParticleProperties(properties.get(), run.world());
+}
+}  // namespace ice_ridge_dem

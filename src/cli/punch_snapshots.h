@@ -1,0 +1,27 @@
+#pragma once
+
+#include <string>
+
+#include "ice_ridge_dem/engine/punch.h"
+
+namespace ice_ridge_dem
+{
+/// Snapshots of a punch run for the paper's Figure 2 (`ridge_dem punch --snapshots`): every
+/// bond's state and every block's position at the output sample of the highest force (the peak
+/// to within one output interval) and at the end of the run, in bonds.csv and particles.csv
+/// columns, plus particle_properties.csv (radii). Reads only the World's public state.
+class PunchSnapshots
+{
+public:
+  /// After each step: keeps the state when a new sample holds the highest force so far.
+  void afterStep(const PunchRun& run);
+  /// Writes snapshot_peak_bonds.csv, snapshot_peak_particles.csv, snapshot_end_bonds.csv,
+  /// snapshot_end_particles.csv and particle_properties.csv into `dir`.
+  void write(const std::string& dir, const PunchRun& run) const;
+
+private:
+  std::size_t samples_seen_ = 0;
+  double peak_force_n_ = 0.0;
+  std::string peak_bonds_, peak_particles_;
+};
+}  // namespace ice_ridge_dem
