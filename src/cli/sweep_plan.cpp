@@ -49,20 +49,27 @@ PunchConfig loadRun(const SweepGrid& grid, const std::vector<std::string>& overr
   }
 }
 
-/// The value combinations: every grid point, or one key at a time (-1: the base's value).
+/// The value combinations: every grid point, or one key at a time (-1: the base's value; a key
+/// with a single value is a setting of every run, not a point of its own).
 std::vector<std::vector<int>> combinations(const SweepGrid& grid)
 {
   std::vector<std::vector<int>> out;
   const std::size_t n = grid.keys.size();
   if (grid.one_at_a_time)
   {
+    std::vector<int> fixed(n, -1);
     for (std::size_t k = 0; k < n; ++k)
-      for (std::size_t v = 0; v < grid.values[k].size(); ++v)
+      if (grid.values[k].size() == 1)
+        fixed[k] = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      for (std::size_t v = 0; v < grid.values[k].size() && grid.values[k].size() > 1; ++v)
       {
-        std::vector<int> combo(n, -1);
+        std::vector<int> combo = fixed;
         combo[k] = static_cast<int>(v);
         out.push_back(combo);
       }
+    if (out.empty())
+      out.push_back(fixed);
     return out;
   }
   std::vector<int> combo(n, 0);
@@ -159,7 +166,6 @@ SweepPlan makeSweepPlan(const SweepGrid& grid, const std::string& error_file, co
   plan.base_config = grid.base_config;
   plan.keys = grid.keys;
   const PunchConfig base = loadRun(grid, grid.base_overrides, error_file, "base");
-  plan.threads_per_run = base.spec.threads;
   const bool keel_changes = std::any_of(grid.keys.begin(), grid.keys.end(), keyChangesTheKeel);
   plan.keel_dir = keel_changes || !base.packing_file.empty() ? std::string() : keel_dir;
 
@@ -190,7 +196,9 @@ SweepPlan makeSweepPlan(const SweepGrid& grid, const std::string& error_file, co
     for (std::size_t k = 0; k < grid.keys.size(); ++k)
       if (combo[k] >= 0)
         overrides.push_back(grid.keys[k] + "=" + grid.values[k][static_cast<std::size_t>(combo[k])]);
-    const YAML::Node resolved = punchConfigToYaml(loadRun(grid, overrides, error_file, "set"));
+    const PunchConfig config = loadRun(grid, overrides, error_file, "set");
+    plan.threads_per_run = std::max(plan.threads_per_run, config.spec.threads);
+    const YAML::Node resolved = punchConfigToYaml(config);
     if (!resolved_configs.insert(YAML::Dump(resolved)).second)
       continue;
     std::vector<std::string> values;

@@ -26,7 +26,9 @@ struct SweepGrid
   std::vector<std::string> keys;            ///< dotted keys of the punch config
   std::vector<std::vector<std::string>> values;  ///< per key, its values as YAML scalars
   std::vector<std::uint64_t> seeds;
-  bool one_at_a_time = false;  ///< vary one key at a time, the others at the base's value (else the full grid)
+  /// Vary one key at a time, the others at the base's value (keys with a single value set every run);
+  /// else the full grid.
+  bool one_at_a_time = false;
 };
 
 /// One run of a sweep.

@@ -132,15 +132,15 @@ TEST(Sweep, OneAtATimeVariesEachKeyAroundTheBaseAndRunsTheBasePointOnce)
 {
   const std::string file = sweepFile("oat_sweep",
                                      "design: one_at_a_time\nset:\n  bond.strength_pa: [6.5e4, 1.3e5]\n"
-                                     "  bond.disk_scale: [0.25, 0.5]\nseeds: [1]\n"
-                                     "# the base has strength 1.3e5 and disk scale 0.5: that point once\n");
+                                     "  bond.disk_scale: [0.25, 0.5]\n  run.final_displacement_m: [0.05]\nseeds: [1]\n"
+                                     "# the base has strength 1.3e5 and disk scale 0.5: that point once; one displacement for all\n");
   const std::string out = freshDirectory("sweep_oat") + "/out";
   ASSERT_EQ(runBinary({ "sweep", file, "--out", out, "--slurm" }, out + ".stderr"), 0) << readText(out + ".stderr");
   const nlohmann::json plan = nlohmann::json::parse(std::ifstream(out + "/sweep.json"));
   ASSERT_EQ(plan["runs"].size(), 3u);
-  EXPECT_EQ(plan["runs"][0]["values"], (std::vector<std::string>{ "65000.0", "0.5" }));
-  EXPECT_EQ(plan["runs"][1]["values"], (std::vector<std::string>{ "130000.0", "0.5" }));
-  EXPECT_EQ(plan["runs"][2]["values"], (std::vector<std::string>{ "130000.0", "0.25" }));
+  EXPECT_EQ(plan["runs"][0]["values"], (std::vector<std::string>{ "65000.0", "0.5", "0.05" }));
+  EXPECT_EQ(plan["runs"][1]["values"], (std::vector<std::string>{ "130000.0", "0.5", "0.05" }));
+  EXPECT_EQ(plan["runs"][2]["values"], (std::vector<std::string>{ "130000.0", "0.25", "0.05" }));
 }
 
 TEST(Sweep, ASecondRunSkipsFinishedRunsAndAKilledSweepRedoesOnlyTheCutRun)
