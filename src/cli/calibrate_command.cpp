@@ -36,27 +36,22 @@ struct CalibrateCommandLine
 CalibrateCommandLine parseCalibrateCommandLine(const std::vector<std::string>& args)
 {
   CalibrateCommandLine cmd;
-  auto value = [&](std::size_t& k) -> const std::string& {
-    if (k + 1 >= args.size())
-      throw ConfigError("command line", args[k], "needs a value");
-    return args[++k];
-  };
   for (std::size_t k = 0; k < args.size(); ++k)
   {
     if (args[k] == "--out")
-      cmd.out_dir = value(k);
+      cmd.out_dir = optionValue(args, k);
     else if (args[k] == "--target-peak-n")
-      cmd.target_peak_n = parseNumberOption("--target-peak-n", value(k), 0.0, 1e10);
+      cmd.target_peak_n = parseNumberOption("--target-peak-n", optionValue(args, k), 0.0, 1e10);
     else if (args[k] == "--parameter")
-      cmd.parameter = value(k);
+      cmd.parameter = optionValue(args, k);
     else if (args[k] == "--seeds")
-      cmd.seeds = parseSeedsOption("--seeds", value(k));
+      cmd.seeds = parseSeedsOption("--seeds", optionValue(args, k));
     else if (args[k] == "--tolerance")
-      cmd.tolerance = parseNumberOption("--tolerance", value(k), 0.0, 0.5);
+      cmd.tolerance = parseNumberOption("--tolerance", optionValue(args, k), 0.0, 0.5);
     else if (args[k] == "--set")
-      cmd.overrides.push_back(value(k));
+      cmd.overrides.push_back(optionValue(args, k));
     else if (args[k] == "--jobs")
-      cmd.jobs = static_cast<int>(parseIntegerOption("--jobs", value(k), 1, kMaxSweepJobs));
+      cmd.jobs = static_cast<int>(parseIntegerOption("--jobs", optionValue(args, k), 1, kMaxSweepJobs));
     else if (cmd.config.empty() && args[k].rfind("--", 0) != 0)
       cmd.config = args[k];
     else

@@ -12,6 +12,13 @@
 
 namespace ice_ridge_dem
 {
+const std::string& optionValue(const std::vector<std::string>& args, std::size_t& k)
+{
+  if (k + 1 >= args.size())
+    throw ConfigError("command line", args[k], "needs a value");
+  return args[++k];
+}
+
 long parseIntegerOption(const std::string& option, const std::string& text, long lo, long hi)
 {
   char* end = nullptr;

@@ -6,6 +6,8 @@
 
 namespace ice_ridge_dem
 {
+/// The value after option args[k] (advancing k to it); a missing one is a ConfigError.
+const std::string& optionValue(const std::vector<std::string>& args, std::size_t& k);
 /// Command-line values checked as the config's keys are: a bad one throws ConfigError
 /// "command line: OPTION: what is allowed".
 long parseIntegerOption(const std::string& option, const std::string& text, long lo, long hi);

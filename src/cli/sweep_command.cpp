@@ -27,25 +27,20 @@ struct SweepCommandLine
 SweepCommandLine parseSweepCommandLine(const std::vector<std::string>& args)
 {
   SweepCommandLine cmd;
-  auto value = [&](std::size_t& k) -> const std::string& {
-    if (k + 1 >= args.size())
-      throw ConfigError("command line", args[k], "needs a value");
-    return args[++k];
-  };
   for (std::size_t k = 0; k < args.size(); ++k)
   {
     if (args[k] == "--out")
-      cmd.out_dir = value(k);
+      cmd.out_dir = optionValue(args, k);
     else if (args[k] == "--jobs")
-      cmd.jobs = static_cast<int>(parseIntegerOption("--jobs", value(k), 1, kMaxSweepJobs));
+      cmd.jobs = static_cast<int>(parseIntegerOption("--jobs", optionValue(args, k), 1, kMaxSweepJobs));
     else if (args[k] == "--slurm")
       cmd.slurm = true;
     else if (args[k] == "--collect")
-      cmd.collect_dir = value(k);
+      cmd.collect_dir = optionValue(args, k);
     else if (args[k] == "--run-one")
     {
-      cmd.task_dir = value(k);
-      cmd.task_index = static_cast<int>(parseIntegerOption("--run-one", value(k), 0, kMaxSweepRuns - 1));
+      cmd.task_dir = optionValue(args, k);
+      cmd.task_index = static_cast<int>(parseIntegerOption("--run-one", optionValue(args, k), 0, kMaxSweepRuns - 1));
     }
     else if (cmd.sweep_file.empty() && args[k].rfind("--", 0) != 0)
       cmd.sweep_file = args[k];
