@@ -132,7 +132,11 @@ SweepGrid readSweepFile(const std::string& file)
     {
       if (!values[v].IsScalar())
         set.fail(key, "value " + std::to_string(v + 1) + " is not a single value");
-      texts.push_back(values[v].Scalar());
+      // A keel file, like the base, is relative to the sweep file (the tasks may start elsewhere).
+      const fs::path text = values[v].Scalar();
+      const bool relative_file = key == "packing.file" && !text.empty() && text.is_relative();
+      texts.push_back(relative_file ? (fs::absolute(file).parent_path() / text).lexically_normal().string()
+                                    : values[v].Scalar());
     }
     grid.keys.push_back(key);
     grid.values.push_back(texts);

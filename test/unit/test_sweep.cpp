@@ -1,5 +1,6 @@
 // ridge_dem sweep through the real binary: the sweep file's validation, runs.csv, one keel per
 // seed, resume after a kill, paths no shell may read, and the Slurm array script.
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -141,6 +142,19 @@ TEST(Sweep, OneAtATimeVariesEachKeyAroundTheBaseAndRunsTheBasePointOnce)
   EXPECT_EQ(plan["runs"][0]["values"], (std::vector<std::string>{ "65000.0", "0.5", "0.05" }));
   EXPECT_EQ(plan["runs"][1]["values"], (std::vector<std::string>{ "130000.0", "0.5", "0.05" }));
   EXPECT_EQ(plan["runs"][2]["values"], (std::vector<std::string>{ "130000.0", "0.25", "0.05" }));
+}
+
+TEST(Sweep, AKeelFileOfTheSweepIsRelativeToItAndNoKeelIsPackedThen)
+{
+  const std::string file = sweepFile("keel_file_sweep", "set:\n  packing.file: [keels/mine.csv]\n"
+                                                        "  bond.strength_pa: [1e5]\nseeds: [1]\n");
+  const std::string out = freshDirectory("sweep_keel_file") + "/out";
+  ASSERT_EQ(runBinary({ "sweep", file, "--out", out, "--slurm" }, out + ".stderr"), 0) << readText(out + ".stderr");
+  const nlohmann::json plan = nlohmann::json::parse(std::ifstream(out + "/sweep.json"));
+  EXPECT_EQ(plan["keel_dir"], "");  // a swept packing key: every run loads (or packs) its own
+  const std::string expected = "packing.file=" + (fs::path(file).parent_path() / "keels/mine.csv").string();
+  const auto overrides = plan["runs"][0]["overrides"].get<std::vector<std::string>>();
+  EXPECT_NE(std::find(overrides.begin(), overrides.end(), expected), overrides.end()) << plan.dump();
 }
 
 TEST(Sweep, ASecondRunSkipsFinishedRunsAndAKilledSweepRedoesOnlyTheCutRun)
