@@ -48,7 +48,8 @@ TEST(StudyFigures, Figures4And3FromASweepAndFigure2FromSnapshots)
 
   const std::string run = dir + "/punch";
   ASSERT_EQ(runBinary({ "punch", testData("punch_tiny.yaml"), "--out", run, "--snapshots", "--set",
-                        "packing.file=" + sweep + "/keels/seed_1.csv", "--set", "run.final_displacement_m=0.1" },
+                        "packing.file=" + sweep + "/keels/seed_1.csv", "--set", "run.final_displacement_m=0.3",
+                        "--set", "bond.strength_pa=3e4" },  // weak bonds: some break within 0.3 m
                       dir + "/punch.log"),
             0)
       << readText(dir + "/punch.log");
