@@ -7,7 +7,7 @@ base: ../punch_paper.yaml
 design: one_at_a_time
 set:
   bond.normal_stiffness_npm3: [1.0e7, 1.0e8, 1.0e9]   # S_Bn over two decades (log axis)
-  bond.strength_pa: [8.35e4, 1.67e5, 3.34e5]          # sigma_cr: 0.5x, 1x, 2x the calibrated value
+  bond.strength_pa: [1.02e5, 2.04e5, 4.08e5]          # sigma_cr: 0.5x, 1x, 2x the calibrated value
   bond.disk_scale: [0.25, 0.5, 1.0]                   # BDS
   run.final_displacement_m: [0.3]                     # every run: past the peak, enough to classify
   run.threads: [1]                                    # every run: two one-thread jobs on two cores
