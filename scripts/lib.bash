@@ -5,11 +5,17 @@ REPO_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 WORKSPACE="${REPO_ROOT}/.catkin_ws"  # not under build/: rosrun skips a package's build/
 DEVEL_SETUP="${WORKSPACE}/devel/setup.bash"
 
+# Every command the README, the scripts and the tests call comes from one of these (checked in a
+# fresh debootstrap chroot, README "Contributors: checking a fresh machine"): rosbash gives rosrun,
+# rospack-tools rospack, python3-roslaunch roscore and roslaunch; the python3-*-msgs packages let
+# rostopic echo and rosbag read /tf, the wrench, the markers and /clock.
 RIDGE_PACKAGES=(
   build-essential cmake catkin ros-base-dev libroscpp-dev librosbag-dev python3-rosbag
   python3-rostest librostest-dev python3-roslaunch python3-rostopic python3-rosservice python3-rospy
+  rosbash rospack-tools python3-rosnode python3-rosparam python3-rospkg
   libvisualization-msgs-dev libtf2-ros-dev libstd-srvs-dev libgeometry-msgs-dev libros-rosgraph-msgs-dev
-  python3-std-srvs python3-visualization-msgs ros-message-generation
+  python3-std-srvs python3-visualization-msgs python3-geometry-msgs python3-tf2-msgs python3-rosgraph-msgs
+  python3-std-msgs ros-message-generation
   libeigen3-dev libyaml-cpp-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev
   python3-matplotlib python3-yaml python3-numpy gnuplot-nox
 )

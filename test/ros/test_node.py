@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
 """rostest of ridge_sim_node: topics and types, services in every state, force messages."""
+import subprocess
 import time
 import unittest
 
@@ -121,6 +122,31 @@ class NodeTest(unittest.TestCase):
         self.assertFalse(self.pause(True).success)
         self.assertTrue(self.pause(False).success)
         self.stop()
+
+    def test_5_the_readmes_command_line_tools_work(self):
+        """The README's commands, each from a Debian package that scripts/lib.bash installs:
+        a missing one (rosbash for rosrun, python3-tf2-msgs for /tf) fails here."""
+        deadline = time.time() + 30
+        while time.time() < deadline and not (self.statuses and self.statuses[-1].phase in ("stopped", "done")):
+            time.sleep(0.1)
+        started = self.start(0.0, 1.5)
+        self.assertTrue(started.success, started.message)
+        try:
+            for topic in ("/tf", NS + "indenter/wrench", NS + "indenter/force", NS + "bonds/state", "/clock"):
+                out = self.tool(["rostopic", "echo", "-n", "1", topic])
+                self.assertIn("stamp" if topic != "/clock" else "clock", out, topic)
+            self.assertIn("strength_pa", self.tool(["rosservice", "call", NS + "get_bond_params"]))
+            self.assertTrue(self.tool(["rospack", "find", "ice_ridge_dem"]).strip())
+        finally:
+            self.stop()
+        usage = subprocess.run(["rosrun", "ice_ridge_dem", "ridge_dem"], capture_output=True, text=True, timeout=30)
+        self.assertEqual(usage.returncode, 2, usage.stderr)
+        self.assertIn("usage: ridge_dem", usage.stderr)
+
+    def tool(self, command):
+        done = subprocess.run(command, capture_output=True, text=True, timeout=60)
+        self.assertEqual(done.returncode, 0, "%s: %s" % (" ".join(command), done.stderr))
+        return done.stdout
 
 
 if __name__ == "__main__":
