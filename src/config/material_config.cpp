@@ -1,12 +1,14 @@
 #include "ice_ridge_dem/config/material_config.h"
 
+#include "ice_ridge_dem/config/limits.h"
+
 namespace ice_ridge_dem
 {
 Material readMaterial(const YamlMap& map, const Material& base, bool rigid_allowed)
 {
   Material m;
   m.density_kgpm3 = map.number("density_kgpm3", Range{ 0.0, 1e5, true, false, false }, base.density_kgpm3);
-  Range modulus = Range::positive();
+  Range modulus{ 0.0, limits::kMaxYoungsModulusPa, true, false, false };
   modulus.allow_infinity = rigid_allowed;
   m.youngs_modulus_pa = map.number("youngs_modulus_pa", modulus, base.youngs_modulus_pa);
   m.poisson_ratio = map.number("poisson_ratio", Range{ 0.0, 0.5, false, true, false }, base.poisson_ratio);
@@ -20,7 +22,7 @@ Material readMaterial(const YamlMap& map, const Material& base, bool rigid_allow
 Water readWater(const YamlMap& map)
 {
   Water w;
-  w.level_m = map.number("level_m", Range::any(), w.level_m);
+  w.level_m = map.number("level_m", Range::closed(-limits::kMaxCoordinateM, limits::kMaxCoordinateM), w.level_m);
   w.density_kgpm3 = map.number("density_kgpm3", Range{ 0.0, 1e5, true, false, false }, w.density_kgpm3);
   w.drag_coefficient = map.number("drag_coefficient", Range::closed(0.0, 100.0), w.drag_coefficient);
   map.finish();

@@ -1,9 +1,13 @@
 #include "ice_ridge_dem/config/punch_config.h"
 
 #include <charconv>
+#include <cmath>
+#include <sstream>
 #include <string>
 
+#include "ice_ridge_dem/config/limits.h"
 #include "ice_ridge_dem/config/material_config.h"
+#include "ice_ridge_dem/config/scene_config.h"
 #include "ice_ridge_dem/config/yaml_reader.h"
 #include "ice_ridge_dem/engine/parallel.h"
 
@@ -22,6 +26,46 @@ std::string real(double value)
   if (out.find_first_of(".en") == std::string::npos)  // no point, exponent, inf or nan
     out += ".0";
   return out;
+}
+/// Blocks that fill the keel at the guessed porosity, as a real number (keelBlockCount rounds it to
+/// an int, which a keel of tiny blocks would overflow).
+double keelBlockEstimate(const PunchSpec& spec)
+{
+  const PunchGeometry& g = spec.geometry;
+  const double a = g.block_radius_min_m, b = g.block_radius_max_m;
+  // Mean volume of a sphere with radius uniform in [a, b]: 4/3 pi (b^4 - a^4) / (4 (b - a)).
+  const double mean_volume_m3 = b > a ? M_PI / 3.0 * (std::pow(b, 4) - std::pow(a, 4)) / (b - a)
+                                      : 4.0 / 3.0 * M_PI * a * a * a;
+  return (1.0 - spec.porosity_guess) * M_PI * g.domain_radius_m * g.domain_radius_m * g.keel_thickness_m /
+         mean_volume_m3;
+}
+
+/// Rejects a keel of more blocks than `max_blocks`, saying where the number comes from.
+void checkKeelSize(const YamlMap& top, const PunchSpec& spec, long max_blocks)
+{
+  const double blocks = keelBlockEstimate(spec);
+  if (blocks <= static_cast<double>(max_blocks))
+    return;
+  std::ostringstream what;
+  what << "a keel of " << blocks << " blocks (pi domain_radius_m^2 keel.thickness_m (1 - packing.porosity_guess) "
+       << "over the mean volume of a block of keel.radius_min_m to radius_max_m) is more than packing.max_blocks = "
+       << max_blocks << "; the paper's keel has about 4300 blocks, packed in about 30 s on two cores, and the "
+       << "time grows at least in proportion: raise packing.max_blocks (at most " << limits::kMaxKeelBlocks
+       << ") to pack it anyway";
+  top.fail("geometry.keel", what.str());
+}
+
+/// Rejects a punch of more than limits::kMaxRunSteps steps. The step is known only once the keel
+/// is packed; it is at most time_step_fraction of the Rayleigh step of the largest block.
+void checkPunchLength(const YamlMap& top, const PunchSpec& spec)
+{
+  ParticleSpec largest;
+  largest.radius_m = spec.geometry.block_radius_max_m;
+  const double longest_step_s = recommendedTimeStepS({ largest }, spec.material, spec.time_step_fraction);
+  checkStepCount(top.file(), "run.indenter_velocity_mps", spec.final_displacement_m / spec.indenter_velocity_mps,
+                 longest_step_s,
+                 "at most, time_step_fraction of the Rayleigh step of a block of geometry.keel.radius_max_m; "
+                 "run.final_displacement_m over run.indenter_velocity_mps is the run's length");
 }
 }  // namespace
 
@@ -63,7 +107,9 @@ PunchConfig loadPunchFile(const std::string& file, const std::vector<std::string
   s.packing_friction = packing.number("friction", Range::closed(0.0, 10.0), s.packing_friction);
   s.packing_max_time_s = packing.number("max_time_s", Range{ 0.0, 1e4, true, false, false }, s.packing_max_time_s);
   config.packing_file = packing.text("file", "");
+  config.max_blocks = packing.integer("max_blocks", 1, limits::kMaxKeelBlocks, limits::kDefaultMaxKeelBlocks);
   packing.finish();
+  checkKeelSize(top, s, config.max_blocks);
 
   const YamlMap bond = top.map("bond");
   s.form_bonds = bond.choice("create", { "touching", "none" }, "touching") == "touching";
@@ -88,6 +134,7 @@ PunchConfig loadPunchFile(const std::string& file, const std::vector<std::string
   s.skin_m = run.number("skin_m", Range{ 0.0, 1.0, true, false, false }, s.skin_m);
   run.finish();
   top.finish();
+  checkPunchLength(top, s);
   return config;
 }
 
@@ -115,6 +162,7 @@ YAML::Node punchConfigToYaml(const PunchConfig& config)
   n["packing"]["friction"] = real(s.packing_friction);
   n["packing"]["max_time_s"] = real(s.packing_max_time_s);
   n["packing"]["file"] = config.packing_file;
+  n["packing"]["max_blocks"] = config.max_blocks;
   n["bond"]["create"] = s.form_bonds ? "touching" : "none";
   n["bond"]["gap_m"] = real(s.bond_gap_m);
   n["bond"]["normal_stiffness_npm3"] = real(s.bond.normal_stiffness_npm3);

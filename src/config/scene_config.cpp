@@ -4,6 +4,7 @@
 #include <map>
 #include <sstream>
 
+#include "ice_ridge_dem/config/limits.h"
 #include "ice_ridge_dem/config/material_config.h"
 #include "ice_ridge_dem/engine/parallel.h"
 #include "ice_ridge_dem/config/yaml_reader.h"
@@ -12,7 +13,25 @@ namespace ice_ridge_dem
 {
 namespace
 {
-VelocitySchedule readSchedule(const YamlMap& owner, const std::string& key, const Vec3& initial_mps)
+const Range kCoordinateRange = Range::closed(-limits::kMaxCoordinateM, limits::kMaxCoordinateM);
+
+/// A velocity no faster than solver.max_speed_mps: a particle that fast stops the run as unstable
+/// at its first step, and a wall that fast leaves the scene within a few steps.
+void checkSpeed(const YamlMap& owner, const std::string& key, const Vec3& velocity_mps, double max_speed_mps,
+                const char* quantity = "speed")
+{
+  const double speed_mps = velocity_mps.stableNorm();  // no overflow to inf for components near 1e308
+  if (speed_mps > max_speed_mps)
+  {
+    std::ostringstream what;
+    what << quantity << " " << speed_mps << " m/s is above solver.max_speed_mps = " << max_speed_mps
+         << " m/s (a faster particle stops the run as unstable)";
+    owner.fail(key, what.str());
+  }
+}
+
+VelocitySchedule readSchedule(const YamlMap& owner, const std::string& key, const Vec3& initial_mps,
+                              double max_speed_mps)
 {
   VelocitySchedule schedule;
   schedule.initial_mps = initial_mps;
@@ -24,6 +43,7 @@ VelocitySchedule readSchedule(const YamlMap& owner, const std::string& key, cons
     VelocitySchedule::Segment segment;
     segment.until_s = item.number("until_s", Range{ previous_until, 1e308, true, false, false });
     segment.velocity_mps = item.vector3("velocity_mps", Range::any());
+    checkSpeed(item, "velocity_mps", segment.velocity_mps, max_speed_mps);
     item.finish();
     previous_until = segment.until_s;
     schedule.segments.push_back(segment);
@@ -31,7 +51,7 @@ VelocitySchedule readSchedule(const YamlMap& owner, const std::string& key, cons
   return schedule;
 }
 
-WallSpec readWall(const YamlMap& w, const Material& scene_material)
+WallSpec readWall(const YamlMap& w, const Material& scene_material, double max_speed_mps)
 {
   WallSpec wall;
   const std::string type = w.choice("type", { "plane", "cylinder", "ring" }, "");
@@ -41,48 +61,54 @@ WallSpec readWall(const YamlMap& w, const Material& scene_material)
   if (type == "plane")
   {
     wall.type = WallType::Plane;
-    wall.point_m = w.vector3("point_m", Range::any());
+    wall.point_m = w.vector3("point_m", kCoordinateRange);
     wall.axis = w.direction("normal", Vec3::UnitZ());
   }
   else if (type == "cylinder")
   {
     wall.type = WallType::Cylinder;
-    wall.point_m = w.vector3("axis_point_m", Range::any());
+    wall.point_m = w.vector3("axis_point_m", kCoordinateRange);
     wall.axis = w.direction("axis", Vec3::UnitZ());
-    wall.radius_m = w.number("radius_m", Range::positive());
+    wall.radius_m = w.number("radius_m", Range{ 0.0, limits::kMaxCoordinateM, true, false, false });
     wall.inside = w.boolean("inside", true);
   }
   else
   {
     wall.type = WallType::Ring;
-    wall.point_m = w.vector3("axis_point_m", Range::any());
+    wall.point_m = w.vector3("axis_point_m", kCoordinateRange);
     wall.axis = w.direction("axis", Vec3::UnitZ());
-    wall.inner_radius_m = w.number("inner_radius_m", Range::nonNegative(), 0.0);
-    wall.radius_m = w.number("outer_radius_m", Range{ wall.inner_radius_m, 1e308, true, false, false });
-    wall.bottom_m = w.number("bottom_m", Range::any());
-    wall.top_m = w.number("top_m", Range{ wall.bottom_m, 1e308, true, false, false });
+    wall.inner_radius_m = w.number("inner_radius_m", Range::closed(0.0, limits::kMaxCoordinateM), 0.0);
+    wall.radius_m =
+        w.number("outer_radius_m", Range{ wall.inner_radius_m, limits::kMaxCoordinateM, true, false, false });
+    wall.bottom_m = w.number("bottom_m", kCoordinateRange);
+    wall.top_m = w.number("top_m", Range{ wall.bottom_m, limits::kMaxCoordinateM, true, false, false });
   }
   wall.bonded = w.boolean("bonded", false);
   wall.material = w.has("material") ? readMaterial(w.map("material"), scene_material, true) : scene_material;
   const Vec3 velocity = w.vector3("velocity_mps", Range::any(), Vec3::Zero());
-  wall.motion = readSchedule(w, "velocity_schedule", velocity);
+  checkSpeed(w, "velocity_mps", velocity, max_speed_mps);
+  wall.motion = readSchedule(w, "velocity_schedule", velocity, max_speed_mps);
   w.finish();
   return wall;
 }
 
-ParticleSpec readParticle(const YamlMap& p)
+ParticleSpec readParticle(const YamlMap& p, double max_speed_mps)
 {
   ParticleSpec spec;
   spec.id = static_cast<int>(p.integer("id", 0, 2147483647L));
-  spec.radius_m = p.number("radius_m", Range{ 0.0, 100.0, true, false, false });
-  spec.position_m = p.vector3("position_m", Range::any());
+  spec.radius_m = p.number("radius_m", Range::closed(limits::kMinRadiusM, 100.0));
+  spec.position_m = p.vector3("position_m", kCoordinateRange);
   spec.velocity_mps = p.vector3("velocity_mps", Range::any(), Vec3::Zero());
+  checkSpeed(p, "velocity_mps", spec.velocity_mps, max_speed_mps);
   spec.angular_velocity_radps = p.vector3("angular_velocity_radps", Range::any(), Vec3::Zero());
-  spec.external_force_n = p.vector3("external_force_n", Range::any(), Vec3::Zero());
+  checkSpeed(p, "angular_velocity_radps", spec.angular_velocity_radps * spec.radius_m, max_speed_mps,
+             "surface speed |angular_velocity_radps| radius_m");
+  spec.external_force_n = p.vector3(
+      "external_force_n", Range::closed(-limits::kMaxExternalForceN, limits::kMaxExternalForceN), Vec3::Zero());
   spec.kinematic = p.boolean("kinematic", false);
   if (p.has("velocity_schedule") && !spec.kinematic)
     p.fail("velocity_schedule", "only a kinematic particle (kinematic: true) follows a velocity schedule");
-  spec.schedule = readSchedule(p, "velocity_schedule", spec.velocity_mps);
+  spec.schedule = readSchedule(p, "velocity_schedule", spec.velocity_mps, max_speed_mps);
   p.finish();
   return spec;
 }
@@ -100,6 +126,48 @@ void checkParticles(const std::vector<ParticleSpec>& particles, const std::strin
                         "id " + std::to_string(particles[k].id) + " is already used by particles." +
                             std::to_string(it->second));
   }
+  if (const std::optional<ParticleOverlap> deep = findDeepOverlap(particles))
+  {
+    const ParticleSpec& a = particles[deep->first];
+    const bool both_kinematic = a.kinematic && particles[deep->second].kinematic;
+    std::ostringstream what;
+    what << "overlaps particle " << a.id << " by " << deep->overlap_m << " m; "
+         << (both_kinematic ? "kinematic bodies must not overlap"
+                            : "initial overlaps may be at most 10 % of the smaller radius");
+    throw ConfigError(file, "particles." + std::to_string(deep->second) + ".position_m", what.str());
+  }
+}
+
+/// Rejects a particle that starts behind a wall or in it by more than 10 % of its radius (the
+/// contact would launch it at once). Kinematic particles never touch walls and may be anywhere.
+void checkParticlesAgainstWalls(const SceneConfig& scene)
+{
+  for (std::size_t k = 0; k < scene.particles.size(); ++k)
+  {
+    const ParticleSpec& p = scene.particles[k];
+    if (p.kinematic)
+      continue;
+    for (std::size_t w = 0; w < scene.walls.size(); ++w)
+    {
+      const double distance_m = wallProximity(scene.walls[w], Vec3::Zero(), p.position_m).distance_m;
+      if (distance_m >= 0.9 * p.radius_m)
+        continue;
+      std::ostringstream what;
+      what << "particle " << p.id << " (radius " << p.radius_m << " m) ";
+      if (distance_m < 0.0)
+        what << "lies outside wall " << w << " ('" << scene.walls[w].name << "'): its centre is " << -distance_m
+             << " m behind the wall's surface";
+      else
+        what << "overlaps wall " << w << " ('" << scene.walls[w].name << "') by " << p.radius_m - distance_m
+             << " m; initial overlaps may be at most 10 % of the radius";
+      throw ConfigError(scene.file, "particles." + std::to_string(k) + ".position_m", what.str());
+    }
+  }
+}
+}  // namespace
+
+std::optional<ParticleOverlap> findDeepOverlap(const std::vector<ParticleSpec>& particles)
+{
   ParticleStore store;
   for (const ParticleSpec& p : particles)
     store.add(p, 1.0);
@@ -114,14 +182,23 @@ void checkParticles(const std::vector<ParticleSpec>& particles, const std::strin
     const bool both_kinematic = a.kinematic && b.kinematic;
     if (overlap <= 0.0 || (!both_kinematic && overlap <= 0.1 * std::min(a.radius_m, b.radius_m)))
       continue;
-    std::ostringstream what;
-    what << "overlaps particle " << a.id << " by " << overlap << " m; "
-         << (both_kinematic ? "kinematic bodies must not overlap"
-                            : "initial overlaps may be at most 10 % of the smaller radius");
-    throw ConfigError(file, "particles." + std::to_string(pair.second) + ".position_m", what.str());
+    return ParticleOverlap{ static_cast<std::size_t>(pair.first), static_cast<std::size_t>(pair.second), overlap };
   }
+  return std::nullopt;
 }
-}  // namespace
+
+void checkStepCount(const std::string& file, const std::string& key, double run_time_s, double time_step_s,
+                    const std::string& time_step_origin)
+{
+  const double steps = run_time_s / time_step_s;
+  if (steps <= limits::kMaxRunSteps)
+    return;
+  std::ostringstream what;
+  what << run_time_s << " s at the time step " << time_step_s << " s (" << time_step_origin << ") is " << steps
+       << " steps, more than the " << limits::kMaxRunSteps
+       << " a run may take (days of computing); shorten the run or lengthen the time step";
+  throw ConfigError(file, key, what.str());
+}
 
 SceneConfig loadSceneFile(const std::string& file, const std::vector<std::string>& overrides)
 {
@@ -137,7 +214,8 @@ SceneConfig loadSceneFile(const std::string& file, const std::vector<std::string
   scene.time_step_fraction = top.number("time_step_fraction", Range{ 0.0, 1.0, true, false, false }, 0.2);
   scene.time_step_explicit = top.has("time_step_s");
   world.time_step_s = top.number("time_step_s", Range{ 0.0, 1.0, true, false, false }, 0.0);
-  world.gravity_mps2 = top.vector3("gravity_mps2", Range::any(), Vec3(0.0, 0.0, -9.81));
+  world.gravity_mps2 = top.vector3("gravity_mps2", Range::closed(-limits::kMaxGravityMps2, limits::kMaxGravityMps2),
+                                   Vec3(0.0, 0.0, -9.81));
   if (top.has("water"))
     world.water = readWater(top.map("water"));
   else
@@ -147,9 +225,10 @@ SceneConfig loadSceneFile(const std::string& file, const std::vector<std::string
   if (top.has("solver"))
   {
     const YamlMap solver = top.map("solver");
-    world.skin_m = solver.number("skin_m", Range::positive(), world.skin_m);
+    world.skin_m = solver.number("skin_m", Range{ 0.0, 1.0, true, false, false }, world.skin_m);
     world.clamp_normal_force = solver.boolean("clamp_normal_force", world.clamp_normal_force);
-    world.max_speed_mps = solver.number("max_speed_mps", Range::positive(), world.max_speed_mps);
+    world.max_speed_mps = solver.number("max_speed_mps", Range{ 0.0, limits::kMaxSpeedLimitMps, true, false, false },
+                                        world.max_speed_mps);
     world.threads = static_cast<int>(solver.integer("threads", 1, kMaxThreads, world.threads));
     world.work_chunks = static_cast<int>(solver.integer("work_chunks", 1, kMaxWorkChunks, world.work_chunks));
     solver.finish();
@@ -171,20 +250,27 @@ SceneConfig loadSceneFile(const std::string& file, const std::vector<std::string
 
   const std::vector<YAML::Node> walls = top.sequence("walls");
   for (std::size_t k = 0; k < walls.size(); ++k)
-    scene.walls.push_back(readWall(YamlMap(walls[k], file, "walls." + std::to_string(k)), world.particle_material));
+    scene.walls.push_back(readWall(YamlMap(walls[k], file, "walls." + std::to_string(k)), world.particle_material,
+                                   world.max_speed_mps));
 
   const std::vector<YAML::Node> particles = top.sequence("particles");
   for (std::size_t k = 0; k < particles.size(); ++k)
-    scene.particles.push_back(readParticle(YamlMap(particles[k], file, "particles." + std::to_string(k))));
+    scene.particles.push_back(
+        readParticle(YamlMap(particles[k], file, "particles." + std::to_string(k)), world.max_speed_mps));
   if (scene.particles.empty())
     top.fail("particles", "a scene needs at least one particle");
   top.finish();
   checkParticles(scene.particles, file);
+  checkParticlesAgainstWalls(scene);
 
   if (!scene.time_step_explicit)
   {
     world.time_step_s = recommendedTimeStepS(scene.particles, world.particle_material, scene.time_step_fraction);
   }
+  checkStepCount(file, "duration_s", scene.duration_s, world.time_step_s,
+                 scene.time_step_explicit ? "time_step_s"
+                                          : "time_step_fraction of the Rayleigh step of the smallest particle, from "
+                                            "its radius_m and material.density_kgpm3, youngs_modulus_pa, poisson_ratio");
   if (scene.output_interval_s < world.time_step_s)
     top.fail("output_interval_s", "must be at least the time step (" + std::to_string(world.time_step_s) + " s)");
   return scene;
@@ -204,6 +290,9 @@ World buildWorld(const SceneConfig& scene, std::string* warning)
   if (!scene.time_step_explicit)
   {
     world.setTimeStepS(std::min(scene.world.time_step_s, scene.time_step_bond_fraction * bound));
+    checkStepCount(scene.file, "duration_s", scene.duration_s, world.timeStepS(),
+                   "time_step_bond_fraction of the bonds' stability bound, from bond.normal_stiffness_npm3 and the "
+                   "particles' masses");
     return world;
   }
   if (scene.world.time_step_s <= bound)

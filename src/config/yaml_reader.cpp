@@ -1,7 +1,10 @@
 #include "ice_ridge_dem/config/yaml_reader.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <filesystem>
+#include <map>
 #include <sstream>
 
 namespace ice_ridge_dem
@@ -34,6 +37,17 @@ std::size_t editDistance(const std::string& a, const std::string& b)
   return row[b.size()];
 }
 
+/// A list index written as decimal digits, or nothing (also when it does not fit a size_t).
+std::optional<std::size_t> parseIndex(const std::string& text)
+{
+  std::size_t value = 0;
+  const char* end = text.data() + text.size();
+  const std::from_chars_result r = std::from_chars(text.data(), end, value);
+  if (text.empty() || r.ec != std::errc() || r.ptr != end)
+    return std::nullopt;
+  return value;
+}
+
 std::string describeNode(const YAML::Node& node)
 {
   if (node.IsScalar())
@@ -43,6 +57,36 @@ std::string describeNode(const YAML::Node& node)
   if (node.IsMap())
     return "a mapping";
   return "nothing";
+}
+/// Rejects what yaml-cpp accepts but a config must not hold, in every mapping of the tree: a key
+/// that is not a plain scalar (a list or a mapping), and a key given twice (yaml-cpp would keep the
+/// first silently).
+void checkKeys(const YAML::Node& node, const std::string& file, const std::string& path)
+{
+  const auto child = [&](const std::string& key) { return path.empty() ? key : path + "." + key; };
+  if (node.IsSequence())
+  {
+    for (std::size_t k = 0; k < node.size(); ++k)
+      checkKeys(node[k], file, child(std::to_string(k)));
+    return;
+  }
+  if (!node.IsMap())
+    return;
+  std::map<std::string, int> first_line;
+  for (const auto& entry : node)
+  {
+    const int line = entry.first.Mark().line + 1;
+    if (!entry.first.IsScalar())
+      throw ConfigError(file, path.empty() ? std::string("(top level)") : path,
+                        "line " + std::to_string(line) + ": a key must be a plain name, found " +
+                            describeNode(entry.first));
+    const std::string key = entry.first.Scalar();
+    const auto [it, inserted] = first_line.emplace(key, line);
+    if (!inserted)
+      throw ConfigError(file, child(key), "duplicate key (lines " + std::to_string(it->second) + " and " +
+                                              std::to_string(line) + "); a key may appear only once");
+    checkKeys(entry.second, file, child(key));
+  }
 }
 }  // namespace
 
@@ -242,7 +286,7 @@ void YamlMap::finish() const
 {
   for (const auto& entry : node_)
   {
-    const std::string key = entry.first.as<std::string>();
+    const std::string key = entry.first.Scalar();
     if (read_.count(key))
       continue;
     std::string best;
@@ -281,6 +325,7 @@ void applyOverrides(YAML::Node& root, const std::vector<std::string>& overrides,
     {
       throw ConfigError(file, path, "cannot parse the override value: " + e.msg);
     }
+    checkKeys(value, file, path);
     std::vector<std::string> keys;
     std::stringstream ss(path);
     for (std::string k; std::getline(ss, k, '.');)
@@ -293,11 +338,11 @@ void applyOverrides(YAML::Node& root, const std::vector<std::string>& overrides,
       const std::string& k = keys[d];
       if (parent.IsSequence())
       {
-        const bool digits = !k.empty() && std::all_of(k.begin(), k.end(), ::isdigit);
-        if (!digits || std::stoul(k) >= parent.size())
+        const std::optional<std::size_t> index = parseIndex(k);
+        if (!index || *index >= parent.size())
           throw ConfigError(file, path, "'" + k + "' is not an index of the list (size " +
                                             std::to_string(parent.size()) + ")");
-        chain.push_back(parent[std::stoul(k)]);
+        chain.push_back(parent[*index]);
       }
       else if (parent.IsScalar())
       {
@@ -319,10 +364,11 @@ void applyOverrides(YAML::Node& root, const std::vector<std::string>& overrides,
     if (parent.IsSequence())
     {
       const std::string& k = keys.back();
-      const bool digits = !k.empty() && std::all_of(k.begin(), k.end(), ::isdigit);
-      if (!digits || std::stoul(k) >= parent.size())
-        throw ConfigError(file, path, "'" + k + "' is not an index of the list");
-      parent[std::stoul(k)] = value;
+      const std::optional<std::size_t> index = parseIndex(k);
+      if (!index || *index >= parent.size())
+        throw ConfigError(file, path, "'" + k + "' is not an index of the list (size " +
+                                          std::to_string(parent.size()) + ")");
+      parent[*index] = value;
     }
     else
     {
@@ -333,9 +379,13 @@ void applyOverrides(YAML::Node& root, const std::vector<std::string>& overrides,
 
 YAML::Node loadYamlFile(const std::string& file)
 {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    throw ConfigError(file, "", "is a directory, not a YAML file");
+  YAML::Node root;
   try
   {
-    return YAML::LoadFile(file);
+    root = YAML::LoadFile(file);
   }
   catch (const YAML::BadFile&)
   {
@@ -345,5 +395,11 @@ YAML::Node loadYamlFile(const std::string& file)
   {
     throw ConfigError(file, "", "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
+  catch (const std::exception& e)  // a read error of the stream (a device, a vanished file)
+  {
+    throw ConfigError(file, "", std::string("cannot read the file: ") + e.what());
+  }
+  checkKeys(root, file, "");
+  return root;
 }
 }  // namespace ice_ridge_dem

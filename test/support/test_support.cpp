@@ -103,21 +103,44 @@ std::string shellQuote(const std::string& s)
 }
 }  // namespace
 
-CliRun runCli(const std::string& subcommand, const std::string& input, const std::vector<std::string>& overrides,
-              const std::string& run_name)
+CliRun runRidgeDem(const std::vector<std::string>& args, const std::string& run_name, const std::string& shell_prefix)
 {
   CliRun run;
   run.out_dir = freshDirectory(run_name);
-  std::string cmd = shellQuote(RIDGE_DEM_BINARY) + " " + subcommand + " " + shellQuote(input) + " --out " +
-                    shellQuote(run.out_dir);
-  for (const std::string& o : overrides)
-    cmd += " --set " + shellQuote(o);
+  std::string cmd = shell_prefix + shellQuote(ridgeDemBinary());
+  for (const std::string& a : args)
+    cmd += " " + shellQuote(a);
   const std::string err_path = run.out_dir + "/stderr.txt";
-  cmd += " 2>" + shellQuote(err_path) + " >/dev/null";
+  const std::string out_path = run.out_dir + "/stdout.txt";
+  cmd += " 2>" + shellQuote(err_path) + " >" + shellQuote(out_path);
   const int status = std::system(cmd.c_str());
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   run.stderr_text = readText(err_path);
+  run.stdout_text = readText(out_path);
   return run;
+}
+
+CliRun runCli(const std::string& subcommand, const std::string& input, const std::vector<std::string>& overrides,
+              const std::string& run_name)
+{
+  std::vector<std::string> args = { subcommand, input, "--out", freshDirectory(run_name) };
+  for (const std::string& o : overrides)
+  {
+    args.push_back("--set");
+    args.push_back(o);
+  }
+  return runRidgeDem(args, run_name);
+}
+
+std::string shellQuoted(const std::string& text)
+{
+  return shellQuote(text);
+}
+
+std::string ridgeDemBinary()
+{
+  const char* other = std::getenv("RIDGE_DEM_BINARY");
+  return other && *other ? other : RIDGE_DEM_BINARY;
 }
 
 std::string testData(const std::string& name)

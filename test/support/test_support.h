@@ -30,6 +30,7 @@ struct CliRun
   int exit_code = -1;
   std::string out_dir;
   std::string stderr_text;
+  std::string stdout_text;
   CsvTable csv(const std::string& name) const { return readCsv(out_dir + "/" + name); }
   nlohmann::json summary() const;
 };
@@ -38,9 +39,18 @@ struct CliRun
 std::string freshDirectory(const std::string& name);
 /// Writes `text` to a file in a fresh directory and returns its path.
 std::string writeTempFile(const std::string& name, const std::string& text);
+/// Runs `ridge_dem ARGS...` through the shell, with `shell_prefix` before it (e.g. "ulimit -f 8; "),
+/// stdout and stderr captured in a fresh directory `run_name`, which is also out_dir.
+CliRun runRidgeDem(const std::vector<std::string>& args, const std::string& run_name,
+                   const std::string& shell_prefix = "");
+/// `text` quoted for the shell.
+std::string shellQuoted(const std::string& text);
 /// Runs `ridge_dem SUBCOMMAND INPUT --out DIR [--set ...]` with the given overrides.
 CliRun runCli(const std::string& subcommand, const std::string& input, const std::vector<std::string>& overrides,
               const std::string& run_name);
+/// The ridge_dem binary the CLI tests run: this build's, or $RIDGE_DEM_BINARY when set (to show
+/// that a test fails on an older build).
+std::string ridgeDemBinary();
 /// Path of a file in test/data.
 std::string testData(const std::string& name);
 /// Path of a file in examples/.

@@ -198,6 +198,11 @@ TEST(PunchConfig, BadKeysAndValuesAreRejected)
     { "packing.file=/nonexistent/keel.csv", "cannot read" },
     { "run.threads=0", "[1, 64]" },
     { "run.work_chunks=0", "[1, 256]" },
+    { "run.threads=100000", "[1, 64]" },
+    { "packing.max_blocks=0", "[1, 100000000]" },
+    { "packing.max_blocks=1e12", "expected an integer" },
+    // Issue 13, item 1: a run that never ends (the node accepted 5e-324 m/s too).
+    { "run.indenter_velocity_mps=5e-324", "more than the 1e+10 a run may take" },
     { "material.poisson_ratio=0.5", "[0, 0.5)" },
   };
   for (std::size_t k = 0; k < cases.size(); ++k)
@@ -209,6 +214,34 @@ TEST(PunchConfig, BadKeysAndValuesAreRejected)
     EXPECT_NE(run.stderr_text.find(cases[k].second), std::string::npos) << run.stderr_text;
     EXPECT_FALSE(std::filesystem::exists(run.out_dir + "/force.csv"));
   }
+}
+
+// Issue 13, item 5: a keel of tiny blocks printed "packing 1 blocks" (int overflow) or started
+// packing 1,137,686 blocks without a word; a keel above packing.max_blocks is refused, saying why.
+TEST(PunchConfig, AKeelOfTooManyBlocksIsRefusedWithTheReason)
+{
+  const std::vector<std::vector<std::string>> cases = {
+    { "geometry.keel.radius_min_m=1e-4", "geometry.keel.radius_max_m=2e-4" },  // 1e13 blocks: an int overflowed
+    { "geometry.keel.radius_min_m=0.01", "geometry.keel.radius_max_m=0.02" },  // 2.9 million blocks
+    { "packing.max_blocks=100" },                                              // the quick keel has more
+  };
+  for (std::size_t k = 0; k < cases.size(); ++k)
+  {
+    const CliRun run = runCli("punch", quickConfig(), cases[k], "punch_keel_size_" + std::to_string(k));
+    EXPECT_EQ(run.exit_code, 2) << run.stderr_text;
+    EXPECT_EQ(run.stderr_text.find('\n'), run.stderr_text.size() - 1) << run.stderr_text;
+    for (const char* text : { "geometry.keel: a keel of", "more than packing.max_blocks", "raise packing.max_blocks" })
+      EXPECT_NE(run.stderr_text.find(text), std::string::npos) << text << " not in " << run.stderr_text;
+    EXPECT_FALSE(std::filesystem::exists(run.out_dir + "/keel.csv"));
+  }
+  // The bound is the default's: the same keel with packing.max_blocks raised passes it (and is
+  // stopped here by another bound, so that nothing is packed).
+  const CliRun raised = runCli("punch", quickConfig(),
+                               { "geometry.keel.radius_min_m=0.01", "geometry.keel.radius_max_m=0.02",
+                                 "packing.max_blocks=5000000", "run.threads=65" },
+                               "punch_keel_size_raised");
+  EXPECT_EQ(raised.exit_code, 2);
+  EXPECT_NE(raised.stderr_text.find("run.threads"), std::string::npos) << raised.stderr_text;
 }
 
 TEST(PunchConfig, EveryShippedConfigLoads)

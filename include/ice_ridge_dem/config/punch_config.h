@@ -14,6 +14,7 @@ struct PunchConfig
 {
   PunchSpec spec;
   std::string packing_file;  ///< a saved keel.csv to reuse instead of packing ("" packs anew)
+  long max_blocks = 0;       ///< packing.max_blocks: a larger keel is refused (limits.h)
 };
 
 /// Reads and validates a punch config, with "key.path=value" overrides applied first. Throws

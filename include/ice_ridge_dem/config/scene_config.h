@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,21 @@ struct SceneConfig
   std::vector<WallSpec> walls;
   std::vector<ParticleSpec> particles;
 };
+
+/// Two particles (indices into the list, first < second) that overlap too deeply to start from.
+struct ParticleOverlap
+{
+  std::size_t first = 0, second = 0;
+  double overlap_m = 0.0;
+};
+/// The first pair that overlaps by more than 10 % of the smaller radius (two kinematic bodies: at
+/// all), or nothing. Such an overlap launches the particles at the first step.
+std::optional<ParticleOverlap> findDeepOverlap(const std::vector<ParticleSpec>& particles);
+
+/// Rejects a run of more than limits::kMaxRunSteps steps: `run_time_s` / `time_step_s`, named by
+/// `key` (the run's length), with where the step came from in `time_step_origin`.
+void checkStepCount(const std::string& file, const std::string& key, double run_time_s, double time_step_s,
+                    const std::string& time_step_origin);
 
 /// Reads and validates a scene file, with `overrides` ("key.path=value") applied first.
 /// Throws ConfigError naming the file, the key and the allowed range.

@@ -1,0 +1,34 @@
+#pragma once
+
+// Bounds on what a user can ask for, each with the reason it exists. Every one is checked where
+// the input is read and rejected with a message naming the key (exit 2); none is applied silently.
+namespace ice_ridge_dem::limits
+{
+/// Steps of one run (scene or punch): 1e10 steps take days even for a single particle, and a
+/// count beyond 2^64 would wrap. Reached only through an absurd duration or time step.
+constexpr double kMaxRunSteps = 1e10;
+/// Coordinates of particles and walls, m: 100 km is far beyond any scene here, and the cell
+/// list indexes the scene's extent in cells of a particle diameter with an int per axis.
+constexpr double kMaxCoordinateM = 1e5;
+/// Smallest particle radius, m (0.1 mm): with the coordinate bound, the cell list's index fits.
+constexpr double kMinRadiusM = 1e-4;
+/// Largest Young's modulus, Pa: ten times diamond's; larger ones overflow the contact law.
+constexpr double kMaxYoungsModulusPa = 1e13;
+/// Largest gravity component, m/s^2 (about 100 g).
+constexpr double kMaxGravityMps2 = 1e3;
+/// Largest component of a constant external force, N (a million times a ridge's punch load).
+constexpr double kMaxExternalForceN = 1e12;
+/// Largest solver.max_speed_mps, m/s: above the speed of sound in ice (about 3.8 km/s) a DEM
+/// run has no meaning.
+constexpr double kMaxSpeedLimitMps = 1e4;
+/// Default bound on the blocks of a keel (packing.max_blocks raises it): the paper's keel has
+/// about 4300, packed in about 30 s on two cores; the time grows at least in proportion.
+constexpr long kDefaultMaxKeelBlocks = 2000000;
+/// Hard bound of packing.max_blocks (block indices are ints; the repacking pass may add a few
+/// times more).
+constexpr long kMaxKeelBlocks = 100000000;
+/// Blocks of `ridge_dem bench` (as a keel without packing.max_blocks).
+constexpr long kMaxBenchParticles = kDefaultMaxKeelBlocks;
+/// Timed steps of `ridge_dem bench`.
+constexpr long kMaxBenchSteps = 1000000000;
+}  // namespace ice_ridge_dem::limits
