@@ -1,13 +1,16 @@
 // ridge_dem bench: cost of the DEM step on a dense buoyant packing of polydisperse blocks.
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <string>
 
 #include "commands.h"
+#include "ice_ridge_dem/config/limits.h"
 #include "ice_ridge_dem/engine/bond_law.h"
 #include "ice_ridge_dem/engine/packing.h"
+#include "ice_ridge_dem/engine/parallel.h"
 #include "packing_io.h"
 #include "ice_ridge_dem/engine/world.h"
 
@@ -15,12 +18,28 @@ namespace ice_ridge_dem
 {
 namespace
 {
-bool parseCount(const std::vector<std::string>& args, std::size_t& k, const char* flag, long& value)
+/// A bounded count option: "--flag N" with N a whole decimal integer in [lo, hi].
+struct CountOption
 {
-  if (args[k] != flag || k + 1 >= args.size())
-    return false;
-  value = std::stol(args[++k]);
-  return value > 0;
+  const char* flag;
+  long* value;
+  long lo, hi;
+  const char* why;  ///< the reason for the upper bound
+};
+
+/// Why `text` is not a valid value of `option` ("" when it is, then stored).
+std::string parseCount(const CountOption& option, const std::string& text)
+{
+  long v = 0;
+  const char* end = text.data() + text.size();
+  const std::from_chars_result r = std::from_chars(text.data(), end, v);
+  const std::string range = "[" + std::to_string(option.lo) + ", " + std::to_string(option.hi) + "]";
+  if (text.empty() || r.ptr != end || r.ec == std::errc::invalid_argument)
+    return "'" + text + "' is not a whole number; allowed: an integer in " + range;
+  if (r.ec == std::errc::result_out_of_range || v < option.lo || v > option.hi)
+    return text + " is outside the allowed range " + range + " (" + option.why + ")";
+  *option.value = v;
+  return "";
 }
 }  // namespace
 
@@ -28,6 +47,16 @@ int runBenchCommand(const std::vector<std::string>& args)
 {
   long particles = 5000, steps = 2000, seed = 1, threads = 1;
   std::string packing_file;
+  const std::vector<CountOption> options = {
+    { "--particles", &particles, 1, limits::kMaxBenchParticles, "the bound of a punch keel without packing.max_blocks" },
+    { "--steps", &steps, 1, limits::kMaxBenchSteps, "a billion steps of the default 5000 blocks take days" },
+    { "--seed", &seed, 0, 2147483647L, "as run.seed" },
+    { "--threads", &threads, 1, kMaxThreads, "the most threads a step may use, as run.threads" },
+  };
+  const auto bad = [](const std::string& what) {
+    std::fprintf(stderr, "ridge_dem bench: %s\n", what.c_str());
+    return kExitBadInput;
+  };
   for (std::size_t k = 0; k < args.size(); ++k)
   {
     if (args[k] == "--packing" && k + 1 < args.size())
@@ -35,15 +64,13 @@ int runBenchCommand(const std::vector<std::string>& args)
       packing_file = args[++k];
       continue;
     }
-    if (!parseCount(args, k, "--particles", particles) && !parseCount(args, k, "--steps", steps) &&
-        !parseCount(args, k, "--seed", seed) &&
-        !parseCount(args, k, "--threads", threads))
-    {
-      std::fprintf(stderr, "ridge_dem bench: unknown or invalid argument '%s' "
-                           "(allowed: --particles N, --steps N, --seed N, --threads N, all > 0; --packing FILE)\n",
-                   args[k].c_str());
-      return kExitBadInput;
-    }
+    const auto option = std::find_if(options.begin(), options.end(),
+                                      [&](const CountOption& o) { return args[k] == o.flag; });
+    if (option == options.end() || k + 1 >= args.size())
+      return bad("unknown or incomplete argument '" + args[k] +
+                 "' (allowed: --particles N, --steps N, --seed N, --threads N; --packing FILE)");
+    if (const std::string problem = parseCount(*option, args[++k]); !problem.empty())
+      return bad(std::string(option->flag) + ": " + problem);
   }
 
   BuoyantPackingSpec spec;
@@ -58,7 +85,14 @@ int runBenchCommand(const std::vector<std::string>& args)
   std::ifstream cached(packing_file);
   if (!packing_file.empty() && cached)
   {
-    packing.particles = readPackingCsv(packing_file);
+    try
+    {
+      packing.particles = readPackingCsv(packing_file);
+    }
+    catch (const std::runtime_error& e)
+    {
+      return bad(std::string("--packing: ") + e.what());
+    }
     packing.settled = true;
   }
   else
@@ -127,10 +161,16 @@ int runBenchCommand(const std::vector<std::string>& args)
   std::printf("real-time factor        %.3f\n", static_cast<double>(steps) * settings.time_step_s / wall_s);
   std::printf("bonded: bonds           %.0f (%.2f per particle, gap %.3f m)\n", bonds, 2.0 * bonds / n, bond_gap_m);
   std::printf("bonded: ns per particle-step %.1f\n", 1e9 * bonded_wall_s / (n * static_cast<double>(steps)));
-  std::printf("bonded: ns per bond-step     %.1f (extra time over the unbonded run, per bond)\n",
-              1e9 * (bonded_wall_s - wall_s) / (bonds * static_cast<double>(steps)));
-  std::printf("unbonded: ns per touching contact-step %.1f (whole step time over pair contacts, an upper bound)\n",
-              1e9 * wall_s / (pair_contacts * static_cast<double>(steps)));
+  if (bonds > 0.0)
+    std::printf("bonded: ns per bond-step     %.1f (extra time over the unbonded run, per bond)\n",
+                1e9 * (bonded_wall_s - wall_s) / (bonds * static_cast<double>(steps)));
+  else
+    std::printf("bonded: ns per bond-step     n/a (no pair closer than the bond gap: no bonds)\n");
+  if (pair_contacts > 0.0)
+    std::printf("unbonded: ns per touching contact-step %.1f (whole step time over pair contacts, an upper bound)\n",
+                1e9 * wall_s / (pair_contacts * static_cast<double>(steps)));
+  else
+    std::printf("unbonded: ns per touching contact-step n/a (no touching pairs)\n");
   return kExitOk;
 }
 }  // namespace ice_ridge_dem

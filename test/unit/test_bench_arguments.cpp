@@ -1,0 +1,53 @@
+// Issue 13, items 5 and 15: `ridge_dem bench` counts are whole numbers within bounds that say why
+// (--threads 100000 was a SIGSEGV, --particles 1e9 packed one block, --particles abc was exit 1
+// "stol"), and a packing without bonds prints no inf per bond-step.
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+
+namespace ice_ridge_dem::test
+{
+namespace
+{
+TEST(BenchArguments, BadCountsAreBadInputWithTheAllowedRange)
+{
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+    { { "--threads", "100000" }, "--threads: 100000 is outside the allowed range [1, 64] (the most threads a step may use" },
+    { { "--threads", "0" }, "--threads: 0 is outside the allowed range [1, 64]" },
+    { { "--particles", "1e9" }, "--particles: '1e9' is not a whole number; allowed: an integer in [1, 2000000]" },
+    { { "--particles", "abc" }, "--particles: 'abc' is not a whole number" },
+    { { "--particles", "99999999999999999999" }, "--particles: 99999999999999999999 is outside the allowed range" },
+    { { "--particles", "3000000" }, "[1, 2000000] (the bound of a punch keel" },
+    { { "--steps", "-5" }, "--steps: -5 is outside the allowed range [1, 1000000000]" },
+    { { "--steps", "12x" }, "--steps: '12x' is not a whole number" },
+    { { "--seed", "" }, "--seed: '' is not a whole number" },
+    { { "--threads" }, "unknown or incomplete argument '--threads'" },
+    { { "--bogus", "1" }, "unknown or incomplete argument '--bogus'" },
+  };
+  for (std::size_t k = 0; k < cases.size(); ++k)
+  {
+    std::vector<std::string> args = { "bench" };
+    args.insert(args.end(), cases[k].first.begin(), cases[k].first.end());
+    const CliRun run = runRidgeDem(args, "bench_bad_" + std::to_string(k));
+    EXPECT_EQ(run.exit_code, 2) << cases[k].second << ": " << run.stderr_text;
+    EXPECT_EQ(run.stderr_text.find('\n'), run.stderr_text.size() - 1) << run.stderr_text;
+    EXPECT_NE(run.stderr_text.find(cases[k].second), std::string::npos) << run.stderr_text;
+    EXPECT_EQ(run.stderr_text.find("bench: packing"), std::string::npos) << "nothing runs: " << run.stderr_text;
+  }
+}
+
+TEST(BenchArguments, APackingWithoutBondsPrintsNoInfinity)
+{
+  // Three blocks under the lid touch nothing closer than the 2 cm bond gap.
+  const CliRun run = runRidgeDem({ "bench", "--particles", "3", "--steps", "5" }, "bench_no_bonds");
+  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+  EXPECT_NE(run.stdout_text.find("bonded: bonds           0"), std::string::npos) << run.stdout_text;
+  EXPECT_NE(run.stdout_text.find("ns per bond-step     n/a"), std::string::npos) << run.stdout_text;
+  EXPECT_EQ(run.stdout_text.find("inf"), std::string::npos) << run.stdout_text;
+  EXPECT_EQ(run.stdout_text.find("nan"), std::string::npos) << run.stdout_text;
+}
+}  // namespace
+}  // namespace ice_ridge_dem::test
