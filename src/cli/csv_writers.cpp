@@ -1,13 +1,15 @@
 #include "csv_writers.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 namespace ice_ridge_dem
 {
-OutputFile::OutputFile(const std::string& path) : file_(std::fopen(path.c_str(), "w"))
+OutputFile::OutputFile(const std::string& path) : path_(path), file_(std::fopen(path.c_str(), "w"))
 {
   if (!file_)
     throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
@@ -15,7 +17,70 @@ OutputFile::OutputFile(const std::string& path) : file_(std::fopen(path.c_str(),
 
 OutputFile::~OutputFile()
 {
-  std::fclose(file_);
+  if (file_)
+    std::fclose(file_);
+}
+
+void OutputFile::close()
+{
+  if (!file_)
+    return;
+  errno = 0;
+  const bool failed = std::fflush(file_) != 0 || std::ferror(file_) != 0;
+  const int error = errno;
+  const bool close_failed = std::fclose(file_) != 0;
+  file_ = nullptr;
+  if (failed || close_failed)
+  {
+    const int reason = failed ? error : errno;
+    throw std::runtime_error("cannot write " + path_ + ": " + (reason != 0 ? std::strerror(reason) : "write error"));
+  }
+}
+
+OutputSet::OutputSet(std::string dir, std::vector<std::string> all_names)
+  : dir_(std::move(dir)), all_names_(std::move(all_names))
+{
+  std::error_code ec;
+  std::filesystem::create_directories(dir_, ec);
+  if (ec || !std::filesystem::is_directory(dir_))
+    throw std::runtime_error("cannot create the output directory " + dir_ + ": " +
+                             (ec ? ec.message() : std::string("a file of that name exists")));
+}
+
+OutputSet::~OutputSet()
+{
+  std::error_code ec;
+  for (const std::string& name : staged_)
+    std::filesystem::remove(dir_ + "/." + name + ".partial", ec);
+}
+
+std::string OutputSet::stagedPath(const std::string& name)
+{
+  if (std::find(staged_.begin(), staged_.end(), name) == staged_.end())
+    staged_.push_back(name);
+  return dir_ + "/." + name + ".partial";
+}
+
+void OutputSet::commit()
+{
+  std::error_code ec;
+  for (const std::string& name : all_names_)
+    if (std::find(staged_.begin(), staged_.end(), name) == staged_.end())
+      std::filesystem::remove(dir_ + "/" + name, ec);
+  for (const std::string& name : staged_)
+  {
+    const std::string from = dir_ + "/." + name + ".partial", to = dir_ + "/" + name;
+    if (std::rename(from.c_str(), to.c_str()) != 0)
+      throw std::runtime_error("cannot rename " + from + " to " + to + ": " + std::strerror(errno));
+  }
+  staged_.clear();
+}
+
+void writeTextFile(const std::string& path, const std::string& text)
+{
+  OutputFile out(path);
+  std::fputs(text.c_str(), out.get());
+  out.close();
 }
 
 void writeParticlesHeader(std::FILE* out)

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -9,7 +10,8 @@
 
 namespace ice_ridge_dem
 {
-/// A file opened for writing; throws std::runtime_error naming the path when it cannot be.
+/// A file opened for writing; throws std::runtime_error naming the path when it cannot be
+/// opened, and from close() when any write failed (a full disk, a file size limit).
 class OutputFile
 {
 public:
@@ -18,10 +20,39 @@ public:
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;
   std::FILE* get() const { return file_; }
+  /// Flushes and closes; throws std::runtime_error naming the path if anything was not written.
+  void close();
 
 private:
+  std::string path_;
   std::FILE* file_;
 };
+
+/// The outputs of one run in DIR. Each is written under a temporary name (DIR/.NAME.partial) and
+/// commit() renames them all into place, so that DIR holds one run's outputs or, after a failure
+/// or an interruption, the previous run's untouched. commit() also removes the outputs of
+/// `all_names` that this run did not write, so no file of an older run is left beside them.
+class OutputSet
+{
+public:
+  /// Creates DIR if needed; throws std::runtime_error naming it when it cannot be.
+  OutputSet(std::string dir, std::vector<std::string> all_names);
+  ~OutputSet();  ///< removes temporary files of outputs that were not committed
+  OutputSet(const OutputSet&) = delete;
+  OutputSet& operator=(const OutputSet&) = delete;
+
+  /// The temporary path output `name` is written to until commit().
+  std::string stagedPath(const std::string& name);
+  /// Renames every staged output into place; throws std::runtime_error when one cannot be.
+  void commit();
+
+private:
+  std::string dir_;
+  std::vector<std::string> all_names_, staged_;
+};
+
+/// Writes `text` to `path` through an OutputFile (errors checked).
+void writeTextFile(const std::string& path, const std::string& text);
 
 /// particles.csv rows: one per particle, contact-plus-bond force and torque (body loads excluded).
 void writeParticlesHeader(std::FILE* out);

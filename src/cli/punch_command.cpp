@@ -4,14 +4,20 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
+#include <cstring>
+#include <fcntl.h>
+#include <optional>
+#include <sstream>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "csv_writers.h"
 #include "ice_ridge_dem/config/punch_config.h"
+#include "ice_ridge_dem/config/scene_config.h"
 #include "ice_ridge_dem/config/yaml_reader.h"
 #include "packing_io.h"
 #include "progress.h"
@@ -58,33 +64,111 @@ void writeForceCsv(const std::string& path, const std::vector<PunchSample>& hist
   for (const PunchSample& s : history)
     std::fprintf(out.get(), "%.9g,%.9g,%.9g,%zu,%zu,%zu\n", s.time_s, s.displacement_m, s.force_n, s.bonds.intact,
                  s.bonds.softening, s.bonds.broken);
+  out.close();
 }
 
-/// force.png with gnuplot (Debian's gnuplot-nox): force against displacement, the peak marked,
-/// broken bonds on the second axis. Returns false when gnuplot is not there.
-bool plotForce(const std::string& dir, double peak_n, double at_m, const std::string& mode, std::size_t bonds)
+/// Why loaded blocks cannot be this spec's keel ("" when they can), naming the file's line
+/// (block k is on line k + 2): the engine's checks, then no two blocks overlapping by more than
+/// 10 % of the smaller radius (coincident centres included), no block deeper than twice the
+/// keel's thickness below the layer, a thickness within 25 % of geometry.keel.thickness_m (a
+/// packed keel misses it by at most about 15 %), and at least a quarter of the ice that fills that
+/// thickness at packing.porosity_guess (the tiny test keel, the loosest, has about half). A few
+/// rows lost from the end of the file pass these checks; a truncated line does not.
+std::string checkLoadedKeel(const PunchSpec& spec, const std::vector<ParticleSpec>& blocks, const std::string& path)
 {
-  std::FILE* gp = popen("gnuplot 2>/dev/null", "w");
-  if (!gp)
-    return false;
-  std::fprintf(gp,
-               "set terminal pngcairo size 1000,600 font ',11'\n"
-               "set output '%s/force.png'\n"
-               "set datafile separator ','\n"
-               "set key top right\n"
-               "set grid\n"
-               "set xlabel 'indenter displacement (m)'\n"
-               "set ylabel 'indenter force (kN)'\n"
-               "set y2label 'bonds broken'\n"
-               "set y2tics\n"
-               "set ytics nomirror\n"
-               "set title 'peak %.1f kN at %.3f m, %s breakage (%zu bonds formed)'\n"
-               "set label 1 sprintf('peak %.1f kN', %.6g) at %.6g,%.6g point pt 7 ps 1.5 offset 1,0.5\n"
-               "plot '%s/force.csv' skip 1 using 2:($3/1000) with lines lw 2 lc rgb '#1f77b4' title 'force', "
-               "'' skip 1 using 2:6 axes x1y2 with lines lw 1 lc rgb '#d62728' title 'bonds broken'\n",
-               dir.c_str(), peak_n / 1e3, at_m, mode.c_str(), bonds, peak_n / 1e3, peak_n / 1e3, at_m, peak_n / 1e3,
-               dir.c_str());
-  return pclose(gp) == 0;
+  if (const std::string problem = checkKeelBlocks(spec, blocks); !problem.empty())
+    return path + ": " + problem;
+  const auto line = [&](std::size_t k) { return path + ": line " + std::to_string(k + 2) + ": "; };
+  std::ostringstream what;
+  if (const std::optional<ParticleOverlap> deep = findDeepOverlap(blocks))
+  {
+    what << line(deep->second) << "block " << blocks[deep->second].id << " overlaps block "
+         << blocks[deep->first].id << " (line " << deep->first + 2 << ") by " << deep->overlap_m
+         << " m; blocks may overlap by at most 10 % of the smaller radius";
+    return what.str();
+  }
+  const double target_m = spec.geometry.keel_thickness_m, deepest_z_m = layerUndersideZM(spec) - 2.0 * target_m;
+  for (std::size_t k = 0; k < blocks.size(); ++k)
+    if (blocks[k].position_m.z() - blocks[k].radius_m < deepest_z_m)
+    {
+      what << line(k) << "block " << blocks[k].id << " at z = " << blocks[k].position_m.z()
+           << " m lies more than twice geometry.keel.thickness_m (" << target_m << " m) below the layer";
+      return what.str();
+    }
+  const Keel keel = describeKeel(spec, blocks);
+  const double domain_area_m2 = M_PI * spec.geometry.domain_radius_m * spec.geometry.domain_radius_m;
+  const double solid_m3 = (1.0 - keel.porosity) * domain_area_m2 * keel.thickness_m;
+  const double expected_solid_m3 = (1.0 - spec.porosity_guess) * domain_area_m2 * target_m;
+  if (std::abs(keel.thickness_m - target_m) > 0.25 * target_m || solid_m3 < 0.25 * expected_solid_m3)
+  {
+    what << path << ": its " << blocks.size() << " blocks make a keel " << keel.thickness_m << " m thick of "
+         << solid_m3 << " m^3 of ice, where geometry.keel.thickness_m = " << target_m << " m at packing.porosity_guess"
+         << " needs " << expected_solid_m3 << " m^3 (a packed keel is within 25 % of the thickness and above a "
+         << "quarter of the volume): rows are missing, or the keel was packed for another geometry";
+    return what.str();
+  }
+  return "";
+}
+
+/// Plots force.png from force.csv with matplotlib: force against displacement, the peak marked,
+/// broken bonds on the second axis. The script is fixed text; the paths and labels reach it only
+/// as arguments (argv), never inside a script or a shell command line.
+constexpr const char* kPlotScript = R"PY(
+import csv, sys
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+force_csv, png, title, peak_kn, at_m = sys.argv[1:6]
+d, f, broken = [], [], []
+with open(force_csv) as rows:
+    for row in csv.DictReader(rows):
+        d.append(float(row["displacement_m"]))
+        f.append(float(row["force_n"]) / 1e3)
+        broken.append(float(row["bonds_broken"]))
+fig, ax = plt.subplots(figsize=(10, 6))
+ax.plot(d, f, lw=2, color="#1f77b4", label="force")
+ax.plot([float(at_m)], [float(peak_kn)], "o", color="black", ms=8, label="peak %.1f kN" % float(peak_kn))
+ax.set_xlabel("indenter displacement (m)")
+ax.set_ylabel("indenter force (kN)")
+ax.grid(True)
+ax.set_title(title)
+ax2 = ax.twinx()
+ax2.plot(d, broken, lw=1, color="#d62728", label="bonds broken")
+ax2.set_ylabel("bonds broken")
+lines = ax.get_lines() + ax2.get_lines()
+ax.legend(lines, [line.get_label() for line in lines], loc="upper right")
+fig.savefig(png, format="png", dpi=100)
+)PY";
+
+/// Runs the plot script with Debian's python3 (a python3 earlier on PATH may lack matplotlib).
+/// Returns "" on success, otherwise why not.
+std::string plotForce(const std::string& force_csv, const std::string& png, double peak_n, double at_m,
+                      const std::string& mode, std::size_t bonds)
+{
+  char title[160], peak_kn[32], at[32];
+  std::snprintf(title, sizeof title, "peak %.1f kN at %.3f m, %s breakage (%zu bonds formed)", peak_n / 1e3, at_m,
+                mode.c_str(), bonds);
+  std::snprintf(peak_kn, sizeof peak_kn, "%.6g", peak_n / 1e3);
+  std::snprintf(at, sizeof at, "%.6g", at_m);
+  const std::string python = access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
+  std::vector<std::string> args = { python, "-c", kPlotScript, force_csv, png, title, peak_kn, at };
+  std::vector<char*> argv;
+  for (std::string& a : args)
+    argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  const int spawned = posix_spawnp(&pid, python.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0)
+    return "cannot run " + python + ": " + std::strerror(spawned);
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return python + " with matplotlib failed (apt-get install python3-matplotlib)";
+  return "";
 }
 }  // namespace
 
@@ -105,8 +189,8 @@ int runPunchCommand(const CommandLine& cmd)
       {
         throw ConfigError(cmd.input, "packing.file", e.what());
       }
-      if (const std::string problem = checkKeelBlocks(config.spec, loaded); !problem.empty())
-        throw ConfigError(cmd.input, "packing.file", config.packing_file + ": " + problem);
+      if (const std::string problem = checkLoadedKeel(config.spec, loaded, config.packing_file); !problem.empty())
+        throw ConfigError(cmd.input, "packing.file", problem);
     }
   }
   catch (const ConfigError& e)
@@ -114,7 +198,7 @@ int runPunchCommand(const CommandLine& cmd)
     std::fprintf(stderr, "ridge_dem punch: %s\n", e.what());
     return kExitBadInput;
   }
-  std::filesystem::create_directories(cmd.out_dir);
+  OutputSet outputs(cmd.out_dir, { "keel.csv", "force.csv", "summary.json", "force.png" });
   const PunchSpec& spec = config.spec;
 
   const auto pack_start = std::chrono::steady_clock::now();
@@ -131,7 +215,7 @@ int runPunchCommand(const CommandLine& cmd)
     keel.settled = true;
   }
   const double pack_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - pack_start).count();
-  writePackingCsv(cmd.out_dir + "/keel.csv", keel.blocks);
+  writePackingCsv(outputs.stagedPath("keel.csv"), keel.blocks);
   std::fprintf(stderr, "ridge_dem punch: keel of %zu blocks, thickness %.2f m, porosity %.3f (%s, %.1f s)\n",
                keel.blocks.size(), keel.thickness_m, keel.porosity,
                loaded.empty() ? (keel.settled ? "packed" : "packed, NOT settled") : "loaded", pack_wall_s);
@@ -168,7 +252,8 @@ int runPunchCommand(const CommandLine& cmd)
   const FailureMode mode = classifyFailure(run.history(), run.bondsFormed());
   const double particle_steps = static_cast<double>(world.stepCount()) * static_cast<double>(world.particles().size());
 
-  writeForceCsv(cmd.out_dir + "/force.csv", run.history());
+  const std::string force_csv = outputs.stagedPath("force.csv");
+  writeForceCsv(force_csv, run.history());
   summary["peak_force_n"] = run.peakForceN();
   summary["displacement_at_peak_m"] = run.displacementAtPeakM();
   summary["failure_mode"] = failureModeName(mode);
@@ -194,9 +279,12 @@ int runPunchCommand(const CommandLine& cmd)
   if (world.initialEnergy())
     summary["energy_initial"] = energyJson(*world.initialEnergy());
   summary["energy"] = energyJson(world.energy());
-  std::ofstream(cmd.out_dir + "/summary.json") << summary.dump(2) << "\n";
-  if (!plotForce(cmd.out_dir, run.peakForceN(), run.displacementAtPeakM(), failureModeName(mode), run.bondsFormed()))
-    std::fprintf(stderr, "ridge_dem punch: warning: gnuplot is missing, force.png not written\n");
+  writeTextFile(outputs.stagedPath("summary.json"), summary.dump(2) + "\n");
+  const std::string plot_problem = plotForce(force_csv, outputs.stagedPath("force.png"), run.peakForceN(),
+                                             run.displacementAtPeakM(), failureModeName(mode), run.bondsFormed());
+  if (!plot_problem.empty())
+    std::fprintf(stderr, "ridge_dem punch: warning: force.png not written: %s\n", plot_problem.c_str());
+  outputs.commit();
   std::snprintf(detail, sizeof detail, "peak %.1f kN at %.3f m, %s breakage", run.peakForceN() / 1e3,
                 run.displacementAtPeakM(), failureModeName(mode));
   progress.finish(detail);

@@ -34,25 +34,36 @@ int runSceneCommand(const CommandLine& cmd)
   if (!warning.empty())
     std::fprintf(stderr, "ridge_dem scene: %s: %s\n", cmd.input.c_str(), warning.c_str());
   World& world = *built;
-  std::filesystem::create_directories(cmd.out_dir);
   const double dt = world.timeStepS();
+  // Both counts are bounded: loadSceneFile and buildWorld refuse more than limits::kMaxRunSteps.
   const auto total_steps = static_cast<std::uint64_t>(std::ceil(scene.duration_s / dt - 1e-9));
-  const auto output_every = std::max<std::uint64_t>(1, std::llround(scene.output_interval_s / dt));
+  const auto output_every = static_cast<std::uint64_t>(
+      std::max(1.0, std::round(std::min(scene.output_interval_s / dt, static_cast<double>(total_steps)))));
 
-  writeParticleProperties(OutputFile(cmd.out_dir + "/particle_properties.csv").get(), world);
-  OutputFile particles_csv(cmd.out_dir + "/particles.csv");
-  OutputFile walls_csv(cmd.out_dir + "/walls.csv");
-  OutputFile energy_csv(cmd.out_dir + "/energy.csv");
-  OutputFile bonds_csv(cmd.out_dir + "/bonds.csv");
+  OutputSet outputs(cmd.out_dir, { "particle_properties.csv", "particles.csv", "walls.csv", "energy.csv",
+                                   "bonds.csv", "summary.json" });
+  OutputFile properties_csv(outputs.stagedPath("particle_properties.csv"));
+  writeParticleProperties(properties_csv.get(), world);
+  properties_csv.close();
+  OutputFile particles_csv(outputs.stagedPath("particles.csv"));
+  OutputFile walls_csv(outputs.stagedPath("walls.csv"));
+  OutputFile energy_csv(outputs.stagedPath("energy.csv"));
+  OutputFile bonds_csv(outputs.stagedPath("bonds.csv"));
   writeBondsHeader(bonds_csv.get());
   writeParticlesHeader(particles_csv.get());
   writeWallsHeader(walls_csv.get());
   writeEnergyHeader(energy_csv.get());
+  // The ledger of the last output: after an instability, the last state that was good (the
+  // summary then holds no NaN).
+  EnergyReport last_output_energy = world.energy();
+  double last_output_time_s = world.timeS();
   const auto write_outputs = [&] {
     writeParticlesRows(particles_csv.get(), world);
     writeWallsRows(walls_csv.get(), world);
     writeEnergyRow(energy_csv.get(), world);
     writeBondsRows(bonds_csv.get(), world);
+    last_output_energy = world.energy();
+    last_output_time_s = world.timeS();
   };
 
   nlohmann::json summary;
@@ -104,8 +115,12 @@ int runSceneCommand(const CommandLine& cmd)
   summary["bond_stable_time_step_s"] = std::isfinite(world.bondStableTimeStepS()) ? world.bondStableTimeStepS() : 0.0;
   summary["contacts_touching"] = world.touchingContactCount();
   summary["neighbor_builds"] = world.neighborSearch().buildCount();
-  summary["energy"] = energyJson(world.energy());
-  std::ofstream(cmd.out_dir + "/summary.json") << summary.dump(2) << "\n";
+  summary["energy"] = energyJson(last_output_energy);
+  summary["energy_time_s"] = last_output_time_s;
+  for (OutputFile* csv : { &particles_csv, &walls_csv, &energy_csv, &bonds_csv })
+    csv->close();
+  writeTextFile(outputs.stagedPath("summary.json"), summary.dump(2) + "\n");
+  outputs.commit();
   progress.finish(std::to_string(world.stepCount()) + " steps");
   return exit_code;
 }

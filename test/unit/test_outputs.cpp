@@ -1,0 +1,120 @@
+// Issue 13, items 8, 9 and 15: outputs are written under temporary names and renamed together, so
+// that a failed or interrupted run leaves the previous outputs as they were; a write error (a full
+// disk, here a file size limit) is an error with a non-zero exit, never a summary saying "ok"; the
+// plot never runs a path as code; summaries hold no null.
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+
+namespace ice_ridge_dem::test
+{
+namespace
+{
+namespace fs = std::filesystem;
+
+/// A file size limit of 16 kB for the run, its signal ignored: a write beyond it fails with EFBIG,
+/// as on a full disk.
+const std::string kFileSizeLimit = "trap '' XFSZ; ulimit -f 32; ";
+
+TEST(Outputs, AWriteErrorIsAnErrorAndLeavesThePreviousOutputs)
+{
+  const std::string out = freshDirectory("outputs_write_error_dir");
+  std::ofstream(out + "/summary.json") << "{\"previous\": true}\n";
+  std::ofstream(out + "/particles.csv") << "previous\n";
+  // 0.1 s written every 1e-4 s: particles.csv grows far beyond the limit.
+  const CliRun run =
+      runRidgeDem({ "scene", testData("pair_collision.yaml"), "--out", out, "--set", "output_interval_s=2.5e-4" },
+                  "outputs_write_error", kFileSizeLimit);
+  EXPECT_EQ(run.exit_code, 1) << run.stderr_text;
+  EXPECT_NE(run.stderr_text.find("cannot write " + out + "/.particles.csv.partial: File too large"),
+            std::string::npos)
+      << run.stderr_text;
+  EXPECT_EQ(readText(out + "/summary.json"), "{\"previous\": true}\n");
+  EXPECT_EQ(readText(out + "/particles.csv"), "previous\n");
+  for (const auto& entry : fs::directory_iterator(out))
+    EXPECT_EQ(entry.path().filename().string().find(".partial"), std::string::npos) << entry.path();
+}
+
+TEST(Outputs, APunchWriteErrorIsAnError)
+{
+  const std::string out = freshDirectory("outputs_punch_write_error_dir");
+  // force.csv of 0.4 m at 0.5 mm per row is beyond the limit; keel.csv is not.
+  const CliRun run = runRidgeDem({ "punch", testData("punch_tiny.yaml"), "--out", out, "--set",
+                                   "run.final_displacement_m=0.4", "--set", "run.output_interval_s=0.001" },
+                                 "outputs_punch_write_error", kFileSizeLimit);
+  EXPECT_EQ(run.exit_code, 1) << run.stderr_text;
+  EXPECT_NE(run.stderr_text.find("force.csv.partial: File too large"), std::string::npos) << run.stderr_text;
+  EXPECT_FALSE(fs::exists(out + "/summary.json"));
+  EXPECT_FALSE(fs::exists(out + "/keel.csv")) << "one run's outputs or none";
+}
+
+TEST(Outputs, AnUnwritableOutputDirectoryIsAClearError)
+{
+  const std::string file = writeTempFile("not_a_directory", "x\n");
+  const CliRun run = runCli("scene", testData("pair_collision.yaml"), {}, "outputs_unwritable");
+  ASSERT_EQ(run.exit_code, 0);
+  const CliRun bad = runRidgeDem({ "scene", testData("pair_collision.yaml"), "--out", file + "/out" },
+                                 "outputs_unwritable_run");
+  EXPECT_EQ(bad.exit_code, 1) << bad.stderr_text;
+  EXPECT_NE(bad.stderr_text.find("cannot create the output directory " + file + "/out"), std::string::npos)
+      << bad.stderr_text;
+}
+
+TEST(Outputs, ANewRunReplacesEveryOutputOfTheOldOne)
+{
+  const std::string out = freshDirectory("outputs_replace_dir");
+  ASSERT_EQ(runRidgeDem({ "punch", testData("punch_tiny.yaml"), "--out", out }, "outputs_replace_1").exit_code, 0);
+  std::ofstream(out + "/force.png") << "stale";  // as if the new run could not plot
+  const CliRun second = runRidgeDem({ "punch", testData("punch_tiny.yaml"), "--out", out, "--set", "run.seed=2" },
+                                    "outputs_replace_2");
+  ASSERT_EQ(second.exit_code, 0) << second.stderr_text;
+  EXPECT_NE(readText(out + "/force.png"), "stale");
+  EXPECT_NE(readText(out + "/summary.json").find("\"seed\": 2"), std::string::npos);
+}
+
+TEST(Outputs, ThePlotNeverRunsAPathAsCode)
+{
+  // gnuplot used to read `set output '<DIR>/force.png'` from a script built with the path: this
+  // directory name closed the quote and ran a shell command.
+  const std::string cwd = freshDirectory("outputs_injection");
+  const std::string out = cwd + "/out'; system('touch PWNED'); x='$(touch PWNED2)";
+  const CliRun run = runRidgeDem({ "punch", testData("punch_tiny.yaml"), "--out", out }, "outputs_injection_run",
+                                 "cd " + shellQuoted(cwd) + " && ");
+  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+  EXPECT_FALSE(fs::exists(cwd + "/PWNED"));
+  EXPECT_FALSE(fs::exists(cwd + "/PWNED2"));
+  EXPECT_GT(fs::file_size(out + "/force.png"), 1000u) << run.stderr_text;
+  std::ifstream png(out + "/force.png", std::ios::binary);
+  char magic[4] = {};
+  png.read(magic, 4);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+}
+
+TEST(Outputs, AnUnstableRunsSummaryHoldsNoNullAndTheLastGoodLedger)
+{
+  // Far too large a step for the stiffness: the pair meets after 12 good steps and flies apart
+  // at the 13th (11.7 m/s, above max_speed_mps = 5). The summary's ledger used to be that of the
+  // blown-up state (22 495 J of kinetic energy, where energy.csv ends at 1487 J).
+  const CliRun run = runCli("scene", testData("pair_collision.yaml"),
+                            { "time_step_s=0.004", "output_interval_s=0.004", "solver.max_speed_mps=5",
+                              "particles.0.position_m=[-0.5, 0, 0]", "particles.1.position_m=[0.5, 0, 0]",
+                              "particles.0.velocity_mps=[3, 0, 0]", "particles.1.velocity_mps=[-3, 0, 0]" },
+                            "outputs_unstable");
+  ASSERT_EQ(run.exit_code, 3) << run.stderr_text;
+  const std::string text = readText(run.out_dir + "/summary.json");
+  EXPECT_EQ(text.find("null"), std::string::npos) << text;
+  EXPECT_EQ(text.find("nan"), std::string::npos) << text;
+  const nlohmann::json s = run.summary();
+  EXPECT_EQ(s["status"], "unstable");
+  const CsvTable energy = run.csv("energy.csv");
+  ASSERT_GE(energy.rows.size(), 10u);
+  EXPECT_DOUBLE_EQ(s["energy_time_s"].get<double>(), energy.last()[energy.column("time_s")]);
+  EXPECT_NEAR(s["energy"]["balance_j"].get<double>(), energy.last()[energy.column("balance_j")],
+              1e-6 * std::abs(energy.last()[energy.column("balance_j")]));
+}
+}  // namespace
+}  // namespace ice_ridge_dem::test
