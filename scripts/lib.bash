@@ -17,7 +17,7 @@ RIDGE_PACKAGES=(
   python3-std-srvs python3-visualization-msgs python3-geometry-msgs python3-tf2-msgs python3-rosgraph-msgs
   python3-std-msgs ros-message-generation
   libeigen3-dev libyaml-cpp-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev
-  python3-matplotlib python3-yaml python3-numpy gnuplot-nox
+  python3-matplotlib python3-yaml python3-numpy
 )
 
 # Installs whichever of RIDGE_PACKAGES (and any extra arguments) is missing.
