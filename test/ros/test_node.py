@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
 """rostest of ridge_sim_node: topics and types, services in every state, force messages."""
+import os
 import subprocess
 import time
 import unittest
@@ -129,25 +130,35 @@ class NodeTest(unittest.TestCase):
         deadline = time.time() + 30
         while time.time() < deadline and not (self.statuses and self.statuses[-1].phase in ("stopped", "done")):
             time.sleep(0.1)
-        started = self.start(0.0, 1.5)
+        # A slow punch (0.002 m/s), so that it still publishes when the last tool has started.
+        started = self.start(0.002, 1.5)
         self.assertTrue(started.success, started.message)
+        commands = [["rostopic", "echo", "-n", "1", topic]
+                    for topic in ("/tf", NS + "indenter/wrench", NS + "indenter/force", NS + "bonds/state", "/clock")]
+        commands += [["rosservice", "call", NS + "get_bond_params"], ["rospack", "find", "ice_ridge_dem"]]
         try:
-            for topic in ("/tf", NS + "indenter/wrench", NS + "indenter/force", NS + "bonds/state", "/clock"):
-                out = self.tool(["rostopic", "echo", "-n", "1", topic])
-                self.assertIn("stamp" if topic != "/clock" else "clock", out, topic)
-            self.assertIn("strength_pa", self.tool(["rosservice", "call", NS + "get_bond_params"]))
-            self.assertTrue(self.tool(["rospack", "find", "ice_ridge_dem"]).strip())
+            tools = [subprocess.Popen(c, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                     for c in commands]
+            outputs = []
+            for command, tool in zip(commands, tools):
+                try:
+                    out, err = tool.communicate(timeout=90)
+                except subprocess.TimeoutExpired:
+                    tool.kill()
+                    out, err = tool.communicate()
+                self.assertEqual(tool.returncode, 0, "%s: %s" % (" ".join(command), err))
+                outputs.append(out)
         finally:
             self.stop()
+        for command, out in zip(commands, outputs):
+            if command[0] == "rospack":
+                self.assertTrue(os.path.isfile(os.path.join(out.strip(), "package.xml")), out)
+                continue
+            expected = {"/clock": "clock", NS + "get_bond_params": "strength_pa"}.get(command[-1], "stamp")
+            self.assertIn(expected, out, " ".join(command))
         usage = subprocess.run(["rosrun", "ice_ridge_dem", "ridge_dem"], capture_output=True, text=True, timeout=30)
         self.assertEqual(usage.returncode, 2, usage.stderr)
         self.assertIn("usage: ridge_dem", usage.stderr)
-
-    def tool(self, command):
-        done = subprocess.run(command, capture_output=True, text=True, timeout=60)
-        self.assertEqual(done.returncode, 0, "%s: %s" % (" ".join(command), done.stderr))
-        return done.stdout
-
 
 if __name__ == "__main__":
     rostest.rosrun("ice_ridge_dem", "test_ridge_sim_node", NodeTest)

@@ -31,6 +31,17 @@ void expectRejected(const CliRun& run, const std::string& file, const BadScene& 
   EXPECT_FALSE(std::filesystem::exists(run.out_dir + "/particles.csv")) << "a rejected scene must not run";
 }
 
+/// Runs pair_collision.yaml with each case's overrides; each must be rejected.
+void expectEachRejected(const std::vector<BadScene>& cases, const std::string& run_prefix)
+{
+  const std::string file = testData("pair_collision.yaml");
+  for (std::size_t k = 0; k < cases.size(); ++k)
+  {
+    SCOPED_TRACE("case " + std::to_string(k) + ": " + cases[k].overrides.back());
+    expectRejected(runCli("scene", file, cases[k].overrides, run_prefix + "_" + std::to_string(k)), file, cases[k]);
+  }
+}
+
 TEST(SceneValidation, BadValuesAreRejectedWithTheirKeyAndRange)
 {
   const std::vector<BadScene> cases = {
@@ -84,12 +95,7 @@ TEST(SceneValidation, BadValuesAreRejectedWithTheirKeyAndRange)
     { { "particles=[]" }, "particles", "at least one particle" },
     { { "gravity_mps2=down" }, "gravity_mps2", "three numbers" },
   };
-  const std::string file = testData("pair_collision.yaml");
-  for (std::size_t k = 0; k < cases.size(); ++k)
-  {
-    SCOPED_TRACE("case " + std::to_string(k) + ": " + cases[k].overrides.back());
-    expectRejected(runCli("scene", file, cases[k].overrides, "bad_" + std::to_string(k)), file, cases[k]);
-  }
+  expectEachRejected(cases, "bad");
 }
 
 // Issue 13, items 1, 3 and 7: values that used to run (one step of an overflowed step count, "done
@@ -127,12 +133,7 @@ TEST(SceneValidation, AbsurdMagnitudesAreBadInputNamingTheKey)
     { { "walls=[{type: cylinder, axis_point_m: [0, 0, 0], axis: [0, 0, 1], radius_m: 0.6}]" },
       "particles.0.position_m", "overlaps wall 0 ('cylinder')" },
   };
-  const std::string file = testData("pair_collision.yaml");
-  for (std::size_t k = 0; k < cases.size(); ++k)
-  {
-    SCOPED_TRACE("case " + std::to_string(k) + ": " + cases[k].overrides.back());
-    expectRejected(runCli("scene", file, cases[k].overrides, "absurd_" + std::to_string(k)), file, cases[k]);
-  }
+  expectEachRejected(cases, "absurd");
 }
 
 TEST(SceneValidation, BrokenFilesAreRejected)
