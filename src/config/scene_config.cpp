@@ -1,6 +1,7 @@
 #include "ice_ridge_dem/config/scene_config.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <sstream>
 
@@ -193,9 +194,18 @@ void checkStepCount(const std::string& file, const std::string& key, double run_
   const double steps = run_time_s / time_step_s;
   if (steps <= limits::kMaxRunSteps)
     return;
+  // An absurd input can make either number overflow; the message then says so, not "inf".
+  const auto amount = [](double v) {
+    std::ostringstream text;
+    if (std::isfinite(v))
+      text << v;
+    else
+      text << "more than 1e308";
+    return text.str();
+  };
   std::ostringstream what;
-  what << run_time_s << " s at the time step " << time_step_s << " s (" << time_step_origin << ") is " << steps
-       << " steps, more than the " << limits::kMaxRunSteps
+  what << amount(run_time_s) << " s at the time step " << time_step_s << " s (" << time_step_origin << ") is "
+       << amount(steps) << " steps, more than the " << limits::kMaxRunSteps
        << " a run may take (days of computing); shorten the run or lengthen the time step";
   throw ConfigError(file, key, what.str());
 }

@@ -126,7 +126,7 @@ class NodeTest(unittest.TestCase):
 
     def test_5_the_readmes_command_line_tools_work(self):
         """The README's commands, each from a Debian package that scripts/lib.bash installs:
-        a missing one (rosbash for rosrun, python3-tf2-msgs for /tf) fails here."""
+        a missing one (python3-tf2-msgs for /tf, rospack-tools) fails here."""
         deadline = time.time() + 30
         while time.time() < deadline and not (self.statuses and self.statuses[-1].phase in ("stopped", "done")):
             time.sleep(0.1)
@@ -156,9 +156,9 @@ class NodeTest(unittest.TestCase):
                 continue
             expected = {"/clock": "clock", NS + "get_bond_params": "strength_pa"}.get(command[-1], "stamp")
             self.assertIn(expected, out, " ".join(command))
-        usage = subprocess.run(["rosrun", "ice_ridge_dem", "ridge_dem"], capture_output=True, text=True, timeout=30)
-        self.assertEqual(usage.returncode, 2, usage.stderr)
-        self.assertIn("usage: ridge_dem", usage.stderr)
+        # rosrun itself is covered by test_record.py (rosrun ice_ridge_dem ridge_sim_node). Not
+        # `rosrun ice_ridge_dem ridge_dem`: it finds two executables of that name below the
+        # package, scripts/ridge_dem and the built one, and asks which (README, "The CLI").
 
 if __name__ == "__main__":
     rostest.rosrun("ice_ridge_dem", "test_ridge_sim_node", NodeTest)

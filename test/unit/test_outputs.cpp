@@ -2,6 +2,7 @@
 // that a failed or interrupted run leaves the previous outputs as they were; a write error (a full
 // disk, here a file size limit) is an error with a non-zero exit, never a summary saying "ok"; the
 // plot never runs a path as code; summaries hold no null.
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -50,6 +51,28 @@ TEST(Outputs, APunchWriteErrorIsAnError)
   EXPECT_NE(run.stderr_text.find("force.csv.partial: File too large"), std::string::npos) << run.stderr_text;
   EXPECT_FALSE(fs::exists(out + "/summary.json"));
   EXPECT_FALSE(fs::exists(out + "/keel.csv")) << "one run's outputs or none";
+}
+
+TEST(Outputs, AKilledRunLeavesThePreviousRunsOutputsTogether)
+{
+  // A long run killed as soon as its keel is packed and saved: keel.csv used to be replaced at
+  // once, so a new seed's keel stood beside the old run's summary.
+  const std::string out = freshDirectory("outputs_killed_dir");
+  ASSERT_EQ(runRidgeDem({ "punch", testData("punch_tiny.yaml"), "--out", out }, "outputs_killed_1").exit_code, 0);
+  const std::string keel = readText(out + "/keel.csv"), summary = readText(out + "/summary.json");
+  std::ofstream(out + "/keel.before") << keel;
+  const std::string q_out = shellQuoted(out);
+  const std::string run = shellQuoted(ridgeDemBinary()) + " punch " + shellQuoted(testData("punch_tiny.yaml")) +
+                          " --out " + q_out + " --set run.seed=2 --set run.final_displacement_m=1.5" +
+                          " --set run.indenter_velocity_mps=0.01 2>/dev/null & pid=$!; " +
+                          // Wait (at most 5 min) until the new keel is saved, staged or in place.
+                          "for i in $(seq 3000); do [ -e " + q_out + "/.keel.csv.partial ] && break; cmp -s " +
+                          q_out + "/keel.csv " + q_out + "/keel.before || break; sleep 0.1; done; " +
+                          "kill -0 $pid && kill -KILL $pid && wait $pid; echo $? > " + q_out + "/killed";
+  ASSERT_EQ(std::system(("sh -c " + shellQuoted(run)).c_str()), 0);
+  ASSERT_EQ(readText(out + "/killed"), "137\n") << "the run ended before it was killed";
+  EXPECT_EQ(readText(out + "/keel.csv"), keel);
+  EXPECT_EQ(readText(out + "/summary.json"), summary);
 }
 
 TEST(Outputs, AnUnwritableOutputDirectoryIsAClearError)
