@@ -45,13 +45,15 @@ void PunchSnapshots::afterStep(const PunchRun& run)
   peak_particles_ = capture(writeParticlesHeader, writeParticlesRows, run.world());
 }
 
-void PunchSnapshots::write(const std::string& dir, const PunchRun& run) const
+void PunchSnapshots::write(OutputSet& outputs, const PunchRun& run) const
 {
-  writeText(dir + "/snapshot_peak_bonds.csv", peak_bonds_);
-  writeText(dir + "/snapshot_peak_particles.csv", peak_particles_);
-  writeText(dir + "/snapshot_end_bonds.csv", capture(writeBondsHeader, writeBondsRows, run.world()));
-  writeText(dir + "/snapshot_end_particles.csv", capture(writeParticlesHeader, writeParticlesRows, run.world()));
-  OutputFile properties(dir + "/particle_properties.csv");
+  writeText(outputs.stagedPath("snapshot_peak_bonds.csv"), peak_bonds_);
+  writeText(outputs.stagedPath("snapshot_peak_particles.csv"), peak_particles_);
+  writeText(outputs.stagedPath("snapshot_end_bonds.csv"), capture(writeBondsHeader, writeBondsRows, run.world()));
+  writeText(outputs.stagedPath("snapshot_end_particles.csv"),
+            capture(writeParticlesHeader, writeParticlesRows, run.world()));
+  OutputFile properties(outputs.stagedPath("particle_properties.csv"));
   writeParticleProperties(properties.get(), run.world());
+  properties.close();
 }
 }  // namespace ice_ridge_dem

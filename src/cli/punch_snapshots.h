@@ -6,6 +6,7 @@
 
 namespace ice_ridge_dem
 {
+class OutputSet;
 /// Snapshots of a punch run for the paper's Figure 2 (`ridge_dem punch --snapshots`): every
 /// bond's state and every block's position at the output sample of the highest force (the peak
 /// to within one output interval) and at the end of the run, in bonds.csv and particles.csv
@@ -17,7 +18,8 @@ public:
   void afterStep(const PunchRun& run);
   /// Writes snapshot_peak_bonds.csv, snapshot_peak_particles.csv, snapshot_end_bonds.csv,
   /// snapshot_end_particles.csv and particle_properties.csv into `dir`.
-  void write(const std::string& dir, const PunchRun& run) const;
+  /// Writes the snapshot files as staged outputs of the run (committed with the others).
+  void write(OutputSet& outputs, const PunchRun& run) const;
 
 private:
   std::size_t samples_seen_ = 0;

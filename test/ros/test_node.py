@@ -1,5 +1,7 @@
 #!/usr/bin/env python3
 """rostest of ridge_sim_node: topics and types, services in every state, force messages."""
+import os
+import subprocess
 import time
 import unittest
 
@@ -122,6 +124,41 @@ class NodeTest(unittest.TestCase):
         self.assertTrue(self.pause(False).success)
         self.stop()
 
+    def test_5_the_readmes_command_line_tools_work(self):
+        """The README's commands, each from a Debian package that scripts/lib.bash installs:
+        a missing one (python3-tf2-msgs for /tf, rospack-tools) fails here."""
+        deadline = time.time() + 30
+        while time.time() < deadline and not (self.statuses and self.statuses[-1].phase in ("stopped", "done")):
+            time.sleep(0.1)
+        # A slow punch (0.002 m/s), so that it still publishes when the last tool has started.
+        started = self.start(0.002, 1.5)
+        self.assertTrue(started.success, started.message)
+        commands = [["rostopic", "echo", "-n", "1", topic]
+                    for topic in ("/tf", NS + "indenter/wrench", NS + "indenter/force", NS + "bonds/state", "/clock")]
+        commands += [["rosservice", "call", NS + "get_bond_params"], ["rospack", "find", "ice_ridge_dem"]]
+        try:
+            tools = [subprocess.Popen(c, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                     for c in commands]
+            outputs = []
+            for command, tool in zip(commands, tools):
+                try:
+                    out, err = tool.communicate(timeout=90)
+                except subprocess.TimeoutExpired:
+                    tool.kill()
+                    out, err = tool.communicate()
+                self.assertEqual(tool.returncode, 0, "%s: %s" % (" ".join(command), err))
+                outputs.append(out)
+        finally:
+            self.stop()
+        for command, out in zip(commands, outputs):
+            if command[0] == "rospack":
+                self.assertTrue(os.path.isfile(os.path.join(out.strip(), "package.xml")), out)
+                continue
+            expected = {"/clock": "clock", NS + "get_bond_params": "strength_pa"}.get(command[-1], "stamp")
+            self.assertIn(expected, out, " ".join(command))
+        # rosrun itself is covered by test_record.py (rosrun ice_ridge_dem ridge_sim_node). Not
+        # `rosrun ice_ridge_dem ridge_dem`: it finds two executables of that name below the
+        # package, scripts/ridge_dem and the built one, and asks which (README, "The CLI").
 
 if __name__ == "__main__":
     rostest.rosrun("ice_ridge_dem", "test_ridge_sim_node", NodeTest)

@@ -105,20 +105,20 @@ std::string shellQuote(const std::string& s)
 }
 }  // namespace
 
-CliRun runCli(const std::string& subcommand, const std::string& input, const std::vector<std::string>& overrides,
-              const std::string& run_name)
+CliRun runRidgeDem(const std::vector<std::string>& args, const std::string& run_name, const std::string& shell_prefix)
 {
   CliRun run;
   run.out_dir = freshDirectory(run_name);
-  std::string cmd = shellQuote(RIDGE_DEM_BINARY) + " " + subcommand + " " + shellQuote(input) + " --out " +
-                    shellQuote(run.out_dir);
-  for (const std::string& o : overrides)
-    cmd += " --set " + shellQuote(o);
+  std::string cmd = shell_prefix + shellQuote(ridgeDemBinary());
+  for (const std::string& a : args)
+    cmd += " " + shellQuote(a);
   const std::string err_path = run.out_dir + "/stderr.txt";
-  cmd += " 2>" + shellQuote(err_path) + " >/dev/null";
+  const std::string out_path = run.out_dir + "/stdout.txt";
+  cmd += " 2>" + shellQuote(err_path) + " >" + shellQuote(out_path);
   const int status = std::system(cmd.c_str());
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   run.stderr_text = readText(err_path);
+  run.stdout_text = readText(out_path);
   return run;
 }
 
@@ -126,7 +126,7 @@ namespace
 {
 int spawnBinary(const std::vector<std::string>& args, const std::string& stderr_path, bool own_group)
 {
-  std::vector<std::string> argv = { RIDGE_DEM_BINARY };
+  std::vector<std::string> argv = { ridgeDemBinary() };
   argv.insert(argv.end(), args.begin(), args.end());
   std::vector<char*> c_args;
   for (std::string& a : argv)
@@ -167,6 +167,29 @@ int runBinary(const std::vector<std::string>& args, const std::string& stderr_pa
 int startBinaryGroup(const std::vector<std::string>& args, const std::string& stderr_path)
 {
   return spawnBinary(args, stderr_path, true);
+}
+
+CliRun runCli(const std::string& subcommand, const std::string& input, const std::vector<std::string>& overrides,
+              const std::string& run_name)
+{
+  std::vector<std::string> args = { subcommand, input, "--out", freshDirectory(run_name) };
+  for (const std::string& o : overrides)
+  {
+    args.push_back("--set");
+    args.push_back(o);
+  }
+  return runRidgeDem(args, run_name);
+}
+
+std::string shellQuoted(const std::string& text)
+{
+  return shellQuote(text);
+}
+
+std::string ridgeDemBinary()
+{
+  const char* other = std::getenv("RIDGE_DEM_BINARY");
+  return other && *other ? other : RIDGE_DEM_BINARY;
 }
 
 std::string testData(const std::string& name)
