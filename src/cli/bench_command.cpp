@@ -6,7 +6,10 @@
 #include <fstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "commands.h"
+#include "csv_writers.h"
 #include "ice_ridge_dem/config/limits.h"
 #include "ice_ridge_dem/engine/bond_law.h"
 #include "ice_ridge_dem/engine/packing.h"
@@ -46,7 +49,7 @@ std::string parseCount(const CountOption& option, const std::string& text)
 int runBenchCommand(const std::vector<std::string>& args)
 {
   long particles = 5000, steps = 2000, seed = 1, threads = 1;
-  std::string packing_file;
+  std::string packing_file, json_file;
   const std::vector<CountOption> options = {
     { "--particles", &particles, 1, limits::kMaxBenchParticles, "the bound of a punch keel without packing.max_blocks" },
     { "--steps", &steps, 1, limits::kMaxBenchSteps, "a billion steps of the default 5000 blocks take days" },
@@ -64,11 +67,16 @@ int runBenchCommand(const std::vector<std::string>& args)
       packing_file = args[++k];
       continue;
     }
+    if (args[k] == "--json" && k + 1 < args.size())
+    {
+      json_file = args[++k];
+      continue;
+    }
     const auto option = std::find_if(options.begin(), options.end(),
                                       [&](const CountOption& o) { return args[k] == o.flag; });
     if (option == options.end() || k + 1 >= args.size())
       return bad("unknown or incomplete argument '" + args[k] +
-                 "' (allowed: --particles N, --steps N, --seed N, --threads N; --packing FILE)");
+                 "' (allowed: --particles N, --steps N, --seed N, --threads N; --packing FILE, --json FILE)");
     if (const std::string problem = parseCount(*option, args[++k]); !problem.empty())
       return bad(std::string(option->flag) + ": " + problem);
   }
@@ -171,6 +179,35 @@ int runBenchCommand(const std::vector<std::string>& args)
                 1e9 * wall_s / (pair_contacts * static_cast<double>(steps)));
   else
     std::printf("unbonded: ns per touching contact-step n/a (no touching pairs)\n");
+  if (json_file.empty())
+    return kExitOk;
+  // The same figures for comparisons across commits (null where a figure has no meaning).
+  nlohmann::json out;
+  out["particles"] = world.particles().size();
+  out["steps"] = steps;
+  out["threads"] = threads;
+  out["work_chunks"] = settings.work_chunks;
+  out["time_step_s"] = settings.time_step_s;
+  out["contacts_per_particle"] = contacts_per_particle;
+  out["neighbour_rebuilds"] = world.neighborSearch().buildCount() - builds_before;
+  out["ns_per_particle_step"] = ns_per_particle_step;
+  out["us_per_step"] = 1e6 * wall_s / static_cast<double>(steps);
+  out["real_time_factor"] = static_cast<double>(steps) * settings.time_step_s / wall_s;
+  out["bonded_bonds"] = bonded.pairBonds().size();
+  out["bonded_ns_per_particle_step"] = 1e9 * bonded_wall_s / (n * static_cast<double>(steps));
+  out["bonded_ns_per_bond_step"] =
+      bonds > 0.0 ? nlohmann::json(1e9 * (bonded_wall_s - wall_s) / (bonds * static_cast<double>(steps)))
+                  : nlohmann::json(nullptr);
+  out["packing_wall_s"] = pack_s;
+  try
+  {
+    writeTextFile(json_file, out.dump(2) + "\n");
+  }
+  catch (const std::runtime_error& e)
+  {
+    std::fprintf(stderr, "ridge_dem bench: --json: %s\n", e.what());
+    return kExitFailure;
+  }
   return kExitOk;
 }
 }  // namespace ice_ridge_dem

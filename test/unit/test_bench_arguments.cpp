@@ -1,10 +1,12 @@
 // Issue 13, items 5 and 15: `ridge_dem bench` counts are whole numbers within bounds that say why
 // (--threads 100000 was a SIGSEGV, --particles 1e9 packed one block, --particles abc was exit 1
 // "stol"), and a packing without bonds prints no inf per bond-step.
+#include <cstdio>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "test_support.h"
 
@@ -48,6 +50,23 @@ TEST(BenchArguments, APackingWithoutBondsPrintsNoInfinity)
   EXPECT_NE(run.stdout_text.find("ns per bond-step     n/a"), std::string::npos) << run.stdout_text;
   EXPECT_EQ(run.stdout_text.find("inf"), std::string::npos) << run.stdout_text;
   EXPECT_EQ(run.stdout_text.find("nan"), std::string::npos) << run.stdout_text;
+}
+TEST(BenchArguments, JsonHoldsTheFiguresItPrints)
+{
+  const std::string json_path = freshDirectory("bench_json") + "/bench.json";
+  const CliRun run = runRidgeDem({ "bench", "--particles", "60", "--steps", "20", "--json", json_path }, "bench_json_run");
+  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+  const nlohmann::json j = nlohmann::json::parse(readText(json_path));
+  EXPECT_EQ(j["particles"], 60);
+  EXPECT_EQ(j["steps"], 20);
+  EXPECT_EQ(j["threads"], 1);
+  for (const char* key : { "ns_per_particle_step", "us_per_step", "real_time_factor", "bonded_ns_per_particle_step",
+                           "time_step_s", "contacts_per_particle" })
+    EXPECT_GT(j[key].get<double>(), 0.0) << key;
+  // The printed line and the JSON agree (one decimal printed).
+  char printed[64];
+  std::snprintf(printed, sizeof printed, "ns per particle-step    %.1f", j["ns_per_particle_step"].get<double>());
+  EXPECT_NE(run.stdout_text.find(printed), std::string::npos) << run.stdout_text;
 }
 }  // namespace
 }  // namespace ice_ridge_dem::test
