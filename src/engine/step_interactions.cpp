@@ -41,7 +41,7 @@ void World::addInteractionLoads(double increment_dt)
   if (chunk_cuts_.empty() || chunk_cuts_.back() != particles_.size())
     balanceChunks();
   const int chunks = static_cast<int>(chunk_cuts_.size()) - 1;
-  std::array<std::vector<std::size_t>, 4> at;
+  std::array<std::vector<std::size_t>, 4>& at = chunk_table_starts_;
   chunkStarts(contacts_.pairs.i, chunk_cuts_, at[0]);
   chunkStarts(pair_bonds_.i, chunk_cuts_, at[1]);
   chunkStarts(contacts_.walls.particle, chunk_cuts_, at[2]);

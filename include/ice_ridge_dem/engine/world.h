@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -188,6 +189,9 @@ private:
   std::vector<double> chunk_cost_;         ///< scratch of balanceChunks
   std::vector<std::size_t> chunk_reach_;   ///< scratch of balanceChunks
   std::vector<ChunkSums> chunk_sums_;
+  /// Where each chunk's run of the four interaction tables begins (pairs, pair bonds, wall
+  /// contacts, wall bonds), found every step; kept so that the step allocates nothing.
+  std::array<std::vector<std::size_t>, 4> chunk_table_starts_;
   std::vector<std::unique_ptr<KernelScratch>> scratch_;  ///< one per thread
   std::vector<PassResult> passes_;  ///< one per chunk of the particle passes
   std::vector<Drift> drift_;        ///< one per chunk of the drift pass
