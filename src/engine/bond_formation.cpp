@@ -75,7 +75,7 @@ double World::bondStableTimeStepS() const
   const auto add = [&](const BondTable& table, bool pairs) {
     for (std::size_t k = 0; k < table.size(); ++k)
     {
-      const double k_sum = (s_n + 3.5 * s_t) * table.area_m2[k];
+      const double k_sum = (s_n + 3.5 * s_t) * table.section(k).area_m2;
       stiffness[table.i[k]] += k_sum;
       if (pairs)
         stiffness[table.j[k]] += k_sum;

@@ -7,19 +7,6 @@ namespace
 constexpr double kPi = 3.14159265358979323846;
 }  // namespace
 
-BondSection bondSection(double bond_radius_m)
-{
-  BondSection s;
-  const double r2 = bond_radius_m * bond_radius_m;
-  s.radius_m = bond_radius_m;
-  s.area_m2 = kPi * r2;
-  s.bending_inertia_m4 = kPi * r2 * r2 / 4.0;
-  s.polar_inertia_m4 = kPi * r2 * r2 / 2.0;
-  s.inverse_area_per_m2 = 1.0 / s.area_m2;
-  s.inverse_area_radius_per_m3 = 1.0 / (s.area_m2 * bond_radius_m);
-  return s;
-}
-
 const char* bondStatusName(BondStatus status)
 {
   switch (status)

@@ -13,8 +13,7 @@ void BondTable::forEachColumn(F&& f)
   for (std::vector<double>* column :
        { &normal_force_n, &twist_moment_nm, &shear_force_x_n, &shear_force_y_n, &shear_force_z_n,
          &bending_moment_x_nm, &bending_moment_y_nm, &bending_moment_z_nm, &normal_x, &normal_y, &normal_z,
-         &radius_m, &area_m2, &bending_inertia_m4, &polar_inertia_m4, &inverse_area_per_m2,
-         &inverse_area_radius_per_m3, &max_separation_m, &damage, &has_contact, &contact_radius_eff_m,
+         &radius_m, &max_separation_m, &damage, &has_contact, &contact_radius_eff_m,
          &contact_mass_eff_kg, &history_x_m, &history_y_m, &history_z_m, &touching })
     f(*column);
   f(state);
@@ -29,11 +28,6 @@ void BondTable::add(int a, int b, const BondSection& bond_section, double streng
   i[k] = a;
   j[k] = b;
   radius_m[k] = bond_section.radius_m;
-  area_m2[k] = bond_section.area_m2;
-  bending_inertia_m4[k] = bond_section.bending_inertia_m4;
-  polar_inertia_m4[k] = bond_section.polar_inertia_m4;
-  inverse_area_per_m2[k] = bond_section.inverse_area_per_m2;
-  inverse_area_radius_per_m3[k] = bond_section.inverse_area_radius_per_m3;
   strength_pa[k] = strength;
   setTrial(k, BondTrial());
   setFrameNormal(k, frame_normal);
@@ -75,17 +69,7 @@ std::size_t BondTable::removeBroken()
   return before - size();
 }
 
-BondSection BondTable::section(std::size_t k) const
-{
-  BondSection s;
-  s.radius_m = radius_m[k];
-  s.area_m2 = area_m2[k];
-  s.bending_inertia_m4 = bending_inertia_m4[k];
-  s.polar_inertia_m4 = polar_inertia_m4[k];
-  s.inverse_area_per_m2 = inverse_area_per_m2[k];
-  s.inverse_area_radius_per_m3 = inverse_area_radius_per_m3[k];
-  return s;
-}
+BondSection BondTable::section(std::size_t k) const { return bondSection(radius_m[k]); }
 
 BondTrial BondTable::trial(std::size_t k) const
 {

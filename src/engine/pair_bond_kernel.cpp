@@ -80,8 +80,9 @@ struct LaneKinematics
   bonds.frame_y[k] = n.y;
   bonds.frame_z[k] = n.z;
   const Vec3Of<double> spin{ b.wix[k] - b.wjx[k], b.wiy[k] - b.wjy[k], b.wiz[k] - b.wjz[k] };
-  const BondLoadsOf<double> loads = incrementedBondLoads(rotated, bonds.area[k], bonds.bending_inertia[k],
-                                                         bonds.polar_inertia[k], s_n, s_t, n, kin.vn, vt, spin, dt);
+  const BondSection section = bondSection(bonds.bond_radius[k]);
+  const BondLoadsOf<double> loads = incrementedBondLoads(rotated, section.area_m2, section.bending_inertia_m4,
+                                                         section.polar_inertia_m4, s_n, s_t, n, kin.vn, vt, spin, dt);
   bonds.normal_force[k] = loads.normal_force_n;
   bonds.twist[k] = loads.twist_moment_nm;
   bonds.shear_x[k] = loads.shear_force_n.x;
@@ -92,7 +93,7 @@ struct LaneKinematics
   bonds.bend_z[k] = loads.bending_moment_nm.z;
   const double threshold = bondDamageThresholdPa(bonds.max_separation[k], s_n, bonds.strength[k]);
   const double bound_sq =
-      bondStressBoundSqPa2(loads, bonds.inverse_area[k], bonds.inverse_area_radius[k], inv_beta_sq, compression_sign);
+      bondStressBoundSqPa2(loads, section.inverse_area_per_m2, section.inverse_area_radius_per_m3, inv_beta_sq, compression_sign);
   b.needs_exact[k] = bound_sq <= bound_margin * threshold * threshold ? 0.0 : 1.0;
   const TransmittedBondLoads<double> transmitted = transmittedBondLoads(loads, n, bonds.damage[k]);
   b.fbx[k] = transmitted.force_n.x;

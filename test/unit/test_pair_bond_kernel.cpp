@@ -41,7 +41,7 @@ struct RandomBonds
   PairBondKernelParams params;
   PairBondBlock block;
   std::vector<double> nf, tw, sx, sy, sz, bx, by, bz, ox, oy, oz;
-  std::vector<double> area, j_tt, j_nn, inv_a, inv_ar, max_sep, damage, strength;
+  std::vector<double> bond_radius, max_sep, damage, strength;
   std::vector<double> has_contact, radius_eff, mass_eff, hx, hy, hz, touching;  // the pair's contact
   std::vector<BondTrial> trial0;
   std::vector<Vec3> frame0, history0;
@@ -53,8 +53,7 @@ struct RandomBonds
     c.shear_x = sx.data() + from, c.shear_y = sy.data() + from, c.shear_z = sz.data() + from;
     c.bend_x = bx.data() + from, c.bend_y = by.data() + from, c.bend_z = bz.data() + from;
     c.frame_x = ox.data() + from, c.frame_y = oy.data() + from, c.frame_z = oz.data() + from;
-    c.area = area.data() + from, c.bending_inertia = j_tt.data() + from, c.polar_inertia = j_nn.data() + from;
-    c.inverse_area = inv_a.data() + from, c.inverse_area_radius = inv_ar.data() + from;
+    c.bond_radius = bond_radius.data() + from;
     c.max_separation = max_sep.data() + from, c.damage = damage.data() + from, c.strength = strength.data() + from;
     c.has_contact = has_contact.data() + from, c.radius_eff = radius_eff.data() + from;
     c.mass_eff = mass_eff.data() + from;
@@ -84,15 +83,15 @@ RandomBonds makeRandomBonds(bool clamp, bool compression_counts, unsigned seed)
   constexpr std::size_t n = kBondBlock;
   PairBondBlock& block = r.block;
   for (std::vector<double>* column : { &r.nf, &r.tw, &r.sx, &r.sy, &r.sz, &r.bx, &r.by, &r.bz, &r.ox, &r.oy, &r.oz,
-                                       &r.area, &r.j_tt, &r.j_nn, &r.inv_a, &r.inv_ar, &r.max_sep, &r.damage,
+                                       &r.bond_radius, &r.max_sep, &r.damage,
                                        &r.strength, &r.has_contact, &r.radius_eff, &r.mass_eff, &r.hx, &r.hy, &r.hz, &r.touching })
     column->assign(n, 0.0);
   r.trial0.resize(n);
   r.frame0.resize(n);
   r.history0.resize(n);
   auto &nf = r.nf, &tw = r.tw, &sx = r.sx, &sy = r.sy, &sz = r.sz, &bx = r.bx, &by = r.by, &bz = r.bz;
-  auto &ox = r.ox, &oy = r.oy, &oz = r.oz, &area = r.area, &j_tt = r.j_tt, &j_nn = r.j_nn, &inv_a = r.inv_a;
-  auto &inv_ar = r.inv_ar, &max_sep = r.max_sep, &damage = r.damage, &strength = r.strength;
+  auto &ox = r.ox, &oy = r.oy, &oz = r.oz, &bond_radius = r.bond_radius;
+  auto &max_sep = r.max_sep, &damage = r.damage, &strength = r.strength;
   auto &trial0 = r.trial0;
   auto &frame0 = r.frame0, &history0 = r.history0;
   for (std::size_t k = 0; k < n; ++k)
@@ -124,9 +123,7 @@ RandomBonds makeRandomBonds(bool clamp, bool compression_counts, unsigned seed)
       history0[k].setZero();  // apart, or no contact: no history
     r.hx[k] = history0[k].x(), r.hy[k] = history0[k].y(), r.hz[k] = history0[k].z();
     r.touching[k] = gap > 0.0 || r.has_contact[k] == 0.0 ? 0.0 : 1.0;
-    const BondSection section = bondSection(0.5 * std::min(ri, rj));
-    area[k] = section.area_m2, j_tt[k] = section.bending_inertia_m4, j_nn[k] = section.polar_inertia_m4;
-    inv_a[k] = section.inverse_area_per_m2, inv_ar[k] = section.inverse_area_radius_per_m3;
+    bond_radius[k] = 0.5 * std::min(ri, rj);
     BondTrial t;
     t.normal_force_n = 3e3 * u(rng);
     t.shear_force_n = vec(2e3);
@@ -154,7 +151,7 @@ Counts compareOnRandomBlock(bool clamp, bool compression_counts, unsigned seed)
   const double dt = params.increment_dt_s;
   PairBondBlock& block = r.block;
   auto &nf = r.nf, &tw = r.tw, &sx = r.sx, &sy = r.sy, &sz = r.sz, &bx = r.bx, &by = r.by, &bz = r.bz;
-  auto &ox = r.ox, &oy = r.oy, &oz = r.oz, &area = r.area, &max_sep = r.max_sep, &damage = r.damage;
+  auto &ox = r.ox, &oy = r.oy, &oz = r.oz, &bond_radius = r.bond_radius, &max_sep = r.max_sep, &damage = r.damage;
   auto &strength = r.strength;
   auto &trial0 = r.trial0;
   auto &frame0 = r.frame0, &history0 = r.history0;
@@ -200,7 +197,7 @@ Counts compareOnRandomBlock(bool clamp, bool compression_counts, unsigned seed)
       ++counts.apart;
     }
     BondTrial t = trial0[k];
-    const BondSection section = bondSection(std::sqrt(area[k] / 3.14159265358979323846));
+    const BondSection section = bondSection(bond_radius[k]);
     rotateBondTrial(t, frame0[k], normal);
     incrementBondTrial(t, section, s_n, s_t, normal, v_rel, wi - wj, dt);
     expectClose(nf[k], t.normal_force_n, "normal force", k);

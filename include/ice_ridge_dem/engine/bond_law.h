@@ -32,7 +32,21 @@ struct BondSection
   double inverse_area_radius_per_m3 = 0.0;  ///< 1 / (A_B r_B)
 };
 
-BondSection bondSection(double bond_radius_m);
+/// The section of a disk of radius r_B (the one formula: the bond table keeps r_B only, and
+/// the SIMD kernel forms the section per lane from it).
+[[gnu::always_inline]] inline BondSection bondSection(double bond_radius_m)
+{
+  constexpr double kPi = 3.14159265358979323846;
+  BondSection s;
+  const double r2 = bond_radius_m * bond_radius_m;
+  s.radius_m = bond_radius_m;
+  s.area_m2 = kPi * r2;
+  s.bending_inertia_m4 = kPi * r2 * r2 / 4.0;
+  s.polar_inertia_m4 = kPi * r2 * r2 / 2.0;
+  s.inverse_area_per_m2 = 1.0 / s.area_m2;
+  s.inverse_area_radius_per_m3 = 1.0 / (s.area_m2 * bond_radius_m);
+  return s;
+}
 
 enum class BondStatus : std::uint8_t
 {

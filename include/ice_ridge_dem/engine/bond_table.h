@@ -31,8 +31,8 @@ struct BondTable
   std::vector<double> bending_moment_x_nm, bending_moment_y_nm, bending_moment_z_nm;
   /// Contact normal (from j to i) of the stored frame.
   std::vector<double> normal_x, normal_y, normal_z;
-  /// The section (BondSection, by column; section(k) gives it whole).
-  std::vector<double> radius_m, area_m2, bending_inertia_m4, polar_inertia_m4, inverse_area_per_m2, inverse_area_radius_per_m3;
+  /// The bond disk's radius r_B; section(k) forms its BondSection (bond_law.h).
+  std::vector<double> radius_m;
   /// Cohesive state (BondDamage, by column).
   std::vector<double> max_separation_m, damage;
   std::vector<BondStatus> state;
