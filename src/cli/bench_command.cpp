@@ -1,21 +1,28 @@
-// ridge_dem bench: cost of the DEM step on a dense buoyant packing of polydisperse blocks.
+// ridge_dem bench: cost of the DEM step on a dense buoyant packing of polydisperse blocks, at
+// one or more thread counts, unbonded and fully bonded; optionally the scaling with the block
+// count (with the memory per block) and the real-time factor of a punch config.
 #include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include "commands.h"
 #include "csv_writers.h"
 #include "ice_ridge_dem/config/limits.h"
+#include "ice_ridge_dem/config/punch_config.h"
+#include "ice_ridge_dem/config/yaml_reader.h"
 #include "ice_ridge_dem/engine/bond_law.h"
 #include "ice_ridge_dem/engine/packing.h"
 #include "ice_ridge_dem/engine/parallel.h"
-#include "packing_io.h"
+#include "ice_ridge_dem/engine/punch.h"
 #include "ice_ridge_dem/engine/world.h"
+#include "packing_io.h"
 
 namespace ice_ridge_dem
 {
@@ -44,161 +51,370 @@ std::string parseCount(const CountOption& option, const std::string& text)
   *option.value = v;
   return "";
 }
+
+/// "1,2,all": thread counts in [1, kMaxThreads] ("all": this machine's processors), sorted and
+/// without repeats; why not ("" when valid).
+std::string parseThreadList(const std::string& text, std::vector<int>& threads)
+{
+  std::vector<int> out;
+  std::stringstream items(text);
+  std::string item;
+  long value = 0;
+  const CountOption one{ "--threads", &value, 1, kMaxThreads, "the most threads a step may use, as run.threads" };
+  while (std::getline(items, item, ','))
+  {
+    if (item == "all")
+      value = std::clamp<long>(sysconf(_SC_NPROCESSORS_ONLN), 1, kMaxThreads);
+    else if (const std::string problem = parseCount(one, item); !problem.empty())
+      return problem + "; or 'all', in a comma-separated list such as 1,2,all";
+    out.push_back(static_cast<int>(value));
+  }
+  if (out.empty())
+    return "'" + text + "' names no thread count; allowed: a comma-separated list of integers in [1, " +
+           std::to_string(kMaxThreads) + "] or 'all', such as 1,2,all";
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  threads = out;
+  return "";
+}
+
+/// This process's resident memory, bytes (Linux /proc/self/statm; 0 where unreadable).
+double residentBytes()
+{
+  std::ifstream statm("/proc/self/statm");
+  double size_pages = 0.0, resident_pages = 0.0;
+  if (!(statm >> size_pages >> resident_pages))
+    return 0.0;
+  return resident_pages * static_cast<double>(sysconf(_SC_PAGESIZE));
+}
+
+double secondsSince(std::chrono::steady_clock::time_point start)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+/// The bed of the benchmark: a packing under a lid, ready to be stepped.
+struct Bed
+{
+  BuoyantPackingSpec spec;
+  BuoyantPacking packing;
+  double pack_wall_s = 0.0;
+  WorldSettings settings;
+
+  /// The bed as a world on `threads` threads (bonded: every pair closer than the bond gap and
+  /// every block to the lid and wall), after 200 steps that let the real stiffness take over
+  /// from the soft packing.
+  World world(int threads, bool bonded) const
+  {
+    WorldSettings s = settings;
+    s.threads = threads;
+    World w(s);
+    for (const WallSpec& wall : packingWalls(spec, spec.material))
+      w.addWall(wall);
+    for (const ParticleSpec& p : orderedAlongX(packing.particles))
+      w.addParticle(p);
+    for (int k = 0; k < 200; ++k)
+      w.step();
+    if (bonded)
+      w.formBonds(BondParams(), kBondGapM);
+    return w;
+  }
+  static constexpr double kBondGapM = 0.02;
+};
+
+Bed packBed(long particles, long seed, int threads, const std::string& packing_file)
+{
+  Bed bed;
+  bed.spec.count = static_cast<int>(particles);
+  bed.spec.seed = static_cast<std::uint64_t>(seed);
+  bed.spec.threads = threads;
+  std::fprintf(stderr, "ridge_dem bench: packing %ld blocks (radius %.4f-%.4f m) in a %.0f m cylinder...\n", particles,
+               bed.spec.radius_min_m, bed.spec.radius_max_m, bed.spec.domain_radius_m);
+  const auto start = std::chrono::steady_clock::now();
+  // --packing FILE reuses a packing saved by an earlier run (written when the file is absent).
+  std::ifstream cached(packing_file);
+  if (!packing_file.empty() && cached)
+  {
+    bed.packing.particles = readPackingCsv(packing_file);
+    bed.packing.settled = true;
+  }
+  else
+  {
+    bed.packing = packUnderLid(bed.spec);
+    if (!packing_file.empty())
+      writePackingCsv(packing_file, bed.packing.particles);
+  }
+  bed.pack_wall_s = secondsSince(start);
+  bed.settings.particle_material = bed.spec.material;
+  bed.settings.water = bed.spec.water;
+  bed.settings.time_step_s = recommendedTimeStepS(bed.packing.particles, bed.spec.material, 0.2);
+  return bed;
+}
+
+double timeSteps(World& world, long steps)
+{
+  const auto start = std::chrono::steady_clock::now();
+  for (long s = 0; s < steps; ++s)
+    world.step();
+  return secondsSince(start);
+}
+
+/// One thread count's figures on the bed.
+struct ThreadRow
+{
+  int threads = 1;
+  double unbonded_ns = 0.0, bonded_ns = 0.0;  ///< per particle-step
+  double bonded_ns_per_bond = 0.0;           ///< extra over unbonded, per bond-step; < 0: no bonds
+  double us_per_step = 0.0, real_time_factor = 0.0;
+};
+
+/// One block count of the scaling row.
+struct ScalingRow
+{
+  long particles = 0;
+  double pack_wall_s = 0.0, ns_per_particle_step = 0.0, bytes_per_block = 0.0;
+};
+
+/// The punch config's stepping on one thread count.
+struct PunchRow
+{
+  int threads = 1;
+  std::size_t steps = 0;
+  double wall_s = 0.0, sim_time_s = 0.0, peak_force_n = 0.0;
+};
+
+nlohmann::json orNull(double value, bool valid) { return valid ? nlohmann::json(value) : nlohmann::json(nullptr); }
 }  // namespace
 
 int runBenchCommand(const std::vector<std::string>& args)
 {
-  long particles = 5000, steps = 2000, seed = 1, threads = 1;
-  std::string packing_file, json_file;
+  long particles = 5000, steps = 2000, seed = 1;
+  std::vector<int> thread_list;
+  std::string packing_file, json_file, punch_file;
+  bool scaling = false;
+  double punch_displacement_m = 0.1;
   const std::vector<CountOption> options = {
     { "--particles", &particles, 1, limits::kMaxBenchParticles, "the bound of a punch keel without packing.max_blocks" },
     { "--steps", &steps, 1, limits::kMaxBenchSteps, "a billion steps of the default 5000 blocks take days" },
     { "--seed", &seed, 0, 2147483647L, "as run.seed" },
-    { "--threads", &threads, 1, kMaxThreads, "the most threads a step may use, as run.threads" },
   };
   const auto bad = [](const std::string& what) {
     std::fprintf(stderr, "ridge_dem bench: %s\n", what.c_str());
     return kExitBadInput;
   };
+  const std::string allowed =
+      "allowed: --particles N, --steps N, --seed N, --threads LIST, --packing FILE, --scaling, --punch CONFIG, "
+      "--punch-displacement-m D, --json FILE";
+  std::string threads_text = "1,2,all";
   for (std::size_t k = 0; k < args.size(); ++k)
   {
-    if (args[k] == "--packing" && k + 1 < args.size())
+    const bool has_value = k + 1 < args.size();
+    if (args[k] == "--scaling")
     {
-      packing_file = args[++k];
+      scaling = true;
       continue;
     }
-    if (args[k] == "--json" && k + 1 < args.size())
+    if (has_value && (args[k] == "--packing" || args[k] == "--json" || args[k] == "--punch" || args[k] == "--threads"))
     {
-      json_file = args[++k];
+      (args[k] == "--packing" ? packing_file : args[k] == "--json" ? json_file : args[k] == "--punch" ? punch_file
+                                                                                                      : threads_text) =
+          args[k + 1];
+      ++k;
+      continue;
+    }
+    if (has_value && args[k] == "--punch-displacement-m")
+    {
+      const std::string& text = args[++k];
+      char* end = nullptr;
+      const double d = std::strtod(text.c_str(), &end);
+      if (text.empty() || *end != '\0' || !(d > 0.0 && d <= 1.0))
+        return bad("--punch-displacement-m: '" + text + "' is not a number in (0, 1] m (a punch's final displacement)");
+      punch_displacement_m = d;
       continue;
     }
     const auto option = std::find_if(options.begin(), options.end(),
-                                      [&](const CountOption& o) { return args[k] == o.flag; });
-    if (option == options.end() || k + 1 >= args.size())
-      return bad("unknown or incomplete argument '" + args[k] +
-                 "' (allowed: --particles N, --steps N, --seed N, --threads N; --packing FILE, --json FILE)");
+                                     [&](const CountOption& o) { return args[k] == o.flag; });
+    if (option == options.end() || !has_value)
+      return bad("unknown or incomplete argument '" + args[k] + "' (" + allowed + ")");
     if (const std::string problem = parseCount(*option, args[++k]); !problem.empty())
       return bad(std::string(option->flag) + ": " + problem);
   }
-
-  BuoyantPackingSpec spec;
-  spec.count = static_cast<int>(particles);
-  spec.seed = static_cast<std::uint64_t>(seed);
-  spec.threads = static_cast<int>(threads);
-  std::fprintf(stderr, "ridge_dem bench: packing %ld blocks (radius %.4f-%.4f m) in a %.0f m cylinder...\n", particles,
-               spec.radius_min_m, spec.radius_max_m, spec.domain_radius_m);
-  const auto pack_start = std::chrono::steady_clock::now();
-  // --packing FILE reuses a packing saved by an earlier run (written when the file is absent).
-  BuoyantPacking packing;
-  std::ifstream cached(packing_file);
-  if (!packing_file.empty() && cached)
+  if (const std::string problem = parseThreadList(threads_text, thread_list); !problem.empty())
+    return bad("--threads: " + problem);
+  const int most_threads = thread_list.back();
+  PunchConfig punch_config;
+  std::vector<ParticleSpec> punch_keel;
+  if (!punch_file.empty())
   {
     try
     {
-      packing.particles = readPackingCsv(packing_file);
+      punch_config = loadPunchFile(punch_file, { "run.final_displacement_m=" + std::to_string(punch_displacement_m) });
+      punch_keel = readConfiguredKeel(punch_config, punch_file);
     }
-    catch (const std::runtime_error& e)
+    catch (const ConfigError& e)
     {
-      return bad(std::string("--packing: ") + e.what());
+      return bad(std::string("--punch: ") + e.what());
     }
-    packing.settled = true;
   }
-  else
+
+  Bed bed;
+  try
   {
-    packing = packUnderLid(spec);
-    if (!packing_file.empty())
-      writePackingCsv(packing_file, packing.particles);
+    bed = packBed(particles, seed, most_threads, packing_file);
   }
-  const double pack_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - pack_start).count();
+  catch (const std::runtime_error& e)
+  {
+    return bad(std::string("--packing: ") + e.what());
+  }
+  const double n = static_cast<double>(bed.packing.particles.size());
+  const double step_count = static_cast<double>(steps);
 
-  WorldSettings settings;
-  settings.particle_material = spec.material;
-  settings.water = spec.water;
-  settings.time_step_s = recommendedTimeStepS(packing.particles, spec.material, 0.2);
-  settings.threads = static_cast<int>(threads);
-  const auto make_world = [&] {
-    World world(settings);
-    for (const WallSpec& wall : packingWalls(spec, spec.material))
-      world.addWall(wall);
-    for (const ParticleSpec& p : orderedAlongX(packing.particles))
-      world.addParticle(p);
-    for (int s = 0; s < 200; ++s)  // let the real stiffness take over from the soft packing
-      world.step();
-    return world;
-  };
-  const auto time_steps = [&](World& world) {
-    const auto start = std::chrono::steady_clock::now();
-    for (long s = 0; s < steps; ++s)
-      world.step();
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
+  // The thread rows: unbonded and bonded, each thread count in turn.
+  std::vector<ThreadRow> rows;
+  std::size_t bond_count = 0, candidate_pairs = 0;
+  double contacts_per_particle = 0.0, touching_pairs = 0.0;
+  std::uint64_t rebuilds = 0;
+  for (int threads : thread_list)
+  {
+    ThreadRow row;
+    row.threads = threads;
+    World world = bed.world(threads, false);
+    const std::uint64_t builds_before = world.neighborSearch().buildCount();
+    const double unbonded_s = timeSteps(world, steps);
+    World bonded = bed.world(threads, true);
+    const double bonded_s = timeSteps(bonded, steps);
+    bond_count = bonded.pairBonds().size();
+    row.unbonded_ns = 1e9 * unbonded_s / (n * step_count);
+    row.bonded_ns = 1e9 * bonded_s / (n * step_count);
+    row.bonded_ns_per_bond =
+        bond_count > 0 ? 1e9 * (bonded_s - unbonded_s) / (static_cast<double>(bond_count) * step_count) : -1.0;
+    row.us_per_step = 1e6 * unbonded_s / step_count;
+    row.real_time_factor = step_count * bed.settings.time_step_s / unbonded_s;
+    rows.push_back(row);
+    const ContactTable& contacts = world.contacts();
+    const auto touching = [](const std::vector<std::uint8_t>& flags) {
+      return static_cast<double>(std::count(flags.begin(), flags.end(), 1));
+    };
+    touching_pairs = touching(contacts.pairs.touching);
+    contacts_per_particle = (2.0 * touching_pairs + touching(contacts.walls.touching)) / n;
+    candidate_pairs = contacts.pairs.size();
+    rebuilds = world.neighborSearch().buildCount() - builds_before;
+  }
 
-  World world = make_world();
-  const std::uint64_t builds_before = world.neighborSearch().buildCount();
-  const double wall_s = time_steps(world);
+  // The scaling row: 5000, 20 000 and 80 000 blocks on the most threads, each packed anew.
+  std::vector<ScalingRow> scaling_rows;
+  if (scaling)
+  {
+    for (long count : { 5000L, 20000L, 80000L })
+    {
+      ScalingRow row;
+      row.particles = count;
+      const Bed scaled = packBed(count, seed, most_threads, "");
+      row.pack_wall_s = scaled.pack_wall_s;
+      const double before = residentBytes();
+      World world = scaled.world(most_threads, false);
+      row.ns_per_particle_step = 1e9 * timeSteps(world, steps) / (static_cast<double>(count) * step_count);
+      row.bytes_per_block = (residentBytes() - before) / static_cast<double>(count);
+      scaling_rows.push_back(row);
+    }
+  }
 
-  // The same packing fully bonded: every pair closer than 2 cm, and the blocks to the lid and wall.
-  World bonded = make_world();
-  BondParams bond;
-  const double bond_gap_m = 0.02;
-  bonded.formBonds(bond, bond_gap_m);
-  const double bonds = static_cast<double>(bonded.pairBonds().size());
-  const double bonded_wall_s = time_steps(bonded);
+  // The punch config's first punch_displacement_m, on one keel, at each thread count.
+  std::vector<PunchRow> punch_rows;
+  if (!punch_file.empty())
+  {
+    PunchSpec spec = punch_config.spec;
+    std::fprintf(stderr, "ridge_dem bench: packing the keel of %s...\n", punch_file.c_str());
+    const Keel keel = punch_keel.empty() ? packKeel(spec) : describeKeel(spec, punch_keel);
+    for (int threads : thread_list)
+    {
+      spec.threads = threads;
+      PunchRun run(spec, keel);
+      const std::uint64_t steps_before = run.world().stepCount();
+      const double t0 = run.world().timeS();
+      const auto start = std::chrono::steady_clock::now();
+      while (!run.finished())
+        run.step();
+      PunchRow row;
+      row.threads = threads;
+      row.wall_s = secondsSince(start);
+      row.sim_time_s = run.world().timeS() - t0;
+      row.steps = static_cast<std::size_t>(run.world().stepCount() - steps_before);
+      row.peak_force_n = run.peakForceN();
+      punch_rows.push_back(row);
+    }
+  }
 
-  const double n = static_cast<double>(world.particles().size());
-  const double ns_per_particle_step = 1e9 * wall_s / (n * static_cast<double>(steps));
-  const ContactTable& contacts = world.contacts();
-  const auto touching = [](const std::vector<std::uint8_t>& flags) {
-    return static_cast<double>(std::count(flags.begin(), flags.end(), 1));
-  };
-  const double pair_contacts = touching(contacts.pairs.touching);
-  const double contacts_per_particle = (2.0 * pair_contacts + touching(contacts.walls.touching)) / n;
-  std::printf("particles               %zu\n", world.particles().size());
-  std::printf("packing                 %.1f s wall, %.1f s simulated, %s\n", pack_s, packing.sim_time_s,
-              packing.settled ? "settled" : "NOT settled (time limit)");
-  std::printf("time step               %.4g s (0.2 Rayleigh)\n", settings.time_step_s);
-  std::printf("steps timed             %ld\n", steps);
-  std::printf("threads                 %ld\n", threads);
-  std::printf("neighbour rebuilds      %llu\n",
-              static_cast<unsigned long long>(world.neighborSearch().buildCount() - builds_before));
+  std::printf("particles               %.0f\n", n);
+  std::printf("packing                 %.1f s wall, %.1f s simulated, %s\n", bed.pack_wall_s, bed.packing.sim_time_s,
+              bed.packing.settled ? "settled" : "NOT settled (time limit)");
+  std::printf("time step               %.4g s (0.2 Rayleigh)\n", bed.settings.time_step_s);
+  std::printf("steps timed             %ld per case\n", steps);
+  std::printf("neighbour rebuilds      %llu\n", static_cast<unsigned long long>(rebuilds));
   std::printf("contacts per particle   %.2f (a pair contact counts for both, a wall contact once)\n",
               contacts_per_particle);
-  std::printf("candidate pairs         %zu (%.0f touching)\n", contacts.pairs.size(), pair_contacts);
-  std::printf("ns per particle-step    %.1f\n", ns_per_particle_step);
-  std::printf("us per step             %.1f\n", 1e6 * wall_s / static_cast<double>(steps));
-  std::printf("real-time factor        %.3f\n", static_cast<double>(steps) * settings.time_step_s / wall_s);
-  std::printf("bonded: bonds           %.0f (%.2f per particle, gap %.3f m)\n", bonds, 2.0 * bonds / n, bond_gap_m);
-  std::printf("bonded: ns per particle-step %.1f\n", 1e9 * bonded_wall_s / (n * static_cast<double>(steps)));
-  if (bonds > 0.0)
-    std::printf("bonded: ns per bond-step     %.1f (extra time over the unbonded run, per bond)\n",
-                1e9 * (bonded_wall_s - wall_s) / (bonds * static_cast<double>(steps)));
-  else
-    std::printf("bonded: ns per bond-step     n/a (no pair closer than the bond gap: no bonds)\n");
-  if (pair_contacts > 0.0)
-    std::printf("unbonded: ns per touching contact-step %.1f (whole step time over pair contacts, an upper bound)\n",
-                1e9 * wall_s / (pair_contacts * static_cast<double>(steps)));
-  else
-    std::printf("unbonded: ns per touching contact-step n/a (no touching pairs)\n");
+  std::printf("candidate pairs         %zu (%.0f touching)\n", candidate_pairs, touching_pairs);
+  std::printf("bonded: bonds           %zu (%.2f per particle, gap %.3f m)\n", bond_count,
+              2.0 * static_cast<double>(bond_count) / n, Bed::kBondGapM);
+  std::printf("\nns per particle-step, by threads (speed-up against the first row):\n");
+  std::printf("threads  unbonded  speed-up  bonded  speed-up  ns per bond-step  us per step  real-time factor\n");
+  for (const ThreadRow& r : rows)
+  {
+    char per_bond[32] = "n/a";
+    if (r.bonded_ns_per_bond >= 0.0)
+      std::snprintf(per_bond, sizeof per_bond, "%.1f", r.bonded_ns_per_bond);
+    std::printf("%7d  %8.1f  %7.2fx  %6.1f  %7.2fx  %16s  %11.1f  %16.3f\n", r.threads, r.unbonded_ns,
+                rows.front().unbonded_ns / r.unbonded_ns, r.bonded_ns, rows.front().bonded_ns / r.bonded_ns, per_bond,
+                r.us_per_step, r.real_time_factor);
+  }
+  if (!scaling_rows.empty())
+  {
+    std::printf("\nscaling, unbonded, %d threads (O(N): ns per particle-step flat):\n", most_threads);
+    std::printf("blocks  packing s  ns per particle-step  against 5000  memory per block\n");
+    for (const ScalingRow& r : scaling_rows)
+      std::printf("%6ld  %9.1f  %20.1f  %11.2fx  %12.0f B\n", r.particles, r.pack_wall_s, r.ns_per_particle_step,
+                  r.ns_per_particle_step / scaling_rows.front().ns_per_particle_step, r.bytes_per_block);
+  }
+  if (!punch_rows.empty())
+  {
+    std::printf("\npunch %s, first %.3f m, one keel:\n", punch_file.c_str(), punch_displacement_m);
+    std::printf("threads  steps  wall s  real-time factor  peak kN\n");
+    for (const PunchRow& r : punch_rows)
+      std::printf("%7d  %5zu  %6.2f  %16.3f  %7.1f\n", r.threads, r.steps, r.wall_s, r.sim_time_s / r.wall_s,
+                  1e-3 * r.peak_force_n);
+  }
   if (json_file.empty())
     return kExitOk;
   // The same figures for comparisons across commits (null where a figure has no meaning).
   nlohmann::json out;
-  out["particles"] = world.particles().size();
+  out["particles"] = bed.packing.particles.size();
   out["steps"] = steps;
-  out["threads"] = threads;
-  out["work_chunks"] = settings.work_chunks;
-  out["time_step_s"] = settings.time_step_s;
+  out["work_chunks"] = bed.settings.work_chunks;
+  out["time_step_s"] = bed.settings.time_step_s;
   out["contacts_per_particle"] = contacts_per_particle;
-  out["neighbour_rebuilds"] = world.neighborSearch().buildCount() - builds_before;
-  out["ns_per_particle_step"] = ns_per_particle_step;
-  out["us_per_step"] = 1e6 * wall_s / static_cast<double>(steps);
-  out["real_time_factor"] = static_cast<double>(steps) * settings.time_step_s / wall_s;
-  out["bonded_bonds"] = bonded.pairBonds().size();
-  out["bonded_ns_per_particle_step"] = 1e9 * bonded_wall_s / (n * static_cast<double>(steps));
-  out["bonded_ns_per_bond_step"] =
-      bonds > 0.0 ? nlohmann::json(1e9 * (bonded_wall_s - wall_s) / (bonds * static_cast<double>(steps)))
-                  : nlohmann::json(nullptr);
-  out["packing_wall_s"] = pack_s;
+  out["neighbour_rebuilds"] = rebuilds;
+  out["bonded_bonds"] = bond_count;
+  out["packing_wall_s"] = bed.pack_wall_s;
+  for (const ThreadRow& r : rows)
+    out["threads"].push_back({ { "threads", r.threads },
+                               { "ns_per_particle_step", r.unbonded_ns },
+                               { "bonded_ns_per_particle_step", r.bonded_ns },
+                               { "bonded_ns_per_bond_step", orNull(r.bonded_ns_per_bond, r.bonded_ns_per_bond >= 0.0) },
+                               { "us_per_step", r.us_per_step },
+                               { "real_time_factor", r.real_time_factor } });
+  for (const ScalingRow& r : scaling_rows)
+    out["scaling"].push_back({ { "particles", r.particles },
+                               { "packing_wall_s", r.pack_wall_s },
+                               { "ns_per_particle_step", r.ns_per_particle_step },
+                               { "bytes_per_block", r.bytes_per_block } });
+  for (const PunchRow& r : punch_rows)
+    out["punch"].push_back({ { "threads", r.threads },
+                             { "config", punch_file },
+                             { "displacement_m", punch_displacement_m },
+                             { "steps", r.steps },
+                             { "wall_s", r.wall_s },
+                             { "real_time_factor", r.sim_time_s / r.wall_s },
+                             { "peak_force_n", r.peak_force_n } });
   try
   {
     writeTextFile(json_file, out.dump(2) + "\n");

@@ -16,7 +16,8 @@ const char* const kUsage =
     "       ridge_dem sweep --collect DIR\n"
     "       ridge_dem calibrate CONFIG.yaml --target-peak-n F --out DIR [--parameter KEY] [--seeds 1,2,3]\n"
     "                 [--tolerance 0.03] [--jobs N] [--set key=value]...\n"
-    "       ridge_dem bench [--particles N] [--steps N]\n";
+    "       ridge_dem bench [--particles N] [--steps N] [--threads LIST] [--packing FILE] [--scaling]\n"
+    "                 [--punch CONFIG [--punch-displacement-m D]] [--json FILE]\n";
 
 bool parseCommandLine(const std::vector<std::string>& args, ice_ridge_dem::CommandLine& cmd, bool allow_snapshots)
 {

@@ -175,6 +175,24 @@ std::string plotForce(const std::string& force_csv, const std::string& png, doub
 }
 }  // namespace
 
+std::vector<ParticleSpec> readConfiguredKeel(const PunchConfig& config, const std::string& input)
+{
+  if (config.packing_file.empty())
+    return {};
+  std::vector<ParticleSpec> loaded;
+  try
+  {
+    loaded = readPackingCsv(config.packing_file);
+  }
+  catch (const std::runtime_error& e)
+  {
+    throw ConfigError(input, "packing.file", e.what());
+  }
+  if (const std::string problem = checkLoadedKeel(config.spec, loaded, config.packing_file); !problem.empty())
+    throw ConfigError(input, "packing.file", problem);
+  return loaded;
+}
+
 int runPunchCommand(const CommandLine& cmd)
 {
   PunchConfig config;
@@ -182,19 +200,7 @@ int runPunchCommand(const CommandLine& cmd)
   try
   {
     config = loadPunchFile(cmd.input, cmd.overrides);
-    if (!config.packing_file.empty())
-    {
-      try
-      {
-        loaded = readPackingCsv(config.packing_file);
-      }
-      catch (const std::runtime_error& e)
-      {
-        throw ConfigError(cmd.input, "packing.file", e.what());
-      }
-      if (const std::string problem = checkLoadedKeel(config.spec, loaded, config.packing_file); !problem.empty())
-        throw ConfigError(cmd.input, "packing.file", problem);
-    }
+    loaded = readConfiguredKeel(config, cmd.input);
   }
   catch (const ConfigError& e)
   {

@@ -1,6 +1,7 @@
 // Issue 13, items 5 and 15: `ridge_dem bench` counts are whole numbers within bounds that say why
 // (--threads 100000 was a SIGSEGV, --particles 1e9 packed one block, --particles abc was exit 1
-// "stol"), and a packing without bonds prints no inf per bond-step.
+// "stol"), and a packing without bonds prints no inf per bond-step; issue 11, item 6: the thread
+// rows and the punch in the JSON.
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -26,7 +27,13 @@ TEST(BenchArguments, BadCountsAreBadInputWithTheAllowedRange)
     { { "--steps", "-5" }, "--steps: -5 is outside the allowed range [1, 1000000000]" },
     { { "--steps", "12x" }, "--steps: '12x' is not a whole number" },
     { { "--seed", "" }, "--seed: '' is not a whole number" },
+    { { "--threads", "1,,2" }, "--threads: '' is not a whole number" },
+    { { "--threads", "1,two" }, "--threads: 'two' is not a whole number" },
+    { { "--threads", "" }, "--threads: '' names no thread count" },
     { { "--threads" }, "unknown or incomplete argument '--threads'" },
+    { { "--punch-displacement-m", "0" }, "--punch-displacement-m: '0' is not a number in (0, 1] m" },
+    { { "--punch-displacement-m", "nan" }, "--punch-displacement-m: 'nan' is not a number in (0, 1] m" },
+    { { "--punch", "no_such_config.yaml" }, "--punch: " },
     { { "--bogus", "1" }, "unknown or incomplete argument '--bogus'" },
   };
   for (std::size_t k = 0; k < cases.size(); ++k)
@@ -44,29 +51,48 @@ TEST(BenchArguments, BadCountsAreBadInputWithTheAllowedRange)
 TEST(BenchArguments, APackingWithoutBondsPrintsNoInfinity)
 {
   // Three blocks under the lid touch nothing closer than the 2 cm bond gap.
-  const CliRun run = runRidgeDem({ "bench", "--particles", "3", "--steps", "5" }, "bench_no_bonds");
+  const CliRun run = runRidgeDem({ "bench", "--particles", "3", "--steps", "5", "--threads", "1" }, "bench_no_bonds");
   ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
   EXPECT_NE(run.stdout_text.find("bonded: bonds           0"), std::string::npos) << run.stdout_text;
-  EXPECT_NE(run.stdout_text.find("ns per bond-step     n/a"), std::string::npos) << run.stdout_text;
+  EXPECT_NE(run.stdout_text.find("n/a"), std::string::npos) << run.stdout_text;
   EXPECT_EQ(run.stdout_text.find("inf"), std::string::npos) << run.stdout_text;
   EXPECT_EQ(run.stdout_text.find("nan"), std::string::npos) << run.stdout_text;
 }
-TEST(BenchArguments, JsonHoldsTheFiguresItPrints)
+
+TEST(BenchArguments, JsonHoldsTheFiguresItPrintsForEveryThreadCountAndThePunch)
 {
   const std::string json_path = freshDirectory("bench_json") + "/bench.json";
-  const CliRun run = runRidgeDem({ "bench", "--particles", "60", "--steps", "20", "--json", json_path }, "bench_json_run");
+  const CliRun run = runRidgeDem({ "bench", "--particles", "60", "--steps", "20", "--threads", "2,1,2", "--punch",
+                                   testData("punch_tiny.yaml"), "--punch-displacement-m", "0.01", "--json",
+                                   json_path },
+                                 "bench_json_run");
   ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
   const nlohmann::json j = nlohmann::json::parse(readText(json_path));
   EXPECT_EQ(j["particles"], 60);
   EXPECT_EQ(j["steps"], 20);
-  EXPECT_EQ(j["threads"], 1);
-  for (const char* key : { "ns_per_particle_step", "us_per_step", "real_time_factor", "bonded_ns_per_particle_step",
-                           "time_step_s", "contacts_per_particle" })
+  // The list sorted, without repeats: one row per thread count.
+  ASSERT_EQ(j["threads"].size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k)
+  {
+    const nlohmann::json& row = j["threads"][k];
+    EXPECT_EQ(row["threads"], static_cast<int>(k + 1));
+    for (const char* key : { "ns_per_particle_step", "us_per_step", "real_time_factor", "bonded_ns_per_particle_step" })
+      EXPECT_GT(row[key].get<double>(), 0.0) << key;
+    // The printed row and the JSON agree (one decimal printed).
+    char printed[64];
+    std::snprintf(printed, sizeof printed, "%7d  %8.1f", row["threads"].get<int>(),
+                  row["ns_per_particle_step"].get<double>());
+    EXPECT_NE(run.stdout_text.find(printed), std::string::npos) << printed << " in " << run.stdout_text;
+  }
+  for (const char* key : { "time_step_s", "contacts_per_particle" })
     EXPECT_GT(j[key].get<double>(), 0.0) << key;
-  // The printed line and the JSON agree (one decimal printed).
-  char printed[64];
-  std::snprintf(printed, sizeof printed, "ns per particle-step    %.1f", j["ns_per_particle_step"].get<double>());
-  EXPECT_NE(run.stdout_text.find(printed), std::string::npos) << run.stdout_text;
+  // The punch: the same run, so the same steps and peak, on either thread count.
+  ASSERT_EQ(j["punch"].size(), 2u);
+  EXPECT_GT(j["punch"][0]["steps"].get<double>(), 0.0);
+  EXPECT_EQ(j["punch"][0]["steps"], j["punch"][1]["steps"]);
+  EXPECT_EQ(j["punch"][0]["peak_force_n"], j["punch"][1]["peak_force_n"]);
+  EXPECT_GT(j["punch"][0]["real_time_factor"].get<double>(), 0.0);
+  EXPECT_FALSE(j.contains("scaling")) << "the scaling row runs on --scaling only";
 }
 }  // namespace
 }  // namespace ice_ridge_dem::test
