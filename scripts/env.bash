@@ -8,3 +8,6 @@ else
   echo "env.bash: no build yet; run scripts/test or scripts/demo first" >&2
 fi
 unset _ridge_root
+# The OpenMP barrier's spin before sleeping, as scripts/lib.bash sets it (README, "Threads on a
+# shared machine"); a value already set is kept.
+export GOMP_SPINCOUNT="${GOMP_SPINCOUNT:-10000}"

@@ -4,6 +4,11 @@ export PATH="/usr/bin:/bin:/usr/sbin:/sbin:${PATH}"
 REPO_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 WORKSPACE="${REPO_ROOT}/.catkin_ws"  # not under build/: rosrun skips a package's build/
 DEVEL_SETUP="${WORKSPACE}/devel/setup.bash"
+# OpenMP threads that wait at a barrier spin 10 000 times before they sleep, not libgomp's default
+# 300 000: on a quiet machine the same speed, on a shared one (rviz, builds) 3-10x faster, since a
+# spinning thread no longer holds a core while its partner waits to be scheduled (README,
+# "Threads on a shared machine"). A value already set is kept.
+export GOMP_SPINCOUNT="${GOMP_SPINCOUNT:-10000}"
 
 # Every command the README, the scripts and the tests call comes from one of these (checked in a
 # fresh debootstrap chroot, README "Contributors: checking a fresh machine"): rosbash gives rosrun,
