@@ -182,6 +182,13 @@ int runSweepLocal(const std::string& out_dir, const SweepPlan& plan, int jobs)
     argv.push_back(word);
   std::fprintf(stderr, "ridge_dem sweep: %zu runs, %d at a time, %d thread(s) each (joblog %s/parallel.joblog)\n",
                plan.runs.size(), jobs, plan.threads_per_run, out_dir.c_str());
+  // OpenMP threads that share a core wait for each other at every barrier of the step.
+  const long processors = ::sysconf(_SC_NPROCESSORS_ONLN);
+  if (jobs > 1 && processors > 0 && static_cast<long>(jobs) * plan.threads_per_run > processors)
+    std::fprintf(stderr,
+                 "ridge_dem sweep: warning: %d jobs x %d threads is more than the %ld processors; runs that share "
+                 "cores slow each other far more than in proportion: use --set run.threads=1 (or fewer jobs)\n",
+                 jobs, plan.threads_per_run, processors);
   const int code = runProgram(argv);
   if (code == 127)
   {
