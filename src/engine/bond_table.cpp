@@ -21,6 +21,11 @@ void BondTable::forEachColumn(F&& f)
   f(contact);
 }
 
+void BondTable::visitColumns(ColumnVisitor& visitor)
+{
+  forEachColumn([&](auto& column) { visitor.column(column); });
+}
+
 void BondTable::add(int a, int b, const BondSection& bond_section, double strength, const Vec3& frame_normal,
                     bool pair_has_contact, double radius_eff_m, double mass_eff_kg)
 {

@@ -63,6 +63,21 @@ struct BondTable
   /// Takes over (at formation) or sets the pair's contact state.
   void setContactState(std::size_t k, bool is_touching, const Vec3& history_m);
 
+  /// Sees every column, in forEachColumn's order (the one list of columns, which add and
+  /// removeBroken use too): how a checkpoint saves and loads the table (world_state.cpp), so
+  /// that a column added to the list is saved with the others. A column of another element type
+  /// than these needs an overload here (the build fails until it has one).
+  struct ColumnVisitor
+  {
+    virtual ~ColumnVisitor() = default;
+    virtual void column(std::vector<int>& c) = 0;
+    virtual void column(std::vector<std::uint8_t>& c) = 0;
+    virtual void column(std::vector<float>& c) = 0;
+    virtual void column(std::vector<double>& c) = 0;
+    virtual void column(std::vector<BondStatus>& c) = 0;
+  };
+  void visitColumns(ColumnVisitor& visitor);
+
 private:
   std::vector<std::size_t> kept_scratch_;  ///< removeBroken's list of survivors
   /// Calls f on every column, so that add and removeBroken cannot miss one.

@@ -33,6 +33,15 @@ public:
   void proposePairs(const ParticleStore& particles, std::vector<ParticlePair>& pairs,
                     bool include_kinematic_pairs = false);
   std::uint64_t buildCount() const { return build_count_; }
+  /// Positions at the last build, m: with the build count, the whole state the rebuild test
+  /// reads (the cells are scratch of proposePairs). For checkpoints.
+  const std::vector<Vec3>& positionsAtBuildM() const { return x_at_build_m_; }
+  /// Sets the state positionsAtBuildM() and buildCount() return (a checkpoint being loaded).
+  void restoreBuild(std::vector<Vec3> x_at_build_m, std::uint64_t build_count)
+  {
+    x_at_build_m_ = std::move(x_at_build_m);
+    build_count_ = build_count;
+  }
 
 private:
   double skin_m_;

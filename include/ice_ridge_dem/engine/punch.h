@@ -130,6 +130,13 @@ public:
   const World& world() const { return world_; }
   std::size_t indenterWall() const { return indenter_; }
 
+  /// Saves the run for a checkpoint (punch_state.cpp): the world (World::saveState), the bonds
+  /// formed, the peak so far and the history (the rows of force.csv so far).
+  void saveState(StateWriter& out) const;
+  /// Loads a saveState into a run built from the same spec and keel: it then continues bitwise
+  /// as the saved run would have. Throws StateError when the state does not fit.
+  void loadState(StateReader& in);
+
 private:
   void sample();
 

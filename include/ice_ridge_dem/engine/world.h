@@ -21,6 +21,9 @@
 
 namespace ice_ridge_dem
 {
+class StateWriter;
+class StateReader;
+
 /// Everything a World needs that is not a particle or a wall.
 struct WorldSettings
 {
@@ -107,6 +110,16 @@ public:
   /// Number of contacts touching now: unbonded candidates and bonded pairs (whose bond holds the
   /// contact state).
   std::size_t touchingContactCount() const;
+
+  /// Saves the whole state the step reads, for a checkpoint (world_state.cpp): the particles,
+  /// the walls' offsets, velocities and loads, the contact histories, the bond tables, the
+  /// neighbour build, the chunks, time, step count and the energy ledger. The walls themselves
+  /// and the settings other than the time step come from the run's config.
+  void saveState(StateWriter& out) const;
+  /// Loads a saveState into a World built as the saved one was (same settings and walls): it
+  /// then steps bitwise as the saved one would have. Throws StateError when the state does not
+  /// fit this World (its walls, work chunks or columns differ); the World is not usable then.
+  void loadState(StateReader& in);
 
 private:
   /// Energy terms of one chunk's contact evaluations.

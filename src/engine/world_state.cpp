@@ -1,0 +1,356 @@
+// The World's state for checkpoints: one list of columns per table, walked by both saveState
+// and loadState, so that what is saved is what is loaded, in one order.
+#include "ice_ridge_dem/engine/world_state.h"
+
+#include <string>
+
+#include "ice_ridge_dem/engine/state_io.h"
+#include "ice_ridge_dem/engine/world.h"
+
+namespace ice_ridge_dem
+{
+namespace
+{
+// The lists. Store is the table or its const, F is called on every column in order.
+
+template <typename Store, typename F>
+void forEachParticleColumn(Store& p, F&& f)
+{
+  f(p.id);
+  f(p.radius_m);
+  f(p.mass_kg);
+  f(p.inv_mass_per_kg);
+  f(p.inertia_kgm2);
+  f(p.inv_inertia_per_kgm2);
+  f(p.x_m);
+  f(p.v_mps);
+  f(p.omega_radps);
+  f(p.force_n);  // the loads of the last evaluation: the next step's first half kick reads them
+  f(p.torque_nm);
+  f(p.rolling_resistance_nm);
+  f(p.body_force_n);
+  f(p.body_torque_nm);
+  f(p.external_force_n);
+  f(p.kinematic);
+  f(p.schedule_index);
+  // p.schedules are not plain values: saved after the columns (saveSchedules)
+}
+
+template <typename Store, typename F>
+void forEachPairContactColumn(Store& c, F&& f)
+{
+  f(c.i);
+  f(c.j);
+  f(c.radius_eff_m);
+  f(c.mass_eff_kg);
+  f(c.tangential_history_m);
+  f(c.touching);
+  f(c.bonded);
+}
+
+template <typename Store, typename F>
+void forEachWallContactColumn(Store& c, F&& f)
+{
+  f(c.particle);
+  f(c.wall);
+  f(c.tangential_history_m);
+  f(c.touching);
+  f(c.bonded);
+}
+
+template <typename Report, typename F>
+void forEachEnergyTerm(Report& e, F&& f)
+{
+  f(e.kinetic_j);
+  f(e.potential_j);
+  f(e.elastic_j);
+  f(e.bond_elastic_j);
+  f(e.bond_dissipated_j);
+  f(e.damping_dissipated_j);
+  f(e.friction_dissipated_j);
+  f(e.rolling_dissipated_j);
+  f(e.drag_dissipated_j);
+  f(e.boundary_work_j);
+}
+
+template <typename Store, typename F>
+void forEachBondParam(Store& b, F&& f)
+{
+  f(b.normal_stiffness_npm3);
+  f(b.shear_factor);
+  f(b.strength_pa);
+  f(b.geometry_strength_factor);
+  f(b.disk_scale);
+  f(b.dissipation_distance_m);
+}
+
+template <typename Each>
+std::uint32_t countOf(Each each)
+{
+  std::uint32_t n = 0;
+  each([&](const auto&) { ++n; });
+  return n;
+}
+
+std::uint32_t particleColumnCount()
+{
+  ParticleStore p;
+  return countOf([&](auto f) { forEachParticleColumn(p, f); });
+}
+std::uint32_t pairContactColumnCount()
+{
+  PairContacts c;
+  return countOf([&](auto f) { forEachPairContactColumn(c, f); });
+}
+std::uint32_t wallContactColumnCount()
+{
+  WallContacts c;
+  return countOf([&](auto f) { forEachWallContactColumn(c, f); });
+}
+
+/// Calls each(column) on every column of a bond table, in its forEachColumn's order.
+template <typename Each>
+void forEachBondColumn(BondTable& table, Each each)
+{
+  struct Visitor : BondTable::ColumnVisitor
+  {
+    explicit Visitor(Each& e) : each(e) {}
+    Each& each;
+    void column(std::vector<int>& c) override { each(c); }
+    void column(std::vector<std::uint8_t>& c) override { each(c); }
+    void column(std::vector<float>& c) override { each(c); }
+    void column(std::vector<double>& c) override { each(c); }
+    void column(std::vector<BondStatus>& c) override { each(c); }
+  } visitor(each);
+  table.visitColumns(visitor);
+}
+
+std::uint32_t bondColumnCount()
+{
+  BondTable table;
+  std::uint32_t n = 0;
+  forEachBondColumn(table, [&](const auto&) { ++n; });
+  return n;
+}
+
+void saveBonds(StateWriter& out, const BondTable& table)
+{
+  out.columns(bondColumnCount());
+  // The visitor hands out mutable columns; saving only reads them.
+  forEachBondColumn(const_cast<BondTable&>(table), [&](const auto& column) { out.column(column); });
+}
+
+void loadBonds(StateReader& in, BondTable& table, const char* name)
+{
+  in.columns(name, bondColumnCount());
+  forEachBondColumn(table, [&](auto& column) { in.column(column, name); });
+  const std::size_t rows = table.size();
+  forEachBondColumn(table, [&](const auto& column) {
+    if (column.size() != rows)
+      throw StateError(std::string("its ") + name + " table has columns of different lengths");
+  });
+}
+
+void saveEnergy(StateWriter& out, const EnergyReport& e)
+{
+  forEachEnergyTerm(e, [&](double v) { out.f64(v); });
+}
+
+void loadEnergy(StateReader& in, EnergyReport& e)
+{
+  forEachEnergyTerm(e, [&](double& v) { v = in.f64("the energy ledger"); });
+}
+
+/// Throws unless every column `each` walks has `rows` rows.
+template <typename Each>
+void checkRows(Each each, std::size_t rows, const char* table)
+{
+  each([&](const auto& column) {
+    if (column.size() != rows)
+      throw StateError(std::string("its ") + table + " table has columns of different lengths");
+  });
+}
+
+/// Throws unless every index lies in [0, bound).
+void checkIndices(const std::vector<int>& indices, std::size_t bound, const char* what)
+{
+  for (int k : indices)
+    if (k < 0 || static_cast<std::size_t>(k) >= bound)
+      throw StateError(std::string("its ") + what + " refer to an index out of range");
+}
+}  // namespace
+
+SavedColumnCounts savedColumnCounts()
+{
+  SavedColumnCounts counts;
+  counts.particles = particleColumnCount() + 1;  // the schedules
+  counts.pair_contacts = pairContactColumnCount();
+  counts.wall_contacts = wallContactColumnCount();
+  counts.bonds = bondColumnCount();
+  EnergyReport e;
+  counts.energy_terms = countOf([&](auto f) { forEachEnergyTerm(e, f); });
+  return counts;
+}
+
+void World::saveState(StateWriter& out) const
+{
+  out.u32(static_cast<std::uint32_t>(settings_.work_chunks));
+  out.f64(settings_.time_step_s);
+  out.f64(time_s_);
+  out.u64(step_count_);
+  out.u8(forces_current_ ? 1 : 0);
+
+  out.columns(particleColumnCount());
+  forEachParticleColumn(particles_, [&](const auto& column) { out.column(column); });
+  out.u64(particles_.schedules.size());
+  for (const VelocitySchedule& schedule : particles_.schedules)
+  {
+    out.vec3(schedule.initial_mps);
+    out.u64(schedule.segments.size());
+    for (const VelocitySchedule::Segment& segment : schedule.segments)
+    {
+      out.f64(segment.until_s);
+      out.vec3(segment.velocity_mps);
+    }
+  }
+
+  out.u64(walls_.size());
+  for (const WallSpec& wall : walls_)
+    out.text(wall.name);
+  out.column(wall_offset_m_);
+  out.column(wall_velocity_mps_);
+  out.column(wall_force_n_);
+  out.column(wall_torque_nm_);
+  out.f64(wall_travel_since_build_m_);
+
+  out.column(neighbors_.positionsAtBuildM());
+  out.u64(neighbors_.buildCount());
+  out.columns(pairContactColumnCount());
+  forEachPairContactColumn(contacts_.pairs, [&](const auto& column) { out.column(column); });
+  out.columns(wallContactColumnCount());
+  forEachWallContactColumn(contacts_.walls, [&](const auto& column) { out.column(column); });
+  out.column(chunk_cuts_);
+
+  forEachBondParam(bond_params_, [&](double v) { out.f64(v); });
+  out.u8(bond_params_.compression_counts ? 1 : 0);
+  saveBonds(out, pair_bonds_);
+  saveBonds(out, wall_bonds_);
+  out.u64(broken_bonds_.size());
+  for (const BrokenBond& b : broken_bonds_)
+  {
+    out.u64(static_cast<std::uint64_t>(static_cast<std::int64_t>(b.id_a)));
+    out.u64(static_cast<std::uint64_t>(static_cast<std::int64_t>(b.id_b)));
+    out.u64(static_cast<std::uint64_t>(static_cast<std::int64_t>(b.wall)));
+    out.f64(b.time_s);
+  }
+
+  out.f64(elastic_energy_j_);
+  saveEnergy(out, accumulated_);
+  out.u8(initial_energy_ ? 1 : 0);
+  if (initial_energy_)
+    saveEnergy(out, *initial_energy_);
+}
+
+void World::loadState(StateReader& in)
+{
+  const std::uint32_t chunks = in.u32("the settings");
+  if (chunks != static_cast<std::uint32_t>(settings_.work_chunks))
+    throw StateError("it was saved with work_chunks = " + std::to_string(chunks) + ", this run has " +
+                     std::to_string(settings_.work_chunks));
+  const double time_step_s = in.f64("the settings");
+  if (!(time_step_s > 0.0))
+    throw StateError("its time step is not positive");
+  settings_.time_step_s = time_step_s;
+  time_s_ = in.f64("the clock");
+  step_count_ = in.u64("the clock");
+  forces_current_ = in.u8("the clock") != 0;
+
+  const std::size_t particle_count = particles_.size();
+  in.columns("particle", particleColumnCount());
+  forEachParticleColumn(particles_, [&](auto& column) { in.column(column, "particle"); });
+  if (particles_.size() != particle_count)
+    throw StateError("it holds " + std::to_string(particles_.size()) + " particles, this run " +
+                     std::to_string(particle_count));
+  checkRows([&](auto f) { forEachParticleColumn(particles_, f); }, particle_count, "particle");
+  particles_.schedules.resize(in.u64("the schedules"));
+  for (VelocitySchedule& schedule : particles_.schedules)
+  {
+    schedule.initial_mps = in.vec3("the schedules");
+    schedule.segments.resize(in.u64("the schedules"));
+    for (VelocitySchedule::Segment& segment : schedule.segments)
+    {
+      segment.until_s = in.f64("the schedules");
+      segment.velocity_mps = in.vec3("the schedules");
+    }
+  }
+  for (std::size_t i = 0; i < particle_count; ++i)
+    if (particles_.kinematic[i] && (particles_.schedule_index[i] < 0 ||
+                                    static_cast<std::size_t>(particles_.schedule_index[i]) >= particles_.schedules.size()))
+      throw StateError("its particles refer to a velocity schedule out of range");
+
+  const std::uint64_t wall_count = in.u64("the walls");
+  if (wall_count != walls_.size())
+    throw StateError("it holds " + std::to_string(wall_count) + " walls, this run " + std::to_string(walls_.size()));
+  for (const WallSpec& wall : walls_)
+    if (const std::string name = in.text("the walls"); name != wall.name)
+      throw StateError("its wall '" + name + "' is '" + wall.name + "' in this run");
+  for (std::vector<Vec3>* column : { &wall_offset_m_, &wall_velocity_mps_, &wall_force_n_, &wall_torque_nm_ })
+  {
+    in.column(*column, "wall");
+    if (column->size() != walls_.size())
+      throw StateError("its wall table has columns of different lengths");
+  }
+  wall_travel_since_build_m_ = in.f64("the walls");
+
+  std::vector<Vec3> x_at_build_m;
+  in.column(x_at_build_m, "neighbour");
+  neighbors_.restoreBuild(std::move(x_at_build_m), in.u64("the neighbour build"));
+  in.columns("pair contact", pairContactColumnCount());
+  forEachPairContactColumn(contacts_.pairs, [&](auto& column) { in.column(column, "pair contact"); });
+  checkRows([&](auto f) { forEachPairContactColumn(contacts_.pairs, f); }, contacts_.pairs.size(), "pair contact");
+  checkIndices(contacts_.pairs.i, particle_count, "pair contacts");
+  checkIndices(contacts_.pairs.j, particle_count, "pair contacts");
+  in.columns("wall contact", wallContactColumnCount());
+  forEachWallContactColumn(contacts_.walls, [&](auto& column) { in.column(column, "wall contact"); });
+  checkRows([&](auto f) { forEachWallContactColumn(contacts_.walls, f); }, contacts_.walls.size(), "wall contact");
+  checkIndices(contacts_.walls.particle, particle_count, "wall contacts");
+  checkIndices(contacts_.walls.wall, walls_.size(), "wall contacts");
+  in.column(chunk_cuts_, "chunk");
+  for (std::size_t cut : chunk_cuts_)
+    if (cut > particle_count)
+      throw StateError("its chunk cuts lie beyond the particles");
+
+  forEachBondParam(bond_params_, [&](double& v) { v = in.f64("the bond parameters"); });
+  bond_params_.compression_counts = in.u8("the bond parameters") != 0;
+  loadBonds(in, pair_bonds_, "pair bond");
+  loadBonds(in, wall_bonds_, "wall bond");
+  checkIndices(pair_bonds_.i, particle_count, "pair bonds");
+  checkIndices(pair_bonds_.j, particle_count, "pair bonds");
+  checkIndices(wall_bonds_.i, particle_count, "wall bonds");
+  checkIndices(wall_bonds_.j, walls_.size(), "wall bonds");
+  broken_bonds_.resize(in.u64("the broken bonds"));
+  for (BrokenBond& b : broken_bonds_)
+  {
+    b.id_a = static_cast<int>(static_cast<std::int64_t>(in.u64("the broken bonds")));
+    b.id_b = static_cast<int>(static_cast<std::int64_t>(in.u64("the broken bonds")));
+    b.wall = static_cast<int>(static_cast<std::int64_t>(in.u64("the broken bonds")));
+    b.time_s = in.f64("the broken bonds");
+  }
+
+  elastic_energy_j_ = in.f64("the energy ledger");
+  loadEnergy(in, accumulated_);
+  initial_energy_.reset();
+  if (in.u8("the energy ledger") != 0)
+  {
+    EnergyReport e0;
+    loadEnergy(in, e0);
+    initial_energy_ = e0;
+  }
+
+  // Scratch the step forms again from the state above.
+  spin_stop_nms_.clear();
+  spin_stop_time_step_s_ = 0.0;
+  drift_current_ = false;
+  proposed_.clear();
+}
+}  // namespace ice_ridge_dem
