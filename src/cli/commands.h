@@ -12,7 +12,11 @@ struct CommandLine
   std::string out_dir;                 ///< --out
   std::vector<std::string> overrides;  ///< --set key=value, in order
   bool snapshots = false;              ///< punch --snapshots: bond snapshots at the peak and the end
+  double checkpoint_interval_s = 0.0;  ///< punch --checkpoint-interval-s: wall time between checkpoints (0: none)
 };
+
+/// Bounds of --checkpoint-interval-s, s of wall time: (0, a week].
+constexpr double kMaxCheckpointIntervalS = 604800.0;
 
 /// Exit codes shared by all subcommands.
 enum ExitCode
@@ -25,6 +29,7 @@ enum ExitCode
 
 int runSceneCommand(const CommandLine& cmd);
 int runPunchCommand(const CommandLine& cmd);
+int runResumeCommand(const std::vector<std::string>& args);
 int runBenchCommand(const std::vector<std::string>& args);
 int runSweepCommand(const std::vector<std::string>& args);
 int runCalibrateCommand(const std::vector<std::string>& args);

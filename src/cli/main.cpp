@@ -5,13 +5,16 @@
 #include <string>
 #include <vector>
 
+#include "cli_options.h"
 #include "commands.h"
+#include "ice_ridge_dem/config/yaml_reader.h"
 
 namespace
 {
 const char* const kUsage =
     "usage: ridge_dem scene SCENE.yaml --out DIR [--set key=value]...\n"
-    "       ridge_dem punch CONFIG.yaml --out DIR [--set key=value]... [--snapshots]\n"
+    "       ridge_dem punch CONFIG.yaml --out DIR [--set key=value]... [--snapshots] [--checkpoint-interval-s T]\n"
+    "       ridge_dem resume DIR [--checkpoint-interval-s T]\n"
     "       ridge_dem sweep SWEEP.yaml --out DIR [--jobs N] [--slurm]\n"
     "       ridge_dem sweep --collect DIR\n"
     "       ridge_dem calibrate CONFIG.yaml --target-peak-n F --out DIR [--parameter KEY] [--seeds 1,2,3]\n"
@@ -30,6 +33,12 @@ bool parseCommandLine(const std::vector<std::string>& args, ice_ridge_dem::Comma
       cmd.overrides.push_back(args[++k]);
     else if (args[k] == "--snapshots" && allow_snapshots)
       cmd.snapshots = true;
+    else if (args[k] == "--checkpoint-interval-s" && allow_snapshots)
+    {
+      const std::string option = args[k];  // optionValue moves k on
+      cmd.checkpoint_interval_s = ice_ridge_dem::parseNumberOption(option, ice_ridge_dem::optionValue(args, k), 0.0,
+                                                                   ice_ridge_dem::kMaxCheckpointIntervalS);
+    }
     else if (cmd.input.empty() && args[k].rfind("--", 0) != 0)
       cmd.input = args[k];
     else
@@ -51,11 +60,18 @@ int main(int argc, char** argv)
       return ice_ridge_dem::runSweepCommand(args);
     if (sub == "calibrate")
       return ice_ridge_dem::runCalibrateCommand(args);
+    if (sub == "resume")
+      return ice_ridge_dem::runResumeCommand(args);
     ice_ridge_dem::CommandLine cmd;
     if (sub == "scene" && parseCommandLine(args, cmd, false))
       return ice_ridge_dem::runSceneCommand(cmd);
     if (sub == "punch" && parseCommandLine(args, cmd, true))
       return ice_ridge_dem::runPunchCommand(cmd);
+  }
+  catch (const ice_ridge_dem::ConfigError& e)
+  {
+    std::fprintf(stderr, "ridge_dem %s: %s\n", sub.c_str(), e.what());
+    return ice_ridge_dem::kExitBadInput;
   }
   catch (const std::exception& e)
   {

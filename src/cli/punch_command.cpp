@@ -23,6 +23,8 @@
 #include "plug_shear.h"
 #include "process.h"
 #include "progress.h"
+#include "ice_ridge_dem/engine/checkpoint_file.h"
+#include "punch_job.h"
 #include "punch_snapshots.h"
 
 namespace ice_ridge_dem
@@ -177,22 +179,27 @@ std::string plotForce(const std::string& force_csv, const std::string& png, doub
 
 int runPunchCommand(const CommandLine& cmd)
 {
-  PunchConfig config;
+  PunchJob job;
+  job.input = cmd.input;
+  job.out_dir = cmd.out_dir;
+  job.snapshots = cmd.snapshots;
+  job.checkpoint_interval_s = cmd.checkpoint_interval_s;
   std::vector<ParticleSpec> loaded;
   try
   {
-    config = loadPunchFile(cmd.input, cmd.overrides);
-    if (!config.packing_file.empty())
+    job.config = loadPunchFile(cmd.input, cmd.overrides);
+    if (!job.config.packing_file.empty())
     {
       try
       {
-        loaded = readPackingCsv(config.packing_file);
+        loaded = readPackingCsv(job.config.packing_file);
       }
       catch (const std::runtime_error& e)
       {
         throw ConfigError(cmd.input, "packing.file", e.what());
       }
-      if (const std::string problem = checkLoadedKeel(config.spec, loaded, config.packing_file); !problem.empty())
+      if (const std::string problem = checkLoadedKeel(job.config.spec, loaded, job.config.packing_file);
+          !problem.empty())
         throw ConfigError(cmd.input, "packing.file", problem);
     }
   }
@@ -201,68 +208,109 @@ int runPunchCommand(const CommandLine& cmd)
     std::fprintf(stderr, "ridge_dem punch: %s\n", e.what());
     return kExitBadInput;
   }
-  OutputSet outputs(cmd.out_dir, { "keel.csv", "force.csv", "summary.json", "force.png", "snapshot_peak_bonds.csv",
-                                    "snapshot_peak_particles.csv", "snapshot_end_bonds.csv",
-                                    "snapshot_end_particles.csv", "particle_properties.csv" });
-  const PunchSpec& spec = config.spec;
+  OutputSet outputs(cmd.out_dir, punchOutputNames());
+  const PunchSpec& spec = job.config.spec;
 
   const auto pack_start = std::chrono::steady_clock::now();
-  Keel keel;
   if (loaded.empty())
   {
     std::fprintf(stderr, "ridge_dem punch: packing %d blocks by buoyancy under the layer (seed %llu)...\n",
                  keelBlockCount(spec), static_cast<unsigned long long>(spec.seed));
-    keel = packKeel(spec);
+    job.keel = packKeel(spec);
   }
   else
   {
-    keel = describeKeel(spec, loaded);
-    keel.settled = true;
+    job.keel = describeKeel(spec, loaded);
+    job.keel.settled = true;
+    job.keel_loaded = true;
   }
-  const double pack_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - pack_start).count();
-  writePackingCsv(outputs.stagedPath("keel.csv"), keel.blocks);
+  job.packing_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - pack_start).count();
   std::fprintf(stderr, "ridge_dem punch: keel of %zu blocks, thickness %.2f m, porosity %.3f (%s, %.1f s)\n",
-               keel.blocks.size(), keel.thickness_m, keel.porosity,
-               loaded.empty() ? (keel.settled ? "packed" : "packed, NOT settled") : "loaded", pack_wall_s);
+               job.keel.blocks.size(), job.keel.thickness_m, job.keel.porosity,
+               loaded.empty() ? (job.keel.settled ? "packed" : "packed, NOT settled") : "loaded", job.packing_wall_s);
 
-  PunchRun run(spec, keel);
-  const double dt = run.world().timeStepS();
-  Progress progress("ridge_dem punch");
+  PunchRun run(spec, job.keel);
   PunchSnapshots snapshots;
+  return finishPunch(job, run, snapshots, outputs, "ridge_dem punch");
+}
+
+std::vector<std::string> punchOutputNames()
+{
+  return { "keel.csv", "force.csv", "summary.json", "force.png", "snapshot_peak_bonds.csv",
+           "snapshot_peak_particles.csv", "snapshot_end_bonds.csv", "snapshot_end_particles.csv",
+           "particle_properties.csv" };
+}
+
+int finishPunch(PunchJob& job, PunchRun& run, PunchSnapshots& snapshots, OutputSet& outputs, const char* command)
+{
+  const PunchSpec& spec = job.config.spec;
+  const Keel& keel = job.keel;
+  writePackingCsv(outputs.stagedPath("keel.csv"), keel.blocks);
+  const double dt = run.world().timeStepS();
+  Progress progress(command);
   nlohmann::json summary;
   summary["status"] = "ok";
   int exit_code = kExitOk;
   const auto start = std::chrono::steady_clock::now();
+  const auto wallS = [&] {
+    return job.run_wall_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  // A checkpoint at once when the run is new (the packing is saved), then every interval of wall time.
+  const std::string checkpoint = checkpointPath(job.out_dir);
+  auto last_checkpoint = start;
+  // A checkpoint that cannot be written (a full disk) does not stop the run: the previous one
+  // stays in place, and the run goes on to write its outputs.
+  const auto saveCheckpoint = [&] {
+    const double before = job.run_wall_s;
+    job.run_wall_s = wallS();
+    try
+    {
+      writeCheckpointFile(checkpoint, punchCheckpointPayload(job, run, snapshots));
+    }
+    catch (const std::runtime_error& e)
+    {
+      std::remove((checkpoint + ".partial").c_str());
+      std::fprintf(stderr, "%s: warning: checkpoint not written: %s\n", command, e.what());
+    }
+    job.run_wall_s = before;
+    last_checkpoint = std::chrono::steady_clock::now();
+  };
+  if (job.checkpoint_interval_s > 0.0 && run.world().stepCount() == 0)
+    saveCheckpoint();
   char detail[160];
   try
   {
     while (!run.finished())
     {
       run.step();
-      if (cmd.snapshots)
+      if (job.snapshots)
         snapshots.afterStep(run);
       std::snprintf(detail, sizeof detail, "d = %.3f m, F = %.1f kN, peak %.1f kN, bonds broken %zu",
                     run.displacementM(), run.forceN() / 1e3, run.peakForceN() / 1e3,
                     run.world().brokenBonds().size());
       progress.update(run.displacementM() / spec.final_displacement_m, detail);
+      if (job.checkpoint_interval_s > 0.0 && !run.finished() &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >=
+              job.checkpoint_interval_s)
+        saveCheckpoint();
     }
     run.world().checkEnergyNow();  // a run shorter than the guard's interval is checked too
   }
   catch (const InstabilityError& e)
   {
-    std::fprintf(stderr, "ridge_dem punch: %s: stopped: %s\n", cmd.input.c_str(), e.what());
+    std::fprintf(stderr, "%s: %s: stopped: %s\n", command, job.input.c_str(), e.what());
     summary["status"] = "unstable";
     summary["message"] = e.what();
     exit_code = kExitUnstable;
   }
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall_s = wallS();
   const World& world = run.world();
   const FailureMode mode = classifyFailure(run.history(), run.bondsFormed());
   const double particle_steps = static_cast<double>(world.stepCount()) * static_cast<double>(world.particles().size());
 
   const std::string force_csv = outputs.stagedPath("force.csv");
   writeForceCsv(force_csv, run.history());
-  if (cmd.snapshots)
+  if (job.snapshots)
     snapshots.write(outputs, run);
   summary["peak_force_n"] = run.peakForceN();
   summary["displacement_at_peak_m"] = run.displacementAtPeakM();
@@ -272,7 +320,7 @@ int runPunchCommand(const CommandLine& cmd)
   summary["keel_thickness_m"] = keel.thickness_m;
   summary["keel_settled"] = keel.settled;
   summary["plug_shear_stress_pa"] = plugShearStressPa(run.peakForceN(), spec.geometry.indenter_diameter_m, keel.thickness_m);
-  summary["packing_wall_s"] = pack_wall_s;
+  summary["packing_wall_s"] = job.packing_wall_s;
   summary["bond_count_initial"] = run.bondsFormed();
   summary["bonds_broken"] = world.brokenBonds().size();
   summary["time_step_s"] = dt;
@@ -284,7 +332,7 @@ int runPunchCommand(const CommandLine& cmd)
   summary["ns_per_particle_step"] = particle_steps > 0.0 ? 1e9 * wall_s / particle_steps : 0.0;
   summary["threads"] = spec.threads;
   summary["seed"] = spec.seed;
-  summary["config"] = yamlToJson(punchConfigToYaml(config));
+  summary["config"] = yamlToJson(punchConfigToYaml(job.config));
   // The ledger at the first force evaluation and now: their balances differ by the energy the
   // integration created or lost (a few per cent of the indenter's work for a sound step).
   if (world.initialEnergy())
@@ -294,8 +342,12 @@ int runPunchCommand(const CommandLine& cmd)
   const std::string plot_problem = plotForce(force_csv, outputs.stagedPath("force.png"), run.peakForceN(),
                                              run.displacementAtPeakM(), failureModeName(mode), run.bondsFormed());
   if (!plot_problem.empty())
-    std::fprintf(stderr, "ridge_dem punch: warning: force.png not written: %s\n", plot_problem.c_str());
+    std::fprintf(stderr, "%s: warning: force.png not written: %s\n", command, plot_problem.c_str());
   outputs.commit();
+  // The run has ended and DIR holds its outputs: a checkpoint left there (this run's, or an
+  // older run's) must not be resumed over them.
+  std::remove(checkpoint.c_str());
+  std::remove((checkpoint + ".partial").c_str());
   std::snprintf(detail, sizeof detail, "peak %.1f kN at %.3f m, %s breakage", run.peakForceN() / 1e3,
                 run.displacementAtPeakM(), failureModeName(mode));
   progress.finish(detail);

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "csv_writers.h"
+#include "ice_ridge_dem/engine/state_io.h"
 
 namespace ice_ridge_dem
 {
@@ -55,5 +56,21 @@ void PunchSnapshots::write(OutputSet& outputs, const PunchRun& run) const
   OutputFile properties(outputs.stagedPath("particle_properties.csv"));
   writeParticleProperties(properties.get(), run.world());
   properties.close();
+}
+
+void PunchSnapshots::saveState(StateWriter& out) const
+{
+  out.u64(samples_seen_);
+  out.f64(peak_force_n_);
+  out.text(peak_bonds_);
+  out.text(peak_particles_);
+}
+
+void PunchSnapshots::loadState(StateReader& in)
+{
+  samples_seen_ = in.u64("the snapshots");
+  peak_force_n_ = in.f64("the snapshots");
+  peak_bonds_ = in.text("the snapshots");
+  peak_particles_ = in.text("the snapshots");
 }
 }  // namespace ice_ridge_dem

@@ -20,6 +20,9 @@ public:
   /// snapshot_end_particles.csv and particle_properties.csv into `dir`.
   /// Writes the snapshot files as staged outputs of the run (committed with the others).
   void write(OutputSet& outputs, const PunchRun& run) const;
+  /// The snapshot of the peak so far, for a checkpoint.
+  void saveState(StateWriter& out) const;
+  void loadState(StateReader& in);
 
 private:
   std::size_t samples_seen_ = 0;

@@ -73,6 +73,25 @@ PunchConfig loadPunchFile(const std::string& file, const std::vector<std::string
 {
   YAML::Node root = loadYamlFile(file);
   applyOverrides(root, overrides, file);
+  return readPunchConfig(root, file);
+}
+
+PunchConfig loadPunchText(const std::string& text, const std::string& name)
+{
+  YAML::Node root;
+  try
+  {
+    root = YAML::Load(text);
+  }
+  catch (const YAML::Exception& e)
+  {
+    throw ConfigError(name, "", "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  return readPunchConfig(root, name);
+}
+
+PunchConfig readPunchConfig(const YAML::Node& root, const std::string& file)
+{
   const YamlMap top(root, file, "");
   PunchConfig config;
   PunchSpec& s = config.spec;

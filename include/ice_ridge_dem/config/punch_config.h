@@ -20,6 +20,11 @@ struct PunchConfig
 /// Reads and validates a punch config, with "key.path=value" overrides applied first. Throws
 /// ConfigError naming the file, the key and the allowed range.
 PunchConfig loadPunchFile(const std::string& file, const std::vector<std::string>& overrides = {});
+/// The same from YAML text (a checkpoint's copy of the resolved config); `name` stands for the
+/// file in messages.
+PunchConfig loadPunchText(const std::string& text, const std::string& name);
+/// The same from a parsed YAML tree.
+PunchConfig readPunchConfig(const YAML::Node& root, const std::string& file);
 
 /// The fully resolved config (every key, defaults included) in the file's own layout.
 YAML::Node punchConfigToYaml(const PunchConfig& config);
