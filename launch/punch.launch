@@ -6,8 +6,6 @@
   <arg name="bag_dir" default="$(env HOME)/.ros"/>
   <arg name="autostart" default="false"/>
   <arg name="seed" default="-1"/>
-  <!-- a file: ~save_checkpoint saves the run there, and the node starts from it when it exists -->
-  <arg name="checkpoint" default=""/>
 
   <param name="use_sim_time" value="true"/>
   <node pkg="ice_ridge_dem" type="ridge_sim_node" name="ridge_sim" output="screen" required="true">
@@ -16,7 +14,6 @@
     <param name="seed" value="$(arg seed)"/>
     <param name="record" value="$(arg record)"/>
     <param name="bag_dir" value="$(arg bag_dir)"/>
-    <param name="checkpoint" value="$(arg checkpoint)"/>
   </node>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find ice_ridge_dem)/config/ridge_sim.rviz"/>
   <!-- record:=true: the node writes one bag per punch run (bag_dir/ridge_sim_run<N>_<date>.bag) of the

@@ -2,10 +2,7 @@
 #include <ros/package.h>
 #include <ros/ros.h>
 
-#include <unistd.h>
-
 #include "ice_ridge_dem/config/yaml_reader.h"
-#include "ice_ridge_dem/engine/state_io.h"
 #include "sim_node.h"
 
 int main(int argc, char** argv)
@@ -18,7 +15,6 @@ int main(int argc, char** argv)
   nh.param("marker_rate_hz", options.marker_rate_hz, 10.0);
   nh.param("record", options.record, false);
   nh.param<std::string>("bag_dir", options.bag_dir, ".");
-  nh.param<std::string>("checkpoint", options.checkpoint_file, "");
   int seed = -1;
   nh.param("seed", seed, -1);
   std::vector<std::string> overrides;
@@ -27,22 +23,7 @@ int main(int argc, char** argv)
   try
   {
     const ice_ridge_dem::PunchConfig config = ice_ridge_dem::loadPunchFile(options.config_file, overrides);
-    // A checkpoint that exists is where the run goes on (one that cannot be read stops the node).
-    std::unique_ptr<ice_ridge_dem::node::NodeCheckpoint> resume;
-    if (!options.checkpoint_file.empty() && access(options.checkpoint_file.c_str(), F_OK) == 0)
-    {
-      try
-      {
-        resume = std::make_unique<ice_ridge_dem::node::NodeCheckpoint>(
-            ice_ridge_dem::node::readNodeCheckpoint(options.checkpoint_file));
-      }
-      catch (const ice_ridge_dem::StateError& e)
-      {
-        ROS_FATAL("ridge_sim: %s: cannot resume: %s", options.checkpoint_file.c_str(), e.what());
-        return 2;
-      }
-    }
-    ice_ridge_dem::node::SimNode node(nh, options, config, std::move(resume));
+    ice_ridge_dem::node::SimNode node(nh, options, config);
     ros::AsyncSpinner spinner(2);
     spinner.start();
     ros::waitForShutdown();

@@ -12,7 +12,6 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "conversions.h"
-#include "ice_ridge_dem/engine/checkpoint_file.h"
 #include "ice_ridge_dem/BondState.h"
 #include "ice_ridge_dem/IndenterForce.h"
 #include "ice_ridge_dem/SimStatus.h"
@@ -51,9 +50,8 @@ const char* phaseName(Phase phase)
   return "unknown";
 }
 
-SimNode::SimNode(ros::NodeHandle& nh, const NodeOptions& options, const PunchConfig& config,
-                 std::unique_ptr<NodeCheckpoint> resume)
-  : options_(options), config_(config), resume_(std::move(resume))
+SimNode::SimNode(ros::NodeHandle& nh, const NodeOptions& options, const PunchConfig& config)
+  : options_(options), config_(config)
 {
   ros::NodeHandle root;
   force_pub_ = nh.advertise<IndenterForce>("indenter/force", 100);
@@ -70,7 +68,6 @@ SimNode::SimNode(ros::NodeHandle& nh, const NodeOptions& options, const PunchCon
   services_.push_back(nh.advertiseService("stop_punch", &SimNode::stopPunch, this));
   services_.push_back(nh.advertiseService("reset", &SimNode::reset, this));
   services_.push_back(nh.advertiseService("pause", &SimNode::pause, this));
-  services_.push_back(nh.advertiseService("save_checkpoint", &SimNode::saveCheckpoint, this));
   engine_ = std::thread([this] { engineLoop(); });
 }
 
@@ -180,110 +177,28 @@ void SimNode::publishRunInfo(const PunchSpec& spec)
   run_info_ = info;
 }
 
-// The run of a checkpoint taken over as it was saved: its phase (a running punch runs on), run id,
-// clock and samples; a bag of its own when recording.
-void SimNode::adoptCheckpoint()
-{
-  NodeCheckpoint& cp = *resume_;
-  keel_ = cp.keel;
-  run_ = std::move(cp.run);
-  clock_offset_s_ = cp.state.clock_offset_s;
-  next_sample_s_ = cp.state.next_sample_s;
-  next_clock_s_ = cp.state.next_clock_s;
-  peak_since_sample_ = cp.state.peak_since_sample_n;
-  broken_at_last_message_ = cp.state.broken_at_last_message;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    config_ = cp.config;
-    phase_ = cp.state.phase;
-    run_id_ = cp.state.run_id;
-    message_ = "resumed from " + options_.checkpoint_file;
-  }
-  ROS_INFO("ridge_sim: resumed run %u (%s) from %s at step %llu, t = %.4g s, d = %.4g m", cp.state.run_id,
-           phaseName(cp.state.phase), options_.checkpoint_file.c_str(),
-           static_cast<unsigned long long>(run_->world().stepCount()), run_->world().timeS(), run_->displacementM());
-  publishRunInfo(cp.config.spec);
-  if (cp.state.phase == Phase::Running || cp.state.phase == Phase::Paused)
-    openBag();
-  resume_.reset();
-}
-
-// Saves the run between two steps, in the engine thread, and answers the waiting service call.
-void SimNode::writeCheckpoint(const PunchConfig& config, Phase phase, uint32_t run_id)
-{
-  bool ok = false;
-  std::ostringstream message;
-  if (options_.checkpoint_file.empty())
-    message << "refused: no file to save to: set the parameter ~checkpoint";
-  else
-  {
-    NodeRunState state;
-    state.phase = phase;
-    state.run_id = run_id;
-    state.clock_offset_s = clock_offset_s_;
-    state.next_sample_s = next_sample_s_;
-    state.next_clock_s = next_clock_s_;
-    state.peak_since_sample_n = peak_since_sample_;
-    state.broken_at_last_message = broken_at_last_message_;
-    try
-    {
-      writeCheckpointFile(options_.checkpoint_file, nodeCheckpointPayload(config, keel_, *run_, state));
-      ok = true;
-      message << "saved run " << run_id << " (" << phaseName(phase) << ") at step " << run_->world().stepCount()
-              << ", t = " << run_->world().timeS() << " s, to " << options_.checkpoint_file;
-    }
-    catch (const std::runtime_error& e)
-    {
-      message << "not saved: " << e.what();
-    }
-  }
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    checkpoint_ok_ = ok;
-    checkpoint_message_ = message.str();
-    ++checkpoints_answered_;
-  }
-  checkpoint_done_.notify_all();
-}
-
 void SimNode::engineLoop()
 {
-  if (resume_)
-    adoptCheckpoint();
-  else
-    prepareKeel();
+  prepareKeel();
   auto last_markers = WallClock::now(), last_status = WallClock::now();
   double sim_at_status = 0.0;
   while (!shutdown_ && ros::ok())
   {
     bool reset_now = false, start_now = false, rebond_now = false, running = false, paused = false;
-    bool checkpoint_now = false;
     PunchSpec spec;
-    PunchConfig config;  // with the phase and run id: what a checkpoint of this iteration saves
-    Phase phase = Phase::Ready;
-    uint32_t run_id = 0;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       std::swap(reset_now, reset_requested_);
       std::swap(start_now, start_requested_);
       std::swap(rebond_now, rebond_requested_);
-      std::swap(checkpoint_now, checkpoint_requested_);
       stop_requested_ = false;
       running = phase_ == Phase::Running;
       paused = phase_ == Phase::Paused;
       spec = config_.spec;
-      config = config_;
-      phase = phase_;
-      run_id = run_id_;
     }
     if (reset_now)
     {
       prepareKeel();
-      if (checkpoint_now)  // saved on the next iteration, of the new keel
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        checkpoint_requested_ = true;
-      }
       continue;
     }
     if (start_now || rebond_now)
@@ -298,8 +213,6 @@ void SimNode::engineLoop()
       peak_since_sample_ = 0.0;
       broken_at_last_message_ = 0;
     }
-    if (checkpoint_now)
-      writeCheckpoint(config, phase, run_id);
     if (running)
       advance();
     else
@@ -605,29 +518,6 @@ bool SimNode::pause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response
   {
     res.message = std::string(req.data ? "cannot pause" : "cannot resume") + ": the phase is " + phaseName(phase_);
   }
-  return true;
-}
-
-// The engine thread saves the run between two steps; the call waits for its answer (a few ms for
-// the quick keel), never holding the engine.
-bool SimNode::saveCheckpoint(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
-{
-  std::unique_lock<std::mutex> lock(mutex_);
-  res.success = false;
-  if (phase_ == Phase::Packing)
-  {
-    res.message = "refused: the keel is being packed; there is no run to save yet";
-    return true;
-  }
-  const std::uint64_t answered = checkpoints_answered_;
-  checkpoint_requested_ = true;
-  if (!checkpoint_done_.wait_for(lock, std::chrono::seconds(60), [&] { return checkpoints_answered_ != answered; }))
-  {
-    res.message = "not saved: the engine did not answer within 60 s";
-    return true;
-  }
-  res.success = checkpoint_ok_;
-  res.message = checkpoint_message_;
   return true;
 }
 }  // namespace ice_ridge_dem::node

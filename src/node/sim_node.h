@@ -1,7 +1,6 @@
 #pragma once
 
 #include <atomic>
-#include <condition_variable>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -47,49 +46,19 @@ struct NodeOptions
   double clock_interval_s = 0.01;  ///< simulation time between /clock messages
   bool record = false;             ///< one bag per run of the force, bond, status and run_info topics
   std::string bag_dir = ".";
-  /// ~checkpoint: the file ~save_checkpoint writes; the node starts from it when it exists.
-  std::string checkpoint_file;
 };
-
-/// The node's own state of a run, besides the PunchRun, kept in its checkpoints.
-struct NodeRunState
-{
-  Phase phase = Phase::Ready;
-  uint32_t run_id = 0;
-  double clock_offset_s = 0.0, next_sample_s = 0.0, next_clock_s = 0.0, peak_since_sample_n = 0.0;
-  std::uint64_t broken_at_last_message = 0;
-};
-
-/// A run as a node checkpoint holds it (node_checkpoint.cpp).
-struct NodeCheckpoint
-{
-  PunchConfig config;
-  Keel keel;
-  std::unique_ptr<PunchRun> run;
-  NodeRunState state;
-};
-/// The payload of a node checkpoint: the punch setup (savePunchSetup), the node's state, the run.
-std::string nodeCheckpointPayload(const PunchConfig& config, const Keel& keel, const PunchRun& run,
-                                  const NodeRunState& state);
-/// Reads a node checkpoint file and builds its run again; throws StateError (ConfigError for a
-/// config this build refuses) with the reason.
-NodeCheckpoint readNodeCheckpoint(const std::string& path);
 
 /// ridge_sim_node: the punch-through test served live. The engine runs in its own thread; the
 /// service callbacks only check the request and hand a command to it under a short lock.
 class SimNode
 {
 public:
-  /// `resume`: a run loaded from options.checkpoint_file, to go on with instead of packing a keel.
-  SimNode(ros::NodeHandle& private_nh, const NodeOptions& options, const PunchConfig& config,
-          std::unique_ptr<NodeCheckpoint> resume = nullptr);
+  SimNode(ros::NodeHandle& private_nh, const NodeOptions& options, const PunchConfig& config);
   ~SimNode();
 
 private:
   void engineLoop();
   void prepareKeel();
-  void adoptCheckpoint();
-  void writeCheckpoint(const PunchConfig& config, Phase phase, uint32_t run_id);
   void publishRunInfo(const PunchSpec& spec);
   void advance();
   void publishSample(double peak_since_last);
@@ -108,7 +77,6 @@ private:
   bool stopPunch(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool reset(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool pause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
-  bool saveCheckpoint(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
 
   NodeOptions options_;
   PunchConfig config_;  ///< guarded by mutex_ (bond params change between runs)
@@ -118,12 +86,6 @@ private:
   std::string message_;
   bool start_requested_ = false, stop_requested_ = false, reset_requested_ = false, rebond_requested_ = false;
   uint32_t run_id_ = 0;
-  /// ~save_checkpoint: asked of the engine thread, which answers through checkpoint_done_.
-  bool checkpoint_requested_ = false, checkpoint_ok_ = false;
-  std::uint64_t checkpoints_answered_ = 0;
-  std::string checkpoint_message_;
-  std::condition_variable checkpoint_done_;
-  std::unique_ptr<NodeCheckpoint> resume_;  ///< engine thread: the run to start from
 
   // Engine-thread state.
   Keel keel_;
