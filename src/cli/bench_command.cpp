@@ -10,6 +10,7 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include <malloc.h>
 #include <unistd.h>
 
 #include "commands.h"
@@ -78,14 +79,12 @@ std::string parseThreadList(const std::string& text, std::vector<int>& threads)
   return "";
 }
 
-/// This process's resident memory, bytes (Linux /proc/self/statm; 0 where unreadable).
-double residentBytes()
+/// Heap memory in use, bytes (glibc's mallinfo2: the arena's allocated bytes and the mmapped
+/// blocks), so that a world's size is measured whatever memory earlier worlds freed for reuse.
+double heapInUseBytes()
 {
-  std::ifstream statm("/proc/self/statm");
-  double size_pages = 0.0, resident_pages = 0.0;
-  if (!(statm >> size_pages >> resident_pages))
-    return 0.0;
-  return resident_pages * static_cast<double>(sysconf(_SC_PAGESIZE));
+  const struct mallinfo2 info = mallinfo2();
+  return static_cast<double>(info.uordblks) + static_cast<double>(info.hblkhd);
 }
 
 double secondsSince(std::chrono::steady_clock::time_point start)
@@ -311,10 +310,10 @@ int runBenchCommand(const std::vector<std::string>& args)
       row.particles = count;
       const Bed scaled = packBed(count, seed, most_threads, "");
       row.pack_wall_s = scaled.pack_wall_s;
-      const double before = residentBytes();
+      const double before = heapInUseBytes();
       World world = scaled.world(most_threads, false);
       row.ns_per_particle_step = 1e9 * timeSteps(world, steps) / (static_cast<double>(count) * step_count);
-      row.bytes_per_block = (residentBytes() - before) / static_cast<double>(count);
+      row.bytes_per_block = (heapInUseBytes() - before) / static_cast<double>(count);
       scaling_rows.push_back(row);
     }
   }
