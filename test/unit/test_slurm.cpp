@@ -17,7 +17,9 @@ TEST(SweepOnSlurm, ATwoTaskArrayRunsThroughSbatchAndCollects)
 {
   const std::string work = freshDirectory("slurm_one_node");
   const std::string script = std::string(RIDGE_TEST_DATA) + "/../support/slurm_one_node.bash";
-  const std::string log = fs::temp_directory_path().string() + "/ice_ridge_dem_tests/slurm_one_node.log";
+  // Beside the work directory (this process's test directory, which freshDirectory created): a
+  // fixed /tmp path existed only on machines that had run the tests before.
+  const std::string log = work + ".log";
   const std::string cmd = "bash " + script + " " + RIDGE_DEM_BINARY + " " + testData("sweep_slurm.yaml") + " " +
                           work + " >" + log + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << readText(log) << readText(work + "/log/slurmctld.log")
