@@ -71,7 +71,11 @@ bool settleStage(const BuoyantPackingSpec& spec, double softening, double fricti
   while (!settled && world.timeS() < max_time_s)
   {
     for (std::uint64_t s = 0; s < steps_per_check; ++s)
+    {
       world.step();
+      if (spec.progress && !spec.progress(out.sim_time_s + world.timeS()))
+        throw PackingCancelled();
+    }
     double sum_sq = 0.0;
     for (const Vec3& v : world.particles().v_mps)
       sum_sq += v.squaredNorm();

@@ -155,7 +155,7 @@ Keel describeKeel(const PunchSpec& spec, std::vector<ParticleSpec> blocks)
 
 namespace
 {
-Keel packKeelOnce(const PunchSpec& spec, int count)
+Keel packKeelOnce(const PunchSpec& spec, int count, const PackingProgress& progress)
 {
   BuoyantPackingSpec packing;
   packing.count = count;
@@ -171,6 +171,7 @@ Keel packKeelOnce(const PunchSpec& spec, int count)
   packing.max_time_s = spec.packing_max_time_s;
   packing.threads = spec.threads;
   packing.work_chunks = spec.work_chunks;
+  packing.progress = progress;
   const BuoyantPacking packed = packUnderLid(packing);
   Keel keel = describeKeel(spec, packed.particles);
   keel.pack_sim_time_s = packed.sim_time_s;
@@ -179,14 +180,17 @@ Keel packKeelOnce(const PunchSpec& spec, int count)
 }
 }  // namespace
 
-Keel packKeel(const PunchSpec& spec)
+Keel packKeel(const PunchSpec& spec, const PackingProgress& progress)
 {
-  Keel keel = packKeelOnce(spec, keelBlockCount(spec));
+  Keel keel = packKeelOnce(spec, keelBlockCount(spec), progress);
   const double target = spec.geometry.keel_thickness_m;
   if (std::abs(keel.thickness_m - target) <= 0.05 * target || keel.porosity <= 0.0 || keel.porosity >= 1.0)
     return keel;
   const double first_time = keel.pack_sim_time_s;
-  keel = packKeelOnce(spec, keelBlockCount(spec, keel.porosity));
+  PackingProgress second;
+  if (progress)
+    second = [&progress, first_time](double t) { return progress(first_time + t); };
+  keel = packKeelOnce(spec, keelBlockCount(spec, keel.porosity), second);
   keel.pack_sim_time_s += first_time;
   return keel;
 }

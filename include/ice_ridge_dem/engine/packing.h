@@ -1,6 +1,8 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <stdexcept>
 #include <vector>
 
 #include "ice_ridge_dem/engine/body_forces.h"
@@ -10,6 +12,18 @@
 
 namespace ice_ridge_dem
 {
+/// Called by a packing after every step with its simulated time so far (over all its stages), s;
+/// returning false cancels the packing, which then throws PackingCancelled. Lets a caller report
+/// progress and stop a long packing (the node on SIGINT) without waiting for its end.
+using PackingProgress = std::function<bool(double packing_time_s)>;
+
+/// Thrown by a packing whose PackingProgress returned false.
+class PackingCancelled : public std::runtime_error
+{
+public:
+  PackingCancelled() : std::runtime_error("the packing was cancelled") {}
+};
+
 /// A buoyant packing: polydisperse ice blocks seeded on a loose lattice below a horizontal lid
 /// inside a vertical cylinder, then left to rise and pack against the lid under buoyancy.
 struct BuoyantPackingSpec
@@ -32,6 +46,7 @@ struct BuoyantPackingSpec
   double max_time_s = 60.0;        ///< simulated time limit of the packing
   int threads = 2;                 ///< threads of the packing's step (the packing does not depend on it)
   int work_chunks = 16;            ///< chunks of the packing's step (it does depend on them)
+  PackingProgress progress;        ///< optional; none runs the packing to its end
 };
 
 struct BuoyantPacking

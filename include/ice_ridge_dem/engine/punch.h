@@ -8,6 +8,7 @@
 #include "ice_ridge_dem/engine/bond_law.h"
 #include "ice_ridge_dem/engine/body_forces.h"
 #include "ice_ridge_dem/engine/material.h"
+#include "ice_ridge_dem/engine/packing.h"
 #include "ice_ridge_dem/engine/particles.h"
 #include "ice_ridge_dem/engine/world.h"
 
@@ -68,7 +69,8 @@ struct Keel
 
 /// Seeds and packs the keel by buoyancy against the layer (plug in place), from spec.seed; when
 /// the thickness misses the target by more than 5 %, packs once more with the count corrected.
-Keel packKeel(const PunchSpec& spec);
+/// `progress` (optional) sees the packing time over both packings and may cancel (packing.h).
+Keel packKeel(const PunchSpec& spec, const PackingProgress& progress = {});
 /// Why loaded blocks cannot be the keel of this spec ("" when they can): none, duplicate ids, a
 /// radius outside the keel's range, or a block outside the domain or above the layer's underside.
 std::string checkKeelBlocks(const PunchSpec& spec, const std::vector<ParticleSpec>& blocks);
