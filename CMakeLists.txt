@@ -70,7 +70,8 @@ target_link_libraries(ridge_dem ridge_cli)
 set_target_properties(ridge_dem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ROS node: a thin layer over the engine (the only target that includes ROS).
-add_executable(ridge_sim_node src/node/ridge_sim_node.cpp src/node/sim_node.cpp src/node/conversions.cpp)
+add_executable(ridge_sim_node src/node/ridge_sim_node.cpp src/node/sim_node.cpp src/node/conversions.cpp
+  src/node/node_options.cpp src/node/bag_recorder.cpp src/node/master_watch.cpp)
 target_include_directories(ridge_sim_node PRIVATE ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
 target_link_libraries(ridge_sim_node ridge_config ${catkin_LIBRARIES})
 add_dependencies(ridge_sim_node ${PROJECT_NAME}_generate_messages_cpp)
@@ -105,4 +106,6 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/ros/node.test DEPENDENCIES ridge_sim_node)
   add_rostest(test/ros/record.test DEPENDENCIES ridge_sim_node)
+  add_rostest(test/ros/faults.test DEPENDENCIES ridge_sim_node)
+  add_rostest(test/ros/master_restart.test DEPENDENCIES ridge_sim_node)
 endif()

@@ -16,6 +16,6 @@
     <param name="bag_dir" value="$(arg bag_dir)"/>
   </node>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find ice_ridge_dem)/config/ridge_sim.rviz"/>
-  <!-- record:=true: the node writes one bag per punch run (bag_dir/ridge_sim_run<N>_<date>.bag) of the
+  <!-- record:=true: the node writes one bag per punch run (bag_dir/ridge_sim_<start>_run<N>.bag, unique across node starts) of the
        force, bond, status and run_info topics. -->
 </launch>

@@ -9,3 +9,4 @@ float64 time_step_s
 float64 real_time_factor    # simulated over wall time, over the last status interval
 uint32 particle_count
 uint32 bond_count           # bonds remaining
+float64 target_real_time_factor  # ~real_time_factor: 0 runs as fast as possible, r > 0 paces to r x wall time

@@ -12,7 +12,7 @@ DEVEL_SETUP="${WORKSPACE}/devel/setup.bash"
 RIDGE_PACKAGES=(
   build-essential cmake catkin ros-base-dev libroscpp-dev librosbag-dev python3-rosbag
   python3-rostest librostest-dev python3-roslaunch python3-rostopic python3-rosservice python3-rospy
-  rosbash rospack-tools python3-rosnode python3-rosparam python3-rospkg
+  rosbash rospack-tools python3-rosnode python3-rosparam python3-rospkg python3-rosmaster
   libvisualization-msgs-dev libtf2-ros-dev libstd-srvs-dev libgeometry-msgs-dev libros-rosgraph-msgs-dev
   python3-std-srvs python3-visualization-msgs python3-geometry-msgs python3-tf2-msgs python3-rosgraph-msgs
   python3-std-msgs ros-message-generation

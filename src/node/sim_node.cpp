@@ -1,7 +1,5 @@
 #include "sim_node.h"
 
-#include <chrono>
-#include <ctime>
 #include <cmath>
 #include <sstream>
 
@@ -20,11 +18,9 @@ namespace ice_ridge_dem::node
 {
 namespace
 {
-using WallClock = std::chrono::steady_clock;
-
-double secondsSince(WallClock::time_point t)
+double secondsBetween(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b)
 {
-  return std::chrono::duration<double>(WallClock::now() - t).count();
+  return std::chrono::duration<double>(b - a).count();
 }
 }  // namespace
 
@@ -51,16 +47,21 @@ const char* phaseName(Phase phase)
 }
 
 SimNode::SimNode(ros::NodeHandle& nh, const NodeOptions& options, const PunchConfig& config)
-  : options_(options), config_(config)
+  : options_(options)
+  , world_frame_(options.frame_prefix + "world")
+  , indenter_frame_(options.frame_prefix + "indenter")
+  , config_(config)
 {
   ros::NodeHandle root;
   force_pub_ = nh.advertise<IndenterForce>("indenter/force", 100);
   wrench_pub_ = nh.advertise<geometry_msgs::WrenchStamped>("indenter/wrench", 100);
   bonds_pub_ = nh.advertise<BondState>("bonds/state", 100);
-  markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("markers", 2);
+  // Latched: markers are sent only when the world changed, and a late subscriber still sees it.
+  markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
   status_pub_ = nh.advertise<SimStatus>("status", 10);
   run_info_pub_ = nh.advertise<std_msgs::String>("run_info", 1, true);
-  clock_pub_ = root.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  if (options_.publish_clock)
+    clock_pub_ = root.advertise<rosgraph_msgs::Clock>("/clock", 10);
   tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
   services_.push_back(nh.advertiseService("set_bond_params", &SimNode::setBondParams, this));
   services_.push_back(nh.advertiseService("get_bond_params", &SimNode::getBondParams, this));
@@ -68,61 +69,77 @@ SimNode::SimNode(ros::NodeHandle& nh, const NodeOptions& options, const PunchCon
   services_.push_back(nh.advertiseService("stop_punch", &SimNode::stopPunch, this));
   services_.push_back(nh.advertiseService("reset", &SimNode::reset, this));
   services_.push_back(nh.advertiseService("pause", &SimNode::pause, this));
+  std::vector<std::string> service_names;
+  for (const ros::ServiceServer& s : services_)
+    service_names.push_back(s.getService());
+  master_watch_ = std::make_unique<MasterWatch>(nh, service_names, options_.master_check_period_s);
+  status_timer_ = nh.createWallTimer(ros::WallDuration(1.0 / options_.status_rate_hz),
+                                     [this](const ros::WallTimerEvent&) { onStatusTimer(); });
+  marker_timer_ = nh.createWallTimer(ros::WallDuration(1.0 / options_.marker_rate_hz), [this](const ros::WallTimerEvent&) {
+    markers_due_ = true;
+    wake_.notify_all();
+  });
   engine_ = std::thread([this] { engineLoop(); });
 }
 
 SimNode::~SimNode()
 {
+  status_timer_.stop();
+  marker_timer_.stop();
   shutdown_ = true;
+  wake_.notify_all();
   if (engine_.joinable())
     engine_.join();
-  closeBag();  // a clean shutdown (SIGINT included) leaves a complete bag
+  bag_.close();  // a clean shutdown (SIGINT included) leaves a complete bag
+}
+
+bool SimNode::stopping() const
+{
+  return shutdown_ || !ros::ok();
 }
 
 void SimNode::openBag()
 {
-  closeBag();
+  bag_.close();
   if (!options_.record)
     return;
-  char stamp[32];
-  const std::time_t now = std::time(nullptr);
-  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
   uint32_t run_id = 0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     run_id = run_id_;
   }
-  const std::string path = options_.bag_dir + "/ridge_sim_run" + std::to_string(run_id) + "_" + stamp + ".bag";
-  try
+  const std::string path = bagPath(options_.bag_dir, session_, run_id);
+  if (const std::string error = bag_.open(path); !error.empty())
   {
-    bag_ = std::make_unique<rosbag::Bag>(path, rosbag::bagmode::Write);
-    record(run_info_pub_, run_info_, simStamp());
-    ROS_INFO("ridge_sim: recording run %u to %s", run_id, path.c_str());
+    ROS_ERROR("ridge_sim: cannot record run %u to %s: %s", run_id, path.c_str(), error.c_str());
+    return;
   }
-  catch (const rosbag::BagException& e)
+  bag_.writeAndSync(run_info_pub_.getTopic(), ros::Time(clockS()), run_info_);
+  ROS_INFO("ridge_sim: recording run %u to %s", run_id, path.c_str());
+}
+
+double SimNode::clockS() const
+{
+  return clock_offset_s_ + (run_ ? run_->world().timeS() : packing_time_s_);
+}
+
+void SimNode::updateSnapshot()
+{
+  EngineSnapshot s;
+  s.clock_s = clockS();
+  if (run_)
   {
-    ROS_ERROR("ridge_sim: cannot record to %s: %s", path.c_str(), e.what());
-    bag_.reset();
+    const World& world = run_->world();
+    s.sim_time_s = world.timeS();
+    s.step = world.stepCount();
+    s.time_step_s = world.timeStepS();
+    s.particle_count = static_cast<uint32_t>(world.particles().size());
+    s.bond_count = static_cast<uint32_t>(world.pairBonds().size() + world.wallBonds().size());
   }
-}
-
-void SimNode::closeBag()
-{
-  if (bag_)
-    bag_->close();
-  bag_.reset();
-}
-
-template <typename Message>
-void SimNode::record(const ros::Publisher& publisher, const Message& message, const ros::Time& stamp)
-{
-  if (bag_)
-    bag_->write(publisher.getTopic(), std::max(stamp, ros::TIME_MIN), message);
-}
-
-ros::Time SimNode::simStamp() const
-{
-  return ros::Time(clock_offset_s_ + (run_ ? run_->world().timeS() : 0.0));
+  else
+    s.sim_time_s = packing_time_s_;
+  std::lock_guard<std::mutex> lock(mutex_);
+  snapshot_ = s;
 }
 
 void SimNode::prepareKeel()
@@ -133,10 +150,30 @@ void SimNode::prepareKeel()
     spec = config_.spec;
   }
   ROS_INFO("ridge_sim: packing %d blocks (seed %lu)...", keelBlockCount(spec), static_cast<unsigned long>(spec.seed));
-  keel_ = packKeel(spec);
+  // The clock runs on through the packing (its time is simulated time too), so that /clock and
+  // the status keep coming; the packing stops within a step when the node shuts down.
   if (run_)
     clock_offset_s_ += run_->world().timeS();
+  run_.reset();
+  packing_time_s_ = 0.0;
+  next_clock_s_ = 0.0;
+  updateSnapshot();
+  keel_ = packKeel(spec, [this](double t) {
+    packing_time_s_ = t;
+    if (t >= next_clock_s_)
+    {
+      publishClock(clockS());
+      updateSnapshot();
+      next_clock_s_ = t + options_.clock_interval_s;
+    }
+    return !stopping();
+  });
+  clock_offset_s_ += packing_time_s_;
+  packing_time_s_ = 0.0;
+  run_spec_ = spec;
   run_ = std::make_unique<PunchRun>(spec, keel_);  // bonds formed: the ready keel as it will start
+  ++run_serial_;
+  updateSnapshot();
   ROS_INFO("ridge_sim: keel ready: %zu blocks, thickness %.2f m, porosity %.3f, %zu bonds", keel_.blocks.size(),
            keel_.thickness_m, keel_.porosity, run_->bondsFormed());
 
@@ -179,82 +216,126 @@ void SimNode::publishRunInfo(const PunchSpec& spec)
 
 void SimNode::engineLoop()
 {
-  prepareKeel();
-  auto last_markers = WallClock::now(), last_status = WallClock::now();
-  double sim_at_status = 0.0;
-  while (!shutdown_ && ros::ok())
+  try
   {
-    bool reset_now = false, start_now = false, rebond_now = false, running = false, paused = false;
-    PunchSpec spec;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      std::swap(reset_now, reset_requested_);
-      std::swap(start_now, start_requested_);
-      std::swap(rebond_now, rebond_requested_);
-      stop_requested_ = false;
-      running = phase_ == Phase::Running;
-      paused = phase_ == Phase::Paused;
-      spec = config_.spec;
-    }
-    if (reset_now)
-    {
-      prepareKeel();
-      continue;
-    }
-    if (start_now || rebond_now)
-    {
-      clock_offset_s_ += run_ ? run_->world().timeS() : 0.0;
-      run_ = std::make_unique<PunchRun>(spec, keel_);
-      publishRunInfo(spec);
-      if (start_now)
-        openBag();
-      next_sample_s_ = spec.output_interval_s;
-      next_clock_s_ = 0.0;
-      peak_since_sample_ = 0.0;
-      broken_at_last_message_ = 0;
-    }
-    if (running)
-      advance();
-    else
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    if (bag_ && !running && !paused && !start_now)  // the run has ended: done, stopped or failed
-    {
-      publishStatus(0.0);  // the bag ends with the final phase
-      closeBag();
-    }
-
-    if (secondsSince(last_markers) >= 1.0 / options_.marker_rate_hz)
-    {
-      publishMarkers();
-      last_markers = WallClock::now();
-    }
-    const double since_status = secondsSince(last_status);
-    if (since_status >= 1.0 / options_.status_rate_hz)
-    {
-      const double sim_now = simStamp().toSec();
-      publishStatus((sim_now - sim_at_status) / since_status);
-      publishClock();
-      sim_at_status = sim_now;
-      last_status = WallClock::now();
-    }
+    prepareKeel();
+    while (!stopping())
+      serveCommands();
   }
+  catch (const PackingCancelled&)
+  {
+    // shutting down
+  }
+  catch (const std::exception& e)
+  {
+    ROS_FATAL("ridge_sim: stopped on an internal error: %s", e.what());
+    failed_ = true;
+    ros::requestShutdown();
+  }
+}
+
+// One turn of the engine loop: takes the pending commands, steps for a slice when running, and
+// otherwise waits for a command or for the marker timer.
+void SimNode::serveCommands()
+{
+  bool reset_now = false, start_now = false, rebond_now = false, running = false, paused = false;
+  PunchSpec spec;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::swap(reset_now, reset_requested_);
+    std::swap(start_now, start_requested_);
+    std::swap(rebond_now, rebond_requested_);
+    running = phase_ == Phase::Running;
+    paused = phase_ == Phase::Paused;
+    spec = config_.spec;
+  }
+  if (reset_now)
+  {
+    bag_.close();
+    prepareKeel();
+    return;
+  }
+  if (start_now || rebond_now)
+  {
+    clock_offset_s_ += run_ ? run_->world().timeS() : 0.0;
+    run_spec_ = spec;
+    run_ = std::make_unique<PunchRun>(spec, keel_);
+    ++run_serial_;
+    publishRunInfo(spec);
+    if (start_now)
+      openBag();
+    next_sample_s_ = spec.output_interval_s;
+    next_clock_s_ = 0.0;
+    peak_since_sample_ = 0.0;
+    broken_at_last_message_ = 0;
+    pace_wall_ = WallClock::now();
+    pace_sim_s_ = 0.0;
+  }
+  if (running)
+    advance();
+  else
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    // Waits for a command, the marker timer or shutdown (the timeout only bounds the wait for a
+    // ROS shutdown, which does not notify).
+    wake_.wait_for(lock, std::chrono::milliseconds(100), [this] {
+      return start_requested_ || reset_requested_ || rebond_requested_ || phase_ == Phase::Running || shutdown_ ||
+             markers_due_;
+    });
+    pace_wall_ = WallClock::now();  // a pause earns no credit for a later burst
+    pace_sim_s_ = run_ ? run_->world().timeS() : 0.0;
+  }
+  updateSnapshot();
+  if (bag_.isOpen() && !running && !paused && !start_now)  // the run has ended: done, stopped or failed
+  {
+    publishStatus(0.0);  // the bag ends with the final phase
+    bag_.close();
+  }
+  if (markers_due_.exchange(false))
+    publishMarkers();
+}
+
+// Holds the run to ~real_time_factor: the simulation is ahead of the wall clock times the factor,
+// so wait (at most a slice, so that commands are served).
+void SimNode::pace()
+{
+  const double factor = options_.real_time_factor;
+  const double ahead_s = run_->world().timeS() - pace_sim_s_ - factor * secondsBetween(pace_wall_, WallClock::now());
+  if (ahead_s <= 0.0)
+    return;
+  std::unique_lock<std::mutex> lock(mutex_);
+  wake_.wait_for(lock, std::chrono::duration<double>(std::min(0.02, ahead_s / factor)),
+                 [this] { return phase_ != Phase::Running || shutdown_ || markers_due_; });
 }
 
 // Steps the run for about 20 ms of wall time, publishing force samples at their simulation times.
 void SimNode::advance()
 {
   const auto start = WallClock::now();
-  const double interval = run_ ? config_.spec.output_interval_s : 0.0;
+  const double interval = run_spec_.output_interval_s;
+  const double factor = options_.real_time_factor;
+  if (factor > 0.0 &&
+      pace_sim_s_ + factor * secondsBetween(pace_wall_, start) > run_->world().timeS() + 0.5 * factor)
+  {
+    pace_wall_ = start;  // slower than the factor by half a second: no burst to catch up later
+    pace_sim_s_ = run_->world().timeS();
+  }
   try
   {
-    while (secondsSince(start) < 0.02)
+    while (secondsBetween(start, WallClock::now()) < 0.02)
     {
+      if (factor > 0.0 &&
+          run_->world().timeS() >= pace_sim_s_ + factor * secondsBetween(pace_wall_, WallClock::now()))
+      {
+        pace();
+        break;
+      }
       run_->step();
       peak_since_sample_ = std::max(peak_since_sample_, run_->forceN());
       const double t = run_->world().timeS();
       if (t >= next_clock_s_)
       {
-        publishClock();
+        publishClock(clockS());
         next_clock_s_ = t + options_.clock_interval_s;
       }
       if (t >= next_sample_s_ || run_->finished())
@@ -271,7 +352,7 @@ void SimNode::advance()
         break;
       }
       std::lock_guard<std::mutex> lock(mutex_);
-      if (phase_ != Phase::Running)
+      if (phase_ != Phase::Running || shutdown_)
         break;  // paused or stopped meanwhile
     }
   }
@@ -290,11 +371,11 @@ void SimNode::publishSample(double peak_since_last)
   const double force = run_->forceN();
   if (!std::isfinite(force) || !std::isfinite(peak_since_last))
     return;  // NaN is never published (the stability guard stops such runs)
-  const ros::Time stamp = simStamp();
+  const ros::Time stamp(clockS());
   const BondCounts counts = world.bondCounts();
   IndenterForce msg;
   msg.header.stamp = stamp;
-  msg.header.frame_id = "indenter";
+  msg.header.frame_id = indenter_frame_;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     msg.run_id = run_id_;
@@ -306,7 +387,7 @@ void SimNode::publishSample(double peak_since_last)
   msg.peak_force_n = std::max(peak_since_last, force);
   msg.bonds_broken = counts.broken;
   force_pub_.publish(msg);
-  record(force_pub_, msg, stamp);
+  bag_.write(force_pub_.getTopic(), stamp, msg);
 
   geometry_msgs::WrenchStamped wrench;
   wrench.header = msg.header;
@@ -333,12 +414,12 @@ void SimNode::publishSample(double peak_since_last)
       max_damage = std::max(max_damage, d);
   bonds.max_utilisation = max_damage;
   bonds_pub_.publish(bonds);
-  record(bonds_pub_, bonds, stamp);
+  bag_.write(bonds_pub_.getTopic(), stamp, bonds);
 
   geometry_msgs::TransformStamped tf;
   tf.header.stamp = stamp;
-  tf.header.frame_id = "world";
-  tf.child_frame_id = "indenter";
+  tf.header.frame_id = world_frame_;
+  tf.child_frame_id = indenter_frame_;
   const Vec3 offset = world.wallOffsetM(run_->indenterWall());
   tf.transform.translation.x = offset.x();
   tf.transform.translation.y = offset.y();
@@ -347,56 +428,86 @@ void SimNode::publishSample(double peak_since_last)
   tf_->sendTransform(tf);
 }
 
-void SimNode::publishClock()
+// /clock from the engine thread and the status timer: never backwards.
+void SimNode::publishClock(double clock_s)
 {
+  if (!options_.publish_clock)
+    return;
+  std::lock_guard<std::mutex> lock(clock_mutex_);
+  if (clock_s < last_clock_s_)
+    return;
+  last_clock_s_ = clock_s;
   rosgraph_msgs::Clock clock;
-  clock.clock = simStamp();
+  clock.clock = ros::Time(clock_s);
   clock_pub_.publish(clock);
+}
+
+// The status timer (wall time, in a spinner thread): status and /clock in every phase, packing
+// included.
+void SimNode::onStatusTimer()
+{
+  double clock_s = 0.0, real_time_factor = 0.0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto now = WallClock::now();
+    const double wall_s = secondsBetween(status_wall_, now);
+    clock_s = snapshot_.clock_s;
+    real_time_factor = wall_s > 0.0 ? (clock_s - status_clock_s_) / wall_s : 0.0;
+    status_clock_s_ = clock_s;
+    status_wall_ = now;
+  }
+  publishStatus(real_time_factor);
+  publishClock(clock_s);
 }
 
 void SimNode::publishStatus(double real_time_factor)
 {
   SimStatus s;
-  s.header.stamp = simStamp();
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    s.header.stamp = ros::Time(snapshot_.clock_s);
     s.phase = phaseName(phase_);
     s.message = message_;
     s.run_id = run_id_;
-  }
-  if (run_)
-  {
-    const World& world = run_->world();
-    s.sim_time_s = world.timeS();
-    s.step = world.stepCount();
-    s.time_step_s = world.timeStepS();
-    s.particle_count = world.particles().size();
-    s.bond_count = world.pairBonds().size() + world.wallBonds().size();
+    s.sim_time_s = snapshot_.sim_time_s;
+    s.step = snapshot_.step;
+    s.time_step_s = snapshot_.time_step_s;
+    s.particle_count = snapshot_.particle_count;
+    s.bond_count = snapshot_.bond_count;
   }
   s.real_time_factor = std::isfinite(real_time_factor) ? real_time_factor : 0.0;
+  s.target_real_time_factor = options_.real_time_factor;
   status_pub_.publish(s);
-  record(status_pub_, s, s.header.stamp);
+  bag_.writeAndSync(status_pub_.getTopic(), s.header.stamp, s);  // at most a status interval lost to a crash
 }
 
+// Markers only when the world changed since the last array sent (none after done, none while
+// paused) and at most options_.marker_max_bytes_per_s.
 void SimNode::publishMarkers()
 {
-  if (run_ && markers_pub_.getNumSubscribers() > 0)
-    markers_pub_.publish(worldMarkers(run_->world(), simStamp(), "world"));
+  if (!run_ || markers_pub_.getNumSubscribers() == 0)
+    return;
+  const std::pair<uint64_t, uint64_t> shown{ run_serial_, run_->world().stepCount() };
+  const auto now = WallClock::now();
+  if (shown == markers_shown_ || now < next_markers_)
+    return;
+  const visualization_msgs::MarkerArray markers = worldMarkers(run_->world(), ros::Time(clockS()), world_frame_);
+  markers_pub_.publish(markers);
+  markers_shown_ = shown;
+  const double bytes = ros::serialization::serializationLength(markers);
+  next_markers_ = now + std::chrono::duration_cast<WallClock::duration>(
+                            std::chrono::duration<double>(bytes / options_.marker_max_bytes_per_s));
 }
 
 bool SimNode::setBondParams(SetBondParams::Request& req, SetBondParams::Response& res)
 {
-  BondParams p;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    p = config_.spec.bond;
-  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  BondParams p = config_.spec.bond;
   p.normal_stiffness_npm3 = req.normal_stiffness_npm3;
   p.shear_factor = req.shear_factor;
   p.strength_pa = req.strength_pa;
   p.disk_scale = req.disk_scale;
   p.dissipation_distance_m = req.dissipation_distance_m;
-  std::lock_guard<std::mutex> lock(mutex_);
   res.success = false;
   if (phase_ == Phase::Running || phase_ == Phase::Paused)
     res.message = "refused: a punch is running (phase " + std::string(phaseName(phase_)) + "); call ~stop_punch first";
@@ -410,6 +521,7 @@ bool SimNode::setBondParams(SetBondParams::Request& req, SetBondParams::Response
     rebond_requested_ = true;
     res.success = true;
     res.message = "bond parameters set; the keel is bonded anew for the next punch";
+    wake_.notify_all();
   }
   return true;
 }
@@ -462,6 +574,7 @@ bool SimNode::startPunch(StartPunch::Request& req, StartPunch::Response& res)
   res.success = true;
   res.message = "punch run " + std::to_string(res.run_id) + " started at " + std::to_string(velocity) + " m/s to " +
                 std::to_string(travel) + " m";
+  wake_.notify_all();
   return true;
 }
 
@@ -478,6 +591,7 @@ bool SimNode::stopPunch(std_srvs::Trigger::Request&, std_srvs::Trigger::Response
   message_ = "stopped by ~stop_punch";
   res.success = true;
   res.message = "punch run " + std::to_string(run_id_) + " stopped";
+  wake_.notify_all();
   return true;
 }
 
@@ -495,6 +609,7 @@ bool SimNode::reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& re
   message_ = "packing a new keel";
   res.success = true;
   res.message = "packing a new keel from the config (seed " + std::to_string(config_.spec.seed) + ")";
+  wake_.notify_all();
   return true;
 }
 
@@ -518,6 +633,7 @@ bool SimNode::pause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response
   {
     res.message = std::string(req.data ? "cannot pause" : "cannot resume") + ": the phase is " + phaseName(phase_);
   }
+  wake_.notify_all();
   return true;
 }
 }  // namespace ice_ridge_dem::node

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -8,17 +10,19 @@
 #include <thread>
 
 #include <ros/ros.h>
-#include <rosbag/bag.h>
 #include <std_msgs/String.h>
 #include <std_srvs/SetBool.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/transform_broadcaster.h>
 
+#include "bag_recorder.h"
 #include "ice_ridge_dem/GetBondParams.h"
 #include "ice_ridge_dem/SetBondParams.h"
 #include "ice_ridge_dem/StartPunch.h"
 #include "ice_ridge_dem/config/punch_config.h"
 #include "ice_ridge_dem/engine/punch.h"
+#include "master_watch.h"
+#include "node_options.h"
 
 namespace ice_ridge_dem::node
 {
@@ -35,41 +39,47 @@ enum class Phase
 };
 const char* phaseName(Phase phase);
 
-/// Options of the node, read from its private parameters.
-struct NodeOptions
+/// What the status timer reports of the engine: copied by the engine thread under the lock.
+struct EngineSnapshot
 {
-  std::string config_file;
-  std::optional<long> seed;
-  bool autostart = false;
-  double marker_rate_hz = 10.0;
-  double status_rate_hz = 1.0;
-  double clock_interval_s = 0.01;  ///< simulation time between /clock messages
-  bool record = false;             ///< one bag per run of the force, bond, status and run_info topics
-  std::string bag_dir = ".";
+  double clock_s = 0.0;      ///< the node's clock (monotonic over packings, runs and resets)
+  double sim_time_s = 0.0;   ///< of the current run (of the packing while packing)
+  uint64_t step = 0;
+  double time_step_s = 0.0;
+  uint32_t particle_count = 0;
+  uint32_t bond_count = 0;
 };
 
 /// ridge_sim_node: the punch-through test served live. The engine runs in its own thread; the
-/// service callbacks only check the request and hand a command to it under a short lock.
+/// service callbacks only check the request and hand a command to it under a short lock; wall
+/// timers publish the status and ask for markers.
 class SimNode
 {
 public:
   SimNode(ros::NodeHandle& private_nh, const NodeOptions& options, const PunchConfig& config);
   ~SimNode();
 
+  /// True when the engine thread stopped on an error (the node then shuts down; main exits 1).
+  bool failed() const { return failed_; }
+
 private:
+  using WallClock = std::chrono::steady_clock;
+
   void engineLoop();
+  void serveCommands();
+  bool stopping() const;
   void prepareKeel();
   void publishRunInfo(const PunchSpec& spec);
   void advance();
+  void pace();
   void publishSample(double peak_since_last);
+  void onStatusTimer();
   void publishStatus(double real_time_factor);
-  void publishClock();
+  void publishClock(double clock_s);
   void publishMarkers();
-  ros::Time simStamp() const;
+  void updateSnapshot();
+  double clockS() const;
   void openBag();
-  void closeBag();
-  template <typename Message>
-  void record(const ros::Publisher& publisher, const Message& message, const ros::Time& stamp);
 
   bool setBondParams(SetBondParams::Request& req, SetBondParams::Response& res);
   bool getBondParams(GetBondParams::Request& req, GetBondParams::Response& res);
@@ -78,29 +88,47 @@ private:
   bool reset(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool pause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
 
-  NodeOptions options_;
-  PunchConfig config_;  ///< guarded by mutex_ (bond params change between runs)
+  const NodeOptions options_;
+  const std::string world_frame_, indenter_frame_;
+  const std::string session_ = newSession();  ///< makes bag names unique across node starts
 
-  std::mutex mutex_;    ///< guards phase_, config_, the pending commands and message_
+  mutable std::mutex mutex_;  ///< guards every member down to the engine-thread state
+  std::condition_variable wake_;  ///< a command came, markers are due, or the node stops
+  PunchConfig config_;        ///< bond params and the next run's velocity and travel change between runs
   Phase phase_ = Phase::Packing;
   std::string message_;
-  bool start_requested_ = false, stop_requested_ = false, reset_requested_ = false, rebond_requested_ = false;
+  bool start_requested_ = false, reset_requested_ = false, rebond_requested_ = false;
   uint32_t run_id_ = 0;
+  EngineSnapshot snapshot_;
+  double status_clock_s_ = 0.0;  ///< the snapshot's clock at the previous status (real-time factor)
+  WallClock::time_point status_wall_ = WallClock::now();
 
   // Engine-thread state.
   Keel keel_;
+  PunchSpec run_spec_;  ///< the spec of the current run (the engine thread's copy)
   std::unique_ptr<PunchRun> run_;
-  double clock_offset_s_ = 0.0;  ///< keeps /clock monotonic across resets
+  double packing_time_s_ = 0.0;  ///< of the packing under way
+  double clock_offset_s_ = 0.0;  ///< keeps the clock monotonic across packings and resets
   double next_sample_s_ = 0.0, next_clock_s_ = 0.0;
   double peak_since_sample_ = 0.0;
   std::size_t broken_at_last_message_ = 0;
+  uint64_t run_serial_ = 0;  ///< one per PunchRun made: with the step count, what the markers show
+  std::pair<uint64_t, uint64_t> markers_shown_{ ~0ull, ~0ull };
+  WallClock::time_point next_markers_ = WallClock::now();
+  WallClock::time_point pace_wall_ = WallClock::now();
+  double pace_sim_s_ = 0.0;
+
+  std::mutex clock_mutex_;
+  double last_clock_s_ = -1.0;  ///< the last /clock sent (guarded by clock_mutex_)
 
   ros::Publisher force_pub_, wrench_pub_, bonds_pub_, markers_pub_, status_pub_, run_info_pub_, clock_pub_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
-  std::unique_ptr<rosbag::Bag> bag_;  ///< engine thread only
-  std_msgs::String run_info_;
+  BagRecorder bag_;
+  std_msgs::String run_info_;  ///< engine thread
   std::vector<ros::ServiceServer> services_;
-  std::atomic<bool> shutdown_{ false };
+  ros::WallTimer status_timer_, marker_timer_;
+  std::unique_ptr<MasterWatch> master_watch_;
+  std::atomic<bool> shutdown_{ false }, markers_due_{ false }, failed_{ false };
   std::thread engine_;
 };
 }  // namespace ice_ridge_dem::node

@@ -46,7 +46,7 @@ class RecordTest(unittest.TestCase):
             node.send_signal(signal.SIGINT)
             code = node.wait(timeout=30)
         self.assertEqual(code, 0, "ridge_sim_node did not exit cleanly on SIGINT")
-        bags = sorted(glob.glob(os.path.join(bag_dir, "ridge_sim_run*.bag")))
+        bags = sorted(glob.glob(os.path.join(bag_dir, "ridge_sim_*_run*.bag")))
         self.assertEqual(len(bags), 2, bags)
         for path in bags:
             with rosbag.Bag(path) as bag:  # opens only if the bag was closed properly

@@ -1,0 +1,31 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <ros/ros.h>
+
+namespace ice_ridge_dem::node
+{
+/// Registers the node with the master again after a master restart. roscpp registers a node's
+/// publishers, subscribers and services once, when they are made; a master started anew knows
+/// none of them. A wall timer asks the master whether it still knows this node (lookupNode); when
+/// a reachable master does not, every publication, subscription (the node's own API lists them)
+/// and the given services are registered again, under their existing sockets.
+class MasterWatch
+{
+public:
+  /// `services`: the node's service names (resolved), which roscpp does not list.
+  MasterWatch(ros::NodeHandle& nh, std::vector<std::string> services, double period_s);
+
+  /// One check (the timer's callback); true when it registered the node again.
+  bool check();
+
+private:
+  bool reRegister();
+
+  std::vector<std::string> services_;
+  ros::WallTimer timer_;
+  bool master_was_up_ = true;
+};
+}  // namespace ice_ridge_dem::node

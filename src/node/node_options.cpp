@@ -1,0 +1,145 @@
+#include "node_options.h"
+
+#include <cctype>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include <xmlrpcpp/XmlRpcValue.h>
+
+namespace ice_ridge_dem::node
+{
+namespace
+{
+const char* typeName(const XmlRpc::XmlRpcValue& v)
+{
+  switch (v.getType())
+  {
+    case XmlRpc::XmlRpcValue::TypeBoolean:
+      return "a boolean";
+    case XmlRpc::XmlRpcValue::TypeInt:
+      return "an integer";
+    case XmlRpc::XmlRpcValue::TypeDouble:
+      return "a number";
+    case XmlRpc::XmlRpcValue::TypeString:
+      return "a string";
+    case XmlRpc::XmlRpcValue::TypeArray:
+      return "a list";
+    case XmlRpc::XmlRpcValue::TypeStruct:
+      return "a mapping";
+    default:
+      return "a value of another type";
+  }
+}
+
+/// Reads parameter `name` into `out` when it is set; throws when it has the wrong type.
+class ParamReader
+{
+public:
+  explicit ParamReader(const ros::NodeHandle& nh) : nh_(nh) {}
+
+  void read(const std::string& name, std::string& out) const
+  {
+    XmlRpc::XmlRpcValue v;
+    if (!get(name, v))
+      return;
+    if (v.getType() != XmlRpc::XmlRpcValue::TypeString)
+      wrongType(name, "a string", v);
+    out = static_cast<std::string>(v);
+  }
+  void read(const std::string& name, bool& out) const
+  {
+    XmlRpc::XmlRpcValue v;
+    if (!get(name, v))
+      return;
+    if (v.getType() != XmlRpc::XmlRpcValue::TypeBoolean)
+      wrongType(name, "true or false", v);
+    out = static_cast<bool>(v);
+  }
+  void read(const std::string& name, double& out) const
+  {
+    XmlRpc::XmlRpcValue v;
+    if (!get(name, v))
+      return;
+    if (v.getType() == XmlRpc::XmlRpcValue::TypeInt)
+      out = static_cast<int>(v);
+    else if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble)
+      out = static_cast<double>(v);
+    else
+      wrongType(name, "a number", v);
+  }
+  void read(const std::string& name, long& out) const
+  {
+    XmlRpc::XmlRpcValue v;
+    if (!get(name, v))
+      return;
+    if (v.getType() != XmlRpc::XmlRpcValue::TypeInt)
+      wrongType(name, "an integer", v);
+    out = static_cast<int>(v);
+  }
+
+private:
+  bool get(const std::string& name, XmlRpc::XmlRpcValue& v) const { return nh_.hasParam(name) && nh_.getParam(name, v); }
+  [[noreturn]] static void wrongType(const std::string& name, const char* expected, const XmlRpc::XmlRpcValue& v)
+  {
+    throw OptionError("~" + name + ": expected " + expected + ", found " + typeName(v));
+  }
+  const ros::NodeHandle& nh_;
+};
+
+std::string number(double v)
+{
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+}  // namespace
+
+std::optional<std::string> checkNodeOptions(const NodeOptions& o)
+{
+  const auto in = [](double v, double lo, double hi) { return v > lo && v <= hi; };  // (lo, hi], NaN fails
+  if (!in(o.marker_rate_hz, 0.0, 100.0))
+    return "~marker_rate_hz: " + number(o.marker_rate_hz) + " is outside the allowed range (0, 100]";
+  if (!in(o.marker_max_bytes_per_s, 0.0, 1e9))
+    return "~marker_max_bytes_per_s: " + number(o.marker_max_bytes_per_s) + " is outside the allowed range (0, 1e9]";
+  if (!in(o.status_rate_hz, 0.0, 100.0))
+    return "~status_rate_hz: " + number(o.status_rate_hz) + " is outside the allowed range (0, 100]";
+  if (!(o.real_time_factor >= 0.0 && o.real_time_factor <= 1e6))
+    return "~real_time_factor: " + number(o.real_time_factor) +
+           " is outside the allowed range [0, 1e6] (0: as fast as possible)";
+  if (o.seed && (*o.seed < 0 || *o.seed > std::numeric_limits<int>::max()))
+    return "~seed: " + std::to_string(*o.seed) + " is outside the allowed range [0, 2147483647] (-1: the config's)";
+  for (char c : o.frame_prefix)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '/'))
+      return "~frame_prefix: \"" + o.frame_prefix + "\" may hold only letters, digits, '_' and '/'";
+  if (o.config_file.empty())
+    return "~config: must name a punch config file";
+  if (o.record && o.bag_dir.empty())
+    return "~bag_dir: must name a directory when ~record is true";
+  return std::nullopt;
+}
+
+NodeOptions readNodeOptions(const ros::NodeHandle& nh, const std::string& default_config)
+{
+  NodeOptions o;
+  o.config_file = default_config;
+  const ParamReader p(nh);
+  p.read("config", o.config_file);
+  p.read("autostart", o.autostart);
+  p.read("marker_rate_hz", o.marker_rate_hz);
+  p.read("marker_max_bytes_per_s", o.marker_max_bytes_per_s);
+  p.read("status_rate_hz", o.status_rate_hz);
+  p.read("real_time_factor", o.real_time_factor);
+  p.read("frame_prefix", o.frame_prefix);
+  p.read("publish_clock", o.publish_clock);
+  p.read("record", o.record);
+  p.read("bag_dir", o.bag_dir);
+  long seed = -1;
+  p.read("seed", seed);
+  if (seed != -1)
+    o.seed = seed;
+  if (const auto error = checkNodeOptions(o))
+    throw OptionError(*error);
+  return o;
+}
+}  // namespace ice_ridge_dem::node

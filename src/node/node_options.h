@@ -1,0 +1,43 @@
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include <ros/node_handle.h>
+
+namespace ice_ridge_dem::node
+{
+/// Options of the node, read from its private parameters (README, "The ROS node").
+struct NodeOptions
+{
+  std::string config_file;
+  std::optional<long> seed;          ///< none: the config's run.seed
+  bool autostart = false;
+  double marker_rate_hz = 10.0;      ///< at most; markers are sent only when the world changed
+  double marker_max_bytes_per_s = 2.0e6;  ///< lowers the marker rate of large keels to this bandwidth
+  double status_rate_hz = 1.0;
+  double clock_interval_s = 0.01;    ///< simulation time between /clock messages
+  double real_time_factor = 0.0;     ///< 0: as fast as possible; r > 0: at most r s simulated per s of wall time
+  std::string frame_prefix;          ///< prefixed to the tf frames "world" and "indenter"
+  bool publish_clock = true;         ///< false: another node owns /clock (two simulations side by side)
+  bool record = false;               ///< one bag per run of the force, bond, status and run_info topics
+  std::string bag_dir = ".";
+  double master_check_period_s = 1.0;  ///< wall time between checks that the master still knows the node
+};
+
+/// A private parameter of the wrong type or outside its range; the message names it.
+class OptionError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Checks the options' values; the one-line reason of the first bad one, or nothing.
+std::optional<std::string> checkNodeOptions(const NodeOptions& options);
+
+/// Reads the node's private parameters (a missing one keeps its default) and checks them; throws
+/// OptionError naming the first parameter of the wrong type ("~seed: expected an integer, found a
+/// list") or value. `default_config` is used when ~config is not set.
+NodeOptions readNodeOptions(const ros::NodeHandle& private_nh, const std::string& default_config);
+}  // namespace ice_ridge_dem::node

@@ -1,0 +1,182 @@
+#!/usr/bin/env python3
+"""rostest of ridge_sim_node under faults (issue 13): bad parameters and configs end with one clear
+line and exit 2 (never SIGABRT); status and /clock flow while packing; SIGINT stops the node within
+a second in every phase; a bag survives SIGKILL up to its last second or so."""
+import glob
+import os
+import shutil
+import signal
+import subprocess
+import tempfile
+import time
+import unittest
+
+import rosbag
+import rospkg
+import rospy
+import rostest
+from rosgraph_msgs.msg import Clock
+
+from ice_ridge_dem.msg import IndenterForce, SimStatus
+from ice_ridge_dem.srv import StartPunch
+
+PKG = rospkg.RosPack().get_path("ice_ridge_dem")
+TINY = os.path.join(PKG, "test", "data", "punch_tiny.yaml")
+PAPER = os.path.join(PKG, "config", "punch_paper.yaml")
+# The whole SIGINT-to-exit time allowed; the node itself stops within a step or a 20 ms slice,
+# the rest is roscpp's shutdown and this loaded test machine (measured: 0.1-0.4 s).
+SIGINT_EXIT_S = 2.0
+
+
+def start_node(name, *params):
+    return subprocess.Popen(["rosrun", "ice_ridge_dem", "ridge_sim_node", "__name:=" + name] + list(params),
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+
+def wait_until(condition, timeout):
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        if condition():
+            return True
+        time.sleep(0.05)
+    return condition()
+
+
+class FaultsTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("test_ridge_faults", anonymous=True)
+        cls.tmp = tempfile.mkdtemp(prefix="ridge_faults_")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def write(self, name, text):
+        path = os.path.join(self.tmp, name)
+        with open(path, "w") as f:
+            f.write(text)
+        return path
+
+    def interrupt(self, node):
+        sent = time.time()
+        node.send_signal(signal.SIGINT)
+        try:
+            code = node.wait(timeout=30)
+        finally:
+            if node.poll() is None:
+                node.kill()
+        return code, time.time() - sent
+
+    def test_1_bad_configs_and_parameters_exit_2_with_one_line(self):
+        with open(TINY) as f:
+            tiny = f.read()
+        list_value = self.write("list_value.yaml", tiny.replace("strength_pa: 1.3e5", "strength_pa: [1, 2]"))
+        list_section = self.write("list_section.yaml", tiny.replace("\nbond:\n", "\nbond: [1]\nunused:\n"))
+        cases = [
+            (["_config:=" + self.tmp], "is a directory"),
+            (["_config:=" + list_value], "bond.strength_pa"),
+            (["_config:=" + list_section], "bond: expected a mapping"),
+            (["_config:=" + TINY, "_seed:=abc"], "~seed: expected an integer, found a string"),
+            (["_config:=" + TINY, "_record:=maybe"], "~record: expected true or false, found a string"),
+            (["_config:=" + TINY], "~bag_dir: expected a string, found a list", {"bag_dir": [1, 2]}),
+            (["_config:=" + TINY], "~autostart: expected true or false, found a mapping", {"autostart": {"a": 1}}),
+            (["_config:=" + TINY, "_marker_rate_hz:=-1"], "~marker_rate_hz: -1 is outside the allowed range"),
+            (["_config:=" + TINY, "_real_time_factor:=nan"], "~real_time_factor"),
+            (["_config:=" + TINY, "_frame_prefix:=a b"], "~frame_prefix"),
+        ]
+        for k, case in enumerate(cases):
+            params, expected = case[:2]
+            for key, value in (case[2] if len(case) > 2 else {}).items():  # a list or a map: set on the master
+                rospy.set_param("/ridge_bad_%d/%s" % (k, key), value)
+            node = start_node("ridge_bad_%d" % k, *params)
+            out, _ = node.communicate(timeout=60)
+            self.assertEqual(node.returncode, 2, "%s: exit %s, output %r" % (params, node.returncode, out))
+            fatal = [line for line in out.splitlines() if "FATAL" in line]
+            self.assertEqual(len(fatal), 1, out)
+            self.assertIn(expected, fatal[0], params)
+
+    def test_2_status_and_clock_while_packing_then_sigint_within_a_second(self):
+        statuses, clocks = [], []
+        rospy.Subscriber("/ridge_pack/status", SimStatus, statuses.append, queue_size=100)
+        rospy.Subscriber("/clock", Clock, lambda m: clocks.append(m.clock.to_sec()), queue_size=1000)
+        node = start_node("ridge_pack", "_config:=" + PAPER)  # 4300 blocks: packing takes many seconds
+        try:
+            self.assertTrue(wait_until(lambda: len([s for s in statuses if s.phase == "packing"]) >= 3, 90),
+                            "fewer than 3 status messages while packing: %s" % [s.phase for s in statuses])
+            packing = [s for s in statuses if s.phase == "packing"]
+            self.assertEqual([s.phase for s in statuses[:len(packing)]], ["packing"] * len(packing))
+            self.assertGreater(packing[-1].sim_time_s, packing[0].sim_time_s)  # the packing's time runs
+            self.assertGreater(len(clocks), 10)
+            self.assertEqual(clocks, sorted(clocks))
+            self.assertEqual(statuses[-1].phase, "packing")
+        finally:
+            code, elapsed = self.interrupt(node)
+        self.assertEqual(code, 0, node.stdout.read())
+        self.assertLess(elapsed, SIGINT_EXIT_S, "SIGINT while packing took %.2f s" % elapsed)
+
+    def test_3_sigint_while_running_and_while_paused(self):
+        for pause in (False, True):
+            statuses = []
+            name = "ridge_run_%d" % pause
+            sub = rospy.Subscriber("/%s/status" % name, SimStatus, statuses.append, queue_size=100)
+            node = start_node(name, "_config:=" + TINY)
+            try:
+                rospy.wait_for_service("/%s/start_punch" % name, timeout=60)
+                self.assertTrue(wait_until(lambda: statuses and statuses[-1].phase == "ready", 90))
+                started = rospy.ServiceProxy("/%s/start_punch" % name, StartPunch)(0.002, 1.5)
+                self.assertTrue(started.success, started.message)
+                if pause:
+                    from std_srvs.srv import SetBool
+                    self.assertTrue(rospy.ServiceProxy("/%s/pause" % name, SetBool)(True).success)
+                phase = "paused" if pause else "running"
+                self.assertTrue(wait_until(lambda: statuses and statuses[-1].phase == phase, 30))
+            finally:
+                code, elapsed = self.interrupt(node)
+                sub.unregister()
+            self.assertEqual(code, 0)
+            self.assertLess(elapsed, SIGINT_EXIT_S, "SIGINT while %s took %.2f s" % (phase, elapsed))
+
+    def test_4_a_bag_survives_sigkill(self):
+        bag_dir = os.path.join(self.tmp, "bags")
+        os.makedirs(bag_dir)
+        received = []  # (wall time of receipt, message)
+        rospy.Subscriber("/ridge_kill/indenter/force", IndenterForce, lambda m: received.append((time.time(), m)),
+                         queue_size=10000)
+        statuses = []
+        rospy.Subscriber("/ridge_kill/status", SimStatus, statuses.append, queue_size=100)
+        # Few messages, as at paper scale (there, about 40 a second of wall time): a force sample every
+        # 0.5 s of simulated time. (rosbag's default chunk of 768 kB then stays open for minutes.)
+        with open(TINY) as f:
+            config = self.write("sparse.yaml", f.read().replace("output_interval_s: 0.02", "output_interval_s: 0.5"))
+        node = start_node("ridge_kill", "_config:=" + config, "_record:=true", "_bag_dir:=" + bag_dir)
+        try:
+            rospy.wait_for_service("/ridge_kill/start_punch", timeout=60)
+            self.assertTrue(wait_until(lambda: statuses and statuses[-1].phase == "ready", 90))
+            started = rospy.ServiceProxy("/ridge_kill/start_punch", StartPunch)(0.002, 1.5)
+            self.assertTrue(started.success, started.message)
+            # Eight seconds of wall time with messages flowing (the run lasts far longer).
+            self.assertTrue(wait_until(lambda: received and received[-1][0] - received[0][0] > 8.0, 90))
+        finally:
+            killed = time.time()
+            node.kill()  # SIGKILL: no destructor, no bag index
+            node.wait(timeout=30)
+        margin_s = 3.0  # what the bag may lose: a status interval (1 s) and scheduling on a loaded machine
+        expected = [m for t, m in received if t < killed - margin_s]
+        self.assertGreater(len(expected), 10)
+        bags = glob.glob(os.path.join(bag_dir, "ridge_sim_*run1*.bag"))
+        self.assertEqual(len(bags), 1, os.listdir(bag_dir))
+        reindex = subprocess.run(["rosbag", "reindex", bags[0]], capture_output=True, text=True, timeout=120)
+        self.assertEqual(reindex.returncode, 0, reindex.stderr)
+        with rosbag.Bag(bags[0]) as bag:
+            in_bag = [m for _, m, _ in bag.read_messages(topics=["/ridge_kill/indenter/force"])]
+            statuses_in_bag = list(bag.read_messages(topics=["/ridge_kill/status"]))
+        stamps = {m.header.stamp.to_nsec() for m in in_bag}
+        missing = [m for m in expected if m.header.stamp.to_nsec() not in stamps]
+        self.assertEqual(len(missing), 0, "%d of the %d force messages sent more than %.0f s before the kill are not in "
+                         "the reindexed bag (it holds %d)" % (len(missing), len(expected), margin_s, len(in_bag)))
+        self.assertGreater(len(statuses_in_bag), 3)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("ice_ridge_dem", "test_ridge_sim_faults", FaultsTest)

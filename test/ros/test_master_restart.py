@@ -1,0 +1,104 @@
+#!/usr/bin/env python3
+"""rostest: ridge_sim_node registers again after its master restarts (issue 13). The test runs a
+master of its own on a free port, kills it (SIGKILL, as a crash) while the node runs, starts it
+again on the same port, and then finds the node's services and topics through the new master."""
+import os
+import signal
+import socket
+import subprocess
+import time
+import unittest
+
+import rosgraph
+import rospkg
+import rostest
+
+TINY = os.path.join(rospkg.RosPack().get_path("ice_ridge_dem"), "test", "data", "punch_tiny.yaml")
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+class MasterRestartTest(unittest.TestCase):
+    def setUp(self):
+        self.port = free_port()
+        self.uri = "http://127.0.0.1:%d" % self.port
+        self.env = dict(os.environ, ROS_MASTER_URI=self.uri, ROS_IP="127.0.0.1")
+        self.env.pop("ROS_HOSTNAME", None)
+        self.core = None
+
+    def start_core(self):
+        # rosmaster itself (roscore's rosout would live on in a session of its own after a SIGKILL)
+        self.core = subprocess.Popen(["rosmaster", "--core", "-p", str(self.port)], env=self.env,
+                                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        self.assertTrue(self.wait(lambda: self.master_pid() is not None, 60), "rosmaster did not start")
+
+    def kill_core(self):
+        if self.core and self.core.poll() is None:
+            self.core.kill()
+            self.core.wait(timeout=30)
+
+    def master_pid(self):
+        try:
+            return rosgraph.Master("/test_master_restart", master_uri=self.uri).getPid()
+        except Exception:
+            return None
+
+    def service_known(self, name):
+        try:
+            return bool(rosgraph.Master("/test_master_restart", master_uri=self.uri).lookupService(name))
+        except Exception:
+            return False
+
+    @staticmethod
+    def wait(condition, timeout):
+        deadline = time.time() + timeout
+        while time.time() < deadline:
+            if condition():
+                return True
+            time.sleep(0.2)
+        return condition()
+
+    def tool(self, *command):
+        return subprocess.run(list(command), env=self.env, capture_output=True, text=True, timeout=60)
+
+    def test_the_node_registers_again_after_the_master_restarts(self):
+        self.start_core()
+        node = subprocess.Popen(["rosrun", "ice_ridge_dem", "ridge_sim_node", "__name:=ridge_mr", "_config:=" + TINY],
+                                env=self.env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        try:
+            self.assertTrue(self.wait(lambda: self.service_known("/ridge_mr/get_bond_params"), 60))
+            first_pid = self.master_pid()
+            self.kill_core()
+            time.sleep(2.0)  # the node sees the master gone
+            self.start_core()
+            self.assertNotEqual(self.master_pid(), first_pid)
+            self.assertTrue(self.wait(lambda: self.service_known("/ridge_mr/get_bond_params"), 30),
+                            "the node's services are not registered with the new master")
+            for service in ("set_bond_params", "start_punch", "stop_punch", "reset", "pause"):
+                self.assertTrue(self.service_known("/ridge_mr/" + service), service)
+            called = self.tool("rosservice", "call", "/ridge_mr/get_bond_params")
+            self.assertEqual(called.returncode, 0, called.stderr)
+            self.assertIn("strength_pa", called.stdout)
+            echoed = self.tool("rostopic", "echo", "-n", "1", "/ridge_mr/status")  # a new subscriber gets data
+            self.assertEqual(echoed.returncode, 0, echoed.stderr)
+            self.assertIn("phase", echoed.stdout)
+            topics = self.tool("rostopic", "list")
+            for topic in ("/ridge_mr/indenter/force", "/ridge_mr/markers", "/clock", "/tf", "/rosout"):
+                self.assertIn(topic, topics.stdout.split(), topic)
+        finally:
+            node.send_signal(signal.SIGINT)
+            try:
+                node.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                node.kill()
+            log = node.stdout.read()
+            self.kill_core()
+        self.assertIn("registered", log)  # the node said what it did
+
+
+if __name__ == "__main__":
+    rostest.rosrun("ice_ridge_dem", "test_ridge_sim_master_restart", MasterRestartTest)
