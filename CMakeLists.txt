@@ -69,12 +69,15 @@ add_executable(ridge_dem src/cli/main.cpp)
 target_link_libraries(ridge_dem ridge_cli)
 set_target_properties(ridge_dem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
-# ROS node: a thin layer over the engine (the only target that includes ROS).
-add_executable(ridge_sim_node src/node/ridge_sim_node.cpp src/node/sim_node.cpp src/node/conversions.cpp
-  src/node/node_options.cpp src/node/bag_recorder.cpp src/node/master_watch.cpp)
-target_include_directories(ridge_sim_node PRIVATE ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
-target_link_libraries(ridge_sim_node ridge_config ${catkin_LIBRARIES})
-add_dependencies(ridge_sim_node ${PROJECT_NAME}_generate_messages_cpp)
+# ROS node: a thin layer over the engine (the only targets that include ROS). Its conversions,
+# phase machine and options are a library of their own, tested without a master (test/node).
+add_library(ridge_node_core STATIC src/node/conversions.cpp src/node/phase_machine.cpp src/node/node_options.cpp)
+target_include_directories(ridge_node_core PUBLIC src/node ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
+target_link_libraries(ridge_node_core PUBLIC ridge_config ${catkin_LIBRARIES})
+add_dependencies(ridge_node_core ${PROJECT_NAME}_generate_messages_cpp)
+add_executable(ridge_sim_node src/node/ridge_sim_node.cpp src/node/sim_node.cpp src/node/bag_recorder.cpp
+  src/node/master_watch.cpp)
+target_link_libraries(ridge_sim_node ridge_node_core)
 
 catkin_install_python(PROGRAMS scripts/force_plot DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
@@ -102,6 +105,10 @@ if(CATKIN_ENABLE_TESTING)
     target_include_directories(${test_name} PRIVATE test/support)
     target_compile_definitions(${test_name} PRIVATE ${RIDGE_TEST_DEFS})
     add_dependencies(${test_name} ridge_dem)
+  endforeach()
+  foreach(test_name test_phase_machine test_conversions)
+    catkin_add_gtest(${test_name} test/node/${test_name}.cpp)
+    target_link_libraries(${test_name} ridge_node_core gtest_main)
   endforeach()
   find_package(rostest REQUIRED)
   add_rostest(test/ros/node.test DEPENDENCIES ridge_sim_node)

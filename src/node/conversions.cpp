@@ -55,6 +55,112 @@ std::optional<std::string> checkBondParams(const BondParams& p)
   return outside("dissipation_distance_m", p.dissipation_distance_m, r.dissipation_distance_m);
 }
 
+BondParams bondParamsFromRequest(const SetBondParams::Request& req, BondParams p)
+{
+  p.normal_stiffness_npm3 = req.normal_stiffness_npm3;
+  p.shear_factor = req.shear_factor;
+  p.strength_pa = req.strength_pa;
+  p.disk_scale = req.disk_scale;
+  p.dissipation_distance_m = req.dissipation_distance_m;
+  return p;
+}
+
+GetBondParams::Response bondParamsResponse(const BondParams& p)
+{
+  GetBondParams::Response res;
+  res.normal_stiffness_npm3 = p.normal_stiffness_npm3;
+  res.shear_factor = p.shear_factor;
+  res.strength_pa = p.strength_pa;
+  res.disk_scale = p.disk_scale;
+  res.dissipation_distance_m = p.dissipation_distance_m;
+  return res;
+}
+
+std::optional<IndenterForce> forceMessage(const PunchRun& run, const ros::Time& stamp, const std::string& frame,
+                                          uint32_t run_id, Phase phase, double peak_since_last)
+{
+  const World& world = run.world();
+  const double force = run.forceN();
+  if (!std::isfinite(force) || !std::isfinite(peak_since_last))
+    return std::nullopt;
+  IndenterForce msg;
+  msg.header.stamp = stamp;
+  msg.header.frame_id = frame;
+  msg.run_id = run_id;
+  msg.phase = phaseName(phase);
+  msg.displacement_m = run.displacementM();
+  msg.velocity_mps = -world.walls()[run.indenterWall()].motion.velocityAt(world.timeS()).z();
+  msg.force_n = force;
+  msg.peak_force_n = std::max(peak_since_last, force);
+  msg.bonds_broken = world.bondCounts().broken;
+  return msg;
+}
+
+geometry_msgs::WrenchStamped wrenchMessage(const PunchRun& run, const std_msgs::Header& header)
+{
+  geometry_msgs::WrenchStamped wrench;
+  wrench.header = header;
+  const Vec3& f = run.world().wallForceN(run.indenterWall());
+  const Vec3& t = run.world().wallTorqueNm(run.indenterWall());
+  wrench.wrench.force.x = f.x();
+  wrench.wrench.force.y = f.y();
+  wrench.wrench.force.z = f.z();
+  wrench.wrench.torque.x = t.x();
+  wrench.wrench.torque.y = t.y();
+  wrench.wrench.torque.z = t.z();
+  return wrench;
+}
+
+BondState bondStateMessage(const World& world, const ros::Time& stamp, std::size_t broken_before)
+{
+  const BondCounts counts = world.bondCounts();
+  BondState bonds;
+  bonds.header.stamp = stamp;
+  bonds.intact = counts.intact;
+  bonds.softening = counts.softening;
+  bonds.broken = counts.broken;
+  bonds.broken_since_last = counts.broken >= broken_before ? counts.broken - broken_before : 0;
+  double max_damage = 0.0;
+  for (const BondTable* table : { &world.pairBonds(), &world.wallBonds() })
+    for (double d : table->damage)
+      max_damage = std::max(max_damage, d);
+  bonds.max_utilisation = max_damage;
+  return bonds;
+}
+
+geometry_msgs::TransformStamped indenterTransform(const PunchRun& run, const ros::Time& stamp,
+                                                  const std::string& world_frame, const std::string& indenter_frame)
+{
+  geometry_msgs::TransformStamped tf;
+  tf.header.stamp = stamp;
+  tf.header.frame_id = world_frame;
+  tf.child_frame_id = indenter_frame;
+  const Vec3 offset = run.world().wallOffsetM(run.indenterWall());
+  tf.transform.translation.x = offset.x();
+  tf.transform.translation.y = offset.y();
+  tf.transform.translation.z = offset.z();
+  tf.transform.rotation.w = 1.0;
+  return tf;
+}
+
+SimStatus statusMessage(const EngineSnapshot& snapshot, Phase phase, const std::string& message, uint32_t run_id,
+                        double real_time_factor, double target_real_time_factor)
+{
+  SimStatus s;
+  s.header.stamp = ros::Time(snapshot.clock_s);
+  s.phase = phaseName(phase);
+  s.message = message;
+  s.run_id = run_id;
+  s.sim_time_s = snapshot.sim_time_s;
+  s.step = snapshot.step;
+  s.time_step_s = snapshot.time_step_s;
+  s.particle_count = snapshot.particle_count;
+  s.bond_count = snapshot.bond_count;
+  s.real_time_factor = std::isfinite(real_time_factor) ? real_time_factor : 0.0;
+  s.target_real_time_factor = target_real_time_factor;
+  return s;
+}
+
 visualization_msgs::MarkerArray worldMarkers(const World& world, const ros::Time& stamp, const std::string& frame,
                                              int radius_bins)
 {
@@ -89,27 +195,30 @@ visualization_msgs::MarkerArray worldMarkers(const World& world, const ros::Time
     out.markers.push_back(m);
   }
 
-  visualization_msgs::Marker bonds;
-  bonds.header.stamp = stamp;
-  bonds.header.frame_id = frame;
-  bonds.ns = "bonds";
-  bonds.id = 0;
-  bonds.type = visualization_msgs::Marker::LINE_LIST;
-  bonds.action = visualization_msgs::Marker::ADD;
-  bonds.pose.orientation.w = 1.0;
-  bonds.scale.x = 0.03;
-  const auto add_line = [&](const Vec3& a, const Vec3& b, const std_msgs::ColorRGBA& c) {
-    bonds.points.push_back(point(a));
-    bonds.points.push_back(point(b));
-    bonds.colors.push_back(c);
-    bonds.colors.push_back(c);
+  // Bonds as three LINE_LISTs of one colour each (intact, softening, broken): no per-vertex
+  // colours, 48 bytes a bond instead of 80.
+  visualization_msgs::Marker lines[3];
+  const std_msgs::ColorRGBA colours[3] = { color(0.1f, 0.8f, 0.2f), color(1.0f, 0.85f, 0.0f), color(0.9f, 0.1f, 0.1f) };
+  for (int k = 0; k < 3; ++k)
+  {
+    visualization_msgs::Marker& m = lines[k];
+    m.header.stamp = stamp;
+    m.header.frame_id = frame;
+    m.ns = "bonds";
+    m.id = k;
+    m.type = visualization_msgs::Marker::LINE_LIST;
+    m.action = visualization_msgs::Marker::ADD;
+    m.pose.orientation.w = 1.0;
+    m.scale.x = 0.03;
+    m.color = colours[k];
+  }
+  const auto add_line = [](visualization_msgs::Marker& m, const Vec3& a, const Vec3& b) {
+    m.points.push_back(point(a));
+    m.points.push_back(point(b));
   };
   const BondTable& pairs = world.pairBonds();
   for (std::size_t k = 0; k < pairs.size(); ++k)
-  {
-    const bool softening = pairs.state[k] == BondStatus::Softening;
-    add_line(p.x_m[pairs.i[k]], p.x_m[pairs.j[k]], softening ? color(1.0f, 0.85f, 0.0f) : color(0.1f, 0.8f, 0.2f));
-  }
+    add_line(lines[pairs.state[k] == BondStatus::Softening ? 1 : 0], p.x_m[pairs.i[k]], p.x_m[pairs.j[k]]);
   // Broken bonds: a short red tick at the blocks that lost them (the partner may be far by now).
   std::vector<int> index_of_id;
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -126,9 +235,10 @@ visualization_msgs::MarkerArray worldMarkers(const World& world, const ros::Time
     Vec3 towards = Vec3(0.0, 0.0, 0.15);
     if (b.id_b >= 0 && static_cast<std::size_t>(b.id_b) < index_of_id.size() && index_of_id[b.id_b] >= 0)
       towards = 0.5 * (p.x_m[index_of_id[b.id_b]] - a);
-    add_line(a, a + towards, color(0.9f, 0.1f, 0.1f));
+    add_line(lines[2], a, a + towards);
   }
-  out.markers.push_back(bonds);
+  for (visualization_msgs::Marker& m : lines)
+    out.markers.push_back(std::move(m));
 
   int id = 0;
   for (std::size_t w = 0; w < world.walls().size(); ++w)

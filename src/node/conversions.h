@@ -3,16 +3,56 @@
 #include <optional>
 #include <string>
 
+#include <geometry_msgs/TransformStamped.h>
+#include <geometry_msgs/WrenchStamped.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include "ice_ridge_dem/BondState.h"
+#include "ice_ridge_dem/GetBondParams.h"
+#include "ice_ridge_dem/IndenterForce.h"
+#include "ice_ridge_dem/SetBondParams.h"
+#include "ice_ridge_dem/SimStatus.h"
 #include "ice_ridge_dem/engine/bond_law.h"
 #include "ice_ridge_dem/engine/punch.h"
+#include "phase_machine.h"
 
+/// The node's conversions between the engine and ROS messages: pure functions, tested without a
+/// master (test/node/test_conversions.cpp).
 namespace ice_ridge_dem::node
 {
+/// What the status reports of the engine (the engine thread copies it under the node's lock).
+struct EngineSnapshot
+{
+  double clock_s = 0.0;      ///< the node's clock (monotonic over packings, runs and resets)
+  double sim_time_s = 0.0;   ///< of the current run (of the packing while packing)
+  uint64_t step = 0;
+  double time_step_s = 0.0;
+  uint32_t particle_count = 0;
+  uint32_t bond_count = 0;
+};
+
 /// Checks bond parameters against the paper's ranges; returns the one-line reason of the first
 /// bad field ("strength_pa: 2e+10 is outside [1000, 1e+09]"), or nothing when all are valid.
 std::optional<std::string> checkBondParams(const BondParams& params);
+
+/// `base` with the request's five fields (not checked: checkBondParams does that).
+BondParams bondParamsFromRequest(const SetBondParams::Request& request, BondParams base);
+GetBondParams::Response bondParamsResponse(const BondParams& params);
+
+/// The force sample of a run now; nothing when the force or the peak is not finite (NaN is never
+/// published). `peak_since_last`: the largest force of every step since the previous sample.
+std::optional<IndenterForce> forceMessage(const PunchRun& run, const ros::Time& stamp, const std::string& frame,
+                                          uint32_t run_id, Phase phase, double peak_since_last);
+/// The full load on the indenter, in the force message's header.
+geometry_msgs::WrenchStamped wrenchMessage(const PunchRun& run, const std_msgs::Header& header);
+/// Bond counts now; `broken_before`: the broken count of the previous message.
+BondState bondStateMessage(const World& world, const ros::Time& stamp, std::size_t broken_before);
+/// world_frame to indenter_frame: the indenter's offset from where it started.
+geometry_msgs::TransformStamped indenterTransform(const PunchRun& run, const ros::Time& stamp,
+                                                  const std::string& world_frame, const std::string& indenter_frame);
+/// The status message; a non-finite real-time factor is sent as 0.
+SimStatus statusMessage(const EngineSnapshot& snapshot, Phase phase, const std::string& message, uint32_t run_id,
+                        double real_time_factor, double target_real_time_factor);
 
 /// rviz markers of the world: particles as SPHERE_LIST binned by radius, bonds as LINE_LIST
 /// (green intact, yellow softening; broken bonds red where they were), the geometry as cylinders.

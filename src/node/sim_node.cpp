@@ -24,26 +24,14 @@ double secondsBetween(std::chrono::steady_clock::time_point a, std::chrono::stea
 }
 }  // namespace
 
-const char* phaseName(Phase phase)
+bool SimNode::apply(PhaseEvent event, std::string* reason)
 {
-  switch (phase)
-  {
-    case Phase::Packing:
-      return "packing";
-    case Phase::Ready:
-      return "ready";
-    case Phase::Running:
-      return "running";
-    case Phase::Paused:
-      return "paused";
-    case Phase::Done:
-      return "done";
-    case Phase::Stopped:
-      return "stopped";
-    case Phase::Failed:
-      return "failed";
-  }
-  return "unknown";
+  const PhaseTransition t = nextPhase(phase_, event);
+  if (t.accepted)
+    phase_ = t.phase;
+  else if (reason)
+    *reason = t.reason;
+  return t.accepted;
 }
 
 SimNode::SimNode(ros::NodeHandle& nh, const NodeOptions& options, const PunchConfig& config)
@@ -180,13 +168,12 @@ void SimNode::prepareKeel()
   publishRunInfo(spec);
 
   std::lock_guard<std::mutex> lock(mutex_);
-  phase_ = Phase::Ready;
+  apply(PhaseEvent::KeelReady);
   message_ = "keel ready";
-  if (options_.autostart)
+  if (options_.autostart && apply(PhaseEvent::Start))
   {
     start_requested_ = true;
     ++run_id_;
-    phase_ = Phase::Running;
   }
 }
 
@@ -347,8 +334,8 @@ void SimNode::advance()
       if (run_->finished())
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        phase_ = Phase::Done;
-        message_ = "reached the final displacement";
+        if (apply(PhaseEvent::Finished))
+          message_ = "reached the final displacement";
         break;
       }
       std::lock_guard<std::mutex> lock(mutex_);
@@ -360,72 +347,33 @@ void SimNode::advance()
   {
     ROS_ERROR("ridge_sim: %s", e.what());
     std::lock_guard<std::mutex> lock(mutex_);
-    phase_ = Phase::Failed;
-    message_ = e.what();
+    if (apply(PhaseEvent::Unstable))
+      message_ = e.what();
   }
 }
 
 void SimNode::publishSample(double peak_since_last)
 {
-  const World& world = run_->world();
-  const double force = run_->forceN();
-  if (!std::isfinite(force) || !std::isfinite(peak_since_last))
-    return;  // NaN is never published (the stability guard stops such runs)
   const ros::Time stamp(clockS());
-  const BondCounts counts = world.bondCounts();
-  IndenterForce msg;
-  msg.header.stamp = stamp;
-  msg.header.frame_id = indenter_frame_;
+  uint32_t run_id = 0;
+  Phase phase = Phase::Running;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    msg.run_id = run_id_;
-    msg.phase = phaseName(phase_);
+    run_id = run_id_;
+    phase = phase_;
   }
-  msg.displacement_m = run_->displacementM();
-  msg.velocity_mps = -world.walls()[run_->indenterWall()].motion.velocityAt(world.timeS()).z();
-  msg.force_n = force;
-  msg.peak_force_n = std::max(peak_since_last, force);
-  msg.bonds_broken = counts.broken;
-  force_pub_.publish(msg);
-  bag_.write(force_pub_.getTopic(), stamp, msg);
-
-  geometry_msgs::WrenchStamped wrench;
-  wrench.header = msg.header;
-  const Vec3& f = world.wallForceN(run_->indenterWall());
-  const Vec3& tq = world.wallTorqueNm(run_->indenterWall());
-  wrench.wrench.force.x = f.x();
-  wrench.wrench.force.y = f.y();
-  wrench.wrench.force.z = f.z();
-  wrench.wrench.torque.x = tq.x();
-  wrench.wrench.torque.y = tq.y();
-  wrench.wrench.torque.z = tq.z();
-  wrench_pub_.publish(wrench);
-
-  BondState bonds;
-  bonds.header.stamp = stamp;
-  bonds.intact = counts.intact;
-  bonds.softening = counts.softening;
-  bonds.broken = counts.broken;
-  bonds.broken_since_last = counts.broken - broken_at_last_message_;
-  broken_at_last_message_ = counts.broken;
-  double max_damage = 0.0;
-  for (const BondTable* table : { &world.pairBonds(), &world.wallBonds() })
-    for (double d : table->damage)
-      max_damage = std::max(max_damage, d);
-  bonds.max_utilisation = max_damage;
+  const std::optional<IndenterForce> force =
+      forceMessage(*run_, stamp, indenter_frame_, run_id, phase, peak_since_last);
+  if (!force)
+    return;  // NaN is never published (the stability guard stops such runs)
+  force_pub_.publish(*force);
+  bag_.write(force_pub_.getTopic(), stamp, *force);
+  wrench_pub_.publish(wrenchMessage(*run_, force->header));
+  const BondState bonds = bondStateMessage(run_->world(), stamp, broken_at_last_message_);
+  broken_at_last_message_ = bonds.broken;
   bonds_pub_.publish(bonds);
   bag_.write(bonds_pub_.getTopic(), stamp, bonds);
-
-  geometry_msgs::TransformStamped tf;
-  tf.header.stamp = stamp;
-  tf.header.frame_id = world_frame_;
-  tf.child_frame_id = indenter_frame_;
-  const Vec3 offset = world.wallOffsetM(run_->indenterWall());
-  tf.transform.translation.x = offset.x();
-  tf.transform.translation.y = offset.y();
-  tf.transform.translation.z = offset.z();
-  tf.transform.rotation.w = 1.0;
-  tf_->sendTransform(tf);
+  tf_->sendTransform(indenterTransform(*run_, stamp, world_frame_, indenter_frame_));
 }
 
 // /clock from the engine thread and the status timer: never backwards.
@@ -465,18 +413,8 @@ void SimNode::publishStatus(double real_time_factor)
   SimStatus s;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    s.header.stamp = ros::Time(snapshot_.clock_s);
-    s.phase = phaseName(phase_);
-    s.message = message_;
-    s.run_id = run_id_;
-    s.sim_time_s = snapshot_.sim_time_s;
-    s.step = snapshot_.step;
-    s.time_step_s = snapshot_.time_step_s;
-    s.particle_count = snapshot_.particle_count;
-    s.bond_count = snapshot_.bond_count;
+    s = statusMessage(snapshot_, phase_, message_, run_id_, real_time_factor, options_.real_time_factor);
   }
-  s.real_time_factor = std::isfinite(real_time_factor) ? real_time_factor : 0.0;
-  s.target_real_time_factor = options_.real_time_factor;
   status_pub_.publish(s);
   bag_.writeAndSync(status_pub_.getTopic(), s.header.stamp, s);  // at most a status interval lost to a crash
 }
@@ -502,39 +440,27 @@ void SimNode::publishMarkers()
 bool SimNode::setBondParams(SetBondParams::Request& req, SetBondParams::Response& res)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  BondParams p = config_.spec.bond;
-  p.normal_stiffness_npm3 = req.normal_stiffness_npm3;
-  p.shear_factor = req.shear_factor;
-  p.strength_pa = req.strength_pa;
-  p.disk_scale = req.disk_scale;
-  p.dissipation_distance_m = req.dissipation_distance_m;
+  const BondParams p = bondParamsFromRequest(req, config_.spec.bond);
   res.success = false;
-  if (phase_ == Phase::Running || phase_ == Phase::Paused)
-    res.message = "refused: a punch is running (phase " + std::string(phaseName(phase_)) + "); call ~stop_punch first";
-  else if (phase_ == Phase::Packing)
-    res.message = "refused: the keel is being packed; try again when the phase is ready";
-  else if (const auto error = checkBondParams(p))
-    res.message = "refused: " + *error + "; nothing changed";
-  else
+  if (!apply(PhaseEvent::ChangeBonds, &res.message))
+    return true;
+  if (const auto error = checkBondParams(p))
   {
-    config_.spec.bond = p;
-    rebond_requested_ = true;
-    res.success = true;
-    res.message = "bond parameters set; the keel is bonded anew for the next punch";
-    wake_.notify_all();
+    res.message = "refused: " + *error + "; nothing changed";
+    return true;
   }
+  config_.spec.bond = p;
+  rebond_requested_ = true;
+  res.success = true;
+  res.message = "bond parameters set; the keel is bonded anew for the next punch";
+  wake_.notify_all();
   return true;
 }
 
 bool SimNode::getBondParams(GetBondParams::Request&, GetBondParams::Response& res)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  const BondParams& p = config_.spec.bond;
-  res.normal_stiffness_npm3 = p.normal_stiffness_npm3;
-  res.shear_factor = p.shear_factor;
-  res.strength_pa = p.strength_pa;
-  res.disk_scale = p.disk_scale;
-  res.dissipation_distance_m = p.dissipation_distance_m;
+  res = bondParamsResponse(config_.spec.bond);
   return true;
 }
 
@@ -543,14 +469,13 @@ bool SimNode::startPunch(StartPunch::Request& req, StartPunch::Response& res)
   std::lock_guard<std::mutex> lock(mutex_);
   res.success = false;
   res.run_id = run_id_;
-  const PunchGeometry& g = config_.spec.geometry;
-  const double max_travel = g.keel_thickness_m + g.layer_thickness_m;
-  if (phase_ == Phase::Running || phase_ == Phase::Paused || phase_ == Phase::Packing)
+  if (const PhaseTransition t = nextPhase(phase_, PhaseEvent::Start); !t.accepted)
   {
-    res.message = "refused: the phase is " + std::string(phaseName(phase_)) +
-                  (phase_ == Phase::Packing ? "; wait until it is ready" : "; a punch is already running");
+    res.message = t.reason;
     return true;
   }
+  const PunchGeometry& g = config_.spec.geometry;
+  const double max_travel = g.keel_thickness_m + g.layer_thickness_m;
   const double velocity = req.velocity_mps == 0.0 ? config_.spec.indenter_velocity_mps : req.velocity_mps;
   const double travel = req.final_displacement_m == 0.0 ? config_.spec.final_displacement_m : req.final_displacement_m;
   if (!(velocity > 0.0 && velocity <= 1.0))
@@ -565,10 +490,10 @@ bool SimNode::startPunch(StartPunch::Request& req, StartPunch::Response& res)
                   " is outside the allowed range (0, " + std::to_string(max_travel) + "] (0 keeps the config's value)";
     return true;
   }
+  apply(PhaseEvent::Start);
   config_.spec.indenter_velocity_mps = velocity;
   config_.spec.final_displacement_m = travel;
   start_requested_ = true;
-  phase_ = Phase::Running;
   message_ = "running";
   res.run_id = ++run_id_;
   res.success = true;
@@ -581,31 +506,28 @@ bool SimNode::startPunch(StartPunch::Request& req, StartPunch::Response& res)
 bool SimNode::stopPunch(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (phase_ != Phase::Running && phase_ != Phase::Paused)
+  res.success = apply(PhaseEvent::Stop, &res.message);
+  if (res.success)
   {
-    res.success = false;
-    res.message = "no punch is running (phase " + std::string(phaseName(phase_)) + ")";
-    return true;
+    message_ = "stopped by ~stop_punch";
+    res.message = "punch run " + std::to_string(run_id_) + " stopped";
+    wake_.notify_all();
   }
-  phase_ = Phase::Stopped;
-  message_ = "stopped by ~stop_punch";
-  res.success = true;
-  res.message = "punch run " + std::to_string(run_id_) + " stopped";
-  wake_.notify_all();
   return true;
 }
 
 bool SimNode::reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (phase_ == Phase::Packing || start_requested_)
+  res.success = false;
+  if (start_requested_ && phase_ != Phase::Packing)
   {
-    res.success = false;
-    res.message = phase_ == Phase::Packing ? "already packing a keel" : "a punch is starting; try again in a moment";
+    res.message = "a punch is starting; try again in a moment";
     return true;
   }
+  if (!apply(PhaseEvent::Reset, &res.message))
+    return true;
   reset_requested_ = true;
-  phase_ = Phase::Packing;
   message_ = "packing a new keel";
   res.success = true;
   res.message = "packing a new keel from the config (seed " + std::to_string(config_.spec.seed) + ")";
@@ -616,23 +538,9 @@ bool SimNode::reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& re
 bool SimNode::pause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  res.success = false;
-  if (req.data && phase_ == Phase::Running)
-  {
-    phase_ = Phase::Paused;
-    res.success = true;
-    res.message = "paused";
-  }
-  else if (!req.data && phase_ == Phase::Paused)
-  {
-    phase_ = Phase::Running;
-    res.success = true;
-    res.message = "resumed";
-  }
-  else
-  {
-    res.message = std::string(req.data ? "cannot pause" : "cannot resume") + ": the phase is " + phaseName(phase_);
-  }
+  res.success = apply(req.data ? PhaseEvent::Pause : PhaseEvent::Resume, &res.message);
+  if (res.success)
+    res.message = req.data ? "paused" : "resumed";
   wake_.notify_all();
   return true;
 }

@@ -16,6 +16,7 @@
 #include <tf2_ros/transform_broadcaster.h>
 
 #include "bag_recorder.h"
+#include "conversions.h"
 #include "ice_ridge_dem/GetBondParams.h"
 #include "ice_ridge_dem/SetBondParams.h"
 #include "ice_ridge_dem/StartPunch.h"
@@ -23,33 +24,10 @@
 #include "ice_ridge_dem/engine/punch.h"
 #include "master_watch.h"
 #include "node_options.h"
+#include "phase_machine.h"
 
 namespace ice_ridge_dem::node
 {
-/// Phases of the node's state machine.
-enum class Phase
-{
-  Packing,  ///< building the keel (at start and after reset)
-  Ready,    ///< keel packed and bonded, waiting for start_punch
-  Running,
-  Paused,
-  Done,     ///< reached the final displacement
-  Stopped,  ///< stopped by stop_punch
-  Failed,   ///< the run went unstable
-};
-const char* phaseName(Phase phase);
-
-/// What the status timer reports of the engine: copied by the engine thread under the lock.
-struct EngineSnapshot
-{
-  double clock_s = 0.0;      ///< the node's clock (monotonic over packings, runs and resets)
-  double sim_time_s = 0.0;   ///< of the current run (of the packing while packing)
-  uint64_t step = 0;
-  double time_step_s = 0.0;
-  uint32_t particle_count = 0;
-  uint32_t bond_count = 0;
-};
-
 /// ridge_sim_node: the punch-through test served live. The engine runs in its own thread; the
 /// service callbacks only check the request and hand a command to it under a short lock; wall
 /// timers publish the status and ask for markers.
@@ -78,6 +56,8 @@ private:
   void publishClock(double clock_s);
   void publishMarkers();
   void updateSnapshot();
+  /// Applies `event` to phase_ (mutex_ held); false and the reason when the phase machine refuses.
+  bool apply(PhaseEvent event, std::string* reason = nullptr);
   double clockS() const;
   void openBag();
 
