@@ -26,6 +26,18 @@
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rospy</exec_depend>
+  <!-- What the README's commands, the scripts and the launch file run (scripts/lib.bash installs
+       the Debian packages; rviz only for rviz:=true, installed by scripts/rviz_screenshot). -->
+  <exec_depend>rosbash</exec_depend>
+  <exec_depend>rostopic</exec_depend>
+  <exec_depend>rosservice</exec_depend>
+  <exec_depend>rosmaster</exec_depend>
+  <exec_depend>roslaunch</exec_depend>
+  <exec_depend>tf2_msgs</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>rviz</exec_depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
 </package>

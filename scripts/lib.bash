@@ -2,7 +2,10 @@
 # Debian's ROS lives under /usr; a pyenv python3 earlier on PATH lacks the ROS Python modules.
 export PATH="/usr/bin:/bin:/usr/sbin:/sbin:${PATH}"
 REPO_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-WORKSPACE="${REPO_ROOT}/.catkin_ws"  # not under build/: rosrun skips a package's build/
+# The catkin workspace lives outside the repository, one per checkout (RIDGE_WORKSPACE overrides):
+# inside the package, rosrun finds the built ridge_dem and force_plot twice, beside the scripts of
+# the same names, and asks which to run; under the package's build/ it finds no binary at all.
+WORKSPACE="${RIDGE_WORKSPACE:-${XDG_CACHE_HOME:-${HOME}/.cache}/ice_ridge_dem/$(basename "${REPO_ROOT}")-$(printf '%s' "${REPO_ROOT}" | sha1sum | cut -c1-8)}"
 DEVEL_SETUP="${WORKSPACE}/devel/setup.bash"
 
 # Every command the README, the scripts and the tests call comes from one of these (checked in a
@@ -38,8 +41,13 @@ ensure_packages() {
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 }
 
-# Builds the package in .catkin_ws, a catkin workspace whose source space is the repository itself.
+# Builds the package in WORKSPACE, a catkin workspace whose source space is the repository itself.
 build_workspace() {
+  # The workspace of earlier versions, inside the package: its binaries would make rosrun ask again.
+  if [ -d "${REPO_ROOT}/.catkin_ws" ] && [ "${WORKSPACE}" != "${REPO_ROOT}/.catkin_ws" ]; then
+    echo "Removing the old in-package workspace ${REPO_ROOT}/.catkin_ws (the build is now in ${WORKSPACE})" >&2
+    rm -rf "${REPO_ROOT}/.catkin_ws"
+  fi
   mkdir -p "${WORKSPACE}" "${REPO_ROOT}/build"
   local log="${REPO_ROOT}/build/build.log"
   if ! (cd "${WORKSPACE}" && catkin_make -j2 --source "${REPO_ROOT}" -DPYTHON_EXECUTABLE=/usr/bin/python3 \

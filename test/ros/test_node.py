@@ -156,9 +156,48 @@ class NodeTest(unittest.TestCase):
                 continue
             expected = {"/clock": "clock", NS + "get_bond_params": "strength_pa"}.get(command[-1], "stamp")
             self.assertIn(expected, out, " ".join(command))
-        # rosrun itself is covered by test_record.py (rosrun ice_ridge_dem ridge_sim_node). Not
-        # `rosrun ice_ridge_dem ridge_dem`: it finds two executables of that name below the
-        # package, scripts/ridge_dem and the built one, and asks which (README, "The CLI").
+
+    def test_6_rosrun_finds_one_executable_per_name(self):
+        """The workspace lies outside the package: rosrun finds the built ridge_dem and force_plot
+        once, beside scripts/ridge_dem and scripts/force_plot, and runs them without asking."""
+        for command, expected in [(["rosrun", "ice_ridge_dem", "ridge_dem", "--help"], "usage: ridge_dem"),
+                                  (["rosrun", "ice_ridge_dem", "force_plot", "--help"], "usage:")]:
+            done = subprocess.run(command, stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=60)
+            self.assertNotIn("non-unique", done.stdout + done.stderr, " ".join(command))
+            self.assertIn(expected, done.stdout + done.stderr, " ".join(command))
+
+    def test_7_markers_only_when_the_world_changes(self):
+        """No marker traffic while paused or after the run ended; a late subscriber still gets the
+        last array (latched)."""
+        from visualization_msgs.msg import MarkerArray
+        arrivals = []
+        sub = rospy.Subscriber(NS + "markers", MarkerArray, lambda m: arrivals.append(time.time()), queue_size=100)
+        try:
+            deadline = time.time() + 30
+            while time.time() < deadline and self.statuses[-1].phase not in ("ready", "stopped", "done"):
+                time.sleep(0.1)
+            started = self.start(0.002, 1.5)
+            self.assertTrue(started.success, started.message)
+            deadline = time.time() + 60
+            while time.time() < deadline and len(arrivals) < 3:
+                time.sleep(0.1)
+            self.assertGreaterEqual(len(arrivals), 3)  # 10 Hz while running
+            self.assertTrue(self.pause(True).success)
+            time.sleep(1.0)  # an array already under way may still arrive
+            before = len(arrivals)
+            time.sleep(2.0)
+            self.assertEqual(len(arrivals), before, "markers sent while paused")
+            self.assertTrue(self.pause(False).success)
+            self.assertTrue(self.stop().success)
+            self.wait_phase("stopped", 10)
+            time.sleep(1.0)
+            before = len(arrivals)
+            time.sleep(2.0)
+            self.assertEqual(len(arrivals), before, "markers sent after the run ended")
+        finally:
+            sub.unregister()
+        late = rospy.wait_for_message(NS + "markers", MarkerArray, timeout=10)  # latched
+        self.assertIn("bonds", {m.ns for m in late.markers})
 
 if __name__ == "__main__":
     rostest.rosrun("ice_ridge_dem", "test_ridge_sim_node", NodeTest)
