@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""rostest: record:=true writes one bag per run; SIGINT shuts the node down cleanly, bag intact."""
+"""rostest: record:=true writes one bag per run, named uniquely across node starts; SIGINT shuts
+the node down cleanly, bag intact."""
 import glob
 import os
 import signal
@@ -58,6 +59,29 @@ class RecordTest(unittest.TestCase):
                 self.assertEqual(len({m.run_id for m in forces}), 1)  # one run per bag
                 info = next(m for _, m, _ in bag.read_messages(topics=[NS + "run_info"]))
                 self.assertIn("seed:", info.data)
+
+        # A second node start into the same directory: its run 1 gets a bag of its own (issue 14).
+        node = subprocess.Popen(["rosrun", "ice_ridge_dem", "ridge_sim_node", "__name:=ridge_rec",
+                                 "_config:=" + config, "_record:=true", "_bag_dir:=" + bag_dir])
+        try:
+            rospy.wait_for_service(NS + "start_punch", timeout=60)
+            deadline = time.time() + 90
+            del statuses[:]
+            while time.time() < deadline and not (statuses and statuses[-1].phase == "ready"):
+                time.sleep(0.1)
+            again = start(0.0, 0.02)
+            self.assertTrue(again.success, again.message)
+            self.assertEqual(again.run_id, 1)
+            while time.time() < deadline and not (statuses and statuses[-1].phase == "done"):
+                time.sleep(0.1)
+        finally:
+            node.send_signal(signal.SIGINT)
+            self.assertEqual(node.wait(timeout=30), 0)
+        firsts = sorted(glob.glob(os.path.join(bag_dir, "ridge_sim_*_run1.bag")))
+        self.assertEqual(len(firsts), 2, os.listdir(bag_dir))
+        for path in firsts:
+            with rosbag.Bag(path) as bag:
+                self.assertGreater(bag.get_message_count(NS + "indenter/force"), 0, path)
 
 
 if __name__ == "__main__":
