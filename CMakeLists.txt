@@ -8,7 +8,8 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra)
 
-set(RIDGE_ROS_COMPONENTS roscpp roslib rosbag std_msgs geometry_msgs visualization_msgs tf2_ros rosgraph_msgs std_srvs)
+set(RIDGE_ROS_COMPONENTS roscpp roslib rosbag std_msgs geometry_msgs visualization_msgs tf2_ros rosgraph_msgs std_srvs
+    dynamic_reconfigure)
 find_package(catkin REQUIRED COMPONENTS ${RIDGE_ROS_COMPONENTS} message_generation)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -18,6 +19,7 @@ find_package(OpenMP REQUIRED)
 add_message_files(FILES IndenterForce.msg BondState.msg SimStatus.msg)
 add_service_files(FILES SetBondParams.srv GetBondParams.srv StartPunch.srv)
 generate_messages(DEPENDENCIES std_msgs)
+generate_dynamic_reconfigure_options(cfg/RidgeSim.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -78,6 +80,7 @@ add_dependencies(ridge_node_core ${PROJECT_NAME}_generate_messages_cpp)
 add_executable(ridge_sim_node src/node/ridge_sim_node.cpp src/node/sim_node.cpp src/node/bag_recorder.cpp
   src/node/master_watch.cpp)
 target_link_libraries(ridge_sim_node ridge_node_core)
+add_dependencies(ridge_sim_node ${PROJECT_NAME}_gencfg)
 
 catkin_install_python(PROGRAMS scripts/force_plot DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 

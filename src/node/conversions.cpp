@@ -55,6 +55,14 @@ std::optional<std::string> checkBondParams(const BondParams& p)
   return outside("dissipation_distance_m", p.dissipation_distance_m, r.dissipation_distance_m);
 }
 
+std::optional<std::string> checkPunchMotion(double velocity_mps, double final_displacement_m, const PunchGeometry& g)
+{
+  const double max_travel = g.keel_thickness_m + g.layer_thickness_m;
+  if (auto e = outside("velocity_mps", velocity_mps, Range{ 0.0, 1.0, true, false, false }))
+    return e;
+  return outside("final_displacement_m", final_displacement_m, Range{ 0.0, max_travel, true, false, false });
+}
+
 BondParams bondParamsFromRequest(const SetBondParams::Request& req, BondParams p)
 {
   p.normal_stiffness_npm3 = req.normal_stiffness_npm3;

@@ -35,6 +35,11 @@ struct EngineSnapshot
 /// bad field ("strength_pa: 2e+10 is outside [1000, 1e+09]"), or nothing when all are valid.
 std::optional<std::string> checkBondParams(const BondParams& params);
 
+/// Checks the velocity and travel of a punch against their ranges ((0, 1] m/s; (0, keel + layer]);
+/// the one-line reason, or nothing.
+std::optional<std::string> checkPunchMotion(double velocity_mps, double final_displacement_m,
+                                            const PunchGeometry& geometry);
+
 /// `base` with the request's five fields (not checked: checkBondParams does that).
 BondParams bondParamsFromRequest(const SetBondParams::Request& request, BondParams base);
 GetBondParams::Response bondParamsResponse(const BondParams& params);

@@ -57,7 +57,11 @@ SimNode::SimNode(ros::NodeHandle& nh, const NodeOptions& options, const PunchCon
   services_.push_back(nh.advertiseService("stop_punch", &SimNode::stopPunch, this));
   services_.push_back(nh.advertiseService("reset", &SimNode::reset, this));
   services_.push_back(nh.advertiseService("pause", &SimNode::pause, this));
-  std::vector<std::string> service_names;
+  // dynamic_reconfigure on the node's name: first the config's values, then the callback.
+  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<RidgeSimConfig>>(reconfigure_mutex_, nh);
+  reconfigure_->updateConfig(reconfigureValues());
+  reconfigure_->setCallback([this](RidgeSimConfig& c, uint32_t level) { reconfigure(c, level); });
+  std::vector<std::string> service_names{ nh.resolveName("set_parameters") };
   for (const ros::ServiceServer& s : services_)
     service_names.push_back(s.getService());
   master_watch_ = std::make_unique<MasterWatch>(nh, service_names, options_.master_check_period_s);
@@ -439,22 +443,95 @@ void SimNode::publishMarkers()
 
 bool SimNode::setBondParams(SetBondParams::Request& req, SetBondParams::Response& res)
 {
+  setBondParamsLocked(req, res);
+  if (res.success)
+    syncReconfigure();  // dynparam shows the new values
+  return true;
+}
+
+void SimNode::setBondParamsLocked(SetBondParams::Request& req, SetBondParams::Response& res)
+{
   std::lock_guard<std::mutex> lock(mutex_);
   const BondParams p = bondParamsFromRequest(req, config_.spec.bond);
   res.success = false;
   if (!apply(PhaseEvent::ChangeBonds, &res.message))
-    return true;
+    return;
   if (const auto error = checkBondParams(p))
   {
     res.message = "refused: " + *error + "; nothing changed";
-    return true;
+    return;
   }
   config_.spec.bond = p;
   rebond_requested_ = true;
   res.success = true;
   res.message = "bond parameters set; the keel is bonded anew for the next punch";
   wake_.notify_all();
-  return true;
+  return;
+}
+
+RidgeSimConfig SimNode::reconfigureValues() const
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  RidgeSimConfig c;
+  const BondParams& b = config_.spec.bond;
+  c.normal_stiffness_npm3 = b.normal_stiffness_npm3;
+  c.shear_factor = b.shear_factor;
+  c.strength_pa = b.strength_pa;
+  c.disk_scale = b.disk_scale;
+  c.dissipation_distance_m = b.dissipation_distance_m;
+  c.indenter_velocity_mps = config_.spec.indenter_velocity_mps;
+  c.final_displacement_m = config_.spec.final_displacement_m;
+  return c;
+}
+
+void SimNode::syncReconfigure()
+{
+  if (reconfigure_)
+    reconfigure_->updateConfig(reconfigureValues());  // never under mutex_: the server's callback takes it
+}
+
+// dynamic_reconfigure: the rules of ~set_bond_params and ~start_punch (phase, ranges); a refused
+// change is logged, put in the status message, and the server's values snap back.
+void SimNode::reconfigure(RidgeSimConfig& requested, uint32_t)
+{
+  const RidgeSimConfig current = reconfigureValues();
+  std::lock_guard<std::mutex> lock(mutex_);
+  BondParams p = config_.spec.bond;
+  p.normal_stiffness_npm3 = requested.normal_stiffness_npm3;
+  p.shear_factor = requested.shear_factor;
+  p.strength_pa = requested.strength_pa;
+  p.disk_scale = requested.disk_scale;
+  p.dissipation_distance_m = requested.dissipation_distance_m;
+  const BondParams& b = config_.spec.bond;
+  const bool bonds_changed = p.normal_stiffness_npm3 != b.normal_stiffness_npm3 || p.shear_factor != b.shear_factor ||
+                             p.strength_pa != b.strength_pa || p.disk_scale != b.disk_scale ||
+                             p.dissipation_distance_m != b.dissipation_distance_m;
+  const bool motion_changed = requested.indenter_velocity_mps != config_.spec.indenter_velocity_mps ||
+                              requested.final_displacement_m != config_.spec.final_displacement_m;
+  if (!bonds_changed && !motion_changed)
+    return;
+  std::string why;
+  if (const PhaseTransition t = nextPhase(phase_, PhaseEvent::ChangeBonds); !t.accepted)
+    why = t.reason;
+  else if (const auto error = bonds_changed ? checkBondParams(p) : std::nullopt)
+    why = "refused: " + *error + "; nothing changed";
+  else if (const auto motion = checkPunchMotion(requested.indenter_velocity_mps, requested.final_displacement_m,
+                                                config_.spec.geometry))
+    why = "refused: " + *motion + "; nothing changed";
+  if (!why.empty())
+  {
+    ROS_WARN("ridge_sim: dynamic_reconfigure: %s", why.c_str());
+    message_ = "dynamic_reconfigure " + why;
+    requested = current;  // the server sends back the values in force
+    return;
+  }
+  config_.spec.bond = p;
+  config_.spec.indenter_velocity_mps = requested.indenter_velocity_mps;
+  config_.spec.final_displacement_m = requested.final_displacement_m;
+  if (bonds_changed)
+    rebond_requested_ = true;
+  message_ = "dynamic_reconfigure: parameters set for the next punch";
+  wake_.notify_all();
 }
 
 bool SimNode::getBondParams(GetBondParams::Request&, GetBondParams::Response& res)
@@ -466,29 +543,28 @@ bool SimNode::getBondParams(GetBondParams::Request&, GetBondParams::Response& re
 
 bool SimNode::startPunch(StartPunch::Request& req, StartPunch::Response& res)
 {
+  startPunchLocked(req, res);
+  if (res.success)
+    syncReconfigure();  // the run's velocity and travel
+  return true;
+}
+
+void SimNode::startPunchLocked(StartPunch::Request& req, StartPunch::Response& res)
+{
   std::lock_guard<std::mutex> lock(mutex_);
   res.success = false;
   res.run_id = run_id_;
   if (const PhaseTransition t = nextPhase(phase_, PhaseEvent::Start); !t.accepted)
   {
     res.message = t.reason;
-    return true;
+    return;
   }
-  const PunchGeometry& g = config_.spec.geometry;
-  const double max_travel = g.keel_thickness_m + g.layer_thickness_m;
   const double velocity = req.velocity_mps == 0.0 ? config_.spec.indenter_velocity_mps : req.velocity_mps;
   const double travel = req.final_displacement_m == 0.0 ? config_.spec.final_displacement_m : req.final_displacement_m;
-  if (!(velocity > 0.0 && velocity <= 1.0))
+  if (const auto error = checkPunchMotion(velocity, travel, config_.spec.geometry))
   {
-    res.message = "refused: velocity_mps: " + std::to_string(req.velocity_mps) +
-                  " is outside the allowed range (0, 1] (0 keeps the config's value)";
-    return true;
-  }
-  if (!(travel > 0.0 && travel <= max_travel))
-  {
-    res.message = "refused: final_displacement_m: " + std::to_string(req.final_displacement_m) +
-                  " is outside the allowed range (0, " + std::to_string(max_travel) + "] (0 keeps the config's value)";
-    return true;
+    res.message = "refused: " + *error + " (0 keeps the config's value)";
+    return;
   }
   apply(PhaseEvent::Start);
   config_.spec.indenter_velocity_mps = velocity;
@@ -500,7 +576,7 @@ bool SimNode::startPunch(StartPunch::Request& req, StartPunch::Response& res)
   res.message = "punch run " + std::to_string(res.run_id) + " started at " + std::to_string(velocity) + " m/s to " +
                 std::to_string(travel) + " m";
   wake_.notify_all();
-  return true;
+  return;
 }
 
 bool SimNode::stopPunch(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)

@@ -9,6 +9,8 @@
 #include <string>
 #include <thread>
 
+#include <boost/thread/recursive_mutex.hpp>
+#include <dynamic_reconfigure/server.h>
 #include <ros/ros.h>
 #include <std_msgs/String.h>
 #include <std_srvs/SetBool.h>
@@ -18,6 +20,7 @@
 #include "bag_recorder.h"
 #include "conversions.h"
 #include "ice_ridge_dem/GetBondParams.h"
+#include "ice_ridge_dem/RidgeSimConfig.h"
 #include "ice_ridge_dem/SetBondParams.h"
 #include "ice_ridge_dem/StartPunch.h"
 #include "ice_ridge_dem/config/punch_config.h"
@@ -62,6 +65,11 @@ private:
   void openBag();
 
   bool setBondParams(SetBondParams::Request& req, SetBondParams::Response& res);
+  void setBondParamsLocked(SetBondParams::Request& req, SetBondParams::Response& res);
+  void startPunchLocked(StartPunch::Request& req, StartPunch::Response& res);
+  RidgeSimConfig reconfigureValues() const;
+  void syncReconfigure();
+  void reconfigure(RidgeSimConfig& requested, uint32_t level);
   bool getBondParams(GetBondParams::Request& req, GetBondParams::Response& res);
   bool startPunch(StartPunch::Request& req, StartPunch::Response& res);
   bool stopPunch(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
@@ -107,6 +115,8 @@ private:
   std_msgs::String run_info_;  ///< engine thread
   std::vector<ros::ServiceServer> services_;
   ros::WallTimer status_timer_, marker_timer_;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<RidgeSimConfig>> reconfigure_;
   std::unique_ptr<MasterWatch> master_watch_;
   std::atomic<bool> shutdown_{ false }, markers_due_{ false }, failed_{ false };
   std::thread engine_;

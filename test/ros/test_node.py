@@ -198,6 +198,40 @@ class NodeTest(unittest.TestCase):
             sub.unregister()
         late = rospy.wait_for_message(NS + "markers", MarkerArray, timeout=10)  # latched
         self.assertIn("bonds", {m.ns for m in late.markers})
+    def test_8_dynamic_reconfigure_follows_the_services_rules(self):
+        """dynparam lists the bond parameters by their config names; a change between runs is
+        taken, one while a punch runs or out of range is refused and snaps back (issue 14, item 4)."""
+        import dynamic_reconfigure.client
+        deadline = time.time() + 30
+        while time.time() < deadline and self.statuses[-1].phase not in ("ready", "stopped", "done"):
+            time.sleep(0.1)
+        listed = subprocess.run(["rosrun", "dynamic_reconfigure", "dynparam", "get", "/ridge_sim"],
+                                capture_output=True, text=True, timeout=60)
+        self.assertEqual(listed.returncode, 0, listed.stderr)
+        for name in ("strength_pa", "normal_stiffness_npm3", "disk_scale", "indenter_velocity_mps"):
+            self.assertIn(name, listed.stdout)
+        client = dynamic_reconfigure.client.Client("/ridge_sim", timeout=30)
+        taken = client.update_configuration({"strength_pa": 1.4e5, "final_displacement_m": 1.2})
+        self.assertEqual(taken["strength_pa"], 1.4e5)
+        self.assertEqual(self.get_bonds().strength_pa, 1.4e5)
+        refused = client.update_configuration({"disk_scale": 0.05})  # outside the paper's [0.1, 1]
+        self.assertEqual(refused["disk_scale"], 0.5)
+        self.assertEqual(self.get_bonds().disk_scale, 0.5)
+        started = self.start(0.002, 0.0)  # the travel set above
+        self.assertTrue(started.success, started.message)
+        self.assertIn("to 1.2", started.message)
+        during = client.update_configuration({"strength_pa": 1.5e5})
+        self.assertEqual(during["strength_pa"], 1.4e5)  # snapped back: a punch runs
+        self.assertEqual(self.get_bonds().strength_pa, 1.4e5)
+        self.stop()
+        self.wait_phase("stopped", 10)
+        good = self.set_bonds(1e8, 1.0, 1.3e5, 0.5, 2e-5)  # the service, and dynparam sees it
+        self.assertTrue(good.success, good.message)
+        deadline = time.time() + 10
+        while time.time() < deadline and client.get_configuration(timeout=10)["strength_pa"] != 1.3e5:
+            time.sleep(0.1)
+        self.assertEqual(client.get_configuration(timeout=10)["strength_pa"], 1.3e5)
+
 
 if __name__ == "__main__":
     rostest.rosrun("ice_ridge_dem", "test_ridge_sim_node", NodeTest)
