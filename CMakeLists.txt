@@ -9,7 +9,7 @@ endif()
 add_compile_options(-Wall -Wextra)
 
 set(RIDGE_ROS_COMPONENTS roscpp roslib rosbag std_msgs geometry_msgs visualization_msgs tf2_ros rosgraph_msgs std_srvs
-    dynamic_reconfigure)
+    dynamic_reconfigure actionlib actionlib_msgs)
 find_package(catkin REQUIRED COMPONENTS ${RIDGE_ROS_COMPONENTS} message_generation)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -18,13 +18,14 @@ find_package(OpenMP REQUIRED)
 
 add_message_files(FILES IndenterForce.msg BondState.msg SimStatus.msg)
 add_service_files(FILES SetBondParams.srv GetBondParams.srv StartPunch.srv)
-generate_messages(DEPENDENCIES std_msgs)
+add_action_files(FILES Punch.action)
+generate_messages(DEPENDENCIES std_msgs actionlib_msgs)
 generate_dynamic_reconfigure_options(cfg/RidgeSim.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ridge_engine ridge_config
-  CATKIN_DEPENDS message_runtime std_msgs
+  CATKIN_DEPENDS message_runtime std_msgs actionlib_msgs
 )
 
 # ---------------------------------------------------------------------------------------------

@@ -24,6 +24,8 @@
   <depend>rosgraph_msgs</depend>
   <depend>std_srvs</depend>
   <depend>dynamic_reconfigure</depend>
+  <depend>actionlib</depend>
+  <depend>actionlib_msgs</depend>
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rospy</exec_depend>

@@ -29,6 +29,9 @@ struct EngineSnapshot
   double time_step_s = 0.0;
   uint32_t particle_count = 0;
   uint32_t bond_count = 0;
+  double displacement_m = 0.0;  ///< of the indenter
+  double force_n = 0.0;
+  uint32_t bonds_broken = 0;
 };
 
 /// Checks bond parameters against the paper's ranges; returns the one-line reason of the first

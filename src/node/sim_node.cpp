@@ -57,6 +57,10 @@ SimNode::SimNode(ros::NodeHandle& nh, const NodeOptions& options, const PunchCon
   services_.push_back(nh.advertiseService("stop_punch", &SimNode::stopPunch, this));
   services_.push_back(nh.advertiseService("reset", &SimNode::reset, this));
   services_.push_back(nh.advertiseService("pause", &SimNode::pause, this));
+  punch_action_ = std::make_unique<actionlib::SimpleActionServer<PunchAction>>(nh, "punch", false);
+  punch_action_->registerGoalCallback([this] { onPunchGoal(); });
+  punch_action_->registerPreemptCallback([this] { onPunchPreempt(); });
+  punch_action_->start();
   // dynamic_reconfigure on the node's name: first the config's values, then the callback.
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<RidgeSimConfig>>(reconfigure_mutex_, nh);
   reconfigure_->updateConfig(reconfigureValues());
@@ -127,6 +131,9 @@ void SimNode::updateSnapshot()
     s.time_step_s = world.timeStepS();
     s.particle_count = static_cast<uint32_t>(world.particles().size());
     s.bond_count = static_cast<uint32_t>(world.pairBonds().size() + world.wallBonds().size());
+    s.displacement_m = run_->displacementM();
+    s.force_n = std::isfinite(run_->forceN()) ? run_->forceN() : 0.0;
+    s.bonds_broken = static_cast<uint32_t>(world.bondCounts().broken);
   }
   else
     s.sim_time_s = packing_time_s_;
@@ -242,7 +249,8 @@ void SimNode::serveCommands()
   }
   if (reset_now)
   {
-    bag_.close();
+    if (run_active_)
+      finishRun();
     prepareKeel();
     return;
   }
@@ -254,7 +262,12 @@ void SimNode::serveCommands()
     ++run_serial_;
     publishRunInfo(spec);
     if (start_now)
+    {
+      if (run_active_)
+        finishRun();  // a new action goal stopped the run before
       openBag();
+      run_active_ = true;
+    }
     next_sample_s_ = spec.output_interval_s;
     next_clock_s_ = 0.0;
     peak_since_sample_ = 0.0;
@@ -277,13 +290,92 @@ void SimNode::serveCommands()
     pace_sim_s_ = run_ ? run_->world().timeS() : 0.0;
   }
   updateSnapshot();
-  if (bag_.isOpen() && !running && !paused && !start_now)  // the run has ended: done, stopped or failed
-  {
-    publishStatus(0.0);  // the bag ends with the final phase
-    bag_.close();
-  }
+  if (run_active_ && !running && !paused && !start_now)  // the run has ended: done, stopped or failed
+    finishRun();
   if (markers_due_.exchange(false))
     publishMarkers();
+}
+
+// The end of a run (engine thread): the bag ends with the final status, and the run's action goal
+// gets its result: succeeded when done, preempted when cancelled, aborted otherwise.
+void SimNode::finishRun()
+{
+  run_active_ = false;
+  publishStatus(0.0);
+  bag_.close();
+  PunchResult result;
+  bool ours = false;
+  Phase phase = Phase::Stopped;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ours = action_run_id_ != 0 && action_run_id_ == run_id_;
+    result.run_id = run_id_;
+    phase = phase_;
+    result.message = message_;
+    action_run_id_ = ours ? 0 : action_run_id_;
+  }
+  if (!ours || !punch_action_->isActive())
+    return;
+  result.phase = phaseName(phase);
+  if (run_)
+  {
+    result.peak_force_n = run_->peakForceN();
+    result.displacement_at_peak_m = run_->displacementAtPeakM();
+    result.failure_mode = failureModeName(classifyFailure(run_->history(), run_->bondsFormed()));
+    result.bonds_broken = run_->world().bondCounts().broken;
+  }
+  if (phase == Phase::Done)
+    punch_action_->setSucceeded(result, result.message);
+  else if (punch_action_->isPreemptRequested())
+    punch_action_->setPreempted(result, result.message);
+  else
+    punch_action_->setAborted(result, result.message);
+}
+
+// ~punch goal (a spinner thread, the action server's lock held): a new goal stops a punch that
+// runs for the previous one, then starts as ~start_punch does; refused goals are aborted with the
+// reason.
+void SimNode::onPunchGoal()
+{
+  const auto goal = punch_action_->acceptNewGoal();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (action_run_id_ != 0 && action_run_id_ == run_id_ && apply(PhaseEvent::Stop))
+      message_ = "stopped by a new ~punch goal";
+  }
+  StartPunch::Request req;
+  req.velocity_mps = goal->velocity_mps;
+  req.final_displacement_m = goal->final_displacement_m;
+  StartPunch::Response res;
+  startPunchLocked(req, res);
+  if (!res.success)
+  {
+    PunchResult result;
+    result.message = res.message;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      result.phase = phaseName(phase_);
+      result.run_id = run_id_;
+    }
+    punch_action_->setAborted(result, res.message);
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    action_run_id_ = res.run_id;
+  }
+  syncReconfigure();
+}
+
+// ~punch cancel: stops the run; the engine sends the result (preempted) when it has stopped.
+void SimNode::onPunchPreempt()
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (action_run_id_ != 0 && action_run_id_ == run_id_ && apply(PhaseEvent::Stop))
+  {
+    message_ = "stopped: the ~punch goal was cancelled";
+    wake_.notify_all();
+  }
 }
 
 // Holds the run to ~real_time_factor: the simulation is ahead of the wall clock times the factor,
@@ -410,6 +502,18 @@ void SimNode::onStatusTimer()
   }
   publishStatus(real_time_factor);
   publishClock(clock_s);
+  if (punch_action_->isActive())
+  {
+    PunchFeedback feedback;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      feedback.displacement_m = snapshot_.displacement_m;
+      feedback.force_n = snapshot_.force_n;
+      feedback.bonds_broken = snapshot_.bonds_broken;
+    }
+    feedback.real_time_factor = std::isfinite(real_time_factor) ? real_time_factor : 0.0;
+    punch_action_->publishFeedback(feedback);
+  }
 }
 
 void SimNode::publishStatus(double real_time_factor)

@@ -9,6 +9,7 @@
 #include <string>
 #include <thread>
 
+#include <actionlib/server/simple_action_server.h>
 #include <boost/thread/recursive_mutex.hpp>
 #include <dynamic_reconfigure/server.h>
 #include <ros/ros.h>
@@ -20,6 +21,7 @@
 #include "bag_recorder.h"
 #include "conversions.h"
 #include "ice_ridge_dem/GetBondParams.h"
+#include "ice_ridge_dem/PunchAction.h"
 #include "ice_ridge_dem/RidgeSimConfig.h"
 #include "ice_ridge_dem/SetBondParams.h"
 #include "ice_ridge_dem/StartPunch.h"
@@ -70,6 +72,9 @@ private:
   RidgeSimConfig reconfigureValues() const;
   void syncReconfigure();
   void reconfigure(RidgeSimConfig& requested, uint32_t level);
+  void finishRun();
+  void onPunchGoal();
+  void onPunchPreempt();
   bool getBondParams(GetBondParams::Request& req, GetBondParams::Response& res);
   bool startPunch(StartPunch::Request& req, StartPunch::Response& res);
   bool stopPunch(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
@@ -87,6 +92,7 @@ private:
   std::string message_;
   bool start_requested_ = false, reset_requested_ = false, rebond_requested_ = false;
   uint32_t run_id_ = 0;
+  uint32_t action_run_id_ = 0;  ///< the run a ~punch goal started (0: none)
   EngineSnapshot snapshot_;
   double status_clock_s_ = 0.0;  ///< the snapshot's clock at the previous status (real-time factor)
   WallClock::time_point status_wall_ = WallClock::now();
@@ -100,6 +106,7 @@ private:
   double next_sample_s_ = 0.0, next_clock_s_ = 0.0;
   double peak_since_sample_ = 0.0;
   std::size_t broken_at_last_message_ = 0;
+  bool run_active_ = false;  ///< a started run has not ended yet (its end closes the bag, answers the goal)
   uint64_t run_serial_ = 0;  ///< one per PunchRun made: with the step count, what the markers show
   std::pair<uint64_t, uint64_t> markers_shown_{ ~0ull, ~0ull };
   WallClock::time_point next_markers_ = WallClock::now();
@@ -117,6 +124,7 @@ private:
   ros::WallTimer status_timer_, marker_timer_;
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<RidgeSimConfig>> reconfigure_;
+  std::unique_ptr<actionlib::SimpleActionServer<PunchAction>> punch_action_;
   std::unique_ptr<MasterWatch> master_watch_;
   std::atomic<bool> shutdown_{ false }, markers_due_{ false }, failed_{ false };
   std::thread engine_;

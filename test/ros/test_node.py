@@ -232,6 +232,45 @@ class NodeTest(unittest.TestCase):
             time.sleep(0.1)
         self.assertEqual(client.get_configuration(timeout=10)["strength_pa"], 1.3e5)
 
+    def test_9_the_punch_action_runs_reports_and_cancels(self):
+        """actionlib ~punch (issue 14, item 5): a short goal succeeds with the peak and failure mode;
+        a long one sends feedback and stops when cancelled; a bad goal is aborted with the reason."""
+        import actionlib
+        from actionlib_msgs.msg import GoalStatus
+        from ice_ridge_dem.msg import PunchAction, PunchGoal
+        deadline = time.time() + 30
+        while time.time() < deadline and self.statuses[-1].phase not in ("ready", "stopped", "done"):
+            time.sleep(0.1)
+        client = actionlib.SimpleActionClient(NS + "punch", PunchAction)
+        self.assertTrue(client.wait_for_server(rospy.Duration(30)))
+
+        client.send_goal(PunchGoal(velocity_mps=0.0, final_displacement_m=0.05))
+        self.assertTrue(client.wait_for_result(rospy.Duration(120)))
+        self.assertEqual(client.get_state(), GoalStatus.SUCCEEDED)
+        result = client.get_result()
+        self.assertEqual(result.phase, "done")
+        self.assertIn(result.failure_mode, ("continuous", "critical", "minimal"))
+        self.assertGreater(result.peak_force_n, 0.0)
+        self.assertGreater(result.displacement_at_peak_m, 0.0)
+
+        feedback = []
+        client.send_goal(PunchGoal(velocity_mps=0.002, final_displacement_m=1.5), feedback_cb=feedback.append)
+        deadline = time.time() + 60
+        while time.time() < deadline and len(feedback) < 2:
+            time.sleep(0.1)
+        self.assertGreaterEqual(len(feedback), 2)  # at the status rate
+        self.assertGreaterEqual(feedback[-1].displacement_m, feedback[0].displacement_m)
+        client.cancel_goal()
+        self.assertTrue(client.wait_for_result(rospy.Duration(30)))
+        self.assertEqual(client.get_state(), GoalStatus.PREEMPTED)
+        self.assertEqual(client.get_result().phase, "stopped")
+        self.wait_phase("stopped", 10)
+
+        client.send_goal(PunchGoal(velocity_mps=-1.0, final_displacement_m=0.0))
+        self.assertTrue(client.wait_for_result(rospy.Duration(30)))
+        self.assertEqual(client.get_state(), GoalStatus.ABORTED)
+        self.assertIn("velocity_mps", client.get_result().message)
+
 
 if __name__ == "__main__":
     rostest.rosrun("ice_ridge_dem", "test_ridge_sim_node", NodeTest)
