@@ -9,7 +9,7 @@ endif()
 add_compile_options(-Wall -Wextra)
 
 set(RIDGE_ROS_COMPONENTS roscpp roslib rosbag std_msgs geometry_msgs visualization_msgs tf2_ros rosgraph_msgs std_srvs
-    dynamic_reconfigure actionlib actionlib_msgs)
+    dynamic_reconfigure actionlib actionlib_msgs diagnostic_updater diagnostic_msgs)
 find_package(catkin REQUIRED COMPONENTS ${RIDGE_ROS_COMPONENTS} message_generation)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)

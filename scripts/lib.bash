@@ -20,6 +20,7 @@ RIDGE_PACKAGES=(
   python3-std-srvs python3-visualization-msgs python3-geometry-msgs python3-tf2-msgs python3-rosgraph-msgs
   python3-std-msgs ros-message-generation libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
   libactionlib-dev libactionlib-msgs-dev python3-actionlib python3-actionlib-msgs
+  libdiagnostic-updater-dev libdiagnostic-msgs-dev python3-diagnostic-msgs
   libeigen3-dev libyaml-cpp-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev
   python3-matplotlib python3-yaml python3-numpy
   parallel slurmctld slurmd slurm-client munge

@@ -169,6 +169,31 @@ SimStatus statusMessage(const EngineSnapshot& snapshot, Phase phase, const std::
   return s;
 }
 
+void fillDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status, const EngineSnapshot& snapshot,
+                     Phase phase, const std::string& message, double real_time_factor,
+                     double target_real_time_factor, double wall_s_per_step)
+{
+  using diagnostic_msgs::DiagnosticStatus;
+  const double rtf = std::isfinite(real_time_factor) ? real_time_factor : 0.0;
+  if (phase == Phase::Failed)
+    status.summary(DiagnosticStatus::ERROR, "the run went unstable: " + message);
+  else if (phase == Phase::Running && target_real_time_factor > 0.0 && rtf < 0.8 * target_real_time_factor)
+    status.summaryf(DiagnosticStatus::WARN, "running at %.3g x real time, below the target %.3g", rtf,
+                    target_real_time_factor);
+  else
+    status.summary(DiagnosticStatus::OK, std::string(phaseName(phase)) + (message.empty() ? "" : ": " + message));
+  status.add("phase", phaseName(phase));
+  status.add("message", message);
+  status.add("real_time_factor", rtf);
+  status.add("target_real_time_factor", target_real_time_factor);
+  status.add("wall_s_per_step", std::isfinite(wall_s_per_step) ? wall_s_per_step : 0.0);
+  status.add("sim_time_s", snapshot.sim_time_s);
+  status.add("step", snapshot.step);
+  status.add("time_step_s", snapshot.time_step_s);
+  status.add("particle_count", snapshot.particle_count);
+  status.add("bond_count", snapshot.bond_count);
+}
+
 visualization_msgs::MarkerArray worldMarkers(const World& world, const ros::Time& stamp, const std::string& frame,
                                              int radius_bins)
 {

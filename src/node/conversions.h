@@ -3,6 +3,7 @@
 #include <optional>
 #include <string>
 
+#include <diagnostic_updater/DiagnosticStatusWrapper.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/WrenchStamped.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -61,6 +62,13 @@ geometry_msgs::TransformStamped indenterTransform(const PunchRun& run, const ros
 /// The status message; a non-finite real-time factor is sent as 0.
 SimStatus statusMessage(const EngineSnapshot& snapshot, Phase phase, const std::string& message, uint32_t run_id,
                         double real_time_factor, double target_real_time_factor);
+
+/// The node's diagnostic status (diagnostic_updater): ERROR when the run failed (unstable), WARN
+/// when paced (`target_real_time_factor` > 0) and running below 80 % of the target, OK otherwise;
+/// the phase, message, real-time factors, wall time per step, time step and counts as values.
+void fillDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status, const EngineSnapshot& snapshot,
+                     Phase phase, const std::string& message, double real_time_factor,
+                     double target_real_time_factor, double wall_s_per_step);
 
 /// rviz markers of the world: particles as SPHERE_LIST binned by radius, bonds as LINE_LIST
 /// (green intact, yellow softening; broken bonds red where they were), the geometry as cylinders.

@@ -61,6 +61,20 @@ SimNode::SimNode(ros::NodeHandle& nh, const NodeOptions& options, const PunchCon
   punch_action_->registerGoalCallback([this] { onPunchGoal(); });
   punch_action_->registerPreemptCallback([this] { onPunchPreempt(); });
   punch_action_->start();
+  diagnostics_ = std::make_unique<diagnostic_updater::Updater>(root, nh);
+  diagnostics_->setHardwareID("ridge_sim_node");
+  diagnostics_->add("simulation", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
+    EngineSnapshot snapshot;
+    Phase phase = Phase::Packing;
+    std::string message;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      snapshot = snapshot_;
+      phase = phase_;
+      message = message_;
+    }
+    fillDiagnostics(status, snapshot, phase, message, status_rtf_, options_.real_time_factor, wall_s_per_step_);
+  });
   // dynamic_reconfigure on the node's name: first the config's values, then the callback.
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<RidgeSimConfig>>(reconfigure_mutex_, nh);
   reconfigure_->updateConfig(reconfigureValues());
@@ -497,11 +511,16 @@ void SimNode::onStatusTimer()
     const double wall_s = secondsBetween(status_wall_, now);
     clock_s = snapshot_.clock_s;
     real_time_factor = wall_s > 0.0 ? (clock_s - status_clock_s_) / wall_s : 0.0;
+    const uint64_t steps = snapshot_.step >= status_step_ ? snapshot_.step - status_step_ : 0;
+    wall_s_per_step_ = steps > 0 ? wall_s / static_cast<double>(steps) : 0.0;
+    status_step_ = snapshot_.step;
     status_clock_s_ = clock_s;
     status_wall_ = now;
   }
   publishStatus(real_time_factor);
   publishClock(clock_s);
+  status_rtf_ = real_time_factor;
+  diagnostics_->update();  // at most once per ~diagnostic_period (1 s)
   if (punch_action_->isActive())
   {
     PunchFeedback feedback;

@@ -11,6 +11,7 @@
 
 #include <actionlib/server/simple_action_server.h>
 #include <boost/thread/recursive_mutex.hpp>
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
 #include <ros/ros.h>
 #include <std_msgs/String.h>
@@ -125,6 +126,9 @@ private:
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<RidgeSimConfig>> reconfigure_;
   std::unique_ptr<actionlib::SimpleActionServer<PunchAction>> punch_action_;
+  std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
+  double status_rtf_ = 0.0, wall_s_per_step_ = 0.0;  ///< of the last status interval (status timer only)
+  uint64_t status_step_ = 0;
   std::unique_ptr<MasterWatch> master_watch_;
   std::atomic<bool> shutdown_{ false }, markers_due_{ false }, failed_{ false };
   std::thread engine_;

@@ -172,3 +172,27 @@ TEST(NodeOptions, ValuesOutsideTheirRangesAreNamed)
   bad.seed = -5;
   EXPECT_NE(checkNodeOptions(bad)->find("~seed"), std::string::npos);
 }
+
+TEST(Conversions, DiagnosticsWarnBelowThePaceAndErrOnAFailedRun)
+{
+  using diagnostic_msgs::DiagnosticStatus;
+  EngineSnapshot snap;
+  snap.step = 10;
+  diagnostic_updater::DiagnosticStatusWrapper status;
+  fillDiagnostics(status, snap, Phase::Failed, "unstable run at t = 1 s", 0.0, 0.0, 1e-4);
+  EXPECT_EQ(status.level, DiagnosticStatus::ERROR);
+  EXPECT_NE(status.message.find("unstable"), std::string::npos);
+  diagnostic_updater::DiagnosticStatusWrapper slow;
+  fillDiagnostics(slow, snap, Phase::Running, "running", 0.5, 1.0, 1e-4);
+  EXPECT_EQ(slow.level, DiagnosticStatus::WARN);
+  diagnostic_updater::DiagnosticStatusWrapper fine;
+  fillDiagnostics(fine, snap, Phase::Running, "running", 0.95, 1.0, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(fine.level, DiagnosticStatus::OK);
+  bool has_phase = false;
+  for (const auto& kv : fine.values)
+  {
+    has_phase = has_phase || (kv.key == "phase" && kv.value == "running");
+    EXPECT_NE(kv.value, "nan") << kv.key;
+  }
+  EXPECT_TRUE(has_phase);
+}

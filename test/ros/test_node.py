@@ -271,6 +271,20 @@ class NodeTest(unittest.TestCase):
         self.assertEqual(client.get_state(), GoalStatus.ABORTED)
         self.assertIn("velocity_mps", client.get_result().message)
 
+    def test_10_diagnostics(self):
+        """diagnostic_updater (issue 14, item 8): /diagnostics carries the simulation's status."""
+        from diagnostic_msgs.msg import DiagnosticArray
+        deadline = time.time() + 30
+        found = None
+        while time.time() < deadline and found is None:
+            array = rospy.wait_for_message("/diagnostics", DiagnosticArray, timeout=30)
+            found = next((s for s in array.status if "simulation" in s.name), None)
+        self.assertIsNotNone(found)
+        values = {kv.key: kv.value for kv in found.values}
+        for key in ("phase", "real_time_factor", "wall_s_per_step", "time_step_s", "particle_count"):
+            self.assertIn(key, values)
+        self.assertEqual(found.hardware_id, "ridge_sim_node")
+
 
 if __name__ == "__main__":
     rostest.rosrun("ice_ridge_dem", "test_ridge_sim_node", NodeTest)
