@@ -15,7 +15,7 @@ struct NodeOptions
   std::optional<long> seed;          ///< none: the config's run.seed
   bool autostart = false;
   double marker_rate_hz = 10.0;      ///< at most; markers are sent only when the world changed
-  double marker_max_bytes_per_s = 2.0e6;  ///< lowers the marker rate of large keels to this bandwidth
+  double marker_max_bytes_per_s = 1.0e6;  ///< lowers the marker rate of large keels to this bandwidth
   double status_rate_hz = 1.0;
   double clock_interval_s = 0.01;    ///< simulation time between /clock messages
   double real_time_factor = 0.0;     ///< 0: as fast as possible; r > 0: at most r s simulated per s of wall time

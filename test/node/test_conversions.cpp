@@ -2,9 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "conversions.h"
+#include "ice_ridge_dem/config/punch_config.h"
+#include "packing_io.h"
 #include "node_options.h"
 
 using namespace ice_ridge_dem;
@@ -195,4 +198,19 @@ TEST(Conversions, DiagnosticsWarnBelowThePaceAndErrOnAFailedRun)
     EXPECT_NE(kv.value, "nan") << kv.key;
   }
   EXPECT_TRUE(has_phase);
+}
+
+// The paper's keel (docs/punch_keel_seed1.csv, 4301 blocks, bonds formed): the marker array a bag
+// and rviz get (issue 14, item 3). It was 1.09 MB with a colour per bond vertex.
+TEST(Conversions, MarkersOfThePaperKeelFitABag)
+{
+  PunchConfig config = loadPunchFile(RIDGE_CONFIG_DIR "/punch_paper.yaml", { "run.threads=1" });
+  const Keel keel = describeKeel(config.spec, readPackingCsv(RIDGE_DOCS_DIR "/punch_keel_seed1.csv"));
+  const PunchRun run(config.spec, keel);
+  const auto markers = worldMarkers(run.world(), ros::Time(1.0), "world");
+  const double bytes = ros::serialization::serializationLength(markers);
+  std::printf("paper keel: %zu blocks, %zu pair bonds, markers %.0f bytes\n", run.world().particles().size(),
+              run.world().pairBonds().size(), bytes);
+  EXPECT_LT(bytes, 0.75e6);
+  // At the default ~marker_max_bytes_per_s (1e6) that is at most 1.4 arrays a second, 1 MB/s.
 }
