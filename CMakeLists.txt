@@ -8,7 +8,8 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra)
 
-set(RIDGE_ROS_COMPONENTS roscpp roslib rosbag std_msgs geometry_msgs visualization_msgs tf2_ros rosgraph_msgs std_srvs)
+set(RIDGE_ROS_COMPONENTS roscpp roslib rosbag std_msgs geometry_msgs visualization_msgs tf2_ros rosgraph_msgs std_srvs
+    dynamic_reconfigure actionlib actionlib_msgs diagnostic_updater diagnostic_msgs)
 find_package(catkin REQUIRED COMPONENTS ${RIDGE_ROS_COMPONENTS} message_generation)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -17,12 +18,14 @@ find_package(OpenMP REQUIRED)
 
 add_message_files(FILES IndenterForce.msg BondState.msg SimStatus.msg)
 add_service_files(FILES SetBondParams.srv GetBondParams.srv StartPunch.srv)
-generate_messages(DEPENDENCIES std_msgs)
+add_action_files(FILES Punch.action)
+generate_messages(DEPENDENCIES std_msgs actionlib_msgs)
+generate_dynamic_reconfigure_options(cfg/RidgeSim.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ridge_engine ridge_config
-  CATKIN_DEPENDS message_runtime std_msgs
+  CATKIN_DEPENDS message_runtime std_msgs actionlib_msgs
 )
 
 # ---------------------------------------------------------------------------------------------
@@ -69,11 +72,16 @@ add_executable(ridge_dem src/cli/main.cpp)
 target_link_libraries(ridge_dem ridge_cli)
 set_target_properties(ridge_dem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
-# ROS node: a thin layer over the engine (the only target that includes ROS).
-add_executable(ridge_sim_node src/node/ridge_sim_node.cpp src/node/sim_node.cpp src/node/conversions.cpp)
-target_include_directories(ridge_sim_node PRIVATE ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
-target_link_libraries(ridge_sim_node ridge_config ${catkin_LIBRARIES})
-add_dependencies(ridge_sim_node ${PROJECT_NAME}_generate_messages_cpp)
+# ROS node: a thin layer over the engine (the only targets that include ROS). Its conversions,
+# phase machine and options are a library of their own, tested without a master (test/node).
+add_library(ridge_node_core STATIC src/node/conversions.cpp src/node/phase_machine.cpp src/node/node_options.cpp)
+target_include_directories(ridge_node_core PUBLIC src/node ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
+target_link_libraries(ridge_node_core PUBLIC ridge_config ${catkin_LIBRARIES})
+add_dependencies(ridge_node_core ${PROJECT_NAME}_generate_messages_cpp)
+add_executable(ridge_sim_node src/node/ridge_sim_node.cpp src/node/sim_node.cpp src/node/bag_recorder.cpp
+  src/node/master_watch.cpp)
+target_link_libraries(ridge_sim_node ridge_node_core)
+add_dependencies(ridge_sim_node ${PROJECT_NAME}_gencfg)
 
 catkin_install_python(PROGRAMS scripts/force_plot DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
@@ -102,7 +110,17 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(${test_name} PRIVATE ${RIDGE_TEST_DEFS})
     add_dependencies(${test_name} ridge_dem)
   endforeach()
+  foreach(test_name test_phase_machine test_conversions)
+    catkin_add_gtest(${test_name} test/node/${test_name}.cpp)
+    target_link_libraries(${test_name} ridge_node_core ridge_cli gtest_main)
+    target_compile_definitions(${test_name} PRIVATE RIDGE_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config"
+                               RIDGE_DOCS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/docs")
+  endforeach()
   find_package(rostest REQUIRED)
   add_rostest(test/ros/node.test DEPENDENCIES ridge_sim_node)
   add_rostest(test/ros/record.test DEPENDENCIES ridge_sim_node)
+  add_rostest(test/ros/faults.test DEPENDENCIES ridge_sim_node)
+  add_rostest(test/ros/master_restart.test DEPENDENCIES ridge_sim_node)
+  add_rostest(test/ros/readme.test DEPENDENCIES ridge_sim_node)
+  add_rostest(test/ros/side_by_side.test DEPENDENCIES ridge_sim_node)
 endif()

@@ -2,7 +2,10 @@
 # Debian's ROS lives under /usr; a pyenv python3 earlier on PATH lacks the ROS Python modules.
 export PATH="/usr/bin:/bin:/usr/sbin:/sbin:${PATH}"
 REPO_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-WORKSPACE="${REPO_ROOT}/.catkin_ws"  # not under build/: rosrun skips a package's build/
+# The catkin workspace lives outside the repository, one per checkout (RIDGE_WORKSPACE overrides):
+# inside the package, rosrun finds the built ridge_dem and force_plot twice, beside the scripts of
+# the same names, and asks which to run; under the package's build/ it finds no binary at all.
+WORKSPACE="${RIDGE_WORKSPACE:-${XDG_CACHE_HOME:-${HOME}/.cache}/ice_ridge_dem/$(basename "${REPO_ROOT}")-$(printf '%s' "${REPO_ROOT}" | sha1sum | cut -c1-8)}"
 DEVEL_SETUP="${WORKSPACE}/devel/setup.bash"
 # OpenMP threads that wait at a barrier spin 10 000 times before they sleep, not libgomp's default
 # 300 000: on a quiet machine the same speed, on a shared one (rviz, builds) 3-10x faster, since a
@@ -17,10 +20,12 @@ export GOMP_SPINCOUNT="${GOMP_SPINCOUNT:-10000}"
 RIDGE_PACKAGES=(
   build-essential cmake catkin ros-base-dev libroscpp-dev librosbag-dev python3-rosbag
   python3-rostest librostest-dev python3-roslaunch python3-rostopic python3-rosservice python3-rospy
-  rosbash rospack-tools python3-rosnode python3-rosparam python3-rospkg
+  rosbash rospack-tools python3-rosnode python3-rosparam python3-rospkg python3-rosmaster
   libvisualization-msgs-dev libtf2-ros-dev libstd-srvs-dev libgeometry-msgs-dev libros-rosgraph-msgs-dev
   python3-std-srvs python3-visualization-msgs python3-geometry-msgs python3-tf2-msgs python3-rosgraph-msgs
-  python3-std-msgs ros-message-generation
+  python3-std-msgs ros-message-generation libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
+  libactionlib-dev libactionlib-msgs-dev python3-actionlib python3-actionlib-msgs
+  libdiagnostic-updater-dev libdiagnostic-msgs-dev python3-diagnostic-msgs
   libeigen3-dev libyaml-cpp-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev
   python3-matplotlib python3-yaml python3-numpy
   parallel slurmctld slurmd slurm-client munge
@@ -43,8 +48,13 @@ ensure_packages() {
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 }
 
-# Builds the package in .catkin_ws, a catkin workspace whose source space is the repository itself.
+# Builds the package in WORKSPACE, a catkin workspace whose source space is the repository itself.
 build_workspace() {
+  # The workspace of earlier versions, inside the package: its binaries would make rosrun ask again.
+  if [ -d "${REPO_ROOT}/.catkin_ws" ] && [ "${WORKSPACE}" != "${REPO_ROOT}/.catkin_ws" ]; then
+    echo "Removing the old in-package workspace ${REPO_ROOT}/.catkin_ws (the build is now in ${WORKSPACE})" >&2
+    rm -rf "${REPO_ROOT}/.catkin_ws"
+  fi
   mkdir -p "${WORKSPACE}" "${REPO_ROOT}/build"
   local log="${REPO_ROOT}/build/build.log"
   if ! (cd "${WORKSPACE}" && catkin_make -j2 --source "${REPO_ROOT}" -DPYTHON_EXECUTABLE=/usr/bin/python3 \

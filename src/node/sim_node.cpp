@@ -1,7 +1,5 @@
 #include "sim_node.h"
 
-#include <chrono>
-#include <ctime>
 #include <cmath>
 #include <sstream>
 
@@ -20,47 +18,38 @@ namespace ice_ridge_dem::node
 {
 namespace
 {
-using WallClock = std::chrono::steady_clock;
-
-double secondsSince(WallClock::time_point t)
+double secondsBetween(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b)
 {
-  return std::chrono::duration<double>(WallClock::now() - t).count();
+  return std::chrono::duration<double>(b - a).count();
 }
 }  // namespace
 
-const char* phaseName(Phase phase)
+bool SimNode::apply(PhaseEvent event, std::string* reason)
 {
-  switch (phase)
-  {
-    case Phase::Packing:
-      return "packing";
-    case Phase::Ready:
-      return "ready";
-    case Phase::Running:
-      return "running";
-    case Phase::Paused:
-      return "paused";
-    case Phase::Done:
-      return "done";
-    case Phase::Stopped:
-      return "stopped";
-    case Phase::Failed:
-      return "failed";
-  }
-  return "unknown";
+  const PhaseTransition t = nextPhase(phase_, event);
+  if (t.accepted)
+    phase_ = t.phase;
+  else if (reason)
+    *reason = t.reason;
+  return t.accepted;
 }
 
 SimNode::SimNode(ros::NodeHandle& nh, const NodeOptions& options, const PunchConfig& config)
-  : options_(options), config_(config)
+  : options_(options)
+  , world_frame_(options.frame_prefix + "world")
+  , indenter_frame_(options.frame_prefix + "indenter")
+  , config_(config)
 {
   ros::NodeHandle root;
   force_pub_ = nh.advertise<IndenterForce>("indenter/force", 100);
   wrench_pub_ = nh.advertise<geometry_msgs::WrenchStamped>("indenter/wrench", 100);
   bonds_pub_ = nh.advertise<BondState>("bonds/state", 100);
-  markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("markers", 2);
+  // Latched: markers are sent only when the world changed, and a late subscriber still sees it.
+  markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
   status_pub_ = nh.advertise<SimStatus>("status", 10);
   run_info_pub_ = nh.advertise<std_msgs::String>("run_info", 1, true);
-  clock_pub_ = root.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  if (options_.publish_clock)
+    clock_pub_ = root.advertise<rosgraph_msgs::Clock>("/clock", 10);
   tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
   services_.push_back(nh.advertiseService("set_bond_params", &SimNode::setBondParams, this));
   services_.push_back(nh.advertiseService("get_bond_params", &SimNode::getBondParams, this));
@@ -68,61 +57,102 @@ SimNode::SimNode(ros::NodeHandle& nh, const NodeOptions& options, const PunchCon
   services_.push_back(nh.advertiseService("stop_punch", &SimNode::stopPunch, this));
   services_.push_back(nh.advertiseService("reset", &SimNode::reset, this));
   services_.push_back(nh.advertiseService("pause", &SimNode::pause, this));
+  punch_action_ = std::make_unique<actionlib::SimpleActionServer<PunchAction>>(nh, "punch", false);
+  punch_action_->registerGoalCallback([this] { onPunchGoal(); });
+  punch_action_->registerPreemptCallback([this] { onPunchPreempt(); });
+  punch_action_->start();
+  diagnostics_ = std::make_unique<diagnostic_updater::Updater>(root, nh);
+  diagnostics_->setHardwareID("ridge_sim_node");
+  diagnostics_->add("simulation", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
+    EngineSnapshot snapshot;
+    Phase phase = Phase::Packing;
+    std::string message;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      snapshot = snapshot_;
+      phase = phase_;
+      message = message_;
+    }
+    fillDiagnostics(status, snapshot, phase, message, status_rtf_, options_.real_time_factor, wall_s_per_step_);
+  });
+  // dynamic_reconfigure on the node's name: first the config's values, then the callback.
+  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<RidgeSimConfig>>(reconfigure_mutex_, nh);
+  reconfigure_->updateConfig(reconfigureValues());
+  reconfigure_->setCallback([this](RidgeSimConfig& c, uint32_t level) { reconfigure(c, level); });
+  std::vector<std::string> service_names{ nh.resolveName("set_parameters") };
+  for (const ros::ServiceServer& s : services_)
+    service_names.push_back(s.getService());
+  master_watch_ = std::make_unique<MasterWatch>(nh, service_names, options_.master_check_period_s);
+  status_timer_ = nh.createWallTimer(ros::WallDuration(1.0 / options_.status_rate_hz),
+                                     [this](const ros::WallTimerEvent&) { onStatusTimer(); });
+  marker_timer_ = nh.createWallTimer(ros::WallDuration(1.0 / options_.marker_rate_hz), [this](const ros::WallTimerEvent&) {
+    markers_due_ = true;
+    wake_.notify_all();
+  });
   engine_ = std::thread([this] { engineLoop(); });
 }
 
 SimNode::~SimNode()
 {
+  status_timer_.stop();
+  marker_timer_.stop();
   shutdown_ = true;
+  wake_.notify_all();
   if (engine_.joinable())
     engine_.join();
-  closeBag();  // a clean shutdown (SIGINT included) leaves a complete bag
+  bag_.close();  // a clean shutdown (SIGINT included) leaves a complete bag
+}
+
+bool SimNode::stopping() const
+{
+  return shutdown_ || !ros::ok();
 }
 
 void SimNode::openBag()
 {
-  closeBag();
+  bag_.close();
   if (!options_.record)
     return;
-  char stamp[32];
-  const std::time_t now = std::time(nullptr);
-  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
   uint32_t run_id = 0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     run_id = run_id_;
   }
-  const std::string path = options_.bag_dir + "/ridge_sim_run" + std::to_string(run_id) + "_" + stamp + ".bag";
-  try
+  const std::string path = bagPath(options_.bag_dir, session_, run_id);
+  if (const std::string error = bag_.open(path); !error.empty())
   {
-    bag_ = std::make_unique<rosbag::Bag>(path, rosbag::bagmode::Write);
-    record(run_info_pub_, run_info_, simStamp());
-    ROS_INFO("ridge_sim: recording run %u to %s", run_id, path.c_str());
+    ROS_ERROR("ridge_sim: cannot record run %u to %s: %s", run_id, path.c_str(), error.c_str());
+    return;
   }
-  catch (const rosbag::BagException& e)
+  bag_.writeAndSync(run_info_pub_.getTopic(), ros::Time(clockS()), run_info_);
+  ROS_INFO("ridge_sim: recording run %u to %s", run_id, path.c_str());
+}
+
+double SimNode::clockS() const
+{
+  return clock_offset_s_ + (run_ ? run_->world().timeS() : packing_time_s_);
+}
+
+void SimNode::updateSnapshot()
+{
+  EngineSnapshot s;
+  s.clock_s = clockS();
+  if (run_)
   {
-    ROS_ERROR("ridge_sim: cannot record to %s: %s", path.c_str(), e.what());
-    bag_.reset();
+    const World& world = run_->world();
+    s.sim_time_s = world.timeS();
+    s.step = world.stepCount();
+    s.time_step_s = world.timeStepS();
+    s.particle_count = static_cast<uint32_t>(world.particles().size());
+    s.bond_count = static_cast<uint32_t>(world.pairBonds().size() + world.wallBonds().size());
+    s.displacement_m = run_->displacementM();
+    s.force_n = std::isfinite(run_->forceN()) ? run_->forceN() : 0.0;
+    s.bonds_broken = static_cast<uint32_t>(world.bondCounts().broken);
   }
-}
-
-void SimNode::closeBag()
-{
-  if (bag_)
-    bag_->close();
-  bag_.reset();
-}
-
-template <typename Message>
-void SimNode::record(const ros::Publisher& publisher, const Message& message, const ros::Time& stamp)
-{
-  if (bag_)
-    bag_->write(publisher.getTopic(), std::max(stamp, ros::TIME_MIN), message);
-}
-
-ros::Time SimNode::simStamp() const
-{
-  return ros::Time(clock_offset_s_ + (run_ ? run_->world().timeS() : 0.0));
+  else
+    s.sim_time_s = packing_time_s_;
+  std::lock_guard<std::mutex> lock(mutex_);
+  snapshot_ = s;
 }
 
 void SimNode::prepareKeel()
@@ -133,23 +163,42 @@ void SimNode::prepareKeel()
     spec = config_.spec;
   }
   ROS_INFO("ridge_sim: packing %d blocks (seed %lu)...", keelBlockCount(spec), static_cast<unsigned long>(spec.seed));
-  keel_ = packKeel(spec);
+  // The clock runs on through the packing (its time is simulated time too), so that /clock and
+  // the status keep coming; the packing stops within a step when the node shuts down.
   if (run_)
     clock_offset_s_ += run_->world().timeS();
+  run_.reset();
+  packing_time_s_ = 0.0;
+  next_clock_s_ = 0.0;
+  updateSnapshot();
+  keel_ = packKeel(spec, [this](double t) {
+    packing_time_s_ = t;
+    if (t >= next_clock_s_)
+    {
+      publishClock(clockS());
+      updateSnapshot();
+      next_clock_s_ = t + options_.clock_interval_s;
+    }
+    return !stopping();
+  });
+  clock_offset_s_ += packing_time_s_;
+  packing_time_s_ = 0.0;
+  run_spec_ = spec;
   run_ = std::make_unique<PunchRun>(spec, keel_);  // bonds formed: the ready keel as it will start
+  ++run_serial_;
+  updateSnapshot();
   ROS_INFO("ridge_sim: keel ready: %zu blocks, thickness %.2f m, porosity %.3f, %zu bonds", keel_.blocks.size(),
            keel_.thickness_m, keel_.porosity, run_->bondsFormed());
 
   publishRunInfo(spec);
 
   std::lock_guard<std::mutex> lock(mutex_);
-  phase_ = Phase::Ready;
+  apply(PhaseEvent::KeelReady);
   message_ = "keel ready";
-  if (options_.autostart)
+  if (options_.autostart && apply(PhaseEvent::Start))
   {
     start_requested_ = true;
     ++run_id_;
-    phase_ = Phase::Running;
   }
 }
 
@@ -179,82 +228,211 @@ void SimNode::publishRunInfo(const PunchSpec& spec)
 
 void SimNode::engineLoop()
 {
-  prepareKeel();
-  auto last_markers = WallClock::now(), last_status = WallClock::now();
-  double sim_at_status = 0.0;
-  while (!shutdown_ && ros::ok())
+  try
   {
-    bool reset_now = false, start_now = false, rebond_now = false, running = false, paused = false;
-    PunchSpec spec;
+    prepareKeel();
+    while (!stopping())
+      serveCommands();
+  }
+  catch (const PackingCancelled&)
+  {
+    // shutting down
+  }
+  catch (const std::exception& e)
+  {
+    ROS_FATAL("ridge_sim: stopped on an internal error: %s", e.what());
+    failed_ = true;
+    ros::requestShutdown();
+  }
+}
+
+// One turn of the engine loop: takes the pending commands, steps for a slice when running, and
+// otherwise waits for a command or for the marker timer.
+void SimNode::serveCommands()
+{
+  bool reset_now = false, start_now = false, rebond_now = false, running = false, paused = false;
+  PunchSpec spec;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::swap(reset_now, reset_requested_);
+    std::swap(start_now, start_requested_);
+    std::swap(rebond_now, rebond_requested_);
+    running = phase_ == Phase::Running;
+    paused = phase_ == Phase::Paused;
+    spec = config_.spec;
+  }
+  if (reset_now)
+  {
+    if (run_active_)
+      finishRun();
+    prepareKeel();
+    return;
+  }
+  if (start_now || rebond_now)
+  {
+    clock_offset_s_ += run_ ? run_->world().timeS() : 0.0;
+    run_spec_ = spec;
+    run_ = std::make_unique<PunchRun>(spec, keel_);
+    ++run_serial_;
+    publishRunInfo(spec);
+    if (start_now)
+    {
+      if (run_active_)
+        finishRun();  // a new action goal stopped the run before
+      openBag();
+      run_active_ = true;
+    }
+    next_sample_s_ = spec.output_interval_s;
+    next_clock_s_ = 0.0;
+    peak_since_sample_ = 0.0;
+    broken_at_last_message_ = 0;
+    pace_wall_ = WallClock::now();
+    pace_sim_s_ = 0.0;
+  }
+  if (running)
+    advance();
+  else
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    // Waits for a command, the marker timer or shutdown (the timeout only bounds the wait for a
+    // ROS shutdown, which does not notify).
+    wake_.wait_for(lock, std::chrono::milliseconds(100), [this] {
+      return start_requested_ || reset_requested_ || rebond_requested_ || phase_ == Phase::Running || shutdown_ ||
+             markers_due_;
+    });
+    pace_wall_ = WallClock::now();  // a pause earns no credit for a later burst
+    pace_sim_s_ = run_ ? run_->world().timeS() : 0.0;
+  }
+  updateSnapshot();
+  if (run_active_ && !running && !paused && !start_now)  // the run has ended: done, stopped or failed
+    finishRun();
+  if (markers_due_.exchange(false))
+    publishMarkers();
+}
+
+// The end of a run (engine thread): the bag ends with the final status, and the run's action goal
+// gets its result: succeeded when done, preempted when cancelled, aborted otherwise.
+void SimNode::finishRun()
+{
+  run_active_ = false;
+  publishStatus(0.0);
+  bag_.close();
+  PunchResult result;
+  bool ours = false;
+  Phase phase = Phase::Stopped;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ours = action_run_id_ != 0 && action_run_id_ == run_id_;
+    result.run_id = run_id_;
+    phase = phase_;
+    result.message = message_;
+    action_run_id_ = ours ? 0 : action_run_id_;
+  }
+  if (!ours || !punch_action_->isActive())
+    return;
+  result.phase = phaseName(phase);
+  if (run_)
+  {
+    result.peak_force_n = run_->peakForceN();
+    result.displacement_at_peak_m = run_->displacementAtPeakM();
+    result.failure_mode = failureModeName(classifyFailure(run_->history(), run_->bondsFormed()));
+    result.bonds_broken = run_->world().bondCounts().broken;
+  }
+  if (phase == Phase::Done)
+    punch_action_->setSucceeded(result, result.message);
+  else if (punch_action_->isPreemptRequested())
+    punch_action_->setPreempted(result, result.message);
+  else
+    punch_action_->setAborted(result, result.message);
+}
+
+// ~punch goal (a spinner thread, the action server's lock held): a new goal stops a punch that
+// runs for the previous one, then starts as ~start_punch does; refused goals are aborted with the
+// reason.
+void SimNode::onPunchGoal()
+{
+  const auto goal = punch_action_->acceptNewGoal();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (action_run_id_ != 0 && action_run_id_ == run_id_ && apply(PhaseEvent::Stop))
+      message_ = "stopped by a new ~punch goal";
+  }
+  StartPunch::Request req;
+  req.velocity_mps = goal->velocity_mps;
+  req.final_displacement_m = goal->final_displacement_m;
+  StartPunch::Response res;
+  startPunchLocked(req, res);
+  if (!res.success)
+  {
+    PunchResult result;
+    result.message = res.message;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      std::swap(reset_now, reset_requested_);
-      std::swap(start_now, start_requested_);
-      std::swap(rebond_now, rebond_requested_);
-      stop_requested_ = false;
-      running = phase_ == Phase::Running;
-      paused = phase_ == Phase::Paused;
-      spec = config_.spec;
+      result.phase = phaseName(phase_);
+      result.run_id = run_id_;
     }
-    if (reset_now)
-    {
-      prepareKeel();
-      continue;
-    }
-    if (start_now || rebond_now)
-    {
-      clock_offset_s_ += run_ ? run_->world().timeS() : 0.0;
-      run_ = std::make_unique<PunchRun>(spec, keel_);
-      publishRunInfo(spec);
-      if (start_now)
-        openBag();
-      next_sample_s_ = spec.output_interval_s;
-      next_clock_s_ = 0.0;
-      peak_since_sample_ = 0.0;
-      broken_at_last_message_ = 0;
-    }
-    if (running)
-      advance();
-    else
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    if (bag_ && !running && !paused && !start_now)  // the run has ended: done, stopped or failed
-    {
-      publishStatus(0.0);  // the bag ends with the final phase
-      closeBag();
-    }
-
-    if (secondsSince(last_markers) >= 1.0 / options_.marker_rate_hz)
-    {
-      publishMarkers();
-      last_markers = WallClock::now();
-    }
-    const double since_status = secondsSince(last_status);
-    if (since_status >= 1.0 / options_.status_rate_hz)
-    {
-      const double sim_now = simStamp().toSec();
-      publishStatus((sim_now - sim_at_status) / since_status);
-      publishClock();
-      sim_at_status = sim_now;
-      last_status = WallClock::now();
-    }
+    punch_action_->setAborted(result, res.message);
+    return;
   }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    action_run_id_ = res.run_id;
+  }
+  syncReconfigure();
+}
+
+// ~punch cancel: stops the run; the engine sends the result (preempted) when it has stopped.
+void SimNode::onPunchPreempt()
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (action_run_id_ != 0 && action_run_id_ == run_id_ && apply(PhaseEvent::Stop))
+  {
+    message_ = "stopped: the ~punch goal was cancelled";
+    wake_.notify_all();
+  }
+}
+
+// Holds the run to ~real_time_factor: the simulation is ahead of the wall clock times the factor,
+// so wait (at most a slice, so that commands are served).
+void SimNode::pace()
+{
+  const double factor = options_.real_time_factor;
+  const double ahead_s = run_->world().timeS() - pace_sim_s_ - factor * secondsBetween(pace_wall_, WallClock::now());
+  if (ahead_s <= 0.0)
+    return;
+  std::unique_lock<std::mutex> lock(mutex_);
+  wake_.wait_for(lock, std::chrono::duration<double>(std::min(0.02, ahead_s / factor)),
+                 [this] { return phase_ != Phase::Running || shutdown_ || markers_due_; });
 }
 
 // Steps the run for about 20 ms of wall time, publishing force samples at their simulation times.
 void SimNode::advance()
 {
   const auto start = WallClock::now();
-  const double interval = run_ ? config_.spec.output_interval_s : 0.0;
+  const double interval = run_spec_.output_interval_s;
+  const double factor = options_.real_time_factor;
+  if (factor > 0.0 &&
+      pace_sim_s_ + factor * secondsBetween(pace_wall_, start) > run_->world().timeS() + 0.5 * factor)
+  {
+    pace_wall_ = start;  // slower than the factor by half a second: no burst to catch up later
+    pace_sim_s_ = run_->world().timeS();
+  }
   try
   {
-    while (secondsSince(start) < 0.02)
+    while (secondsBetween(start, WallClock::now()) < 0.02)
     {
+      if (factor > 0.0 &&
+          run_->world().timeS() >= pace_sim_s_ + factor * secondsBetween(pace_wall_, WallClock::now()))
+      {
+        pace();
+        break;
+      }
       run_->step();
       peak_since_sample_ = std::max(peak_since_sample_, run_->forceN());
       const double t = run_->world().timeS();
       if (t >= next_clock_s_)
       {
-        publishClock();
+        publishClock(clockS());
         next_clock_s_ = t + options_.clock_interval_s;
       }
       if (t >= next_sample_s_ || run_->finished())
@@ -266,12 +444,12 @@ void SimNode::advance()
       if (run_->finished())
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        phase_ = Phase::Done;
-        message_ = "reached the final displacement";
+        if (apply(PhaseEvent::Finished))
+          message_ = "reached the final displacement";
         break;
       }
       std::lock_guard<std::mutex> lock(mutex_);
-      if (phase_ != Phase::Running)
+      if (phase_ != Phase::Running || shutdown_)
         break;  // paused or stopped meanwhile
     }
   }
@@ -279,245 +457,290 @@ void SimNode::advance()
   {
     ROS_ERROR("ridge_sim: %s", e.what());
     std::lock_guard<std::mutex> lock(mutex_);
-    phase_ = Phase::Failed;
-    message_ = e.what();
+    if (apply(PhaseEvent::Unstable))
+      message_ = e.what();
   }
 }
 
 void SimNode::publishSample(double peak_since_last)
 {
-  const World& world = run_->world();
-  const double force = run_->forceN();
-  if (!std::isfinite(force) || !std::isfinite(peak_since_last))
-    return;  // NaN is never published (the stability guard stops such runs)
-  const ros::Time stamp = simStamp();
-  const BondCounts counts = world.bondCounts();
-  IndenterForce msg;
-  msg.header.stamp = stamp;
-  msg.header.frame_id = "indenter";
+  const ros::Time stamp(clockS());
+  uint32_t run_id = 0;
+  Phase phase = Phase::Running;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    msg.run_id = run_id_;
-    msg.phase = phaseName(phase_);
+    run_id = run_id_;
+    phase = phase_;
   }
-  msg.displacement_m = run_->displacementM();
-  msg.velocity_mps = -world.walls()[run_->indenterWall()].motion.velocityAt(world.timeS()).z();
-  msg.force_n = force;
-  msg.peak_force_n = std::max(peak_since_last, force);
-  msg.bonds_broken = counts.broken;
-  force_pub_.publish(msg);
-  record(force_pub_, msg, stamp);
-
-  geometry_msgs::WrenchStamped wrench;
-  wrench.header = msg.header;
-  const Vec3& f = world.wallForceN(run_->indenterWall());
-  const Vec3& tq = world.wallTorqueNm(run_->indenterWall());
-  wrench.wrench.force.x = f.x();
-  wrench.wrench.force.y = f.y();
-  wrench.wrench.force.z = f.z();
-  wrench.wrench.torque.x = tq.x();
-  wrench.wrench.torque.y = tq.y();
-  wrench.wrench.torque.z = tq.z();
-  wrench_pub_.publish(wrench);
-
-  BondState bonds;
-  bonds.header.stamp = stamp;
-  bonds.intact = counts.intact;
-  bonds.softening = counts.softening;
-  bonds.broken = counts.broken;
-  bonds.broken_since_last = counts.broken - broken_at_last_message_;
-  broken_at_last_message_ = counts.broken;
-  double max_damage = 0.0;
-  for (const BondTable* table : { &world.pairBonds(), &world.wallBonds() })
-    for (double d : table->damage)
-      max_damage = std::max(max_damage, d);
-  bonds.max_utilisation = max_damage;
+  const std::optional<IndenterForce> force =
+      forceMessage(*run_, stamp, indenter_frame_, run_id, phase, peak_since_last);
+  if (!force)
+    return;  // NaN is never published (the stability guard stops such runs)
+  force_pub_.publish(*force);
+  bag_.write(force_pub_.getTopic(), stamp, *force);
+  wrench_pub_.publish(wrenchMessage(*run_, force->header));
+  const BondState bonds = bondStateMessage(run_->world(), stamp, broken_at_last_message_);
+  broken_at_last_message_ = bonds.broken;
   bonds_pub_.publish(bonds);
-  record(bonds_pub_, bonds, stamp);
-
-  geometry_msgs::TransformStamped tf;
-  tf.header.stamp = stamp;
-  tf.header.frame_id = "world";
-  tf.child_frame_id = "indenter";
-  const Vec3 offset = world.wallOffsetM(run_->indenterWall());
-  tf.transform.translation.x = offset.x();
-  tf.transform.translation.y = offset.y();
-  tf.transform.translation.z = offset.z();
-  tf.transform.rotation.w = 1.0;
-  tf_->sendTransform(tf);
+  bag_.write(bonds_pub_.getTopic(), stamp, bonds);
+  tf_->sendTransform(indenterTransform(*run_, stamp, world_frame_, indenter_frame_));
 }
 
-void SimNode::publishClock()
+// /clock from the engine thread and the status timer: never backwards.
+void SimNode::publishClock(double clock_s)
 {
+  if (!options_.publish_clock)
+    return;
+  std::lock_guard<std::mutex> lock(clock_mutex_);
+  if (clock_s < last_clock_s_)
+    return;
+  last_clock_s_ = clock_s;
   rosgraph_msgs::Clock clock;
-  clock.clock = simStamp();
+  clock.clock = ros::Time(clock_s);
   clock_pub_.publish(clock);
+}
+
+// The status timer (wall time, in a spinner thread): status and /clock in every phase, packing
+// included.
+void SimNode::onStatusTimer()
+{
+  double clock_s = 0.0, real_time_factor = 0.0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto now = WallClock::now();
+    const double wall_s = secondsBetween(status_wall_, now);
+    clock_s = snapshot_.clock_s;
+    real_time_factor = wall_s > 0.0 ? (clock_s - status_clock_s_) / wall_s : 0.0;
+    const uint64_t steps = snapshot_.step >= status_step_ ? snapshot_.step - status_step_ : 0;
+    wall_s_per_step_ = steps > 0 ? wall_s / static_cast<double>(steps) : 0.0;
+    status_step_ = snapshot_.step;
+    status_clock_s_ = clock_s;
+    status_wall_ = now;
+  }
+  publishStatus(real_time_factor);
+  publishClock(clock_s);
+  status_rtf_ = real_time_factor;
+  diagnostics_->update();  // at most once per ~diagnostic_period (1 s)
+  if (punch_action_->isActive())
+  {
+    PunchFeedback feedback;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      feedback.displacement_m = snapshot_.displacement_m;
+      feedback.force_n = snapshot_.force_n;
+      feedback.bonds_broken = snapshot_.bonds_broken;
+    }
+    feedback.real_time_factor = std::isfinite(real_time_factor) ? real_time_factor : 0.0;
+    punch_action_->publishFeedback(feedback);
+  }
 }
 
 void SimNode::publishStatus(double real_time_factor)
 {
   SimStatus s;
-  s.header.stamp = simStamp();
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    s.phase = phaseName(phase_);
-    s.message = message_;
-    s.run_id = run_id_;
+    s = statusMessage(snapshot_, phase_, message_, run_id_, real_time_factor, options_.real_time_factor);
   }
-  if (run_)
-  {
-    const World& world = run_->world();
-    s.sim_time_s = world.timeS();
-    s.step = world.stepCount();
-    s.time_step_s = world.timeStepS();
-    s.particle_count = world.particles().size();
-    s.bond_count = world.pairBonds().size() + world.wallBonds().size();
-  }
-  s.real_time_factor = std::isfinite(real_time_factor) ? real_time_factor : 0.0;
   status_pub_.publish(s);
-  record(status_pub_, s, s.header.stamp);
+  bag_.writeAndSync(status_pub_.getTopic(), s.header.stamp, s);  // at most a status interval lost to a crash
 }
 
+// Markers only when the world changed since the last array sent (none after done, none while
+// paused) and at most options_.marker_max_bytes_per_s.
 void SimNode::publishMarkers()
 {
-  if (run_ && markers_pub_.getNumSubscribers() > 0)
-    markers_pub_.publish(worldMarkers(run_->world(), simStamp(), "world"));
+  if (!run_ || markers_pub_.getNumSubscribers() == 0)
+    return;
+  const std::pair<uint64_t, uint64_t> shown{ run_serial_, run_->world().stepCount() };
+  const auto now = WallClock::now();
+  if (shown == markers_shown_ || now < next_markers_)
+    return;
+  const visualization_msgs::MarkerArray markers = worldMarkers(run_->world(), ros::Time(clockS()), world_frame_);
+  markers_pub_.publish(markers);
+  markers_shown_ = shown;
+  const double bytes = ros::serialization::serializationLength(markers);
+  next_markers_ = now + std::chrono::duration_cast<WallClock::duration>(
+                            std::chrono::duration<double>(bytes / options_.marker_max_bytes_per_s));
 }
 
 bool SimNode::setBondParams(SetBondParams::Request& req, SetBondParams::Response& res)
 {
-  BondParams p;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    p = config_.spec.bond;
-  }
-  p.normal_stiffness_npm3 = req.normal_stiffness_npm3;
-  p.shear_factor = req.shear_factor;
-  p.strength_pa = req.strength_pa;
-  p.disk_scale = req.disk_scale;
-  p.dissipation_distance_m = req.dissipation_distance_m;
-  std::lock_guard<std::mutex> lock(mutex_);
-  res.success = false;
-  if (phase_ == Phase::Running || phase_ == Phase::Paused)
-    res.message = "refused: a punch is running (phase " + std::string(phaseName(phase_)) + "); call ~stop_punch first";
-  else if (phase_ == Phase::Packing)
-    res.message = "refused: the keel is being packed; try again when the phase is ready";
-  else if (const auto error = checkBondParams(p))
-    res.message = "refused: " + *error + "; nothing changed";
-  else
-  {
-    config_.spec.bond = p;
-    rebond_requested_ = true;
-    res.success = true;
-    res.message = "bond parameters set; the keel is bonded anew for the next punch";
-  }
+  setBondParamsLocked(req, res);
+  if (res.success)
+    syncReconfigure();  // dynparam shows the new values
   return true;
+}
+
+void SimNode::setBondParamsLocked(SetBondParams::Request& req, SetBondParams::Response& res)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const BondParams p = bondParamsFromRequest(req, config_.spec.bond);
+  res.success = false;
+  if (!apply(PhaseEvent::ChangeBonds, &res.message))
+    return;
+  if (const auto error = checkBondParams(p))
+  {
+    res.message = "refused: " + *error + "; nothing changed";
+    return;
+  }
+  config_.spec.bond = p;
+  rebond_requested_ = true;
+  res.success = true;
+  res.message = "bond parameters set; the keel is bonded anew for the next punch";
+  wake_.notify_all();
+  return;
+}
+
+RidgeSimConfig SimNode::reconfigureValues() const
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  RidgeSimConfig c;
+  const BondParams& b = config_.spec.bond;
+  c.normal_stiffness_npm3 = b.normal_stiffness_npm3;
+  c.shear_factor = b.shear_factor;
+  c.strength_pa = b.strength_pa;
+  c.disk_scale = b.disk_scale;
+  c.dissipation_distance_m = b.dissipation_distance_m;
+  c.indenter_velocity_mps = config_.spec.indenter_velocity_mps;
+  c.final_displacement_m = config_.spec.final_displacement_m;
+  return c;
+}
+
+void SimNode::syncReconfigure()
+{
+  if (reconfigure_)
+    reconfigure_->updateConfig(reconfigureValues());  // never under mutex_: the server's callback takes it
+}
+
+// dynamic_reconfigure: the rules of ~set_bond_params and ~start_punch (phase, ranges); a refused
+// change is logged, put in the status message, and the server's values snap back.
+void SimNode::reconfigure(RidgeSimConfig& requested, uint32_t)
+{
+  const RidgeSimConfig current = reconfigureValues();
+  std::lock_guard<std::mutex> lock(mutex_);
+  BondParams p = config_.spec.bond;
+  p.normal_stiffness_npm3 = requested.normal_stiffness_npm3;
+  p.shear_factor = requested.shear_factor;
+  p.strength_pa = requested.strength_pa;
+  p.disk_scale = requested.disk_scale;
+  p.dissipation_distance_m = requested.dissipation_distance_m;
+  const BondParams& b = config_.spec.bond;
+  const bool bonds_changed = p.normal_stiffness_npm3 != b.normal_stiffness_npm3 || p.shear_factor != b.shear_factor ||
+                             p.strength_pa != b.strength_pa || p.disk_scale != b.disk_scale ||
+                             p.dissipation_distance_m != b.dissipation_distance_m;
+  const bool motion_changed = requested.indenter_velocity_mps != config_.spec.indenter_velocity_mps ||
+                              requested.final_displacement_m != config_.spec.final_displacement_m;
+  if (!bonds_changed && !motion_changed)
+    return;
+  std::string why;
+  if (const PhaseTransition t = nextPhase(phase_, PhaseEvent::ChangeBonds); !t.accepted)
+    why = t.reason;
+  else if (const auto error = bonds_changed ? checkBondParams(p) : std::nullopt)
+    why = "refused: " + *error + "; nothing changed";
+  else if (const auto motion = checkPunchMotion(requested.indenter_velocity_mps, requested.final_displacement_m,
+                                                config_.spec.geometry))
+    why = "refused: " + *motion + "; nothing changed";
+  if (!why.empty())
+  {
+    ROS_WARN("ridge_sim: dynamic_reconfigure: %s", why.c_str());
+    message_ = "dynamic_reconfigure " + why;
+    requested = current;  // the server sends back the values in force
+    return;
+  }
+  config_.spec.bond = p;
+  config_.spec.indenter_velocity_mps = requested.indenter_velocity_mps;
+  config_.spec.final_displacement_m = requested.final_displacement_m;
+  if (bonds_changed)
+    rebond_requested_ = true;
+  message_ = "dynamic_reconfigure: parameters set for the next punch";
+  wake_.notify_all();
 }
 
 bool SimNode::getBondParams(GetBondParams::Request&, GetBondParams::Response& res)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  const BondParams& p = config_.spec.bond;
-  res.normal_stiffness_npm3 = p.normal_stiffness_npm3;
-  res.shear_factor = p.shear_factor;
-  res.strength_pa = p.strength_pa;
-  res.disk_scale = p.disk_scale;
-  res.dissipation_distance_m = p.dissipation_distance_m;
+  res = bondParamsResponse(config_.spec.bond);
   return true;
 }
 
 bool SimNode::startPunch(StartPunch::Request& req, StartPunch::Response& res)
 {
+  startPunchLocked(req, res);
+  if (res.success)
+    syncReconfigure();  // the run's velocity and travel
+  return true;
+}
+
+void SimNode::startPunchLocked(StartPunch::Request& req, StartPunch::Response& res)
+{
   std::lock_guard<std::mutex> lock(mutex_);
   res.success = false;
   res.run_id = run_id_;
-  const PunchGeometry& g = config_.spec.geometry;
-  const double max_travel = g.keel_thickness_m + g.layer_thickness_m;
-  if (phase_ == Phase::Running || phase_ == Phase::Paused || phase_ == Phase::Packing)
+  if (const PhaseTransition t = nextPhase(phase_, PhaseEvent::Start); !t.accepted)
   {
-    res.message = "refused: the phase is " + std::string(phaseName(phase_)) +
-                  (phase_ == Phase::Packing ? "; wait until it is ready" : "; a punch is already running");
-    return true;
+    res.message = t.reason;
+    return;
   }
   const double velocity = req.velocity_mps == 0.0 ? config_.spec.indenter_velocity_mps : req.velocity_mps;
   const double travel = req.final_displacement_m == 0.0 ? config_.spec.final_displacement_m : req.final_displacement_m;
-  if (!(velocity > 0.0 && velocity <= 1.0))
+  if (const auto error = checkPunchMotion(velocity, travel, config_.spec.geometry))
   {
-    res.message = "refused: velocity_mps: " + std::to_string(req.velocity_mps) +
-                  " is outside the allowed range (0, 1] (0 keeps the config's value)";
-    return true;
+    res.message = "refused: " + *error + " (0 keeps the config's value)";
+    return;
   }
-  if (!(travel > 0.0 && travel <= max_travel))
-  {
-    res.message = "refused: final_displacement_m: " + std::to_string(req.final_displacement_m) +
-                  " is outside the allowed range (0, " + std::to_string(max_travel) + "] (0 keeps the config's value)";
-    return true;
-  }
+  apply(PhaseEvent::Start);
   config_.spec.indenter_velocity_mps = velocity;
   config_.spec.final_displacement_m = travel;
   start_requested_ = true;
-  phase_ = Phase::Running;
   message_ = "running";
   res.run_id = ++run_id_;
   res.success = true;
   res.message = "punch run " + std::to_string(res.run_id) + " started at " + std::to_string(velocity) + " m/s to " +
                 std::to_string(travel) + " m";
-  return true;
+  wake_.notify_all();
+  return;
 }
 
 bool SimNode::stopPunch(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (phase_ != Phase::Running && phase_ != Phase::Paused)
+  res.success = apply(PhaseEvent::Stop, &res.message);
+  if (res.success)
   {
-    res.success = false;
-    res.message = "no punch is running (phase " + std::string(phaseName(phase_)) + ")";
-    return true;
+    message_ = "stopped by ~stop_punch";
+    res.message = "punch run " + std::to_string(run_id_) + " stopped";
+    wake_.notify_all();
   }
-  phase_ = Phase::Stopped;
-  message_ = "stopped by ~stop_punch";
-  res.success = true;
-  res.message = "punch run " + std::to_string(run_id_) + " stopped";
   return true;
 }
 
 bool SimNode::reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (phase_ == Phase::Packing || start_requested_)
+  res.success = false;
+  if (start_requested_ && phase_ != Phase::Packing)
   {
-    res.success = false;
-    res.message = phase_ == Phase::Packing ? "already packing a keel" : "a punch is starting; try again in a moment";
+    res.message = "a punch is starting; try again in a moment";
     return true;
   }
+  if (!apply(PhaseEvent::Reset, &res.message))
+    return true;
   reset_requested_ = true;
-  phase_ = Phase::Packing;
   message_ = "packing a new keel";
   res.success = true;
   res.message = "packing a new keel from the config (seed " + std::to_string(config_.spec.seed) + ")";
+  wake_.notify_all();
   return true;
 }
 
 bool SimNode::pause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  res.success = false;
-  if (req.data && phase_ == Phase::Running)
-  {
-    phase_ = Phase::Paused;
-    res.success = true;
-    res.message = "paused";
-  }
-  else if (!req.data && phase_ == Phase::Paused)
-  {
-    phase_ = Phase::Running;
-    res.success = true;
-    res.message = "resumed";
-  }
-  else
-  {
-    res.message = std::string(req.data ? "cannot pause" : "cannot resume") + ": the phase is " + phaseName(phase_);
-  }
+  res.success = apply(req.data ? PhaseEvent::Pause : PhaseEvent::Resume, &res.message);
+  if (res.success)
+    res.message = req.data ? "paused" : "resumed";
+  wake_.notify_all();
   return true;
 }
 }  // namespace ice_ridge_dem::node

@@ -156,9 +156,135 @@ class NodeTest(unittest.TestCase):
                 continue
             expected = {"/clock": "clock", NS + "get_bond_params": "strength_pa"}.get(command[-1], "stamp")
             self.assertIn(expected, out, " ".join(command))
-        # rosrun itself is covered by test_record.py (rosrun ice_ridge_dem ridge_sim_node). Not
-        # `rosrun ice_ridge_dem ridge_dem`: it finds two executables of that name below the
-        # package, scripts/ridge_dem and the built one, and asks which (README, "The CLI").
+
+    def test_6_rosrun_finds_one_executable_per_name(self):
+        """The workspace lies outside the package: rosrun finds the built ridge_dem and force_plot
+        once, beside scripts/ridge_dem and scripts/force_plot, and runs them without asking."""
+        for command, expected in [(["rosrun", "ice_ridge_dem", "ridge_dem", "--help"], "usage: ridge_dem"),
+                                  (["rosrun", "ice_ridge_dem", "force_plot", "--help"], "usage:")]:
+            done = subprocess.run(command, stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=60)
+            self.assertNotIn("non-unique", done.stdout + done.stderr, " ".join(command))
+            self.assertIn(expected, done.stdout + done.stderr, " ".join(command))
+
+    def test_7_markers_only_when_the_world_changes(self):
+        """No marker traffic while paused or after the run ended; a late subscriber still gets the
+        last array (latched)."""
+        from visualization_msgs.msg import MarkerArray
+        arrivals = []
+        sub = rospy.Subscriber(NS + "markers", MarkerArray, lambda m: arrivals.append(time.time()), queue_size=100)
+        try:
+            deadline = time.time() + 30
+            while time.time() < deadline and self.statuses[-1].phase not in ("ready", "stopped", "done"):
+                time.sleep(0.1)
+            started = self.start(0.002, 1.5)
+            self.assertTrue(started.success, started.message)
+            deadline = time.time() + 60
+            while time.time() < deadline and len(arrivals) < 3:
+                time.sleep(0.1)
+            self.assertGreaterEqual(len(arrivals), 3)  # 10 Hz while running
+            self.assertTrue(self.pause(True).success)
+            time.sleep(1.0)  # an array already under way may still arrive
+            before = len(arrivals)
+            time.sleep(2.0)
+            self.assertEqual(len(arrivals), before, "markers sent while paused")
+            self.assertTrue(self.pause(False).success)
+            self.assertTrue(self.stop().success)
+            self.wait_phase("stopped", 10)
+            time.sleep(1.0)
+            before = len(arrivals)
+            time.sleep(2.0)
+            self.assertEqual(len(arrivals), before, "markers sent after the run ended")
+        finally:
+            sub.unregister()
+        late = rospy.wait_for_message(NS + "markers", MarkerArray, timeout=10)  # latched
+        self.assertIn("bonds", {m.ns for m in late.markers})
+    def test_8_dynamic_reconfigure_follows_the_services_rules(self):
+        """dynparam lists the bond parameters by their config names; a change between runs is
+        taken, one while a punch runs or out of range is refused and snaps back (issue 14, item 4)."""
+        import dynamic_reconfigure.client
+        deadline = time.time() + 30
+        while time.time() < deadline and self.statuses[-1].phase not in ("ready", "stopped", "done"):
+            time.sleep(0.1)
+        listed = subprocess.run(["rosrun", "dynamic_reconfigure", "dynparam", "get", "/ridge_sim"],
+                                capture_output=True, text=True, timeout=60)
+        self.assertEqual(listed.returncode, 0, listed.stderr)
+        for name in ("strength_pa", "normal_stiffness_npm3", "disk_scale", "indenter_velocity_mps"):
+            self.assertIn(name, listed.stdout)
+        client = dynamic_reconfigure.client.Client("/ridge_sim", timeout=30)
+        taken = client.update_configuration({"strength_pa": 1.4e5, "final_displacement_m": 1.2})
+        self.assertEqual(taken["strength_pa"], 1.4e5)
+        self.assertEqual(self.get_bonds().strength_pa, 1.4e5)
+        refused = client.update_configuration({"disk_scale": 0.05})  # outside the paper's [0.1, 1]
+        self.assertEqual(refused["disk_scale"], 0.5)
+        self.assertEqual(self.get_bonds().disk_scale, 0.5)
+        started = self.start(0.002, 0.0)  # the travel set above
+        self.assertTrue(started.success, started.message)
+        self.assertIn("to 1.2", started.message)
+        during = client.update_configuration({"strength_pa": 1.5e5})
+        self.assertEqual(during["strength_pa"], 1.4e5)  # snapped back: a punch runs
+        self.assertEqual(self.get_bonds().strength_pa, 1.4e5)
+        self.stop()
+        self.wait_phase("stopped", 10)
+        good = self.set_bonds(1e8, 1.0, 1.3e5, 0.5, 2e-5)  # the service, and dynparam sees it
+        self.assertTrue(good.success, good.message)
+        deadline = time.time() + 10
+        while time.time() < deadline and client.get_configuration(timeout=10)["strength_pa"] != 1.3e5:
+            time.sleep(0.1)
+        self.assertEqual(client.get_configuration(timeout=10)["strength_pa"], 1.3e5)
+
+    def test_9_the_punch_action_runs_reports_and_cancels(self):
+        """actionlib ~punch (issue 14, item 5): a short goal succeeds with the peak and failure mode;
+        a long one sends feedback and stops when cancelled; a bad goal is aborted with the reason."""
+        import actionlib
+        from actionlib_msgs.msg import GoalStatus
+        from ice_ridge_dem.msg import PunchAction, PunchGoal
+        deadline = time.time() + 30
+        while time.time() < deadline and self.statuses[-1].phase not in ("ready", "stopped", "done"):
+            time.sleep(0.1)
+        client = actionlib.SimpleActionClient(NS + "punch", PunchAction)
+        self.assertTrue(client.wait_for_server(rospy.Duration(30)))
+
+        client.send_goal(PunchGoal(velocity_mps=0.0, final_displacement_m=0.05))
+        self.assertTrue(client.wait_for_result(rospy.Duration(120)))
+        self.assertEqual(client.get_state(), GoalStatus.SUCCEEDED)
+        result = client.get_result()
+        self.assertEqual(result.phase, "done")
+        self.assertIn(result.failure_mode, ("continuous", "critical", "minimal"))
+        self.assertGreater(result.peak_force_n, 0.0)
+        self.assertGreater(result.displacement_at_peak_m, 0.0)
+
+        feedback = []
+        client.send_goal(PunchGoal(velocity_mps=0.002, final_displacement_m=1.5), feedback_cb=feedback.append)
+        deadline = time.time() + 60
+        while time.time() < deadline and len(feedback) < 2:
+            time.sleep(0.1)
+        self.assertGreaterEqual(len(feedback), 2)  # at the status rate
+        self.assertGreaterEqual(feedback[-1].displacement_m, feedback[0].displacement_m)
+        client.cancel_goal()
+        self.assertTrue(client.wait_for_result(rospy.Duration(30)))
+        self.assertEqual(client.get_state(), GoalStatus.PREEMPTED)
+        self.assertEqual(client.get_result().phase, "stopped")
+        self.wait_phase("stopped", 10)
+
+        client.send_goal(PunchGoal(velocity_mps=-1.0, final_displacement_m=0.0))
+        self.assertTrue(client.wait_for_result(rospy.Duration(30)))
+        self.assertEqual(client.get_state(), GoalStatus.ABORTED)
+        self.assertIn("velocity_mps", client.get_result().message)
+
+    def test_10_diagnostics(self):
+        """diagnostic_updater (issue 14, item 8): /diagnostics carries the simulation's status."""
+        from diagnostic_msgs.msg import DiagnosticArray
+        deadline = time.time() + 30
+        found = None
+        while time.time() < deadline and found is None:
+            array = rospy.wait_for_message("/diagnostics", DiagnosticArray, timeout=30)
+            found = next((s for s in array.status if "simulation" in s.name), None)
+        self.assertIsNotNone(found)
+        values = {kv.key: kv.value for kv in found.values}
+        for key in ("phase", "real_time_factor", "wall_s_per_step", "time_step_s", "particle_count"):
+            self.assertIn(key, values)
+        self.assertEqual(found.hardware_id, "ridge_sim_node")
+
 
 if __name__ == "__main__":
     rostest.rosrun("ice_ridge_dem", "test_ridge_sim_node", NodeTest)
