@@ -90,7 +90,11 @@ class FaultsTest(unittest.TestCase):
             for key, value in (case[2] if len(case) > 2 else {}).items():  # a list or a map: set on the master
                 rospy.set_param("/ridge_bad_%d/%s" % (k, key), value)
             node = start_node("ridge_bad_%d" % k, *params)
-            out, _ = node.communicate(timeout=60)
+            try:
+                out, _ = node.communicate(timeout=60)
+            except subprocess.TimeoutExpired:
+                node.kill()  # it took the bad input and runs: never leave it behind
+                out, _ = node.communicate()
             self.assertEqual(node.returncode, 2, "%s: exit %s, output %r" % (params, node.returncode, out))
             fatal = [line for line in out.splitlines() if "FATAL" in line]
             self.assertEqual(len(fatal), 1, out)

@@ -17,7 +17,8 @@ TEST(SweepOnSlurm, ATwoTaskArrayRunsThroughSbatchAndCollects)
 {
   const std::string work = freshDirectory("slurm_one_node");
   const std::string script = std::string(RIDGE_TEST_DATA) + "/../support/slurm_one_node.bash";
-  const std::string log = fs::temp_directory_path().string() + "/ice_ridge_dem_tests/slurm_one_node.log";
+  // In this process's own test tree (a shared /tmp/ice_ridge_dem_tests may not exist).
+  const std::string log = freshDirectory("slurm_one_node_log") + "/slurm_one_node.log";
   const std::string cmd = "bash " + script + " " + RIDGE_DEM_BINARY + " " + testData("sweep_slurm.yaml") + " " +
                           work + " >" + log + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << readText(log) << readText(work + "/log/slurmctld.log")
