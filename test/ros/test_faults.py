@@ -19,6 +19,7 @@ from rosgraph_msgs.msg import Clock
 
 from ice_ridge_dem.msg import IndenterForce, SimStatus
 from ice_ridge_dem.srv import StartPunch
+import ridge_test_support
 
 PKG = rospkg.RosPack().get_path("ice_ridge_dem")
 TINY = os.path.join(PKG, "test", "data", "punch_tiny.yaml")
@@ -34,12 +35,7 @@ def start_node(name, *params):
 
 
 def wait_until(condition, timeout):
-    deadline = time.time() + timeout
-    while time.time() < deadline:
-        if condition():
-            return True
-        time.sleep(0.05)
-    return condition()
+    return ridge_test_support.wait_until(condition, timeout, 0.05)
 
 
 class FaultsTest(unittest.TestCase):

@@ -12,6 +12,7 @@ import unittest
 import rosgraph
 import rospkg
 import rostest
+from ridge_test_support import wait_until
 
 TINY = os.path.join(rospkg.RosPack().get_path("ice_ridge_dem"), "test", "data", "punch_tiny.yaml")
 
@@ -55,12 +56,7 @@ class MasterRestartTest(unittest.TestCase):
 
     @staticmethod
     def wait(condition, timeout):
-        deadline = time.time() + timeout
-        while time.time() < deadline:
-            if condition():
-                return True
-            time.sleep(0.2)
-        return condition()
+        return wait_until(condition, timeout, 0.2)
 
     def tool(self, *command):
         return subprocess.run(list(command), env=self.env, capture_output=True, text=True, timeout=60)

@@ -15,6 +15,7 @@ import rospy
 import rostest
 
 from ice_ridge_dem.msg import SimStatus
+from ridge_test_support import wait_until
 
 PKG = rospkg.RosPack().get_path("ice_ridge_dem")
 
@@ -84,12 +85,7 @@ class ReadmeTest(unittest.TestCase):
 
     @staticmethod
     def wait(condition, timeout):
-        deadline = time.time() + timeout
-        while time.time() < deadline:
-            if condition():
-                return True
-            time.sleep(0.1)
-        return condition()
+        return wait_until(condition, timeout, 0.1)
 
 
 if __name__ == "__main__":

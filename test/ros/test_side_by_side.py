@@ -1,7 +1,6 @@
 #!/usr/bin/env python3
 """rostest: two ridge_sim_nodes in two namespaces run at once; each has its own tf frames
 (~frame_prefix) and only one publishes /clock (~publish_clock false on the other)."""
-import time
 import unittest
 
 import rosgraph
@@ -11,6 +10,7 @@ from tf2_msgs.msg import TFMessage
 
 from ice_ridge_dem.msg import IndenterForce, SimStatus
 from ice_ridge_dem.srv import StartPunch
+from ridge_test_support import wait_until
 
 
 class SideBySideTest(unittest.TestCase):
@@ -44,12 +44,7 @@ class SideBySideTest(unittest.TestCase):
 
     @staticmethod
     def wait(condition, timeout):
-        deadline = time.time() + timeout
-        while time.time() < deadline:
-            if condition():
-                return True
-            time.sleep(0.1)
-        return condition()
+        return wait_until(condition, timeout, 0.1)
 
 
 if __name__ == "__main__":
