@@ -57,8 +57,10 @@ class ReadmeTest(unittest.TestCase):
                     command = command.replace("rostopic echo ", "rostopic echo -n 1 ", 1)
                 timeout = 8 if kind == "rostopic hz" else 90
                 try:
+                    # unbuffered: rostopic hz is stopped by the timeout, and a block-buffered pipe would
+                    # lose what it printed (the fresh-machine check saw an empty output)
                     done = subprocess.run(["bash", "-c", preamble + command], cwd=cwd, capture_output=True, text=True,
-                                          timeout=timeout)
+                                          timeout=timeout, env=dict(os.environ, PYTHONUNBUFFERED="1"))
                     out, err, code = done.stdout, done.stderr, done.returncode
                 except subprocess.TimeoutExpired as e:  # rostopic hz runs until stopped
                     out, err, code = (e.stdout or b"").decode(), (e.stderr or b"").decode(), None
