@@ -2,7 +2,12 @@
 // "body forces" (rolling friction's torque, gravity, buoyancy, drag, external loads): the first
 // half kick and the drift in a pass of their own; the body loads and the closing half kick per
 // chunk of particles, called by the interaction stage as soon as a chunk has every load.
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <vector>
 
 #include "ice_ridge_dem/engine/parallel.h"
 #include "ice_ridge_dem/engine/world.h"
@@ -19,20 +24,19 @@ struct BodyLoads
   double drag_power_w = 0.0;
 };
 
-[[gnu::always_inline]] inline BodyLoads bodyLoads(const WorldSettings& settings, const ParticleStore& p, std::size_t i)
+[[gnu::always_inline]] inline BodyLoads bodyLoads(const Vec3& g, const Water* water, const ParticleStore& p,
+                                                  std::size_t i)
 {
-  const Vec3& g = settings.gravity_mps2;
   BodyLoads out;
   out.force_n = p.mass_kg[i] * g + p.external_force_n[i];
-  if (settings.water)
+  if (water)
   {
-    const Water& water = *settings.water;
     const double z = p.x_m[i].z(), r = p.radius_m[i];
-    out.force_n.z() += buoyancyForceN(water, -g.z(), z, r);
-    if (water.drag_coefficient > 0.0)
+    out.force_n.z() += buoyancyForceN(*water, -g.z(), z, r);
+    if (water->drag_coefficient > 0.0)
     {
-      const Vec3 drag = dragForceN(water, z, r, p.v_mps[i]);
-      out.torque_nm = dragTorqueNm(water, z, r, p.omega_radps[i]);
+      const Vec3 drag = dragForceN(*water, z, r, p.v_mps[i]);
+      out.torque_nm = dragTorqueNm(*water, z, r, p.omega_radps[i]);
       out.force_n += drag;
       out.drag_power_w = -(drag.dot(p.v_mps[i]) + out.torque_nm.dot(p.omega_radps[i]));
     }
@@ -41,11 +45,11 @@ struct BodyLoads
 }
 
 /// v += h F / m and omega += h T / I for a dynamic particle.
-[[gnu::always_inline]] inline void halfKick(ParticleStore& p, std::size_t i, double h, const Vec3& force_n,
-                                            const Vec3& torque_nm)
+[[gnu::always_inline]] inline void halfKick(Vec3& v, Vec3& omega, double h, double inv_mass_per_kg,
+                                            double inv_inertia_per_kgm2, const Vec3& force_n, const Vec3& torque_nm)
 {
-  p.v_mps[i] += (h * p.inv_mass_per_kg[i]) * force_n;
-  p.omega_radps[i] += (h * p.inv_inertia_per_kgm2[i]) * torque_nm;
+  v += (h * inv_mass_per_kg) * force_n;
+  omega += (h * inv_inertia_per_kgm2) * torque_nm;
 }
 }  // namespace
 
@@ -58,19 +62,37 @@ void World::kickAndDrift()
   ParticleStore& p = particles_;
   drift_.resize(static_cast<std::size_t>(settings_.work_chunks));
   forEachChunk(p.size(), settings_.work_chunks, settings_.threads, [&](int chunk, std::size_t begin, std::size_t end) {
+    // The columns as local pointers: the rare schedule call below then forces no reload of them.
+    Vec3* const x = p.x_m.data();
+    Vec3* const v = p.v_mps.data();
+    Vec3* const omega = p.omega_radps.data();
+    Vec3* const force = p.force_n.data();
+    Vec3* const torque = p.torque_nm.data();
+    const Vec3* const body_force = p.body_force_n.data();
+    const Vec3* const body_torque = p.body_torque_nm.data();
+    const double* const inv_mass = p.inv_mass_per_kg.data();
+    const double* const inv_inertia = p.inv_inertia_per_kgm2.data();
+    const std::uint8_t* const kinematic = p.kinematic.data();
+    double* const rolling = p.rolling_resistance_nm.data();
+    // The rebuild test's displacements, while the positions are at hand (without a build, the
+    // test's infinity: a rebuild).
+    const std::vector<Vec3>& built_at = neighbors_.positionsAtBuildM();
+    const bool built = built_at.size() == p.size();
+    const Vec3* const at_build = built ? built_at.data() : x;
+    double max_sq_m2 = 0.0;
     for (std::size_t i = begin; i < end; ++i)
     {
-      if (p.kinematic[i])
-        p.v_mps[i] = p.schedules[p.schedule_index[i]].velocityAt(t_mid);
+      if (kinematic[i])
+        v[i] = p.schedules[p.schedule_index[i]].velocityAt(t_mid);
       else
-        halfKick(p, i, h, p.force_n[i] + p.body_force_n[i], p.torque_nm[i] + p.body_torque_nm[i]);
-      p.x_m[i] += dt * p.v_mps[i];
-      p.force_n[i].setZero();
-      p.torque_nm[i].setZero();
-      p.rolling_resistance_nm[i] = 0.0;
+        halfKick(v[i], omega[i], h, inv_mass[i], inv_inertia[i], force[i] + body_force[i], torque[i] + body_torque[i]);
+      x[i] += dt * v[i];
+      max_sq_m2 = std::max(max_sq_m2, (x[i] - at_build[i]).squaredNorm());
+      force[i].setZero();
+      torque[i].setZero();
+      rolling[i] = 0.0;
     }
-    // The rebuild test's displacements, while the positions are at hand in this thread's cache.
-    drift_[chunk].max_sq_m2 = neighbors_.maxDisplacementSqM2(p, begin, end);
+    drift_[chunk].max_sq_m2 = built ? max_sq_m2 : std::numeric_limits<double>::infinity();
   });
   drift_current_ = true;
   double max_travel = 0.0;
@@ -105,30 +127,48 @@ World::PassResult World::addBodyLoadsAndKick(std::size_t begin, std::size_t end,
 {
   ParticleStore& p = particles_;
   const double h = 0.5 * settings_.time_step_s;
+  // The settings and columns as locals: the loop's stores of doubles cannot alias them, so the
+  // compiler loads each once.
+  const Vec3 gravity = settings_.gravity_mps2;
+  const std::optional<Water> water = settings_.water;
+  const Water* const water_or_null = water ? &*water : nullptr;
+  const double* const rolling_column = p.rolling_resistance_nm.data();
+  const double* const spin_stop = spin_stop_nms_.data();
+  const std::uint8_t* const kinematic = p.kinematic.data();
+  const Vec3* const x = p.x_m.data();
+  Vec3* const v = p.v_mps.data();
+  Vec3* const omega = p.omega_radps.data();
+  const Vec3* const force = p.force_n.data();
+  Vec3* const torque = p.torque_nm.data();
+  Vec3* const body_force = p.body_force_n.data();
+  Vec3* const body_torque = p.body_torque_nm.data();
+  const double* const inv_mass = p.inv_mass_per_kg.data();
+  const double* const inv_inertia = p.inv_inertia_per_kgm2.data();
   PassResult result;
   for (std::size_t i = begin; i < end; ++i)
   {
-    const double rolling = p.rolling_resistance_nm[i];
-    if (rolling > 0.0 && !p.kinematic[i])
+    const double rolling = rolling_column[i];
+    if (rolling > 0.0 && !kinematic[i])
     {
-      const Vec3 tau = rollingFrictionTorqueNm(rolling, p.omega_radps[i], spin_stop_nms_[i]);
-      p.torque_nm[i] += tau;
-      result.rolling_power_w -= tau.dot(p.omega_radps[i]);
+      const Vec3 tau = rollingFrictionTorqueNm(rolling, omega[i], spin_stop[i]);
+      torque[i] += tau;
+      result.rolling_power_w -= tau.dot(omega[i]);
     }
-    const BodyLoads body = bodyLoads(settings_, p, i);
-    p.body_force_n[i] = body.force_n;
-    p.body_torque_nm[i] = body.torque_nm;
-    if (p.kinematic[i])
+    const BodyLoads body = bodyLoads(gravity, water_or_null, p, i);
+    body_force[i] = body.force_n;
+    body_torque[i] = body.torque_nm;
+    if (kinematic[i])
     {
       // The work a kinematic body does on the rest, through its motion and its spin.
-      result.boundary_power_w -= p.force_n[i].dot(p.v_mps[i]) + p.torque_nm[i].dot(p.omega_radps[i]);
+      result.boundary_power_w -= force[i].dot(v[i]) + torque[i].dot(omega[i]);
       continue;
     }
     result.drag_power_w += body.drag_power_w;
     if (kick)
-      halfKick(p, i, h, p.force_n[i] + body.force_n, p.torque_nm[i] + body.torque_nm);
-    const double speed_sq = p.v_mps[i].squaredNorm();
-    result.finite = result.finite && std::isfinite(speed_sq) && p.x_m[i].allFinite() && p.omega_radps[i].allFinite();
+      halfKick(v[i], omega[i], h, inv_mass[i], inv_inertia[i], force[i] + body.force_n, torque[i] + body.torque_nm);
+    const double speed_sq = v[i].squaredNorm();
+    // (& rather than &&: no branch; the same verdict)
+    result.finite = result.finite & std::isfinite(speed_sq) & x[i].allFinite() & omega[i].allFinite();
     result.max_speed_sq = std::max(result.max_speed_sq, speed_sq);
   }
   return result;
