@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <optional>
 #include <vector>
 
 #include "ice_ridge_dem/engine/parallel.h"
@@ -24,19 +23,20 @@ struct BodyLoads
   double drag_power_w = 0.0;
 };
 
-[[gnu::always_inline]] inline BodyLoads bodyLoads(const Vec3& g, const Water* water, const ParticleStore& p,
-                                                  std::size_t i)
+[[gnu::always_inline]] inline BodyLoads bodyLoads(const WorldSettings& settings, const ParticleStore& p, std::size_t i)
 {
+  const Vec3& g = settings.gravity_mps2;
   BodyLoads out;
   out.force_n = p.mass_kg[i] * g + p.external_force_n[i];
-  if (water)
+  if (settings.water)
   {
+    const Water& water = *settings.water;
     const double z = p.x_m[i].z(), r = p.radius_m[i];
-    out.force_n.z() += buoyancyForceN(*water, -g.z(), z, r);
-    if (water->drag_coefficient > 0.0)
+    out.force_n.z() += buoyancyForceN(water, -g.z(), z, r);
+    if (water.drag_coefficient > 0.0)
     {
-      const Vec3 drag = dragForceN(*water, z, r, p.v_mps[i]);
-      out.torque_nm = dragTorqueNm(*water, z, r, p.omega_radps[i]);
+      const Vec3 drag = dragForceN(water, z, r, p.v_mps[i]);
+      out.torque_nm = dragTorqueNm(water, z, r, p.omega_radps[i]);
       out.force_n += drag;
       out.drag_power_w = -(drag.dot(p.v_mps[i]) + out.torque_nm.dot(p.omega_radps[i]));
     }
@@ -127,48 +127,31 @@ World::PassResult World::addBodyLoadsAndKick(std::size_t begin, std::size_t end,
 {
   ParticleStore& p = particles_;
   const double h = 0.5 * settings_.time_step_s;
-  // The settings and columns as locals: the loop's stores of doubles cannot alias them, so the
-  // compiler loads each once.
-  const Vec3 gravity = settings_.gravity_mps2;
-  const std::optional<Water> water = settings_.water;
-  const Water* const water_or_null = water ? &*water : nullptr;
-  const double* const rolling_column = p.rolling_resistance_nm.data();
-  const double* const spin_stop = spin_stop_nms_.data();
-  const std::uint8_t* const kinematic = p.kinematic.data();
-  const Vec3* const x = p.x_m.data();
-  Vec3* const v = p.v_mps.data();
-  Vec3* const omega = p.omega_radps.data();
-  const Vec3* const force = p.force_n.data();
-  Vec3* const torque = p.torque_nm.data();
-  Vec3* const body_force = p.body_force_n.data();
-  Vec3* const body_torque = p.body_torque_nm.data();
-  const double* const inv_mass = p.inv_mass_per_kg.data();
-  const double* const inv_inertia = p.inv_inertia_per_kgm2.data();
   PassResult result;
   for (std::size_t i = begin; i < end; ++i)
   {
-    const double rolling = rolling_column[i];
-    if (rolling > 0.0 && !kinematic[i])
+    const double rolling = p.rolling_resistance_nm[i];
+    if (rolling > 0.0 && !p.kinematic[i])
     {
-      const Vec3 tau = rollingFrictionTorqueNm(rolling, omega[i], spin_stop[i]);
-      torque[i] += tau;
-      result.rolling_power_w -= tau.dot(omega[i]);
+      const Vec3 tau = rollingFrictionTorqueNm(rolling, p.omega_radps[i], spin_stop_nms_[i]);
+      p.torque_nm[i] += tau;
+      result.rolling_power_w -= tau.dot(p.omega_radps[i]);
     }
-    const BodyLoads body = bodyLoads(gravity, water_or_null, p, i);
-    body_force[i] = body.force_n;
-    body_torque[i] = body.torque_nm;
-    if (kinematic[i])
+    const BodyLoads body = bodyLoads(settings_, p, i);
+    p.body_force_n[i] = body.force_n;
+    p.body_torque_nm[i] = body.torque_nm;
+    if (p.kinematic[i])
     {
       // The work a kinematic body does on the rest, through its motion and its spin.
-      result.boundary_power_w -= force[i].dot(v[i]) + torque[i].dot(omega[i]);
+      result.boundary_power_w -= p.force_n[i].dot(p.v_mps[i]) + p.torque_nm[i].dot(p.omega_radps[i]);
       continue;
     }
     result.drag_power_w += body.drag_power_w;
     if (kick)
-      halfKick(v[i], omega[i], h, inv_mass[i], inv_inertia[i], force[i] + body.force_n, torque[i] + body.torque_nm);
-    const double speed_sq = v[i].squaredNorm();
-    // (& rather than &&: no branch; the same verdict)
-    result.finite = result.finite & std::isfinite(speed_sq) & x[i].allFinite() & omega[i].allFinite();
+      halfKick(p.v_mps[i], p.omega_radps[i], h, p.inv_mass_per_kg[i], p.inv_inertia_per_kgm2[i], p.force_n[i] + body.force_n,
+               p.torque_nm[i] + body.torque_nm);
+    const double speed_sq = p.v_mps[i].squaredNorm();
+    result.finite = result.finite && std::isfinite(speed_sq) && p.x_m[i].allFinite() && p.omega_radps[i].allFinite();
     result.max_speed_sq = std::max(result.max_speed_sq, speed_sq);
   }
   return result;
