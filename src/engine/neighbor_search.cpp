@@ -29,7 +29,7 @@ double NeighborSearch::maxDisplacementSqM2(const ParticleStore& particles, std::
     return std::numeric_limits<double>::infinity();
   double max_sq = 0.0;
   for (std::size_t i = begin; i < end; ++i)
-    max_sq = std::max(max_sq, (particles.x_m[i] - x_at_build_m_[i]).squaredNorm());
+    max_sq = std::max(max_sq, displacementSqM2(particles.x_m[i], x_at_build_m_[i]));
   return max_sq;
 }
 

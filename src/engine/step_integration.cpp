@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <limits>
-#include <vector>
 
 #include "ice_ridge_dem/engine/parallel.h"
 #include "ice_ridge_dem/engine/world.h"
@@ -74,11 +72,8 @@ void World::kickAndDrift()
     const double* const inv_inertia = p.inv_inertia_per_kgm2.data();
     const std::uint8_t* const kinematic = p.kinematic.data();
     double* const rolling = p.rolling_resistance_nm.data();
-    // The rebuild test's displacements, while the positions are at hand (without a build, the
-    // test's infinity: a rebuild).
-    const std::vector<Vec3>& built_at = neighbors_.positionsAtBuildM();
-    const bool built = built_at.size() == p.size();
-    const Vec3* const at_build = built ? built_at.data() : x;
+    // The rebuild test's displacements, while the positions are at hand.
+    const Vec3* const at_build = neighbors_.positionsAtBuildFor(p.size());
     double max_sq_m2 = 0.0;
     for (std::size_t i = begin; i < end; ++i)
     {
@@ -87,12 +82,13 @@ void World::kickAndDrift()
       else
         halfKick(v[i], omega[i], h, inv_mass[i], inv_inertia[i], force[i] + body_force[i], torque[i] + body_torque[i]);
       x[i] += dt * v[i];
-      max_sq_m2 = std::max(max_sq_m2, (x[i] - at_build[i]).squaredNorm());
+      if (at_build)
+        max_sq_m2 = std::max(max_sq_m2, NeighborSearch::displacementSqM2(x[i], at_build[i]));
       force[i].setZero();
       torque[i].setZero();
       rolling[i] = 0.0;
     }
-    drift_[chunk].max_sq_m2 = built ? max_sq_m2 : std::numeric_limits<double>::infinity();
+    drift_[chunk].max_sq_m2 = max_sq_m2;
   });
   drift_current_ = true;
   double max_travel = 0.0;

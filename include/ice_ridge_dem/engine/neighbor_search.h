@@ -28,6 +28,18 @@ public:
   /// Largest squared displacement since the build of particles [begin, end), m^2 (infinite when
   /// the particle count changed since the build).
   double maxDisplacementSqM2(const ParticleStore& particles, std::size_t begin, std::size_t end) const;
+  /// The rebuild test's measure of one particle: its squared displacement from where it stood at
+  /// the build, m^2 (a pass that moves the particles takes its maximum for needsRebuild).
+  static double displacementSqM2(const Vec3& x_m, const Vec3& x_at_build_m)
+  {
+    return (x_m - x_at_build_m).squaredNorm();
+  }
+  /// The positions at the build when they are of these `particle_count` particles, else null (no
+  /// build yet, or particles added since: needsRebuild asks for a rebuild by itself then).
+  const Vec3* positionsAtBuildFor(std::size_t particle_count) const
+  {
+    return x_at_build_m_.size() == particle_count ? x_at_build_m_.data() : nullptr;
+  }
   /// Proposes all candidate pairs, sorted by (i, j), and records positions at the build. Pairs of
   /// two kinematic particles never touch dynamically and are left out unless asked for.
   void proposePairs(const ParticleStore& particles, std::vector<ParticlePair>& pairs,
