@@ -29,7 +29,7 @@ bond:
   bond_to_indenter: true
   bond_to_wall: true
 run:
-  time_step_fraction: 0.4        # of the Rayleigh step of the smallest block; 0.4 from the study in docs/time_step_study.md
+  time_step_fraction: 0.6        # of the Rayleigh step of the smallest block; 0.6 from the study in docs/time_step_study.md
   time_step_bond_fraction: 0.5   # of the bonded stability bound
   indenter_velocity_mps: 0.03
   final_displacement_m: 0.3

@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """The time-step study of docs/time_step_study.md: the punch on several seeds at several fractions of
-the Rayleigh step, plus the head-on restitution and the bonded pair's peak at the same steps.
+the Rayleigh step, plus the head-on restitution (over 16 contact onsets within a step) and the bonded
+pair's peak at the same steps.
 
 Usage: scripts/time_step_study.py OUT_DIR [--config config/punch_paper.yaml] [--seeds 1,2,3,4,5]
-       [--fractions 0.1,0.2,0.3,0.4,0.6] [--displacement-m 0.1] [--threads 2] [--markdown FILE]
+       [--fractions 0.1,0.2,0.3,0.4,0.5,0.6] [--displacement-m 0.1] [--threads 2] [--markdown FILE]
 
 Each seed's keel is packed once (in its run at the first fraction) and reused by the other
 fractions through packing.file: the packing does not depend on the run's time step. Runs whose
@@ -22,6 +23,9 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 RIDGE_DEM = os.path.join(ROOT, "scripts", "ridge_dem")
 RAYLEIGH_SMALLEST_S = 7.342e-4  # T_R of the smallest paper block (physics.md, section 1)
+# (radius_m, approach speed_mps) of the head-on restitution checks: physics.md's R = 0.35 pair at a
+# punch-like speed, and the smallest paper block at the fastest speed the restitution tests use.
+RESTITUTION_CASES = [(0.35, 0.15), (0.2275, 1.0)]
 
 
 def run(args, out_dir):
@@ -53,16 +57,41 @@ def punch_row(summary):
     }
 
 
-def restitution(out_dir, dt_s):
-    run(["scene", os.path.join(ROOT, "test", "data", "pair_collision.yaml"), "--set", "time_step_s=%.6g" % dt_s],
-        out_dir)
+def pair_collision_material():
+    """The material block of test/data/pair_collision.yaml (the restitution tests' pair), as text."""
+    with open(os.path.join(ROOT, "test", "data", "pair_collision.yaml")) as f:
+        lines = f.read().splitlines(keepends=True)
+    start = next(i for i, line in enumerate(lines) if line.startswith("material:"))
+    end = next(i for i in range(start + 1, len(lines)) if not lines[i].startswith(" "))
+    return "".join(lines[start:end])
+
+
+def restitution_over_phases(out_dir, dt_s, radius_m, speed_mps, phases=16):
+    """Head-on restitution of `phases` equal pairs in one scene, pair k starting (1 mm + k/phases of
+    one step's approach) apart, so that their contacts begin at evenly spread points within a step:
+    a single collision samples one such point, and at a coarse step its restitution depends on it.
+    Returns the restitutions, pair by pair."""
+    os.makedirs(out_dir, exist_ok=True)
+    scene = os.path.join(out_dir, "pairs.yaml")
+    gaps = [1e-3 + k / phases * speed_mps * dt_s for k in range(phases)]
+    with open(scene, "w") as f:
+        f.write("# %d head-on pairs, R = %g m at %g m/s, contacts starting at spread points of a step\n"
+                % (phases, radius_m, speed_mps))
+        f.write("duration_s: %.6g\noutput_interval_s: %.6g\ngravity_mps2: [0, 0, 0]\n"
+                % (max(gaps) / speed_mps + 0.05, max(gaps) / speed_mps + 0.05))
+        f.write(pair_collision_material() + "particles:\n")
+        for k, gap in enumerate(gaps):
+            x0, y = radius_m + 0.5 * gap, 2.0 * radius_m * 1.5 * k
+            f.write("  - {id: %d, radius_m: %g, position_m: [%.9g, %g, 0], velocity_mps: [%g, 0, 0]}\n"
+                    % (2 * k, radius_m, -x0, y, 0.5 * speed_mps))
+            f.write("  - {id: %d, radius_m: %g, position_m: [%.9g, %g, 0], velocity_mps: [%g, 0, 0]}\n"
+                    % (2 * k + 1, radius_m, x0, y, -0.5 * speed_mps))
+    run(["scene", scene, "--set", "time_step_s=%.6g" % dt_s], out_dir)
     with open(os.path.join(out_dir, "particles.csv")) as f:
         rows = list(csv.DictReader(f))
-    first = [r for r in rows if r["time_s"] == rows[0]["time_s"]]  # after the first step, still apart
-    last = [r for r in rows if float(r["time_s"]) == float(rows[-1]["time_s"])]
-    approach = float(first[0]["vx_mps"]) - float(first[1]["vx_mps"])
-    separation = float(last[1]["vx_mps"]) - float(last[0]["vx_mps"])
-    return separation / approach
+    last_time = max(float(r["time_s"]) for r in rows)
+    vx = {int(r["id"]): float(r["vx_mps"]) for r in rows if float(r["time_s"]) == last_time}
+    return [(vx[2 * k + 1] - vx[2 * k]) / speed_mps for k in range(phases)]
 
 
 def bonded_pair_peak_n(out_dir, dt_s):
@@ -77,7 +106,7 @@ def main():
     parser.add_argument("out_dir")
     parser.add_argument("--config", default=os.path.join(ROOT, "config", "punch_paper.yaml"))
     parser.add_argument("--seeds", default="1,2,3,4,5")
-    parser.add_argument("--fractions", default="0.1,0.2,0.3,0.4,0.6")
+    parser.add_argument("--fractions", default="0.1,0.2,0.3,0.4,0.5,0.6")
     parser.add_argument("--displacement-m", type=float, default=0.1)
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--markdown", help="write the tables to this file")
@@ -106,8 +135,10 @@ def main():
                   flush=True)
 
     lines = ["| fraction | dt (s) | mean peak (kN) | vs 0.1 | seed min-max (kN) | at peak (mm) | modes | broken "
-             "(mean) | ledger drift / work | wall (s, mean) | restitution | bonded-pair peak (N) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "(mean) | ledger drift / work | wall (s, mean) | " +
+             " | ".join("restitution R %g at %g m/s: mean (min-max)" % c for c in RESTITUTION_CASES) +
+             " | bonded-pair peak (N) |",
+             "|---|---|---|---|---|---|---|---|---|---|" + "---|" * len(RESTITUTION_CASES) + "---|"]
     reference = None
     for fraction in fractions:
         group = [rows[(s, fraction)] for s in seeds]
@@ -115,15 +146,17 @@ def main():
         mean = statistics.mean(peaks)
         reference = reference if reference is not None else mean
         dt = group[0]["dt_s"]
-        cor = restitution(os.path.join(a.out_dir, "restitution_f%g" % fraction), fraction * RAYLEIGH_SMALLEST_S)
+        cors = [restitution_over_phases(os.path.join(a.out_dir, "restitution_f%g_r%g_v%g" % (fraction, r, v)),
+                                        fraction * RAYLEIGH_SMALLEST_S, r, v) for r, v in RESTITUTION_CASES]
         pair = bonded_pair_peak_n(os.path.join(a.out_dir, "bonded_pair_f%g" % fraction), fraction * RAYLEIGH_SMALLEST_S)
         modes = "/".join(sorted(set(r["mode"] for r in group)))
-        lines.append("| %.1f | %.3g | %.1f | %+.1f %% | %.1f-%.1f | %.1f | %s | %.0f | %.2g | %.1f | %.4f | %.1f |" % (
+        lines.append("| %.2g | %.3g | %.1f | %+.1f %% | %.1f-%.1f | %.1f | %s | %.0f | %.2g | %.1f | %s | %.1f |" % (
             fraction, dt, mean, 100.0 * (mean / reference - 1.0), min(peaks), max(peaks),
             statistics.mean(r["at_mm"] for r in group), modes, statistics.mean(r["broken"] for r in group),
-            statistics.mean(r["ledger"] for r in group), statistics.mean(r["wall_s"] for r in group), cor, pair))
+            statistics.mean(r["ledger"] for r in group), statistics.mean(r["wall_s"] for r in group),
+            " | ".join("%.4f (%.4f-%.4f)" % (statistics.mean(c), min(c), max(c)) for c in cors), pair))
     lines.append("")
-    lines.append("| seed | " + " | ".join("%.1f" % f for f in fractions) + " |")
+    lines.append("| seed | " + " | ".join("%g" % f for f in fractions) + " |")
     lines.append("|---|" + "---|" * len(fractions))
     for seed in seeds:
         lines.append("| %d | " % seed + " | ".join("%.1f %s" % (rows[(seed, f)]["peak_kn"], rows[(seed, f)]["mode"][:4])

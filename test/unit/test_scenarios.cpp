@@ -1,10 +1,15 @@
 // Physical scenarios run through the real `ridge_dem scene` on YAML files (physics.md section 5).
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "ice_ridge_dem/engine/material.h"
+#include "ice_ridge_dem/engine/punch.h"
+#include "ice_ridge_dem/engine/world.h"
 #include "test_support.h"
 
 namespace ice_ridge_dem::test
@@ -53,6 +58,52 @@ TEST(Restitution, DefaultTimeStepKeepsRestitutionWithinHalfAPercent)
 {
   for (double v0 : { 0.03, 0.3, 1.0 })
     EXPECT_NEAR(headOnRestitution(0.35, v0, {}, "cor_default_dt"), 0.8, 4e-3) << "v0 = " << v0;
+}
+
+TEST(Restitution, PunchStepKeepsTheInputRestitutionOnAverageOverContactOnsets)
+{
+  // At a coarse step a collision's restitution depends on where in a step its contact begins (the
+  // damper, ~ delta^(1/4) v, is not smooth at first touch); in a keel contacts begin at every
+  // point of a step, so the average over onsets is what its dissipation sees. Sixteen head-on
+  // pairs of the smallest paper block at 1 m/s (the fastest speed above), pair k starting
+  // 1 mm + k/16 of one step's approach apart, at the punch's default step (physics.md section 5:
+  // e = 0.8 at any speed). docs/time_step_study.md tabulates the same over the study's steps.
+  const double radius = 0.2275, speed = 1.0;
+  const int pairs = 16;
+  ParticleSpec block;
+  block.radius_m = radius;
+  const double dt = recommendedTimeStepS({ block }, Material{}, PunchSpec{}.time_step_fraction);
+  const auto number = [](double x) {
+    std::ostringstream text;
+    text << std::setprecision(17) << x;
+    return text.str();
+  };
+  std::string scene = "duration_s: 0.06\noutput_interval_s: 0.06\ngravity_mps2: [0, 0, 0]\n"
+                      "material: {density_kgpm3: 920, youngs_modulus_pa: 2.7e9, poisson_ratio: 0.35, restitution: 0.8,"
+                      " friction: 0.5, rolling_friction: 0.001}\n"
+                      "time_step_s: " + number(dt) + "\nparticles:\n";
+  for (int k = 0; k < pairs; ++k)
+  {
+    const double x0 = radius + 0.5 * (1e-3 + k * speed * dt / pairs), y = 1.5 * k;
+    for (int side : { 0, 1 })
+      scene += "  - {id: " + std::to_string(2 * k + side) + ", radius_m: " + number(radius) + ", position_m: [" +
+               number(side ? x0 : -x0) + ", " + number(y) + ", 0], velocity_mps: [" +
+               number(side ? -0.5 * speed : 0.5 * speed) + ", 0, 0]}\n";
+  }
+  const CliRun run = runCli("scene", writeTempFile("pair_onsets.yaml", scene), {}, "cor_onsets");
+  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+  const CsvTable p = run.csv("particles.csv");
+  const CsvTable end = p.where("time_s", p.last()[p.column("time_s")]);
+  ASSERT_EQ(end.rows.size(), 2u * pairs);
+  double sum = 0.0;
+  for (int k = 0; k < pairs; ++k)
+  {
+    const double cor = (end.where("id", 2 * k + 1).at(0, "vx_mps") - end.where("id", 2 * k).at(0, "vx_mps")) / speed;
+    // One collision's scatter at this step: -2.0 % to +1.4 % at 0.6 T_R (the study's table).
+    EXPECT_NEAR(cor, 0.8, 0.025 * 0.8) << "pair " << k;
+    sum += cor;
+  }
+  EXPECT_NEAR(sum / pairs, 0.8, 4e-3);  // the half percent of the single pair at the scenes' step
 }
 
 TEST(Restitution, EveryInputRestitutionIsReproduced)
