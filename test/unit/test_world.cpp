@@ -79,7 +79,9 @@ TEST(BondedContact, ABondedPairInCompressionCarriesHertzAndTheBond)
     BondParams bond;
     bond.strength_pa = 1e9;
     if (bonded)
+    {
       ASSERT_EQ(world.formBonds(bond, 0.0), 1u);
+    }
     const Material& ice = world.settings().particle_material;
     f0 = hertzNormalForceN(effectiveYoungsModulusPa(ice, ice), 0.5 * r, overlap);
     mass = world.particles().mass_kg[1];
