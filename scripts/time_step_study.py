@@ -23,9 +23,10 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 RIDGE_DEM = os.path.join(ROOT, "scripts", "ridge_dem")
 RAYLEIGH_SMALLEST_S = 7.342e-4  # T_R of the smallest paper block (physics.md, section 1)
-# (radius_m, approach speed_mps) of the head-on restitution checks: physics.md's R = 0.35 pair at a
-# punch-like speed, and the smallest paper block at the fastest speed the restitution tests use.
-RESTITUTION_CASES = [(0.35, 0.15), (0.2275, 1.0)]
+# (radius_m, closing speed_mps) of the head-on restitution checks: physics.md's R = 0.35 pair at
+# 0.3 m/s (test/data/pair_collision.yaml's +-0.15 m/s, the first study's one collision), and the
+# smallest paper block at 1 m/s, the fastest closing speed the restitution tests use.
+RESTITUTION_CASES = [(0.35, 0.3), (0.2275, 1.0)]
 
 
 def run(args, out_dir):
@@ -67,8 +68,8 @@ def pair_collision_material():
 
 
 def restitution_over_phases(out_dir, dt_s, radius_m, speed_mps, phases=16):
-    """Head-on restitution of `phases` equal pairs in one scene, pair k starting (1 mm + k/phases of
-    one step's approach) apart, so that their contacts begin at evenly spread points within a step:
+    """Head-on restitution of `phases` equal pairs in one scene, closing at `speed_mps` (each at half
+    of it), pair k starting (1 mm + k/phases of one step's approach) apart, so that their contacts begin at evenly spread points within a step:
     a single collision samples one such point, and at a coarse step its restitution depends on it.
     Returns the restitutions, pair by pair."""
     os.makedirs(out_dir, exist_ok=True)

@@ -60,7 +60,7 @@ TEST(Restitution, DefaultTimeStepKeepsRestitutionWithinHalfAPercent)
     EXPECT_NEAR(headOnRestitution(0.35, v0, {}, "cor_default_dt"), 0.8, 4e-3) << "v0 = " << v0;
 }
 
-TEST(Restitution, PunchStepKeepsTheInputRestitutionOnAverageOverContactOnsets)
+TEST(Restitution, PunchStepBoundsOneCollisionAndKeepsTheMeanOverContactOnsets)
 {
   // At a coarse step a collision's restitution depends on where in a step its contact begins (the
   // damper, ~ delta^(1/4) v, is not smooth at first touch); in a keel contacts begin at every
@@ -99,11 +99,14 @@ TEST(Restitution, PunchStepKeepsTheInputRestitutionOnAverageOverContactOnsets)
   for (int k = 0; k < pairs; ++k)
   {
     const double cor = (end.where("id", 2 * k + 1).at(0, "vx_mps") - end.where("id", 2 * k).at(0, "vx_mps")) / speed;
-    // One collision's scatter at this step: -2.0 % to +1.4 % at 0.6 T_R (the study's table).
+    // What bounds the step: one collision's scatter grows with it (docs/time_step_study.md:
+    // -0.2 to +0.1 % at 0.1 T_R, -2.0 to +1.4 % at 0.6, -3.0 to +2.9 % at 0.8).
     EXPECT_NEAR(cor, 0.8, 0.025 * 0.8) << "pair " << k;
     sum += cor;
   }
-  EXPECT_NEAR(sum / pairs, 0.8, 4e-3);  // the half percent of the single pair at the scenes' step
+  // What checks the law (a clamped normal force gives about 0.808): the mean over onsets, within
+  // the half percent of one collision at the scenes' step.
+  EXPECT_NEAR(sum / pairs, 0.8, 4e-3);
 }
 
 TEST(Restitution, EveryInputRestitutionIsReproduced)
@@ -194,9 +197,13 @@ TEST(RollingFriction, SpinAboutTheNormalDecaysLinearlyAndStopsAtZero)
     const double t = p.at(row, "time_s"), w = p.at(row, "wz_radps");
     EXPECT_GE(w, 0.0) << "spin reversed at t = " << t;  // the anti-chatter guard
     if (t > 0.05 && t < t_stop - 0.05)
+    {
       EXPECT_NEAR(w, w0 - decel * t, 0.005 * w0) << "t = " << t;
+    }
     if (t > t_stop + 0.01)
+    {
       EXPECT_EQ(w, 0.0) << "t = " << t;
+    }
   }
 }
 
@@ -337,7 +344,9 @@ TEST(Examples, BondedRaftBreaksAtTheImpact)
   const CsvTable b = run.csv("bonds.csv");
   for (std::size_t r = 0; r < b.rows.size(); ++r)
     if (b.text[r][b.column("state")] == "broken")
+    {
       EXPECT_TRUE(b.at(r, "id_a") == 3 || b.at(r, "id_b") == 3) << b.at(r, "id_a") << "-" << b.at(r, "id_b");
+    }
 }
 }  // namespace
 }  // namespace ice_ridge_dem::test
