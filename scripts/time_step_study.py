@@ -58,41 +58,30 @@ def punch_row(summary):
     }
 
 
-def pair_collision_material():
-    """The material block of test/data/pair_collision.yaml (the restitution tests' pair), as text."""
-    with open(os.path.join(ROOT, "test", "data", "pair_collision.yaml")) as f:
-        lines = f.read().splitlines(keepends=True)
-    start = next(i for i, line in enumerate(lines) if line.startswith("material:"))
-    end = next(i for i in range(start + 1, len(lines)) if not lines[i].startswith(" "))
-    return "".join(lines[start:end])
-
-
 def restitution_over_phases(out_dir, dt_s, radius_m, speed_mps, phases=16):
-    """Head-on restitution of `phases` equal pairs in one scene, closing at `speed_mps` (each at half
-    of it), pair k starting (1 mm + k/phases of one step's approach) apart, so that their contacts begin at evenly spread points within a step:
-    a single collision samples one such point, and at a coarse step its restitution depends on it.
-    Returns the restitutions, pair by pair."""
-    os.makedirs(out_dir, exist_ok=True)
-    scene = os.path.join(out_dir, "pairs.yaml")
-    gaps = [1e-3 + k / phases * speed_mps * dt_s for k in range(phases)]
-    with open(scene, "w") as f:
-        f.write("# %d head-on pairs, R = %g m at %g m/s, contacts starting at spread points of a step\n"
-                % (phases, radius_m, speed_mps))
-        f.write("duration_s: %.6g\noutput_interval_s: %.6g\ngravity_mps2: [0, 0, 0]\n"
-                % (max(gaps) / speed_mps + 0.05, max(gaps) / speed_mps + 0.05))
-        f.write(pair_collision_material() + "particles:\n")
-        for k, gap in enumerate(gaps):
-            x0, y = radius_m + 0.5 * gap, 2.0 * radius_m * 1.5 * k
-            f.write("  - {id: %d, radius_m: %g, position_m: [%.9g, %g, 0], velocity_mps: [%g, 0, 0]}\n"
-                    % (2 * k, radius_m, -x0, y, 0.5 * speed_mps))
-            f.write("  - {id: %d, radius_m: %g, position_m: [%.9g, %g, 0], velocity_mps: [%g, 0, 0]}\n"
-                    % (2 * k + 1, radius_m, x0, y, -0.5 * speed_mps))
-    run(["scene", scene, "--set", "time_step_s=%.6g" % dt_s], out_dir)
-    with open(os.path.join(out_dir, "particles.csv")) as f:
-        rows = list(csv.DictReader(f))
-    last_time = max(float(r["time_s"]) for r in rows)
-    vx = {int(r["id"]): float(r["vx_mps"]) for r in rows if float(r["time_s"]) == last_time}
-    return [(vx[2 * k + 1] - vx[2 * k]) / speed_mps for k in range(phases)]
+    """Head-on restitution of the pair of test/data/pair_collision.yaml, radius `radius_m`, closing
+    at `speed_mps` (each at half of it), run `phases` times with the pair starting (1 mm + k/phases
+    of one step's approach) apart, k = 0 .. phases-1, so that the contacts begin at evenly spread
+    points within a step: a single collision samples one such point, and at a coarse step its
+    restitution depends on it. Returns the restitutions, run by run."""
+    cors = []
+    for k in range(phases):
+        gap = 1e-3 + k / phases * speed_mps * dt_s
+        x0, half = radius_m + 0.5 * gap, 0.5 * speed_mps
+        sets = ["time_step_s=%r" % dt_s, "duration_s=%r" % (gap / speed_mps + 0.05)]
+        for index, sign in ((0, -1.0), (1, 1.0)):
+            sets += ["particles.%d.radius_m=%r" % (index, radius_m),
+                     "particles.%d.position_m=[%r,0,0]" % (index, sign * x0),
+                     "particles.%d.velocity_mps=[%r,0,0]" % (index, -sign * half)]
+        run_dir = os.path.join(out_dir, "onset%02d" % k)
+        run(["scene", os.path.join(ROOT, "test", "data", "pair_collision.yaml")] +
+            [arg for key in sets for arg in ("--set", key)], run_dir)
+        with open(os.path.join(run_dir, "particles.csv")) as f:
+            rows = list(csv.DictReader(f))
+        last_time = max(float(r["time_s"]) for r in rows)
+        vx = {int(r["id"]): float(r["vx_mps"]) for r in rows if float(r["time_s"]) == last_time}
+        cors.append((vx[1] - vx[0]) / speed_mps)
+    return cors
 
 
 def bonded_pair_peak_n(out_dir, dt_s):

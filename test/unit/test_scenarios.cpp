@@ -24,20 +24,28 @@ double sphereMass(double r)
   return kIceDensity * 4.0 / 3.0 * kPi * r * r * r;
 }
 
-/// Separation speed over approach speed of a head-on pair that starts `speed` apart in total.
+/// A number as YAML text that reads back as the same double.
+std::string exactText(double x)
+{
+  std::ostringstream text;
+  text << std::setprecision(17) << x;
+  return text.str();
+}
+
+/// Separation speed over approach speed of a head-on pair that starts `gap_m` apart.
 double headOnRestitution(double radius_m, double approach_speed_mps, std::vector<std::string> overrides,
-                         const std::string& name)
+                         const std::string& name, double gap_m = 0.001)
 {
   const double half = 0.5 * approach_speed_mps;
-  const double x0 = radius_m + 0.0005;
-  overrides.push_back("particles.0.radius_m=" + std::to_string(radius_m));
-  overrides.push_back("particles.1.radius_m=" + std::to_string(radius_m));
-  overrides.push_back("particles.0.position_m=[" + std::to_string(-x0) + ",0,0]");
-  overrides.push_back("particles.1.position_m=[" + std::to_string(x0) + ",0,0]");
-  overrides.push_back("particles.0.velocity_mps=[" + std::to_string(half) + ",0,0]");
-  overrides.push_back("particles.1.velocity_mps=[" + std::to_string(-half) + ",0,0]");
-  // Long enough to close the 1 mm gap and finish the contact at any tested speed.
-  overrides.push_back("duration_s=" + std::to_string(0.001 / approach_speed_mps + 0.05));
+  const double x0 = radius_m + 0.5 * gap_m;
+  overrides.push_back("particles.0.radius_m=" + exactText(radius_m));
+  overrides.push_back("particles.1.radius_m=" + exactText(radius_m));
+  overrides.push_back("particles.0.position_m=[" + exactText(-x0) + ",0,0]");
+  overrides.push_back("particles.1.position_m=[" + exactText(x0) + ",0,0]");
+  overrides.push_back("particles.0.velocity_mps=[" + exactText(half) + ",0,0]");
+  overrides.push_back("particles.1.velocity_mps=[" + exactText(-half) + ",0,0]");
+  // Long enough to close the gap and finish the contact at any tested speed.
+  overrides.push_back("duration_s=" + exactText(gap_m / approach_speed_mps + 0.05));
   const CliRun run = runCli("scene", testData("pair_collision.yaml"), overrides, name);
   EXPECT_EQ(run.exit_code, 0) << run.stderr_text;
   const CsvTable p = run.csv("particles.csv");
@@ -65,48 +73,27 @@ TEST(Restitution, PunchStepBoundsOneCollisionAndKeepsTheMeanOverContactOnsets)
   // At a coarse step a collision's restitution depends on where in a step its contact begins (the
   // damper, ~ delta^(1/4) v, is not smooth at first touch); in a keel contacts begin at every
   // point of a step, so the average over onsets is what its dissipation sees. Sixteen head-on
-  // pairs of the smallest paper block at 1 m/s (the fastest speed above), pair k starting
+  // collisions of the smallest paper block at 1 m/s (the fastest speed above), collision k starting
   // 1 mm + k/16 of one step's approach apart, at the punch's default step (physics.md section 5:
   // e = 0.8 at any speed). docs/time_step_study.md tabulates the same over the study's steps.
   const double radius = 0.2275, speed = 1.0;
-  const int pairs = 16;
+  const int onsets = 16;
   ParticleSpec block;
   block.radius_m = radius;
   const double dt = recommendedTimeStepS({ block }, Material{}, PunchSpec{}.time_step_fraction);
-  const auto number = [](double x) {
-    std::ostringstream text;
-    text << std::setprecision(17) << x;
-    return text.str();
-  };
-  std::string scene = "duration_s: 0.06\noutput_interval_s: 0.06\ngravity_mps2: [0, 0, 0]\n"
-                      "material: {density_kgpm3: 920, youngs_modulus_pa: 2.7e9, poisson_ratio: 0.35, restitution: 0.8,"
-                      " friction: 0.5, rolling_friction: 0.001}\n"
-                      "time_step_s: " + number(dt) + "\nparticles:\n";
-  for (int k = 0; k < pairs; ++k)
-  {
-    const double x0 = radius + 0.5 * (1e-3 + k * speed * dt / pairs), y = 1.5 * k;
-    for (int side : { 0, 1 })
-      scene += "  - {id: " + std::to_string(2 * k + side) + ", radius_m: " + number(radius) + ", position_m: [" +
-               number(side ? x0 : -x0) + ", " + number(y) + ", 0], velocity_mps: [" +
-               number(side ? -0.5 * speed : 0.5 * speed) + ", 0, 0]}\n";
-  }
-  const CliRun run = runCli("scene", writeTempFile("pair_onsets.yaml", scene), {}, "cor_onsets");
-  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
-  const CsvTable p = run.csv("particles.csv");
-  const CsvTable end = p.where("time_s", p.last()[p.column("time_s")]);
-  ASSERT_EQ(end.rows.size(), 2u * pairs);
   double sum = 0.0;
-  for (int k = 0; k < pairs; ++k)
+  for (int k = 0; k < onsets; ++k)
   {
-    const double cor = (end.where("id", 2 * k + 1).at(0, "vx_mps") - end.where("id", 2 * k).at(0, "vx_mps")) / speed;
+    const double cor = headOnRestitution(radius, speed, { "time_step_s=" + exactText(dt) },
+                                         "cor_onset_" + std::to_string(k), 1e-3 + k * speed * dt / onsets);
     // What bounds the step: one collision's scatter grows with it (docs/time_step_study.md:
     // -0.2 to +0.1 % at 0.1 T_R, -2.0 to +1.4 % at 0.6, -3.0 to +2.9 % at 0.8).
-    EXPECT_NEAR(cor, 0.8, 0.025 * 0.8) << "pair " << k;
+    EXPECT_NEAR(cor, 0.8, 0.025 * 0.8) << "collision " << k;
     sum += cor;
   }
   // What checks the law (a clamped normal force gives about 0.808): the mean over onsets, within
   // the half percent of one collision at the scenes' step.
-  EXPECT_NEAR(sum / pairs, 0.8, 4e-3);
+  EXPECT_NEAR(sum / onsets, 0.8, 4e-3);
 }
 
 TEST(Restitution, EveryInputRestitutionIsReproduced)
