@@ -29,8 +29,8 @@ bond:
   bond_to_indenter: true
   bond_to_wall: true
 run:
-  time_step_fraction: 0.6        # of the Rayleigh step of the smallest block; 0.6 from the study in docs/time_step_study.md
-  time_step_bond_fraction: 0.5   # of the bonded stability bound
+  time_step_fraction: 0.7        # of the Rayleigh step of the smallest block; 0.7 from the study in docs/time_step_study.md
+  time_step_bond_fraction: 0.6   # of the bonded stability bound (the same study)
   indenter_velocity_mps: 0.03
   final_displacement_m: 0.3
   seed: 1

@@ -4,7 +4,10 @@ the Rayleigh step, plus the head-on restitution (over 16 contact onsets within a
 pair's peak at the same steps.
 
 Usage: scripts/time_step_study.py OUT_DIR [--config config/punch_paper.yaml] [--seeds 1,2,3,4,5]
-       [--fractions 0.1,0.2,0.3,0.4,0.5,0.6] [--displacement-m 0.1] [--threads 2] [--markdown FILE]
+       [--fractions 0.1,0.2,0.3,0.4,0.5,0.6] [--bond-fraction B] [--displacement-m 0.1] [--threads 2]
+       [--markdown FILE]
+
+--bond-fraction sets run.time_step_bond_fraction for every punch run (default: the config's).
 
 Each seed's keel is packed once (in its run at the first fraction) and reused by the other
 fractions through packing.file: the packing does not depend on the run's time step. Runs whose
@@ -97,6 +100,7 @@ def main():
     parser.add_argument("--config", default=os.path.join(ROOT, "config", "punch_paper.yaml"))
     parser.add_argument("--seeds", default="1,2,3,4,5")
     parser.add_argument("--fractions", default="0.1,0.2,0.3,0.4,0.5,0.6")
+    parser.add_argument("--bond-fraction", type=float, help="run.time_step_bond_fraction (default: the config's)")
     parser.add_argument("--displacement-m", type=float, default=0.1)
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--markdown", help="write the tables to this file")
@@ -107,6 +111,8 @@ def main():
         sys.exit("error: --seeds takes 1 to 100 seeds and --fractions 1 to 20 values")
     if any(not (0.0 < x < 1.0) for x in fractions):
         sys.exit("error: --fractions must lie in (0, 1), the range of run.time_step_fraction")
+    if a.bond_fraction is not None and not (0.0 < a.bond_fraction <= 1.0):
+        sys.exit("error: --bond-fraction must lie in (0, 1], the range of run.time_step_bond_fraction")
 
     rows = {}
     for seed in seeds:
@@ -115,6 +121,8 @@ def main():
             out = os.path.join(a.out_dir, "seed%d_f%g" % (seed, fraction))
             args = ["punch", a.config, "--set", "run.seed=%d" % seed, "--set", "run.time_step_fraction=%g" % fraction,
                     "--set", "run.final_displacement_m=%g" % a.displacement_m, "--set", "run.threads=%d" % a.threads]
+            if a.bond_fraction is not None:
+                args += ["--set", "run.time_step_bond_fraction=%g" % a.bond_fraction]
             if keel:
                 args += ["--set", "packing.file=" + keel]
             rows[(seed, fraction)] = punch_row(run(args, out))

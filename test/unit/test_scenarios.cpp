@@ -87,7 +87,7 @@ TEST(Restitution, PunchStepBoundsOneCollisionAndKeepsTheMeanOverContactOnsets)
     const double cor = headOnRestitution(radius, speed, { "time_step_s=" + exactText(dt) },
                                          "cor_onset_" + std::to_string(k), 1e-3 + k * speed * dt / onsets);
     // What bounds the step: one collision's scatter grows with it (docs/time_step_study.md:
-    // -0.2 to +0.1 % at 0.1 T_R, -2.0 to +1.4 % at 0.6, -3.0 to +2.9 % at 0.8).
+    // -0.2 to +0.1 % at 0.1 T_R, -2.0 to +1.4 % at 0.6, -2.4 to +1.4 % at 0.7, -3.0 to +2.9 % at 0.8).
     EXPECT_NEAR(cor, 0.8, 0.025 * 0.8) << "collision " << k;
     sum += cor;
   }

@@ -42,8 +42,8 @@ struct PunchSpec
   double bond_gap_m = 0.005;
   BondParams bond;
   bool bond_to_layer = true, bond_to_indenter = true, bond_to_wall = true;
-  double time_step_fraction = 0.6;      ///< of the Rayleigh step of the smallest block (docs/time_step_study.md)
-  double time_step_bond_fraction = 0.5; ///< of the bonded stability bound
+  double time_step_fraction = 0.7;      ///< of the Rayleigh step of the smallest block (docs/time_step_study.md)
+  double time_step_bond_fraction = 0.6; ///< of the bonded stability bound (docs/time_step_study.md)
   double indenter_velocity_mps = 0.03;  ///< downward
   double final_displacement_m = 1.0;
   std::uint64_t seed = 1;
