@@ -55,6 +55,15 @@ option(RIDGE_NATIVE_KERNEL "Compile the engine for this machine's vector unit" O
 target_compile_options(ridge_engine PUBLIC -ffp-contract=off)
 if(RIDGE_NATIVE_KERNEL)
   target_compile_options(ridge_engine PRIVATE -march=native)
+  # GCC keeps to 256-bit vectors on AVX-512 hosts unless asked; the pair kernels gain from 512
+  # (whole-process medians of the paper punch's first 0.2 m over 8 and 12 interleaved pairs:
+  # 0.973 and 0.979 of the time, the same force.csv to the byte). No effect without AVX-512;
+  # x86 compilers only.
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-mprefer-vector-width=512 RIDGE_HAS_VECTOR_WIDTH_FLAG)
+  if(RIDGE_HAS_VECTOR_WIDTH_FLAG)
+    set_source_files_properties(src/engine/pair_bond_kernel.cpp PROPERTIES COMPILE_OPTIONS -mprefer-vector-width=512)
+  endif()
 endif()
 
 # Configuration loader: the only place that reads YAML.
