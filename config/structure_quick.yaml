@@ -42,5 +42,5 @@ run:
   threads: 2
   work_chunks: 16
 iso19906:
-  cohesion_pa: 8342.0           # c: plug_shear_stress_pa of `ridge_dem punch config/punch_quick.yaml` (seed 1: 46.5 kN)
+  cohesion_pa: 8342.0           # c: plug_shear_stress_pa of `ridge_dem punch config/punch_quick.yaml` (seed 1: 46.5 kN at the punch step 0.6 / 0.5; 46.4 kN, 8323 Pa, at 0.7 / 0.6)
   # friction_angle_deg: 26.57    # phi; default atan(material.friction): the blocks' friction as the rubble's

@@ -7,7 +7,8 @@ Usage: scripts/time_step_study.py OUT_DIR [--config config/punch_paper.yaml] [--
        [--fractions 0.1,0.2,0.3,0.4,0.5,0.6] [--bond-fraction B] [--displacement-m 0.1] [--threads 2]
        [--markdown FILE]
 
---bond-fraction sets run.time_step_bond_fraction for every punch run (default: the config's).
+--bond-fraction sets run.time_step_bond_fraction for every punch run (default: the config's); its
+runs are named seedS_fF_bB.
 
 Each seed's keel is packed once (in its run at the first fraction) and reused by the other
 fractions through packing.file: the packing does not depend on the run's time step. Runs whose
@@ -118,7 +119,10 @@ def main():
     for seed in seeds:
         keel = None
         for fraction in fractions:
-            out = os.path.join(a.out_dir, "seed%d_f%g" % (seed, fraction))
+            # The bonds' fraction in the name when it is set, so that a study with another one
+            # in the same OUT_DIR does not take these runs for its own.
+            out = os.path.join(a.out_dir, "seed%d_f%g" % (seed, fraction) +
+                               ("_b%g" % a.bond_fraction if a.bond_fraction is not None else ""))
             args = ["punch", a.config, "--set", "run.seed=%d" % seed, "--set", "run.time_step_fraction=%g" % fraction,
                     "--set", "run.final_displacement_m=%g" % a.displacement_m, "--set", "run.threads=%d" % a.threads]
             if a.bond_fraction is not None:
