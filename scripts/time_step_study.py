@@ -110,8 +110,8 @@ def main():
     fractions = [float(x) for x in a.fractions.split(",")]
     if not (1 <= len(seeds) <= 100 and 1 <= len(fractions) <= 20):
         sys.exit("error: --seeds takes 1 to 100 seeds and --fractions 1 to 20 values")
-    if any(not (0.0 < x < 1.0) for x in fractions):
-        sys.exit("error: --fractions must lie in (0, 1), the range of run.time_step_fraction")
+    if any(not (0.0 < x <= 1.0) for x in fractions):
+        sys.exit("error: --fractions must lie in (0, 1], the range of run.time_step_fraction")
     if a.bond_fraction is not None and not (0.0 < a.bond_fraction <= 1.0):
         sys.exit("error: --bond-fraction must lie in (0, 1], the range of run.time_step_bond_fraction")
 
