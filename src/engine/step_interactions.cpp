@@ -51,7 +51,7 @@ void World::addLoadsAndKick(double increment_dt, bool closing_kick)
   passes_.resize(static_cast<std::size_t>(chunks));
   prepareBodyLoads();
   ParticleStore& p = particles_;
-  forEachColouredChunk(chunks, settings_.threads, [&](int c, int thread) {
+  forEachColouredChunk(chunks, settings_.threads, chunk_marks_, [&](int c, int thread) {
     ChunkSums& sums = chunk_sums_[c];
     sums.reset(walls_.size());
     ChunkLoads out{ p.force_n.data(), p.torque_nm.data(), p.rolling_resistance_nm.data(), sums, *scratch_[thread] };

@@ -1,10 +1,15 @@
 // The interaction chunks of the step: same-colour chunks never share a particle, and the cost is
 // shared out evenly where the reach allows it.
+#include <atomic>
+#include <chrono>
 #include <random>
 #include <stdexcept>
+#include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "ice_ridge_dem/engine/parallel.h"
 #include "ice_ridge_dem/engine/work_split.h"
 
 namespace ice_ridge_dem
@@ -21,7 +26,9 @@ void expectValidCuts(const std::vector<std::size_t>& cuts, const std::vector<std
   // Chunk c touches particles [cuts[c], reach of its range]; chunk c + 2 starts at cuts[c + 2].
   for (std::size_t c = 0; c + 2 < cuts.size(); ++c)
     if (cuts[c + 1] > cuts[c])
+    {
       EXPECT_LT(chunkReach(reach, cuts[c], cuts[c + 1]), cuts[c + 2]) << "chunks " << c << " and " << c + 2;
+    }
 }
 
 TEST(WorkSplit, SameColourChunksNeverShareAParticle)
@@ -114,9 +121,48 @@ TEST(WorkSplit, EveryParticleChunkIsCompletedOnceAfterBothOfItsSources)
       EXPECT_TRUE(c == q || c == q - 1) << q;
       EXPECT_GE(colour(c), colour(q));  // runs no earlier than q itself
       if (q > 0)
+      {
         EXPECT_GE(colour(c), colour(q - 1));  // nor than q - 1
+      }
     }
   }
+}
+
+TEST(WorkSplit, AnOddChunkRunsAfterBothOfItsEvenNeighboursOnAnyThreadCount)
+{
+  // A clock ticks at every chunk's start and end; an odd chunk c must start after even chunks
+  // c - 1 and c + 1 ended (they touch its data), and every chunk runs once per pass, over passes
+  // that reuse one set of marks. The even chunks of the upper half are slow, so that a thread of
+  // the lower half reaches its last odd chunk while its upper neighbour is still at work.
+  ChunkMarks marks;
+  for (int threads = 1; threads <= 4; ++threads)
+    for (int chunks = 1; chunks <= 33; chunks += 4)
+      for (int pass = 0; pass < 3; ++pass)
+      {
+        std::atomic<int> clock{ 0 };
+        std::vector<int> start(static_cast<std::size_t>(chunks), -1), end(static_cast<std::size_t>(chunks), -1);
+        std::vector<std::atomic<int>> runs(static_cast<std::size_t>(chunks));
+        forEachColouredChunk(chunks, threads, marks, [&](int c, int thread) {
+          EXPECT_GE(thread, 0);
+          EXPECT_LT(thread, threads);
+          start[c] = clock++;
+          ++runs[c];
+          if (c % 2 == 0 && 2 * c >= chunks)
+            std::this_thread::sleep_for(std::chrono::microseconds(500));
+          end[c] = clock++;
+        });
+        for (int c = 0; c < chunks; ++c)
+        {
+          EXPECT_EQ(runs[c].load(), 1) << "chunk " << c << " of " << chunks << ", " << threads << " threads";
+          if (c % 2 == 0)
+            continue;
+          EXPECT_GT(start[c], end[c - 1]) << "chunk " << c << " of " << chunks << ", " << threads << " threads";
+          if (c + 1 < chunks)
+          {
+            EXPECT_GT(start[c], end[c + 1]) << "chunk " << c << " of " << chunks << ", " << threads << " threads";
+          }
+        }
+      }
 }
 }  // namespace
 }  // namespace ice_ridge_dem

@@ -15,6 +15,7 @@
 #include "ice_ridge_dem/engine/energy.h"
 #include "ice_ridge_dem/engine/neighbor_search.h"
 #include "ice_ridge_dem/engine/pair_bond_kernel.h"
+#include "ice_ridge_dem/engine/parallel.h"
 #include "ice_ridge_dem/engine/particles.h"
 #include "ice_ridge_dem/engine/walls.h"
 #include "ice_ridge_dem/engine/work_split.h"
@@ -210,6 +211,7 @@ private:
   std::vector<double> chunk_cost_;         ///< scratch of balanceChunks
   std::vector<std::size_t> chunk_reach_;   ///< scratch of balanceChunks
   std::vector<ChunkSums> chunk_sums_;
+  ChunkMarks chunk_marks_;  ///< which chunks of colour 0 are done, for those of colour 1
   /// Where each chunk's run of the four interaction tables begins (pairs, pair bonds, wall
   /// contacts, wall bonds), found every step; kept so that the step allocates nothing.
   std::array<std::vector<std::size_t>, 4> chunk_table_starts_;
