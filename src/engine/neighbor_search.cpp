@@ -5,8 +5,17 @@
 #include <cmath>
 #include <limits>
 
+#include <omp.h>
+
 namespace ice_ridge_dem
 {
+namespace
+{
+/// Fewest particles per thread worth a thread of its own in the queries (a team costs a few
+/// microseconds to start).
+constexpr std::size_t kParticlesPerQueryThread = 512;
+}  // namespace
+
 NeighborSearch::NeighborSearch(double skin_m) : skin_m_(skin_m) {}
 
 bool NeighborSearch::needsRebuild(const ParticleStore& particles, double max_wall_travel_m) const
@@ -34,7 +43,7 @@ double NeighborSearch::maxDisplacementSqM2(const ParticleStore& particles, std::
 }
 
 void NeighborSearch::proposePairs(const ParticleStore& particles, std::vector<ParticlePair>& pairs,
-                                  bool include_kinematic_pairs)
+                                  bool include_kinematic_pairs, int threads)
 {
   pairs.clear();
   const std::size_t n = particles.size();
@@ -86,31 +95,47 @@ void NeighborSearch::proposePairs(const ParticleStore& particles, std::vector<Pa
   for (std::size_t i = 0; i < n; ++i)
     cell_members_[scratch_[cell_of_particle_[i]]++] = static_cast<int>(i);
 
-  for (std::size_t i = 0; i < n; ++i)
+  // The queries, particle by particle: each thread takes a contiguous range of i and collects
+  // its pairs apart; the ranges joined in order give the same list on any thread count.
+  const int team_size = std::max(1, std::min(threads, static_cast<int>(n / kParticlesPerQueryThread) + 1));
+  query_scratch_.resize(static_cast<std::size_t>(team_size));
+  for (QueryScratch& scratch : query_scratch_)
+    scratch.pairs.clear();  // a team smaller than asked for leaves the rest empty
+#pragma omp parallel num_threads(team_size)
   {
-    const Vec3& xi = particles.x_m[i];
-    const int cx = coord(xi, 0), cy = coord(xi, 1), cz = coord(xi, 2);
-    scratch_.clear();
-    for (int z = std::max(0, cz - 1); z <= std::min(dims[2] - 1, cz + 1); ++z)
-      for (int y = std::max(0, cy - 1); y <= std::min(dims[1] - 1, cy + 1); ++y)
-        for (int x = std::max(0, cx - 1); x <= std::min(dims[0] - 1, cx + 1); ++x)
-        {
-          const int c = (z * dims[1] + y) * dims[0] + x;
-          for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k)
+    const int t = omp_get_thread_num(), team = omp_get_num_threads();
+    std::vector<ParticlePair>& found = query_scratch_[static_cast<std::size_t>(t)].pairs;
+    std::vector<int>& near = query_scratch_[static_cast<std::size_t>(t)].near;
+    const std::size_t first = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(team);
+    const std::size_t last = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(team);
+    for (std::size_t i = first; i < last; ++i)
+    {
+      const Vec3& xi = particles.x_m[i];
+      const int cx = coord(xi, 0), cy = coord(xi, 1), cz = coord(xi, 2);
+      near.clear();
+      for (int z = std::max(0, cz - 1); z <= std::min(dims[2] - 1, cz + 1); ++z)
+        for (int y = std::max(0, cy - 1); y <= std::min(dims[1] - 1, cy + 1); ++y)
+          for (int x = std::max(0, cx - 1); x <= std::min(dims[0] - 1, cx + 1); ++x)
           {
-            const int j = cell_members_[k];
-            if (j <= static_cast<int>(i))
-              continue;
-            if (!include_kinematic_pairs && particles.kinematic[i] && particles.kinematic[j])
-              continue;
-            const double reach = particles.radius_m[i] + particles.radius_m[j] + skin_m_;
-            if ((particles.x_m[j] - xi).squaredNorm() < reach * reach)
-              scratch_.push_back(j);
+            const int c = (z * dims[1] + y) * dims[0] + x;
+            for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k)
+            {
+              const int j = cell_members_[k];
+              if (j <= static_cast<int>(i))
+                continue;
+              if (!include_kinematic_pairs && particles.kinematic[i] && particles.kinematic[j])
+                continue;
+              const double reach = particles.radius_m[i] + particles.radius_m[j] + skin_m_;
+              if ((particles.x_m[j] - xi).squaredNorm() < reach * reach)
+                near.push_back(j);
+            }
           }
-        }
-    std::sort(scratch_.begin(), scratch_.end());
-    for (int j : scratch_)
-      pairs.emplace_back(static_cast<int>(i), j);
+      std::sort(near.begin(), near.end());
+      for (int j : near)
+        found.emplace_back(static_cast<int>(i), j);
+    }
   }
+  for (const QueryScratch& scratch : query_scratch_)
+    pairs.insert(pairs.end(), scratch.pairs.begin(), scratch.pairs.end());
 }
 }  // namespace ice_ridge_dem

@@ -17,7 +17,7 @@ void World::updateNeighbors()
   drift_current_ = false;
   if (!rebuild)
     return;
-  neighbors_.proposePairs(particles_, proposed_);
+  neighbors_.proposePairs(particles_, proposed_, false, settings_.threads);
   contacts_.replacePairs(proposed_, particles_);
   proposed_.clear();
   const double reach_extra = settings_.skin_m;

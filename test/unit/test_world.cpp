@@ -204,6 +204,31 @@ TEST(NeighborSearch, ProposesEveryPairWithinTheSkin)
   EXPECT_TRUE(search.needsRebuild(store, 0.0));
 }
 
+TEST(NeighborSearch, TheListIsTheSameOnAnyThreadCount)
+{
+  // Enough particles for four query threads (at least 512 each); each thread's range joined in
+  // order must give the one sorted list a single thread finds.
+  std::mt19937_64 rng(11);
+  ParticleStore store;
+  for (int k = 0; k < 3000; ++k)
+  {
+    const double r = uniformFromBits(rng(), 0.2, 0.5);
+    const Vec3 x(uniformFromBits(rng(), -7, 7), uniformFromBits(rng(), -7, 7), uniformFromBits(rng(), -3, 3));
+    store.add(sphere(k, r, x), 920.0);
+  }
+  std::vector<ParticlePair> one;
+  NeighborSearch(0.07).proposePairs(store, one, false, 1);
+  ASSERT_GT(one.size(), 3000u);
+  EXPECT_TRUE(std::is_sorted(one.begin(), one.end()));
+  NeighborSearch search(0.07);
+  for (int threads : { 2, 3, 4, 2 })  // the last again on a search that has run with more
+  {
+    std::vector<ParticlePair> pairs;
+    search.proposePairs(store, pairs, false, threads);
+    EXPECT_EQ(pairs, one) << threads << " threads";
+  }
+}
+
 TEST(Stability, ATooLargeStepIsDetectedAndNamed)
 {
   WorldSettings s = noGravity();

@@ -41,9 +41,10 @@ public:
     return x_at_build_m_.size() == particle_count ? x_at_build_m_.data() : nullptr;
   }
   /// Proposes all candidate pairs, sorted by (i, j), and records positions at the build. Pairs of
-  /// two kinematic particles never touch dynamically and are left out unless asked for.
+  /// two kinematic particles never touch dynamically and are left out unless asked for. The
+  /// queries run on up to `threads` OpenMP threads; the list does not depend on their number.
   void proposePairs(const ParticleStore& particles, std::vector<ParticlePair>& pairs,
-                    bool include_kinematic_pairs = false);
+                    bool include_kinematic_pairs = false, int threads = 1);
   std::uint64_t buildCount() const { return build_count_; }
   /// Positions at the last build, m: with the build count, the whole state the rebuild test
   /// reads (the cells are scratch of proposePairs). For checkpoints.
@@ -60,6 +61,13 @@ private:
   std::vector<Vec3> x_at_build_m_;
   std::vector<int> cell_of_particle_, cell_start_, cell_members_;
   std::vector<int> scratch_;
+  /// One query thread's pairs (joined in thread order) and the partners of its current particle.
+  struct QueryScratch
+  {
+    std::vector<ParticlePair> pairs;
+    std::vector<int> near;
+  };
+  std::vector<QueryScratch> query_scratch_;
   std::uint64_t build_count_ = 0;
 };
 }  // namespace ice_ridge_dem
