@@ -2,7 +2,9 @@
 // energy ledger it reads.
 #include <cmath>
 #include <sstream>
+#include <vector>
 
+#include "ice_ridge_dem/engine/parallel.h"
 #include "ice_ridge_dem/engine/world.h"
 
 namespace ice_ridge_dem
@@ -72,24 +74,48 @@ EnergyReport World::energy() const
   EnergyReport e = accumulated_;
   const ParticleStore& p = particles_;
   const Vec3& g = settings_.gravity_mps2;
+  const double s_n = bond_params_.normal_stiffness_npm3, s_t = bond_params_.shear_factor * s_n;
+  // Per chunk of the particles and of each bond table (fixed ranges, work_split.h's chunk count),
+  // added up in chunk order: the same sums on any thread count.
+  struct alignas(64) Partial
+  {
+    double kinetic_j = 0.0, potential_j = 0.0, bond_elastic_j = 0.0;
+  };
+  const int chunks = settings_.work_chunks;
+  std::vector<Partial> partial(3 * static_cast<std::size_t>(chunks));
+  forEachChunk(p.size(), chunks, settings_.threads, [&](int c, std::size_t begin, std::size_t end) {
+    Partial& sum = partial[c];
+    for (std::size_t i = begin; i < end; ++i)
+    {
+      if (p.kinematic[i])
+        continue;
+      sum.kinetic_j +=
+          0.5 * p.mass_kg[i] * p.v_mps[i].squaredNorm() + 0.5 * p.inertia_kgm2[i] * p.omega_radps[i].squaredNorm();
+      sum.potential_j -= (p.mass_kg[i] * g + p.external_force_n[i]).dot(p.x_m[i]);
+      if (settings_.water)
+        sum.potential_j += buoyancyPotentialJ(*settings_.water, -g.z(), p.x_m[i].z(), p.radius_m[i]);
+    }
+  });
+  int offset = chunks;
+  for (const BondTable* table : { &pair_bonds_, &wall_bonds_ })
+  {
+    forEachChunk(table->size(), chunks, settings_.threads, [&](int c, std::size_t begin, std::size_t end) {
+      Partial& sum = partial[static_cast<std::size_t>(offset + c)];
+      for (std::size_t k = begin; k < end; ++k)
+        sum.bond_elastic_j += bondElasticEnergyJ(table->trial(k), table->section(k), s_n, s_t, table->damage[k]);
+    });
+    offset += chunks;
+  }
   e.kinetic_j = 0.0;
   e.potential_j = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i)
+  e.bond_elastic_j = 0.0;
+  for (const Partial& sum : partial)
   {
-    if (p.kinematic[i])
-      continue;
-    e.kinetic_j += 0.5 * p.mass_kg[i] * p.v_mps[i].squaredNorm() + 0.5 * p.inertia_kgm2[i] * p.omega_radps[i].squaredNorm();
-    e.potential_j -= (p.mass_kg[i] * g + p.external_force_n[i]).dot(p.x_m[i]);
-    if (settings_.water)
-      e.potential_j += buoyancyPotentialJ(*settings_.water, -g.z(), p.x_m[i].z(), p.radius_m[i]);
+    e.kinetic_j += sum.kinetic_j;
+    e.potential_j += sum.potential_j;
+    e.bond_elastic_j += sum.bond_elastic_j;
   }
   e.elastic_j = elastic_energy_j_;
-  const double s_n = bond_params_.normal_stiffness_npm3, s_t = bond_params_.shear_factor * s_n;
-  e.bond_elastic_j = 0.0;
-  for (const BondTable* table : { &pair_bonds_, &wall_bonds_ })
-    for (std::size_t k = 0; k < table->size(); ++k)
-      e.bond_elastic_j += bondElasticEnergyJ(table->trial(k), table->section(k), s_n, s_t, table->damage[k]);
-
   return e;
 }
 }  // namespace ice_ridge_dem
