@@ -123,31 +123,43 @@ World::PassResult World::addBodyLoadsAndKick(std::size_t begin, std::size_t end,
 {
   ParticleStore& p = particles_;
   const double h = 0.5 * settings_.time_step_s;
+  // The columns as local pointers, as in kickAndDrift: the stores through them then force no
+  // reload of the store's vectors in every iteration.
+  Vec3* const v = p.v_mps.data();
+  Vec3* const omega = p.omega_radps.data();
+  Vec3* const torque = p.torque_nm.data();
+  Vec3* const body_force = p.body_force_n.data();
+  Vec3* const body_torque = p.body_torque_nm.data();
+  const Vec3* const x = p.x_m.data();
+  const Vec3* const force = p.force_n.data();
+  const double* const rolling = p.rolling_resistance_nm.data();
+  const double* const spin_stop = spin_stop_nms_.data();
+  const double* const inv_mass = p.inv_mass_per_kg.data();
+  const double* const inv_inertia = p.inv_inertia_per_kgm2.data();
+  const std::uint8_t* const kinematic = p.kinematic.data();
   PassResult result;
   for (std::size_t i = begin; i < end; ++i)
   {
-    const double rolling = p.rolling_resistance_nm[i];
-    if (rolling > 0.0 && !p.kinematic[i])
+    if (rolling[i] > 0.0 && !kinematic[i])
     {
-      const Vec3 tau = rollingFrictionTorqueNm(rolling, p.omega_radps[i], spin_stop_nms_[i]);
-      p.torque_nm[i] += tau;
-      result.rolling_power_w -= tau.dot(p.omega_radps[i]);
+      const Vec3 tau = rollingFrictionTorqueNm(rolling[i], omega[i], spin_stop[i]);
+      torque[i] += tau;
+      result.rolling_power_w -= tau.dot(omega[i]);
     }
     const BodyLoads body = bodyLoads(settings_, p, i);
-    p.body_force_n[i] = body.force_n;
-    p.body_torque_nm[i] = body.torque_nm;
-    if (p.kinematic[i])
+    body_force[i] = body.force_n;
+    body_torque[i] = body.torque_nm;
+    if (kinematic[i])
     {
       // The work a kinematic body does on the rest, through its motion and its spin.
-      result.boundary_power_w -= p.force_n[i].dot(p.v_mps[i]) + p.torque_nm[i].dot(p.omega_radps[i]);
+      result.boundary_power_w -= force[i].dot(v[i]) + torque[i].dot(omega[i]);
       continue;
     }
     result.drag_power_w += body.drag_power_w;
     if (kick)
-      halfKick(p.v_mps[i], p.omega_radps[i], h, p.inv_mass_per_kg[i], p.inv_inertia_per_kgm2[i], p.force_n[i] + body.force_n,
-               p.torque_nm[i] + body.torque_nm);
-    const double speed_sq = p.v_mps[i].squaredNorm();
-    result.finite = result.finite && std::isfinite(speed_sq) && p.x_m[i].allFinite() && p.omega_radps[i].allFinite();
+      halfKick(v[i], omega[i], h, inv_mass[i], inv_inertia[i], force[i] + body.force_n, torque[i] + body.torque_nm);
+    const double speed_sq = v[i].squaredNorm();
+    result.finite = result.finite && std::isfinite(speed_sq) && x[i].allFinite() && omega[i].allFinite();
     result.max_speed_sq = std::max(result.max_speed_sq, speed_sq);
   }
   return result;
