@@ -15,7 +15,7 @@ void BondTable::forEachColumn(F&& f)
   for (std::vector<double>* column :
        { &normal_force_n, &twist_moment_nm, &shear_force_x_n, &shear_force_y_n, &shear_force_z_n,
          &bending_moment_x_nm, &bending_moment_y_nm, &bending_moment_z_nm, &normal_x, &normal_y, &normal_z,
-         &radius_m, &max_separation_m, &damage, &has_contact, &contact_radius_eff_m,
+         &radius_m, &inverse_area_per_m2, &inverse_area_radius_per_m3, &max_separation_m, &damage, &has_contact, &contact_radius_eff_m,
          &contact_mass_eff_kg, &history_x_m, &history_y_m, &history_z_m, &touching })
     f(*column);
   f(state);
@@ -35,6 +35,8 @@ void BondTable::add(int a, int b, const BondSection& bond_section, double streng
   i[k] = a;
   j[k] = b;
   radius_m[k] = bond_section.radius_m;
+  inverse_area_per_m2[k] = bond_section.inverse_area_per_m2;
+  inverse_area_radius_per_m3[k] = bond_section.inverse_area_radius_per_m3;
   strength_pa[k] = strength;
   setTrial(k, BondTrial());
   setFrameNormal(k, frame_normal);

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include "ice_ridge_dem/engine/checkpoint_file.h"
 #include "test_support.h"
 
 namespace ice_ridge_dem::test
@@ -158,7 +159,8 @@ TEST(Resume, ADirectoryWithoutACheckpointOrWithABadOneIsRefused)
   refused(corrupt, "corrupt: its checksum does not match its contents");
   std::string version = bytes;
   version[8] = 99;
-  refused(version, "checkpoint format version 99, this ridge_dem reads version 1 only");
+  refused(version, "checkpoint format version 99, this ridge_dem reads version " +
+                       std::to_string(kCheckpointFormatVersion) + " only");
   // And whole again, it resumes to the end.
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
   EXPECT_EQ(runBinary({ "resume", run }, err), 0) << readText(err);

@@ -59,7 +59,7 @@ struct PairBondColumns
 {
   double *normal_force, *twist, *shear_x, *shear_y, *shear_z, *bend_x, *bend_y, *bend_z;
   double *frame_x, *frame_y, *frame_z;
-  const double* bond_radius;
+  const double *bond_radius, *inverse_area, *inverse_area_radius;
   const double *max_separation, *damage, *strength;
   const double *has_contact, *radius_eff, *mass_eff;
   double *history_x, *history_y, *history_z, *touching;
