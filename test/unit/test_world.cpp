@@ -31,6 +31,22 @@ ParticleSpec sphere(int id, double r, const Vec3& x, const Vec3& v = Vec3::Zero(
   return p;
 }
 
+/// `count` ice spheres of radius 0.2-0.5 m at random in the box |x|, |y| <= half_width_m,
+/// |z| <= half_height_m.
+ParticleStore randomSpheres(int count, unsigned seed, double half_width_m, double half_height_m)
+{
+  std::mt19937_64 rng(seed);
+  ParticleStore store;
+  for (int k = 0; k < count; ++k)
+  {
+    const double r = uniformFromBits(rng(), 0.2, 0.5);
+    const Vec3 x(uniformFromBits(rng(), -half_width_m, half_width_m), uniformFromBits(rng(), -half_width_m, half_width_m),
+                 uniformFromBits(rng(), -half_height_m, half_height_m));
+    store.add(sphere(k, r, x), 920.0);
+  }
+  return store;
+}
+
 TEST(ContactHistory, CreatedOnTouchAndErasedOnSeparation)
 {
   // Sphere 1 grazes sphere 0: it approaches obliquely, slides past, and leaves.
@@ -178,14 +194,7 @@ TEST(ContactHistory, SurvivesANeighbourRebuild)
 
 TEST(NeighborSearch, ProposesEveryPairWithinTheSkin)
 {
-  std::mt19937_64 rng(3);
-  ParticleStore store;
-  for (int k = 0; k < 600; ++k)
-  {
-    const double r = uniformFromBits(rng(), 0.2, 0.5);
-    const Vec3 x(uniformFromBits(rng(), -4, 4), uniformFromBits(rng(), -4, 4), uniformFromBits(rng(), -2, 2));
-    store.add(sphere(k, r, x), 920.0);
-  }
+  ParticleStore store = randomSpheres(600, 3, 4.0, 2.0);
   const double skin = 0.07;
   NeighborSearch search(skin);
   std::vector<ParticlePair> pairs;
@@ -208,14 +217,7 @@ TEST(NeighborSearch, TheListIsTheSameOnAnyThreadCount)
 {
   // Enough particles for four query threads (at least 512 each); each thread's range joined in
   // order must give the one sorted list a single thread finds.
-  std::mt19937_64 rng(11);
-  ParticleStore store;
-  for (int k = 0; k < 3000; ++k)
-  {
-    const double r = uniformFromBits(rng(), 0.2, 0.5);
-    const Vec3 x(uniformFromBits(rng(), -7, 7), uniformFromBits(rng(), -7, 7), uniformFromBits(rng(), -3, 3));
-    store.add(sphere(k, r, x), 920.0);
-  }
+  const ParticleStore store = randomSpheres(3000, 11, 7.0, 3.0);
   std::vector<ParticlePair> one;
   NeighborSearch(0.07).proposePairs(store, one, false, 1);
   ASSERT_GT(one.size(), 3000u);
