@@ -97,7 +97,7 @@ void NeighborSearch::proposePairs(const ParticleStore& particles, std::vector<Pa
 
   // The queries, particle by particle: each thread takes a contiguous range of i and collects
   // its pairs apart; the ranges joined in order give the same list on any thread count.
-  const int team_size = std::max(1, std::min(threads, static_cast<int>(n / kParticlesPerQueryThread) + 1));
+  const int team_size = std::max(1, std::min(threads, static_cast<int>(n / kParticlesPerQueryThread)));
   query_scratch_.resize(static_cast<std::size_t>(team_size));
   for (QueryScratch& scratch : query_scratch_)
     scratch.pairs.clear();  // a team smaller than asked for leaves the rest empty

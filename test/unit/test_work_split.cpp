@@ -136,7 +136,7 @@ TEST(WorkSplit, AnOddChunkRunsAfterBothOfItsEvenNeighboursOnAnyThreadCount)
   // the lower half reaches its last odd chunk while its upper neighbour is still at work.
   ChunkMarks marks;
   for (int threads = 1; threads <= 4; ++threads)
-    for (int chunks = 1; chunks <= 33; chunks += 4)
+    for (int chunks : { 1, 2, 3, 4, 5, 8, 16, 32, 33 })
       for (int pass = 0; pass < 3; ++pass)
       {
         std::atomic<int> clock{ 0 };

@@ -32,8 +32,8 @@ struct BondSection
   double inverse_area_radius_per_m3 = 0.0;  ///< 1 / (A_B r_B)
 };
 
-/// The section of a disk of radius r_B (the one formula: the bond table keeps r_B only, and
-/// the SIMD kernel forms the section per lane from it).
+/// The section of a disk of radius r_B (the one formula: the bond table keeps r_B and this
+/// section's two inverses, which the SIMD kernel reads; it forms the rest per lane from r_B).
 [[gnu::always_inline]] inline BondSection bondSection(double bond_radius_m)
 {
   constexpr double kPi = 3.14159265358979323846;

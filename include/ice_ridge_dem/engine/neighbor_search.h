@@ -62,7 +62,7 @@ private:
   std::vector<int> cell_of_particle_, cell_start_, cell_members_;
   std::vector<int> scratch_;
   /// One query thread's pairs (joined in thread order) and the partners of its current particle.
-  struct QueryScratch
+  struct alignas(64) QueryScratch
   {
     std::vector<ParticlePair> pairs;
     std::vector<int> near;

@@ -47,8 +47,10 @@ public:
   /// Waits until chunk c is done in `pass` (spinning a while, then yielding the core).
   void waitFor(int c, std::uint64_t pass) const
   {
-    for (int spins = 0; marks_[c].pass.load(std::memory_order_acquire) != pass; ++spins)
-      if (spins > 4000)
+    for (int spins = 0; marks_[c].pass.load(std::memory_order_acquire) != pass;)
+      if (spins < 4000)
+        ++spins;
+      else
         std::this_thread::yield();
   }
 

@@ -9,8 +9,9 @@ namespace ice_ridge_dem
 /// (by index: the punch and the benchmark add the blocks in slabs along x, orderedInSlabs of
 /// particles.h, so a chunk is a slab of the keel). A chunk evaluates the interactions whose
 /// first particle (i of a pair i < j, the particle of a wall contact) is in its range, and adds
-/// their loads straight onto the particles. Chunks of one colour (even, then odd) run at once, so two chunks of one colour
-/// must never touch a common particle: the end of chunk c + 1 is placed beyond every partner
+/// their loads straight onto the particles. Chunks of one colour run at the same time (the even
+/// ones first; an odd chunk once its two even neighbours are done, parallel.h), so two chunks of
+/// one colour must never touch a common particle: the end of chunk c + 1 is placed beyond every partner
 /// j that chunk c - 1 reaches. A particle then receives its loads from at most one chunk per
 /// colour, in an order fixed by the state alone: results are bitwise the same for any thread
 /// count, and the chunk count (a setting, not the machine's) decides them.
@@ -28,7 +29,7 @@ std::vector<std::size_t> colouredChunkCuts(const std::vector<double>& cost, cons
 
 /// The particle chunks [first, last) whose loads are complete once interaction chunk c is done,
 /// in a step of `chunks` chunks run in two colours: particle chunk q receives loads from chunks
-/// q - 1 and q only (see above), and odd chunks run after even ones. So chunk 0 completes itself,
+/// q - 1 and q only (see above), and an odd chunk runs after its two even neighbours. So chunk 0 completes itself,
 /// an odd chunk completes itself and the next, and an even chunk c > 0 completes none (its
 /// particles wait for chunk c - 1 of the other colour, its next chunk for chunk c + 1). Every
 /// particle chunk is completed by exactly one chunk, which runs no earlier than both its sources.
