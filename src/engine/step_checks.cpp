@@ -1,8 +1,8 @@
 // Stage "stability check": a non-finite state, a runaway speed, or energy created; and the
 // energy ledger it reads.
+#include <array>
 #include <cmath>
 #include <sstream>
-#include <vector>
 
 #include "ice_ridge_dem/engine/parallel.h"
 #include "ice_ridge_dem/engine/world.h"
@@ -82,7 +82,8 @@ EnergyReport World::energy() const
     double kinetic_j = 0.0, potential_j = 0.0, bond_elastic_j = 0.0;
   };
   const int chunks = settings_.work_chunks;
-  std::vector<Partial> partial(3 * static_cast<std::size_t>(chunks));
+  // On the stack, so that the step's energy check allocates nothing: at most 3 x 256 lines.
+  std::array<Partial, 3 * kMaxWorkChunks> partial{};
   forEachChunk(p.size(), chunks, settings_.threads, [&](int c, std::size_t begin, std::size_t end) {
     Partial& sum = partial[c];
     for (std::size_t i = begin; i < end; ++i)
@@ -109,8 +110,9 @@ EnergyReport World::energy() const
   e.kinetic_j = 0.0;
   e.potential_j = 0.0;
   e.bond_elastic_j = 0.0;
-  for (const Partial& sum : partial)
+  for (int c = 0; c < 3 * chunks; ++c)
   {
+    const Partial& sum = partial[static_cast<std::size_t>(c)];
     e.kinetic_j += sum.kinetic_j;
     e.potential_j += sum.potential_j;
     e.bond_elastic_j += sum.bond_elastic_j;
