@@ -601,6 +601,33 @@ namespace ice_ridge_dem
 {
 namespace
 {
+/// No gravity, a step of 1e-5 s: the settings of the sliding pair below.
+WorldSettings slidingPairSettings()
+{
+  WorldSettings s;
+  s.gravity_mps2 = Vec3::Zero();
+  s.time_step_s = 1e-5;
+  return s;
+}
+
+/// A pair in contact sliding tangentially at 0.02 m/s: a kinematic block of 0.3 m drags a free
+/// block of 3 m, a thousand times heavier, which barely moves; 0.1 mm of overlap.
+World slidingPair(const WorldSettings& s)
+{
+  World world(s);
+  ParticleSpec a, b;
+  a.id = 0;
+  a.radius_m = 3.0;
+  b.id = 1;
+  b.radius_m = 0.3;
+  b.position_m = Vec3(3.2999, 0.0, 0.0);
+  b.velocity_mps = Vec3(0.0, 0.02, 0.0);
+  b.kinematic = true;
+  world.addParticle(a);
+  world.addParticle(b);
+  return world;
+}
+
 TEST(BondedContact, TheBondHoldsItsPairsContactStateAndHandsItBack)
 {
   // A pair in contact slides tangentially at a steady rate (a kinematic block drags a free block a
@@ -608,20 +635,8 @@ TEST(BondedContact, TheBondHoldsItsPairsContactStateAndHandsItBack)
   // while it holds, and on failure hands it back to the contact loop: after N steps the history
   // is N v_t dt whoever held it (to a tenth of a step: the bond tugs the heavy block a little).
   // A restart at the formation or at the failure would lose ten steps or more.
-  WorldSettings s;
-  s.gravity_mps2 = Vec3::Zero();
-  s.time_step_s = 1e-5;
-  World world(s);
-  ParticleSpec a, b;
-  a.id = 0;
-  a.radius_m = 3.0;  // a thousand times heavier: it barely moves
-  b.radius_m = 0.3;
-  b.id = 1;
-  b.position_m = Vec3(3.2999, 0.0, 0.0);  // 0.1 mm overlap
-  b.velocity_mps = Vec3(0.0, 0.02, 0.0);
-  b.kinematic = true;
-  world.addParticle(a);
-  world.addParticle(b);
+  const WorldSettings s = slidingPairSettings();
+  World world = slidingPair(s);
   ParticleSpec fast;  // far away and fast: neighbour rebuilds while the bond holds the contact
   fast.id = 2;
   fast.radius_m = 0.3;
@@ -671,20 +686,8 @@ TEST(BondedContact, FormingBondsAgainHandsTheLiveContactBack)
   // A pair sliding in contact is bonded, then bonds are formed again with a gap that bonds
   // nothing: the pair's contact goes back to the contact loop with the history the bond carried
   // on, not the one frozen at the first formation.
-  WorldSettings s;
-  s.gravity_mps2 = Vec3::Zero();
-  s.time_step_s = 1e-5;
-  World world(s);
-  ParticleSpec a, b;
-  a.id = 0;
-  a.radius_m = 3.0;
-  b.id = 1;
-  b.radius_m = 0.3;
-  b.position_m = Vec3(3.2999, 0.0, 0.0);
-  b.velocity_mps = Vec3(0.0, 0.02, 0.0);
-  b.kinematic = true;
-  world.addParticle(a);
-  world.addParticle(b);
+  const WorldSettings s = slidingPairSettings();
+  World world = slidingPair(s);
   const double per_step = 0.02 * s.time_step_s;
   for (int k = 0; k < 10; ++k)
     world.step();
