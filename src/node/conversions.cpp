@@ -132,37 +132,32 @@ std::optional<IndenterForce> forceMessage(const PunchRun& run, const ros::Time& 
                      peak_since_last);
 }
 
-geometry_msgs::WrenchStamped wrenchMessage(const PunchRun& run, const std_msgs::Header& header)
+std::optional<geometry_msgs::WrenchStamped> wrenchMessage(const std_msgs::Header& header, const Vec3& force_n,
+                                                          const Vec3& torque_nm)
 {
+  if (!force_n.allFinite() || !torque_nm.allFinite())
+    return std::nullopt;
   geometry_msgs::WrenchStamped wrench;
   wrench.header = header;
-  const Vec3& f = run.world().wallForceN(run.indenterWall());
-  const Vec3& t = run.world().wallTorqueNm(run.indenterWall());
-  wrench.wrench.force.x = f.x();
-  wrench.wrench.force.y = f.y();
-  wrench.wrench.force.z = f.z();
-  wrench.wrench.torque.x = t.x();
-  wrench.wrench.torque.y = t.y();
-  wrench.wrench.torque.z = t.z();
+  wrench.wrench.force.x = force_n.x();
+  wrench.wrench.force.y = force_n.y();
+  wrench.wrench.force.z = force_n.z();
+  wrench.wrench.torque.x = torque_nm.x();
+  wrench.wrench.torque.y = torque_nm.y();
+  wrench.wrench.torque.z = torque_nm.z();
   return wrench;
+}
+
+std::optional<geometry_msgs::WrenchStamped> wrenchMessage(const PunchRun& run, const std_msgs::Header& header)
+{
+  return wrenchMessage(header, run.world().wallForceN(run.indenterWall()), run.world().wallTorqueNm(run.indenterWall()));
 }
 
 std::optional<geometry_msgs::WrenchStamped> structureWrenchMessage(const StructureRun& run,
                                                                    const std_msgs::Header& header)
 {
-  const Vec3 f = -run.world().wallForceN(run.structureWall());
-  const Vec3 t = -run.world().wallTorqueNm(run.structureWall());
-  if (!f.allFinite() || !t.allFinite())
-    return std::nullopt;
-  geometry_msgs::WrenchStamped wrench;
-  wrench.header = header;
-  wrench.wrench.force.x = f.x();
-  wrench.wrench.force.y = f.y();
-  wrench.wrench.force.z = f.z();
-  wrench.wrench.torque.x = t.x();
-  wrench.wrench.torque.y = t.y();
-  wrench.wrench.torque.z = t.z();
-  return wrench;
+  return wrenchMessage(header, -run.world().wallForceN(run.structureWall()),
+                       -run.world().wallTorqueNm(run.structureWall()));
 }
 
 BondState bondStateMessage(const World& world, const ros::Time& stamp, std::size_t broken_before)

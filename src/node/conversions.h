@@ -68,8 +68,12 @@ GetBondParams::Response bondParamsResponse(const BondParams& params);
 /// published). `peak_since_last`: the largest force of every step since the previous sample.
 std::optional<IndenterForce> forceMessage(const PunchRun& run, const ros::Time& stamp, const std::string& frame,
                                           uint32_t run_id, Phase phase, double peak_since_last);
-/// The full load on the indenter, in the force message's header.
-geometry_msgs::WrenchStamped wrenchMessage(const PunchRun& run, const std_msgs::Header& header);
+/// A wrench of `force_n` and `torque_nm` in `header`; nothing when a component is not finite.
+std::optional<geometry_msgs::WrenchStamped> wrenchMessage(const std_msgs::Header& header, const Vec3& force_n,
+                                                          const Vec3& torque_nm);
+/// The full load on the indenter, in the force message's header; nothing when a component is not
+/// finite.
+std::optional<geometry_msgs::WrenchStamped> wrenchMessage(const PunchRun& run, const std_msgs::Header& header);
 /// The structure's load (~structure/force): the force and torque the structure puts on the keel,
 /// the reaction of the blocks' loads on it, so that force.x is force.csv's horizontal_force_n,
 /// positive along the travel (+x) once in contact, and force.z is minus its vertical_force_n.

@@ -721,7 +721,8 @@ void SimNode::publishSample(double peak_since_last)
     return;  // NaN is never published (the stability guard stops such runs)
   force_pub_.publish(*force);
   bag_.write(force_pub_.getTopic(), stamp, *force);
-  wrench_pub_.publish(wrenchMessage(*run_, force->header));
+  if (const auto wrench = wrenchMessage(*run_, force->header))
+    wrench_pub_.publish(*wrench);
   const BondState bonds = bondStateMessage(run_->world(), stamp, broken_at_last_message_);
   broken_at_last_message_ = bonds.broken;
   bonds_pub_.publish(bonds);
