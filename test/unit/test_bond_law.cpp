@@ -118,7 +118,9 @@ TEST(BondStress, TheCheapBoundNeverHidesDamage)
         ++skipped;
       }
       if (exact * std::sqrt(3.0) < threshold)
+      {
         EXPECT_TRUE(surely) << exact << " " << threshold;
+      }
     }
   }
   EXPECT_GT(skipped, 10000);

@@ -67,11 +67,17 @@ TEST(BondTension, PeakAndLinearSofteningToFailure)
   {
     const double opening = c.x[k] - 0.35;
     if (opening < 0.99e-3)  // elastic: F = S A delta, pulling back on the driven sphere
+    {
       EXPECT_NEAR(c.f[k], -kStiffness * kArea * opening, 1e-6 * peak + 1e-9);
+    }
     else if (opening > 1.001e-3 && opening < 1.0195e-3)  // softening: the envelope
+    {
       EXPECT_NEAR(c.f[k], -kStrength * kArea * (1.0 - (opening - 1e-3) / 2e-5), 0.01 * peak);
+    }
     else if (opening > 1.0205e-3)
+    {
       EXPECT_EQ(c.f[k], 0.0) << "opening " << opening;
+    }
   }
   // Energy to break one bond monotonically: A sigma_cr (delta0 + delta_diss) / 2.
   const double expected = kArea * kStrength * (1e-3 + 2e-5) / 2.0;
@@ -147,7 +153,9 @@ TEST(BondCycle, UnloadingAndReloadingFollowTheSecantThroughTheOrigin)
       unloaded = unloaded || opening < 0.6e-3;
     }
     if (c.t[k] > 0.2012)  // back on the envelope, further down
+    {
       EXPECT_NEAR(c.f[k], -kStrength * kArea * (1.0 - (opening - onset) / 2e-5), 0.01 * kStrength * kArea);
+    }
   }
   EXPECT_TRUE(unloaded);
   const CsvTable b = run.csv("bonds.csv");

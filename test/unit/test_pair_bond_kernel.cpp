@@ -250,7 +250,9 @@ TEST(PairBondKernel, MatchesTheScalarLawsLaneByLane)
       EXPECT_GT(c.touching, 40);
       EXPECT_GT(c.sliding, 5);
       if (clamp)
+      {
         EXPECT_GT(c.clamped, 5);
+      }
       EXPECT_GT(c.exact, 5);
       EXPECT_LT(c.exact, static_cast<int>(kBondBlock) - 5);
     }
@@ -425,7 +427,9 @@ TEST(PairContactKernel, MatchesTheScalarContactLawBitForBit)
     }
     EXPECT_GT(sliding, 5);  // the Coulomb branch was visited
     if (clamp)
+    {
       EXPECT_GT(clamped, 2);  // and the clamp
+    }
   }
 }
 
