@@ -150,7 +150,8 @@ std::optional<geometry_msgs::WrenchStamped> wrenchMessage(const std_msgs::Header
 
 std::optional<geometry_msgs::WrenchStamped> wrenchMessage(const PunchRun& run, const std_msgs::Header& header)
 {
-  return wrenchMessage(header, run.world().wallForceN(run.indenterWall()), run.world().wallTorqueNm(run.indenterWall()));
+  const World& world = run.world();
+  return wrenchMessage(header, world.wallForceN(run.indenterWall()), world.wallTorqueNm(run.indenterWall()));
 }
 
 std::optional<geometry_msgs::WrenchStamped> structureWrenchMessage(const StructureRun& run,

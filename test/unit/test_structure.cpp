@@ -159,9 +159,13 @@ TEST(StructureLoad, ABlockAheadPushesBackAgainstTheTravelAndOneBehindDoesNot)
   for (std::size_t i = 0; i < p.size(); ++i)
   {
     if (p.id[i] == 0)
+    {
       EXPECT_GT(p.x_m[i].x(), keel.blocks[0].position_m.x() + 0.02);  // pushed ahead
+    }
     else
+    {
       EXPECT_NEAR(p.x_m[i].x(), keel.blocks[1].position_m.x(), 1e-9);  // left behind, never touched
+    }
   }
 }
 
