@@ -157,8 +157,8 @@ std::optional<geometry_msgs::WrenchStamped> wrenchMessage(const PunchRun& run, c
 std::optional<geometry_msgs::WrenchStamped> structureWrenchMessage(const StructureRun& run,
                                                                    const std_msgs::Header& header)
 {
-  return wrenchMessage(header, -run.world().wallForceN(run.structureWall()),
-                       -run.world().wallTorqueNm(run.structureWall()));
+  const World& world = run.world();
+  return wrenchMessage(header, -world.wallForceN(run.structureWall()), -world.wallTorqueNm(run.structureWall()));
 }
 
 BondState bondStateMessage(const World& world, const ros::Time& stamp, std::size_t broken_before)

@@ -70,8 +70,9 @@ TEST_F(SmallPunch, WrenchBondsAndTransformCopyTheWorld)
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(wrenchMessage(header, Vec3(1.0, nan, 2.0), Vec3::Zero()));  // NaN is never published
   EXPECT_FALSE(wrenchMessage(header, Vec3::Zero(), Vec3(0.0, 0.0, std::numeric_limits<double>::infinity())));
-  ASSERT_TRUE(wrenchMessage(header, Vec3(1.0, 2.0, 3.0), Vec3(4.0, 5.0, 6.0)));
-  EXPECT_EQ(wrenchMessage(header, Vec3(1.0, 2.0, 3.0), Vec3(4.0, 5.0, 6.0))->wrench.torque.y, 5.0);
+  const auto finite = wrenchMessage(header, Vec3(1.0, 2.0, 3.0), Vec3(4.0, 5.0, 6.0));
+  ASSERT_TRUE(finite);
+  EXPECT_EQ(finite->wrench.torque.y, 5.0);
 
   const BondCounts counts = world.bondCounts();
   ASSERT_GT(counts.intact + counts.softening, 0u);  // the blocks are bonded to the layer
