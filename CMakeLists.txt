@@ -17,7 +17,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(OpenMP REQUIRED)
 
 add_message_files(FILES IndenterForce.msg BondState.msg SimStatus.msg)
-add_service_files(FILES SetBondParams.srv GetBondParams.srv StartPunch.srv)
+add_service_files(FILES SetBondParams.srv GetBondParams.srv StartPunch.srv Step.srv)
 add_action_files(FILES Punch.action)
 generate_messages(DEPENDENCIES std_msgs actionlib_msgs)
 generate_dynamic_reconfigure_options(cfg/RidgeSim.cfg)
@@ -83,8 +83,8 @@ set_target_properties(ridge_dem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEV
 
 # ROS node: a thin layer over the engine (the only targets that include ROS). Its conversions,
 # phase machine and options are a library of their own, tested without a master (test/node).
-add_library(ridge_node_core STATIC src/node/conversions.cpp src/node/phase_machine.cpp src/node/node_options.cpp
-  src/node/node_checkpoint.cpp src/node/section.cpp)
+add_library(ridge_node_core STATIC src/node/conversions.cpp src/node/markers.cpp src/node/phase_machine.cpp
+  src/node/node_options.cpp src/node/node_checkpoint.cpp src/node/section.cpp src/node/run_driver.cpp)
 target_include_directories(ridge_node_core PUBLIC src/node ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
 target_link_libraries(ridge_node_core PUBLIC ridge_config ${catkin_LIBRARIES})
 add_dependencies(ridge_node_core ${PROJECT_NAME}_generate_messages_cpp)
@@ -93,7 +93,7 @@ add_executable(ridge_sim_node src/node/ridge_sim_node.cpp src/node/sim_node.cpp 
 target_link_libraries(ridge_sim_node ridge_node_core)
 add_dependencies(ridge_sim_node ${PROJECT_NAME}_gencfg)
 
-catkin_install_python(PROGRAMS scripts/force_plot DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/force_plot scripts/force_controller DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS ridge_engine ridge_config ridge_dem ridge_sim_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -120,7 +120,7 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(${test_name} PRIVATE ${RIDGE_TEST_DEFS})
     add_dependencies(${test_name} ridge_dem)
   endforeach()
-  foreach(test_name test_phase_machine test_conversions test_node_checkpoint)
+  foreach(test_name test_phase_machine test_conversions test_node_checkpoint test_run_driver)
     catkin_add_gtest(${test_name} test/node/${test_name}.cpp)
     target_link_libraries(${test_name} ridge_node_core ridge_cli gtest_main)
     target_compile_definitions(${test_name} PRIVATE RIDGE_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config"
@@ -136,4 +136,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/side_by_side.test DEPENDENCIES ridge_sim_node)
   add_rostest(test/ros/checkpoint.test DEPENDENCIES ridge_sim_node)
   add_rostest(test/ros/structure.test DEPENDENCIES ridge_sim_node)
+  add_rostest(test/ros/drive.test DEPENDENCIES ridge_sim_node)
 endif()

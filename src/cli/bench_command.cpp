@@ -343,7 +343,7 @@ int runBenchCommand(const std::vector<std::string>& args)
     for (int threads : thread_list)
     {
       spec.threads = threads;
-      PunchRun run(spec, keel);
+      DrivenRun run = makePunchRun(spec, keel);
       const std::uint64_t steps_before = run.world().stepCount();
       const double t0 = run.world().timeS();
       const auto start = std::chrono::steady_clock::now();

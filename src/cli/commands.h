@@ -16,7 +16,7 @@ struct CommandLine
   std::string out_dir;                 ///< --out
   std::vector<std::string> overrides;  ///< --set key=value, in order
   bool snapshots = false;              ///< punch --snapshots: bond snapshots at the peak and the end
-  double checkpoint_interval_s = 0.0;  ///< punch --checkpoint-interval-s: wall time between checkpoints (0: none)
+  double checkpoint_interval_s = 0.0;  ///< punch and structure --checkpoint-interval-s: wall time between checkpoints (0: none)
 };
 
 /// Bounds of --checkpoint-interval-s, s of wall time: (0, a week].

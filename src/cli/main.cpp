@@ -15,7 +15,7 @@ const char* const kUsage =
     "usage: ridge_dem scene SCENE.yaml --out DIR [--set key=value]...\n"
     "       ridge_dem punch CONFIG.yaml --out DIR [--set key=value]... [--snapshots] [--checkpoint-interval-s T]\n"
     "       ridge_dem resume DIR [--checkpoint-interval-s T]\n"
-    "       ridge_dem structure CONFIG.yaml --out DIR [--set key=value]...\n"
+    "       ridge_dem structure CONFIG.yaml --out DIR [--set key=value]... [--checkpoint-interval-s T]\n"
     "       ridge_dem sweep SWEEP.yaml --out DIR [--jobs N] [--slurm]\n"
     "       ridge_dem sweep --collect DIR\n"
     "       ridge_dem calibrate CONFIG.yaml --target-peak-n F --out DIR [--parameter KEY] [--seeds 1,2,3]\n"
@@ -26,7 +26,7 @@ const char* const kUsage =
 /// The command line of scene and punch; a wrong one is a ConfigError naming the argument, with
 /// the subcommand's usage line (one line, like every other bad input).
 void parseCommandLine(const std::vector<std::string>& args, ice_ridge_dem::CommandLine& cmd, bool allow_snapshots,
-                      const std::string& usage)
+                      bool allow_checkpoints, const std::string& usage)
 {
   using ice_ridge_dem::ConfigError;
   for (std::size_t k = 0; k < args.size(); ++k)
@@ -41,7 +41,7 @@ void parseCommandLine(const std::vector<std::string>& args, ice_ridge_dem::Comma
       cmd.overrides.push_back(ice_ridge_dem::optionValue(args, k));
     else if (args[k] == "--snapshots" && allow_snapshots)
       cmd.snapshots = true;
-    else if (args[k] == "--checkpoint-interval-s" && allow_snapshots)
+    else if (args[k] == "--checkpoint-interval-s" && allow_checkpoints)
     {
       const std::string option = args[k];  // optionValue moves k on
       cmd.checkpoint_interval_s = ice_ridge_dem::parseNumberOption(option, ice_ridge_dem::optionValue(args, k), 0.0,
@@ -78,19 +78,20 @@ int main(int argc, char** argv)
     ice_ridge_dem::CommandLine cmd;
     if (sub == "scene")
     {
-      parseCommandLine(args, cmd, false, "ridge_dem scene SCENE.yaml --out DIR [--set key=value]...");
+      parseCommandLine(args, cmd, false, false, "ridge_dem scene SCENE.yaml --out DIR [--set key=value]...");
       return ice_ridge_dem::runSceneCommand(cmd);
     }
     if (sub == "punch")
     {
-      parseCommandLine(args, cmd, true,
+      parseCommandLine(args, cmd, true, true,
                        "ridge_dem punch CONFIG.yaml --out DIR [--set key=value]... [--snapshots] "
                        "[--checkpoint-interval-s T]");
       return ice_ridge_dem::runPunchCommand(cmd);
     }
     if (sub == "structure")
     {
-      parseCommandLine(args, cmd, false, "ridge_dem structure CONFIG.yaml --out DIR [--set key=value]...");
+      parseCommandLine(args, cmd, false, true,
+                       "ridge_dem structure CONFIG.yaml --out DIR [--set key=value]... [--checkpoint-interval-s T]");
       return ice_ridge_dem::runStructureCommand(cmd);
     }
     if (!sub.empty() && sub != "--help" && sub != "-h" && sub != "help")

@@ -18,20 +18,20 @@
 #include "progress.h"
 #include "run_summary.h"
 #include "ice_ridge_dem/engine/checkpoint_file.h"
-#include "punch_job.h"
-#include "punch_snapshots.h"
+#include "run_job.h"
 
 namespace ice_ridge_dem
 {
 namespace
 {
-void writeForceCsv(const std::string& path, const std::vector<PunchSample>& history)
+void writeForceCsv(const std::string& path, const std::vector<DrivenSample>& history, const DriveSettings& drive)
 {
   OutputFile out(path);
-  std::fputs("time_s,displacement_m,force_n,bonds_intact,bonds_softening,bonds_broken\n", out.get());
-  for (const PunchSample& s : history)
-    std::fprintf(out.get(), "%.9g,%.9g,%.9g,%zu,%zu,%zu\n", s.time_s, s.displacement_m, s.force_n, s.bonds.intact,
-                 s.bonds.softening, s.bonds.broken);
+  std::fprintf(out.get(), "time_s,displacement_m,force_n,bonds_intact,bonds_softening,bonds_broken%s\n",
+               driveColumnsHeader(drive).c_str());
+  for (const DrivenSample& s : history)
+    std::fprintf(out.get(), "%.9g,%.9g,%.9g,%zu,%zu,%zu%s\n", s.time_s, s.displacement_m, s.force_n, s.bonds.intact,
+                 s.bonds.softening, s.bonds.broken, driveColumns(drive, s).c_str());
   out.close();
 }
 
@@ -80,7 +80,7 @@ std::string plotForce(const std::string& force_csv, const std::string& png, doub
 
 int runPunchCommand(const CommandLine& cmd)
 {
-  PunchJob job;
+  RunJob job;
   job.input = cmd.input;
   job.out_dir = cmd.out_dir;
   job.snapshots = cmd.snapshots;
@@ -88,143 +88,43 @@ int runPunchCommand(const CommandLine& cmd)
   std::vector<ParticleSpec> loaded;
   try
   {
-    job.config = loadPunchFile(cmd.input, cmd.overrides);
-    loaded = readConfiguredKeel(job.config, cmd.input);
+    PunchConfig config = loadPunchFile(cmd.input, cmd.overrides);
+    loaded = readConfiguredKeel(config, cmd.input);
+    job.config = RunConfig(std::move(config));
+    checkReplayable(job.config, cmd.input);
   }
   catch (const ConfigError& e)
   {
     std::fprintf(stderr, "ridge_dem punch: %s\n", e.what());
     return kExitBadInput;
   }
-  OutputSet outputs(cmd.out_dir, punchOutputNames());
-  const PunchSpec& spec = job.config.spec;
-
-  const auto pack_start = std::chrono::steady_clock::now();
-  if (loaded.empty())
-  {
-    std::fprintf(stderr, "ridge_dem punch: packing %d blocks by buoyancy under the layer (seed %llu)...\n",
-                 keelBlockCount(spec), static_cast<unsigned long long>(spec.seed));
-    job.keel = packKeel(spec);
-  }
-  else
-  {
-    job.keel = describeKeel(spec, loaded);
-    job.keel.settled = true;
-    job.keel_loaded = true;
-  }
-  job.packing_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - pack_start).count();
-  std::fprintf(stderr, "ridge_dem punch: keel of %zu blocks, thickness %.2f m, porosity %.3f (%s, %.1f s)\n",
-               job.keel.blocks.size(), job.keel.thickness_m, job.keel.porosity,
-               loaded.empty() ? (job.keel.settled ? "packed" : "packed, NOT settled") : "loaded", job.packing_wall_s);
-
-  PunchRun run(spec, job.keel);
+  OutputSet outputs(cmd.out_dir, runOutputNames(Scenario::Punch));
+  prepareKeel(job, loaded, "ridge_dem punch");
+  DrivenRun run = job.config.makeRun(job.keel);
   PunchSnapshots snapshots;
-  return finishPunch(job, run, snapshots, outputs, "ridge_dem punch");
+  return finishRun(job, run, snapshots, outputs, "ridge_dem punch");
 }
 
-std::vector<std::string> punchOutputNames()
+std::string writePunchOutputs(const RunJob& job, const DrivenRun& run, OutputSet& outputs, nlohmann::json& summary,
+                              const char* command)
 {
-  return { "keel.csv", "force.csv", "summary.json", "force.png", "snapshot_peak_bonds.csv",
-           "snapshot_peak_particles.csv", "snapshot_end_bonds.csv", "snapshot_end_particles.csv",
-           "particle_properties.csv" };
-}
-
-int finishPunch(PunchJob& job, PunchRun& run, PunchSnapshots& snapshots, OutputSet& outputs, const char* command)
-{
-  const PunchSpec& spec = job.config.spec;
-  const Keel& keel = job.keel;
-  writePackingCsv(outputs.stagedPath("keel.csv"), keel.blocks);
-  Progress progress(command);
-  nlohmann::json summary;
-  summary["status"] = "ok";
-  int exit_code = kExitOk;
-  const auto start = std::chrono::steady_clock::now();
-  const auto wallS = [&] {
-    return job.run_wall_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  };
-  // A checkpoint at once when the run is new (the packing is saved), then every interval of wall time.
-  const std::string checkpoint = checkpointPath(job.out_dir);
-  auto last_checkpoint = start;
-  // A checkpoint that cannot be written (a full disk) does not stop the run: the previous one
-  // stays in place, and the run goes on to write its outputs.
-  const auto saveCheckpoint = [&] {
-    const double before = job.run_wall_s;
-    job.run_wall_s = wallS();
-    try
-    {
-      writeCheckpointFile(checkpoint, punchCheckpointPayload(job, run, snapshots));
-    }
-    catch (const std::runtime_error& e)
-    {
-      std::remove((checkpoint + ".partial").c_str());
-      std::fprintf(stderr, "%s: warning: checkpoint not written: %s\n", command, e.what());
-    }
-    job.run_wall_s = before;
-    last_checkpoint = std::chrono::steady_clock::now();
-  };
-  if (job.checkpoint_interval_s > 0.0 && run.world().stepCount() == 0)
-    saveCheckpoint();
-  char detail[160];
-  try
-  {
-    while (!run.finished())
-    {
-      run.step();
-      if (job.snapshots)
-        snapshots.afterStep(run);
-      std::snprintf(detail, sizeof detail, "d = %.3f m, F = %.1f kN, peak %.1f kN, bonds broken %zu",
-                    run.displacementM(), run.forceN() / 1e3, run.peakForceN() / 1e3,
-                    run.world().brokenBonds().size());
-      progress.update(run.displacementM() / spec.final_displacement_m, detail);
-      if (job.checkpoint_interval_s > 0.0 && !run.finished() &&
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >=
-              job.checkpoint_interval_s)
-        saveCheckpoint();
-    }
-    run.world().checkEnergyNow();  // a run shorter than the guard's interval is checked too
-  }
-  catch (const InstabilityError& e)
-  {
-    std::fprintf(stderr, "%s: %s: stopped: %s\n", command, job.input.c_str(), e.what());
-    summary["status"] = "unstable";
-    summary["message"] = e.what();
-    exit_code = kExitUnstable;
-  }
-  const double wall_s = wallS();
-  const World& world = run.world();
+  const PunchSpec& spec = job.config.keel();
   const FailureMode mode = classifyFailure(run.history(), run.bondsFormed());
-
   const std::string force_csv = outputs.stagedPath("force.csv");
-  writeForceCsv(force_csv, run.history());
-  if (job.snapshots)
-    snapshots.write(outputs, run);
+  writeForceCsv(force_csv, run.history(), spec.drive);
   summary["peak_force_n"] = run.peakForceN();
   summary["displacement_at_peak_m"] = run.displacementAtPeakM();
   summary["failure_mode"] = failureModeName(mode);
-  summary["particle_count"] = world.particles().size();
-  summary["porosity"] = keel.porosity;
-  summary["keel_thickness_m"] = keel.thickness_m;
-  summary["keel_settled"] = keel.settled;
-  summary["plug_shear_stress_pa"] = plugShearStressPa(run.peakForceN(), spec.geometry.indenter_diameter_m, keel.thickness_m);
-  summary["packing_wall_s"] = job.packing_wall_s;
-  summary["bond_count_initial"] = run.bondsFormed();
-  summary["bonds_broken"] = world.brokenBonds().size();
-  summary["final_displacement_m"] = run.displacementM();
-  summary["config"] = yamlToJson(punchConfigToYaml(job.config));
-  addRunFigures(summary, world, wall_s, spec.threads, spec.seed);
+  summary["plug_shear_stress_pa"] =
+      plugShearStressPa(run.peakForceN(), spec.geometry.indenter_diameter_m, job.keel.thickness_m);
   writeTextFile(outputs.stagedPath("summary.json"), summary.dump(2) + "\n");
   const std::string plot_problem = plotForce(force_csv, outputs.stagedPath("force.png"), run.peakForceN(),
                                              run.displacementAtPeakM(), failureModeName(mode), run.bondsFormed());
   if (!plot_problem.empty())
     std::fprintf(stderr, "%s: warning: force.png not written: %s\n", command, plot_problem.c_str());
-  outputs.commit();
-  // The run has ended and DIR holds its outputs: a checkpoint left there (this run's, or an
-  // older run's) must not be resumed over them.
-  std::remove(checkpoint.c_str());
-  std::remove((checkpoint + ".partial").c_str());
+  char detail[160];
   std::snprintf(detail, sizeof detail, "peak %.1f kN at %.3f m, %s breakage", run.peakForceN() / 1e3,
                 run.displacementAtPeakM(), failureModeName(mode));
-  progress.finish(detail);
-  return exit_code;
+  return detail;
 }
 }  // namespace ice_ridge_dem

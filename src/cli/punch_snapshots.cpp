@@ -34,7 +34,7 @@ void writeText(const std::string& path, const std::string& text)
 }
 }  // namespace
 
-void PunchSnapshots::afterStep(const PunchRun& run)
+void PunchSnapshots::afterStep(const DrivenRun& run)
 {
   afterStep(run.history().size(), run.history().back().force_n, run.world());
 }
@@ -49,11 +49,6 @@ void PunchSnapshots::afterStep(std::size_t samples, double last_force_n, const W
   peak_force_n_ = last_force_n;
   peak_bonds_ = capture(writeBondsHeader, writeBondsRows, world);
   peak_particles_ = capture(writeParticlesHeader, writeParticlesRows, world);
-}
-
-void PunchSnapshots::write(OutputSet& outputs, const PunchRun& run) const
-{
-  write(outputs, run.world());
 }
 
 void PunchSnapshots::write(OutputSet& outputs, const World& world) const

@@ -1,4 +1,4 @@
-// ridge_dem resume DIR: a punch run continued from its latest checkpoint in DIR.
+// ridge_dem resume DIR: a punch or structure run continued from its latest checkpoint in DIR.
 #include <cstdio>
 #include <filesystem>
 
@@ -8,7 +8,7 @@
 #include "ice_ridge_dem/config/yaml_reader.h"
 #include "ice_ridge_dem/engine/checkpoint_file.h"
 #include "ice_ridge_dem/engine/state_io.h"
-#include "punch_job.h"
+#include "run_job.h"
 
 namespace ice_ridge_dem
 {
@@ -34,7 +34,7 @@ int runResumeCommand(const std::vector<std::string>& args)
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
   {
-    std::fprintf(stderr, "ridge_dem resume: %s: no checkpoint (%s is written by ridge_dem punch --checkpoint-interval-s "
+    std::fprintf(stderr, "ridge_dem resume: %s: no checkpoint (%s is written by ridge_dem punch or structure --checkpoint-interval-s "
                  "and removed when the run ends)\n", dir.c_str(), path.c_str());
     return kExitBadInput;
   }
@@ -43,10 +43,10 @@ int runResumeCommand(const std::vector<std::string>& args)
     std::fprintf(stderr, "ridge_dem resume: %s: cannot resume: a directory, not a checkpoint file\n", path.c_str());
     return kExitBadInput;
   }
-  ResumedPunch resumed;
+  ResumedRun resumed;
   try
   {
-    resumed = resumePunch(readCheckpointFile(path), path);
+    resumed = resumeRun(readCheckpointFile(path), path);
   }
   catch (const StateError& e)
   {
@@ -58,15 +58,15 @@ int runResumeCommand(const std::vector<std::string>& args)
     std::fprintf(stderr, "ridge_dem resume: cannot resume: %s\n", e.what());
     return kExitBadInput;
   }
-  PunchJob& job = resumed.job;
+  RunJob& job = resumed.job;
   job.out_dir = dir;
   if (interval_s > 0.0)
     job.checkpoint_interval_s = interval_s;
-  const PunchRun& run = *resumed.run;
+  const DrivenRun& run = *resumed.run;
   std::fprintf(stderr, "ridge_dem resume: %s: the run of %s from step %llu (t = %.4g s, d = %.4g m)\n", dir.c_str(),
                job.input.c_str(), static_cast<unsigned long long>(run.world().stepCount()), run.world().timeS(),
                run.displacementM());
-  OutputSet outputs(dir, punchOutputNames());
-  return finishPunch(job, *resumed.run, resumed.snapshots, outputs, "ridge_dem resume");
+  OutputSet outputs(dir, runOutputNames(job.config.scenario()));
+  return finishRun(job, *resumed.run, resumed.snapshots, outputs, "ridge_dem resume");
 }
 }  // namespace ice_ridge_dem

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <sstream>
 
+#include "ice_ridge_dem/config/command_file.h"
 #include "ice_ridge_dem/config/limits.h"
 #include "ice_ridge_dem/config/material_config.h"
 #include "ice_ridge_dem/config/scene_config.h"
@@ -123,13 +125,18 @@ void readRunSection(const YamlMap& run, PunchSpec& s)
 // the bonds' stability bound 2/omega_max (World::bondStableTimeStepS) of the loosest bonded block:
 // the heaviest block with one bond of the smallest disk, omega^2 = 2 (S_Bn + 3.5 beta S_Bn) pi
 // (BDS radius_min_m)^2 / m.
+double largestKeelTimeStepS(const PunchSpec& s)
+{
+  ParticleSpec largest;
+  largest.radius_m = s.geometry.block_radius_max_m;
+  return recommendedTimeStepS({ largest }, s.material, s.time_step_fraction);
+}
+
 void checkKeelRunLength(const YamlMap& top, const PunchSpec& s, const std::string& key, double run_time_s,
                         const std::string& length_from)
 {
   const PunchGeometry& g = s.geometry;
-  ParticleSpec largest;
-  largest.radius_m = g.block_radius_max_m;
-  const double rayleigh_step_s = recommendedTimeStepS({ largest }, s.material, s.time_step_fraction);
+  const double rayleigh_step_s = largestKeelTimeStepS(s);
   double bond_step_s = std::numeric_limits<double>::infinity();
   if (s.form_bonds)
   {
@@ -148,6 +155,101 @@ void checkKeelRunLength(const YamlMap& top, const PunchSpec& s, const std::strin
                                              "geometry.keel.radius_max_m, from material.density_kgpm3, "
                                              "youngs_modulus_pa and poisson_ratio; ")) +
                      length_from + " is the run's length");
+}
+
+namespace
+{
+/// Refuses `key` of the drive section when the mode does not use it (`used_by` says which does).
+void refuseUnused(const YamlMap& drive, const std::string& key, bool used, const std::string& used_by)
+{
+  drive.accept(key);
+  if (!used && drive.has(key))
+    drive.fail(key, "applies only " + used_by + " (drive.mode is " + drive.text("mode", "schedule") + ")");
+}
+}  // namespace
+
+void readDriveSection(const YamlMap& top, PunchSpec& s, std::string& command_file)
+{
+  DriveSettings& d = s.drive;
+  d = DriveSettings();
+  d.max_command_speed_mps = limits::kMaxIndenterVelocityMps;
+  command_file.clear();
+  if (!top.has("drive"))
+  {
+    top.accept("drive");
+    return;
+  }
+  const YamlMap drive = top.map("drive");
+  const std::string mode = drive.choice("mode", { "schedule", "command", "compliant" }, "schedule");
+  d.mode = mode == "command" ? DriveMode::Command : mode == "compliant" ? DriveMode::Compliant : DriveMode::Schedule;
+  const bool compliant = d.mode == DriveMode::Compliant;
+  refuseUnused(drive, "support", compliant, "to drive.mode: compliant");
+  if (compliant)
+    d.support = drive.choice("support", { "schedule", "command" }, "schedule") == "command" ? SupportDrive::Command
+                                                                                            : SupportDrive::Schedule;
+  const bool commanded = d.mode == DriveMode::Command || (compliant && d.support == SupportDrive::Command);
+  const std::string by_commands = "when commands move the body (drive.mode: command, or compliant with support: command)";
+  refuseUnused(drive, "command_timeout_s", commanded, by_commands);
+  refuseUnused(drive, "command_file", commanded, by_commands);
+  for (const char* key : { "mass_kg", "stiffness_npm", "damping_ratio" })
+    refuseUnused(drive, key, compliant, "to drive.mode: compliant");
+  if (commanded)
+  {
+    d.command_timeout_s = drive.number("command_timeout_s", Range{ 0.0, 3600.0, true, false, false }, d.command_timeout_s);
+    const std::string file = drive.text("command_file", "");
+    if (!file.empty())
+    {
+      std::error_code ec;
+      const std::filesystem::path absolute = std::filesystem::absolute(file, ec);
+      command_file = ec ? file : absolute.lexically_normal().string();
+      try
+      {
+        d.replay = readCommandCsv(command_file, d.max_command_speed_mps);
+      }
+      catch (const std::runtime_error& e)
+      {
+        drive.fail("command_file", e.what());
+      }
+    }
+  }
+  if (compliant)
+  {
+    d.mass_kg = drive.number("mass_kg", Range{ 0.0, 1e10, true, false, false });
+    d.stiffness_npm = drive.number("stiffness_npm", Range{ 0.0, 1e13, true, false, false });
+    d.damping_ratio = drive.number("damping_ratio", Range::closed(0.0, 1.0), 0.0);
+    // Ten steps a radian of the body's own period (63 a period) at the largest step the keel can
+    // have: velocity Verlet then keeps its frequency within 0.1 %.
+    const double step_s = largestKeelTimeStepS(s), omega_radps = naturalAngularFrequencyRadps(d);
+    if (omega_radps * step_s > 0.1)
+    {
+      std::ostringstream what;
+      what << d.stiffness_npm << " with drive.mass_kg " << d.mass_kg << " gives the body " << omega_radps / (2.0 * M_PI)
+           << " Hz, too fast for a step of up to " << step_s << " s (run.time_step_fraction of the Rayleigh step of "
+           << "a block of geometry.keel.radius_max_m): at most " << 0.01 * d.mass_kg / (step_s * step_s)
+           << " N/m for this mass (ten steps a radian)";
+      drive.fail("stiffness_npm", what.str());
+    }
+  }
+  drive.finish();
+}
+
+void driveSectionToYaml(YAML::Node& n, const DriveSettings& d, const std::string& command_file)
+{
+  n["drive"]["mode"] = driveModeName(d.mode);
+  const bool compliant = d.mode == DriveMode::Compliant;
+  if (compliant)
+    n["drive"]["support"] = supportDriveName(d.support);
+  if (d.mode == DriveMode::Command || (compliant && d.support == SupportDrive::Command))
+  {
+    n["drive"]["command_timeout_s"] = yamlReal(d.command_timeout_s);
+    n["drive"]["command_file"] = command_file;
+  }
+  if (compliant)
+  {
+    n["drive"]["mass_kg"] = yamlReal(d.mass_kg);
+    n["drive"]["stiffness_npm"] = yamlReal(d.stiffness_npm);
+    n["drive"]["damping_ratio"] = yamlReal(d.damping_ratio);
+  }
 }
 
 void keelSectionsToYaml(YAML::Node& n, const PunchSpec& s, const std::string& packing_file, long max_blocks)

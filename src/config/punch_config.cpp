@@ -35,20 +35,6 @@ PunchConfig loadPunchFile(const std::string& file, const std::vector<std::string
   return readPunchConfig(root, file);
 }
 
-PunchConfig loadPunchText(const std::string& text, const std::string& name)
-{
-  YAML::Node root;
-  try
-  {
-    root = YAML::Load(text);
-  }
-  catch (const YAML::Exception& e)
-  {
-    throw ConfigError(name, "", "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
-  return readPunchConfig(root, name);
-}
-
 PunchConfig readPunchConfig(const YAML::Node& root, const std::string& file)
 {
   const YamlMap top(root, file, "");
@@ -79,6 +65,7 @@ PunchConfig readPunchConfig(const YAML::Node& root, const std::string& file)
   s.indenter_velocity_mps = run.number("indenter_velocity_mps", indenterVelocityRange());
   s.final_displacement_m = run.number("final_displacement_m", finalDisplacementRange(g));
   run.finish();
+  readDriveSection(top, s, config.command_file);
   top.finish();
   checkPunchLength(top, s);
   return config;
@@ -94,6 +81,7 @@ YAML::Node punchConfigToYaml(const PunchConfig& config)
   n["bond"]["bond_to_indenter"] = s.bond_to_indenter;
   n["run"]["indenter_velocity_mps"] = yamlReal(s.indenter_velocity_mps);
   n["run"]["final_displacement_m"] = yamlReal(s.final_displacement_m);
+  driveSectionToYaml(n, s.drive, config.command_file);
   return n;
 }
 }  // namespace ice_ridge_dem

@@ -9,6 +9,14 @@
 
 namespace ice_ridge_dem
 {
+Range structureTravelRange(const StructureSpec& spec)
+{
+  const PunchGeometry& g = spec.keel.geometry;
+  const double half_length_m = g.domain_box ? 0.5 * g.domain_box->length_m : 0.0;
+  const double room_m = half_length_m - 2.0 * g.block_radius_max_m - 0.5 * spec.diameter_m - spec.start_x_m;
+  return Range{ 0.0, room_m, true, false, false };
+}
+
 StructureConfig loadStructureFile(const std::string& file, const std::vector<std::string>& overrides)
 {
   YAML::Node root = loadYamlFile(file);
@@ -46,8 +54,7 @@ StructureConfig readStructureConfig(const YAML::Node& root, const std::string& f
   st.velocity_mps = structure.number("velocity_mps", indenterVelocityRange());
   st.start_x_m = structure.number(
       "start_x_m", Range{ -half_length_m + radius_m, half_length_m - radius_m - block_m, false, true, false });
-  st.travel_m = structure.number(
-      "travel_m", Range{ 0.0, half_length_m - block_m - radius_m - st.start_x_m, true, false, false });
+  st.travel_m = structure.number("travel_m", structureTravelRange(st));
   st.steady_from_m = structure.number("steady_from_m", Range{ 0.0, st.travel_m, false, true, false });
   structure.finish();
 
@@ -61,6 +68,7 @@ StructureConfig readStructureConfig(const YAML::Node& root, const std::string& f
   const YamlMap run = top.map("run");
   readRunSection(run, s);
   run.finish();
+  readDriveSection(top, s, config.command_file);
 
   const YamlMap iso = top.map("iso19906");
   config.iso_cohesion_pa = iso.number("cohesion_pa", Range::closed(0.0, 1e7));
@@ -88,6 +96,7 @@ YAML::Node structureConfigToYaml(const StructureConfig& config)
   n["bond"]["bond_to_structure"] = st.bond_to_structure;
   n["iso19906"]["cohesion_pa"] = yamlReal(config.iso_cohesion_pa);
   n["iso19906"]["friction_angle_deg"] = yamlReal(config.iso_friction_angle_deg);
+  driveSectionToYaml(n, st.keel.drive, config.command_file);
   return n;
 }
 }  // namespace ice_ridge_dem

@@ -134,6 +134,17 @@ std::string Range::describe() const
   return std::string(lo_open ? "(" : "[") + formatNumber(lo) + ", " + formatNumber(hi) + (hi_open ? ")" : "]");
 }
 
+std::optional<std::string> outsideRange(const std::string& name, double value, const Range& range)
+{
+  if (range.contains(value))
+    return std::nullopt;
+  if (std::isnan(value))
+    return name + ": NaN is not allowed (allowed range " + range.describe() + ")";
+  std::ostringstream s;
+  s << name << ": " << value << " is outside the allowed range " << range.describe();
+  return s.str();
+}
+
 YamlMap::YamlMap(const YAML::Node& node, std::string file, std::string path)
   : node_(node), file_(std::move(file)), path_(std::move(path))
 {

@@ -225,7 +225,7 @@ const char* failureModeName(FailureMode mode)
   return "unknown";
 }
 
-FailureMode classifyFailure(const std::vector<PunchSample>& history, std::size_t bonds_formed, const FailureRule& rule)
+FailureMode classifyFailure(const std::vector<DrivenSample>& history, std::size_t bonds_formed, const FailureRule& rule)
 {
   if (bonds_formed == 0 || history.empty())
     return FailureMode::Continuous;
@@ -256,48 +256,16 @@ FailureMode classifyFailure(const std::vector<PunchSample>& history, std::size_t
   return broken < rule.minimal_broken_fraction ? FailureMode::Minimal : FailureMode::Continuous;
 }
 
-PunchRun::PunchRun(const PunchSpec& spec, const Keel& keel)
-  : spec_(spec), world_(buildPunchWorld(spec, keel, indenter_, bonds_formed_))
+DrivenRun makePunchRun(const PunchSpec& spec, const Keel& keel)
 {
-  steps_per_sample_ = std::max<std::uint64_t>(1, std::llround(spec.output_interval_s / world_.timeStepS()));
-  sample();
-}
-
-double PunchRun::displacementM() const
-{
-  return -world_.wallOffsetM(indenter_).z();
-}
-
-double PunchRun::forceN() const
-{
-  return world_.wallForceN(indenter_).z();
-}
-
-bool PunchRun::finished() const
-{
-  return displacementM() >= spec_.final_displacement_m - 1e-12;
-}
-
-void PunchRun::step()
-{
-  world_.step();
-  const double force = forceN();
-  if (force > peak_force_n_)
-  {
-    peak_force_n_ = force;
-    displacement_at_peak_m_ = displacementM();
-  }
-  if (world_.stepCount() % steps_per_sample_ == 0 || finished())
-    sample();
-}
-
-void PunchRun::sample()
-{
-  PunchSample s;
-  s.time_s = world_.timeS();
-  s.displacement_m = displacementM();
-  s.force_n = forceN();
-  s.bonds = world_.bondCounts();
-  history_.push_back(s);
+  DrivenBody body;
+  World world = buildPunchWorld(spec, keel, body.wall, body.bonds_formed);
+  body.axis = DriveAxis{ 2, -1.0 };  // down
+  DrivenRunSpec run;
+  run.drive = spec.drive;
+  run.velocity_mps = spec.indenter_velocity_mps;
+  run.travel_m = spec.final_displacement_m;
+  run.output_interval_s = spec.output_interval_s;
+  return DrivenRun(std::move(world), body, run);
 }
 }  // namespace ice_ridge_dem

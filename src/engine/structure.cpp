@@ -71,61 +71,17 @@ std::vector<ParticleSpec> blocksClearOfStructure(const StructureSpec& spec, cons
   return clear;
 }
 
-StructureRun::StructureRun(const StructureSpec& spec, const Keel& keel)
-  : spec_(spec), world_(buildStructureWorld(spec, keel, structure_, bonds_formed_, blocks_removed_))
+DrivenRun makeStructureRun(const StructureSpec& spec, const Keel& keel)
 {
-  steps_per_sample_ = std::max<std::uint64_t>(1, std::llround(spec.keel.output_interval_s / world_.timeStepS()));
-  sample();
-}
-
-double StructureRun::displacementM() const
-{
-  return world_.wallOffsetM(structure_).x();
-}
-
-double StructureRun::horizontalForceN() const
-{
-  return -world_.wallForceN(structure_).x();
-}
-
-double StructureRun::meanHorizontalForceN() const
-{
-  return steady_steps_ > 0 ? steady_force_sum_n_ / static_cast<double>(steady_steps_) : 0.0;
-}
-
-bool StructureRun::finished() const
-{
-  return displacementM() >= spec_.travel_m - 1e-12;
-}
-
-void StructureRun::step()
-{
-  world_.step();
-  const double force = horizontalForceN(), displacement = displacementM();
-  if (force > peak_horizontal_force_n_)
-  {
-    peak_horizontal_force_n_ = force;
-    displacement_at_peak_m_ = displacement;
-  }
-  if (displacement >= spec_.steady_from_m)
-  {
-    steady_force_sum_n_ += force;
-    ++steady_steps_;
-  }
-  if (world_.stepCount() % steps_per_sample_ == 0 || finished())
-    sample();
-}
-
-void StructureRun::sample()
-{
-  StructureSample s;
-  s.time_s = world_.timeS();
-  s.displacement_m = displacementM();
-  const Vec3& f = world_.wallForceN(structure_);
-  s.horizontal_force_n = horizontalForceN();
-  s.lateral_force_n = f.y();
-  s.vertical_force_n = f.z();
-  s.bonds = world_.bondCounts();
-  history_.push_back(s);
+  DrivenBody body;
+  World world = buildStructureWorld(spec, keel, body.wall, body.bonds_formed, body.blocks_removed);
+  body.axis = DriveAxis{ 0, 1.0 };  // along +x
+  DrivenRunSpec run;
+  run.drive = spec.keel.drive;
+  run.velocity_mps = spec.velocity_mps;
+  run.travel_m = spec.travel_m;
+  run.output_interval_s = spec.keel.output_interval_s;
+  run.steady_from_m = spec.steady_from_m;
+  return DrivenRun(std::move(world), body, run);
 }
 }  // namespace ice_ridge_dem

@@ -73,6 +73,19 @@ void World::step()
   ++step_count_;
 }
 
+void World::setWallVelocity(std::size_t k, const Vec3& velocity_mps)
+{
+  VelocitySchedule& motion = walls_.at(k).motion;
+  motion.segments.clear();
+  motion.initial_mps = velocity_mps;
+}
+
+void World::evaluateForces()
+{
+  if (!forces_current_)
+    evaluateForcesNow();
+}
+
 void World::evaluateForcesNow()
 {
   ParticleStore& p = particles_;

@@ -68,6 +68,22 @@ public:
     else
       wrongType(name, "a number", v);
   }
+  void read(const std::string& name, std::vector<std::string>& out) const
+  {
+    XmlRpc::XmlRpcValue v;
+    if (!get(name, v))
+      return;
+    if (v.getType() != XmlRpc::XmlRpcValue::TypeArray)
+      wrongType(name, "a list of strings", v);
+    out.clear();
+    for (int k = 0; k < v.size(); ++k)
+    {
+      if (v[k].getType() != XmlRpc::XmlRpcValue::TypeString)
+        throw OptionError("~" + name + ": expected a list of strings, found " + typeName(v[k]) + " at index " +
+                          std::to_string(k));
+      out.push_back(static_cast<std::string>(v[k]));
+    }
+  }
   void read(const std::string& name, long& out) const
   {
     XmlRpc::XmlRpcValue v;
@@ -116,6 +132,8 @@ std::optional<std::string> checkNodeOptions(const NodeOptions& o)
       return "~frame_prefix: \"" + o.frame_prefix + "\" may hold only letters, digits, '_' and '/'";
   if (!(o.section.width_m > 0.0 && o.section.width_m <= 100.0))
     return "~section_width_m: " + number(o.section.width_m) + " is outside the allowed range (0, 100]";
+  if (o.overrides.size() > 1000)
+    return "~set: " + std::to_string(o.overrides.size()) + " overrides; at most 1000";
   if (o.config_file.empty())
     return "~config: must name a punch config file";
   if (o.record && o.bag_dir.empty())
@@ -140,6 +158,8 @@ NodeOptions readNodeOptions(const ros::NodeHandle& nh, const std::string& defaul
   p.read("record", o.record);
   p.read("bag_dir", o.bag_dir);
   p.read("checkpoint", o.checkpoint_file);
+  p.read("command_log", o.command_log);
+  p.read("set", o.overrides);
   std::string plane = sectionPlaneName(o.section.plane);
   p.read("section_plane", plane);
   if (const auto named = sectionPlaneNamed(plane))

@@ -3,6 +3,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <ros/node_handle.h>
 
@@ -14,6 +15,9 @@ namespace ice_ridge_dem::node
 struct NodeOptions
 {
   std::string config_file;
+  /// ~set: "dotted.key=value" overrides of the config, as ridge_dem's --set (e.g.
+  /// ["drive.mode=command"]), applied in order before it is read.
+  std::vector<std::string> overrides;
   std::optional<long> seed;          ///< none: the config's run.seed
   bool autostart = false;
   double marker_rate_hz = 10.0;      ///< at most; markers are sent only when the world changed
@@ -31,6 +35,9 @@ struct NodeOptions
   /// ~checkpoint: the file ~save_checkpoint writes; a node started with it naming a file that
   /// exists goes on from that checkpoint instead of packing ("": no checkpoints).
   std::string checkpoint_file;
+  /// ~command_log: each run's drive commands as they were taken, a command file
+  /// (time_s,velocity_mps) that ridge_dem replays step for step ("": none).
+  std::string command_log;
   double master_check_period_s = 1.0;  ///< wall time between checks that the master still knows the node
   Section section;                   ///< ~section_plane ("xz", "yz") and ~section_width_m (1 m)
 };

@@ -67,10 +67,16 @@ PhaseTransition nextPhase(Phase phase, PhaseEvent event)
       if (phase == Phase::Packing)
         return refused(phase, "refused: the keel is being packed; there is no run to save yet");
       return to(phase);
+    case PhaseEvent::Step:
+      if (phase == Phase::Paused)
+        return to(phase);
+      if (phase == Phase::Ready || phase == Phase::Done || phase == Phase::Stopped || phase == Phase::Failed)
+        return to(Phase::Paused);  // a new run, held at its start and stepped
+      return refused(phase, "refused: the phase is " + name + "; ~step advances a paused run (~pause true first)");
     case PhaseEvent::KeelReady:
       return phase == Phase::Packing ? to(Phase::Ready) : refused(phase, "no keel is being packed");
     case PhaseEvent::Finished:
-      return phase == Phase::Running ? to(Phase::Done) : refused(phase, "no punch is running");
+      return punching ? to(Phase::Done) : refused(phase, "no punch is running");
     case PhaseEvent::Unstable:
       return punching ? to(Phase::Failed) : refused(phase, "no punch is running");
   }

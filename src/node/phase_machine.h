@@ -27,8 +27,9 @@ enum class PhaseEvent
   Reset,        ///< ~reset
   ChangeBonds,  ///< ~set_bond_params (the phase stays)
   SaveCheckpoint,  ///< ~save_checkpoint (the phase stays)
+  Step,         ///< ~step: lockstep steps of a paused run (the phase stays), or of a new run on a ready keel
   KeelReady,    ///< the packing ended
-  Finished,     ///< the run reached its final displacement
+  Finished,     ///< the run reached its final displacement (running, or in a ~step)
   Unstable,     ///< the run stopped as unstable
 };
 

@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "ice_ridge_dem/config/keel_file.h"
-#include "ice_ridge_dem/config/structure_config.h"
+#include "ice_ridge_dem/config/run_config.h"
 #include "ice_ridge_dem/config/yaml_reader.h"
 #include "sim_node.h"
 
@@ -25,52 +25,21 @@ public:
 /// What the node starts from: its config, packing.file's blocks, and the run of a checkpoint.
 struct NodeStart
 {
-  PunchConfig config;
+  ice_ridge_dem::RunConfig config;
   std::vector<ParticleSpec> keel_file;
   std::unique_ptr<NodeCheckpoint> resume;
-  std::optional<ice_ridge_dem::StructureConfig> structure;  ///< set: a structure config
 };
 
-/// A structure config has a `structure` section (README, "The node and the structure"); a file
-/// that does not parse is left to the punch reader, which names what is wrong.
-bool isStructureConfig(const std::string& file)
-{
-  try
-  {
-    const YAML::Node root = YAML::LoadFile(file);
-    return root.IsMap() && root["structure"];
-  }
-  catch (const std::exception&)
-  {
-    return false;
-  }
-}
-
-/// Reads the config (with ~seed), a ~checkpoint that exists, and the packing.file of the config in
-/// force (the checkpoint's when resuming) as ridge_dem punch reads it. Throws ConfigError or
-/// ResumeError.
+/// Reads the config (a punch or a structure config, with ~set and ~seed applied), a ~checkpoint
+/// that exists, and the packing.file of the config in force (the checkpoint's when resuming) as
+/// ridge_dem reads it. Throws ConfigError or ResumeError.
 NodeStart readStart(const NodeOptions& options)
 {
-  std::vector<std::string> overrides;
+  std::vector<std::string> overrides = options.overrides;
   if (options.seed)
     overrides.push_back("run.seed=" + std::to_string(*options.seed));
   NodeStart start;
-  if (isStructureConfig(options.config_file))
-  {
-    start.structure = loadStructureFile(options.config_file, overrides);
-    const StructureSpec& s = start.structure->spec;
-    start.config.spec = s.keel;
-    start.config.spec.indenter_velocity_mps = s.velocity_mps;  // start_punch's fields: the structure's
-    start.config.spec.final_displacement_m = s.travel_m;
-    start.config.packing_file = start.structure->packing_file;
-    start.config.max_blocks = start.structure->max_blocks;
-    if (std::error_code ec; !options.checkpoint_file.empty() && std::filesystem::exists(options.checkpoint_file, ec))
-      throw ResumeError("~checkpoint: " + options.checkpoint_file +
-                        ": cannot go on from it: checkpoints are of punch runs, and the config is a structure config");
-    start.keel_file = readConfiguredKeel(start.config, options.config_file);
-    return start;
-  }
-  start.config = loadPunchFile(options.config_file, overrides);
+  start.config = ice_ridge_dem::loadRunFile(options.config_file, overrides);
   if (std::error_code ec; !options.checkpoint_file.empty() && std::filesystem::exists(options.checkpoint_file, ec))
   {
     try
@@ -82,8 +51,9 @@ NodeStart readStart(const NodeOptions& options)
       throw ResumeError("~checkpoint: " + options.checkpoint_file + ": cannot go on from it: " + e.what());
     }
   }
-  start.keel_file = start.resume ? readConfiguredKeel(start.resume->config, options.checkpoint_file + " (its config)")
-                                 : readConfiguredKeel(start.config, options.config_file);
+  const ice_ridge_dem::RunConfig& in_force = start.resume ? start.resume->config : start.config;
+  start.keel_file = readConfiguredKeel(in_force.keel(), in_force.packingFile(),
+                                       start.resume ? options.checkpoint_file + " (its config)" : options.config_file);
   return start;
 }
 
@@ -113,9 +83,10 @@ int main(int argc, char** argv)
     const NodeOptions options =
         readNodeOptions(nh, ros::package::getPath("ice_ridge_dem") + "/config/punch_quick.yaml");
     NodeStart start = readStart(options);
-    SimNode node(nh, options, start.config, std::move(start.keel_file), std::move(start.resume),
-                 std::move(start.structure));
-    ros::AsyncSpinner spinner(2);
+    SimNode node(nh, options, start.config, std::move(start.keel_file), std::move(start.resume));
+    // Four threads: a long ~step or a service waiting for the engine holds one, and the timers
+    // (status, markers, the action's answers) must still come.
+    ros::AsyncSpinner spinner(4);
     spinner.start();
     while (ros::ok() && !g_interrupted)
       ros::WallDuration(0.01).sleep();

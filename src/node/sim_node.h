@@ -2,18 +2,22 @@
 
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
+#include <cstdio>
+#include <deque>
+#include <future>
+#include <map>
 #include <memory>
 #include <mutex>
-#include <optional>
 #include <string>
-#include <thread>
+#include <utility>
+#include <vector>
 
-#include <actionlib/server/simple_action_server.h>
+#include <actionlib/server/action_server.h>
 #include <boost/thread/recursive_mutex.hpp>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
 #include <ros/ros.h>
+#include <std_msgs/Float64.h>
 #include <std_msgs/String.h>
 #include <std_srvs/SetBool.h>
 #include <std_srvs/Trigger.h>
@@ -27,158 +31,126 @@
 #include "ice_ridge_dem/RidgeSimConfig.h"
 #include "ice_ridge_dem/SetBondParams.h"
 #include "ice_ridge_dem/StartPunch.h"
-#include "ice_ridge_dem/config/punch_config.h"
-#include "ice_ridge_dem/config/structure_config.h"
-#include "ice_ridge_dem/engine/punch.h"
-#include "ice_ridge_dem/engine/structure.h"
+#include "ice_ridge_dem/Step.h"
 #include "master_watch.h"
-#include "node_checkpoint.h"
 #include "node_options.h"
-#include "phase_machine.h"
+#include "run_driver.h"
 
 namespace ice_ridge_dem::node
 {
-/// ridge_sim_node: the punch-through test served live. The engine runs in its own thread; the
-/// service callbacks only check the request and hand a command to it under a short lock; wall
-/// timers publish the status and ask for markers.
-class SimNode
+/// ridge_sim_node's ROS layer: publishers, the drive-command subscriber, services, the ~punch
+/// action, dynamic_reconfigure and diagnostics over a RunDriver (the engine thread, run_driver.h).
+/// Service callbacks check what they can, hand a command to the driver and answer with its reply;
+/// the driver's news (samples, clock, run ends, markers) arrive through RunListener and are
+/// published here. The run is one type for either scenario: only the topic names and frame
+/// of its driven body differ (BodyTopics).
+class SimNode : public RunListener
 {
 public:
-  /// `keel_file`: the blocks of the config's packing.file (readConfiguredKeel), the keel of every
-  /// packing (empty: packed from the config and seed). `resume`: a run read from
-  /// options.checkpoint_file, to go on with instead of packing a keel. `structure`: the config
-  /// is a structure config (README, "The node and the structure"): `config` then holds its keel
-  /// (spec = structure.spec.keel, with the structure's velocity and travel as the indenter's), and
-  /// every run is a StructureRun.
-  SimNode(ros::NodeHandle& private_nh, const NodeOptions& options, const PunchConfig& config,
-          std::vector<ParticleSpec> keel_file = {}, std::unique_ptr<NodeCheckpoint> resume = nullptr,
-          std::optional<StructureConfig> structure = std::nullopt);
-  ~SimNode();
+  /// `keel_file`: the blocks of the config's packing.file (empty: packed from the config and
+  /// seed). `resume`: a run read from options.checkpoint_file, to go on with instead of packing.
+  SimNode(ros::NodeHandle& private_nh, const NodeOptions& options, const RunConfig& config,
+          std::vector<ParticleSpec> keel_file = {}, std::unique_ptr<NodeCheckpoint> resume = nullptr);
+  ~SimNode() override;
 
-  /// Stops the engine (at the end of its step, or of the packing's current slice) and closes the
-  /// bag; the services then refuse nothing new but no run goes on. Called on SIGINT before roscpp
-  /// unregisters from the master, so that the steps do not compete with that; idempotent.
+  /// Stops the engine (at the end of its step, or of the packing's current step) and closes the
+  /// bag. Called on SIGINT before roscpp unregisters from the master; idempotent.
   void stop();
-
   /// True when the engine thread stopped on an error (the node then shuts down; main exits 1).
-  bool failed() const { return failed_; }
+  bool failed() const { return driver_->failed(); }
 
 private:
-  using WallClock = std::chrono::steady_clock;
+  using GoalHandle = actionlib::ServerGoalHandle<PunchAction>;
+  /// A ~punch goal: its start's answer to come, then its run until that ends.
+  struct Goal
+  {
+    GoalHandle handle;
+    std::future<DriverReply> start;
+    uint32_t run_id = 0;
+    bool started = false;
+    bool cancel_requested = false;
+    bool replaced = false;  ///< a newer goal replaced it: its run was stopped (preempted)
+  };
 
-  // The run of either scenario (engine thread).
-  bool isStructure() const { return structure_config_.has_value(); }
-  const char* runWord() const { return isStructure() ? "structure run" : "punch run"; }
-  const World* runWorld() const;  ///< nullptr before the first keel
-  double runDisplacementM() const;
-  double runForceN() const;  ///< the punch's force, the structure's horizontal load
-  std::size_t runBondsFormed() const;
-  bool runFinished() const;
-  void stepRun();
-  void makeRun(const PunchSpec& spec);  ///< a new run of the scenario on keel_, bonds formed
-  StructureSpec structureSpecFor(const PunchSpec& spec) const;
-  std::optional<std::string> checkMotion(double velocity_mps, double travel_m, const PunchGeometry& geometry,
-                                         const PunchMotionNames& names = {}) const;
+  // RunListener: the engine thread's news.
+  void onClock(double clock_s) override;
+  void onRunInfo(const std::string& yaml) override;
+  void onRunStarted(uint32_t run_id) override;
+  void onSample(const DrivenRun& run, const DrivenSample& sample, const DrivenSample* previous, double clock_s,
+                uint32_t run_id, Phase phase) override;
+  void onCommandTaken(uint32_t run_id, const VelocityCommand& command) override;
+  void onRunEnded(const RunOutcome& outcome) override;
+  void onMarkers(const DrivenRun* run, uint64_t serial, const std::vector<BondPlace>& broken,
+                 double clock_s) override;
+  void onLog(bool warning, const std::string& line) override;
 
-  void engineLoop();
-  void serveCommands();
-  bool stopping() const;
-  void prepareKeel();
-  void adoptCheckpoint(NodeCheckpoint& checkpoint);
-  void writeCheckpoint();
-  void publishRunInfo(const PunchSpec& spec);
-  void advance();
-  void pace();
-  void publishSample(double peak_since_last);
-  void onStatusTimer();
-  void publishStatus(double real_time_factor);
-  void publishClock(double clock_s);
-  void publishMarkers();
-  void updateSnapshot();
-  /// Applies `event` to phase_ (mutex_ held); false and the reason when the phase machine refuses.
-  bool apply(PhaseEvent event, std::string* reason = nullptr);
-  double clockS() const;
-  void openBag();
-
+  // Services, topics, the action and dynamic_reconfigure (spinner threads).
   bool setBondParams(SetBondParams::Request& req, SetBondParams::Response& res);
-  void setBondParamsLocked(SetBondParams::Request& req, SetBondParams::Response& res);
-  void startPunchLocked(StartPunch::Request& req, StartPunch::Response& res);
-  RidgeSimConfig reconfigureValues() const;
-  void syncReconfigure();
-  void reconfigure(RidgeSimConfig& requested, uint32_t level);
-  void finishRun();
-  void onPunchGoal();
-  void onPunchPreempt();
   bool getBondParams(GetBondParams::Request& req, GetBondParams::Response& res);
   bool startPunch(StartPunch::Request& req, StartPunch::Response& res);
+  /// Answers a service of no arguments with the driver's reply to a command of `kind`.
+  template <typename Response>
+  bool answer(DriverCommand::Kind kind, Response& res);
   bool stopPunch(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool reset(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool pause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
   bool saveCheckpoint(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool step(Step::Request& req, Step::Response& res);
+  void onDriveCommand(const std_msgs::Float64& command);
+  void onGoal(GoalHandle goal);
+  void onCancel(GoalHandle goal);
+  /// Answers the goals whose start or run has ended (a wall timer: actionlib is called only here
+  /// and from its own callbacks, never from the engine thread).
+  void pumpGoals();
+  RidgeSimConfig reconfigureValues() const;
+  void syncReconfigure();
+  void reconfigure(RidgeSimConfig& requested, uint32_t level);
+
+  void onStatusTimer();
+  void publishStatus(const RunDriver::Status& status, double real_time_factor);
+  void publishClock(double clock_s);
+  void openBag(uint32_t run_id);
 
   const NodeOptions options_;
-  const std::string world_frame_, indenter_frame_, section_frame_, structure_frame_;
-  const std::optional<StructureConfig> structure_config_;  ///< set: the node serves the structure scenario
+  const BodyTopics topics_;
+  const std::string world_frame_, body_frame_, section_frame_;
   const std::string session_ = newSession();  ///< makes bag names unique across node starts
-  const std::vector<ParticleSpec> keel_file_;  ///< packing.file's blocks (empty: pack)
 
-  mutable std::mutex mutex_;  ///< guards every member down to the engine-thread state
-  std::condition_variable wake_;  ///< a command came, markers are due, or the node stops
-  PunchConfig config_;        ///< bond params and the next run's velocity and travel change between runs
-  Phase phase_ = Phase::Packing;
-  std::string message_;
-  bool start_requested_ = false, reset_requested_ = false, rebond_requested_ = false;
-  uint32_t run_id_ = 0;
-  uint32_t action_run_id_ = 0;  ///< the run a ~punch goal started (0: none)
-  /// ~save_checkpoint: asked of the engine thread, which answers through checkpoint_done_.
-  bool checkpoint_requested_ = false, checkpoint_ok_ = false;
-  uint64_t checkpoints_answered_ = 0;
-  std::string checkpoint_message_;
-  std::condition_variable checkpoint_done_;
-  EngineSnapshot snapshot_;
-  double status_clock_s_ = 0.0;  ///< the snapshot's clock at the previous status (real-time factor)
-  WallClock::time_point status_wall_ = WallClock::now();
-
-  // Engine-thread state.
-  std::unique_ptr<NodeCheckpoint> resume_;  ///< the run to start from (taken over at start)
-  Keel keel_;
-  PunchSpec run_spec_;  ///< the spec of the current run (the engine thread's copy)
-  std::unique_ptr<PunchRun> run_;  ///< the punch's run (a punch config)
-  std::unique_ptr<StructureRun> structure_run_;  ///< the structure's run (a structure config)
-  double packing_time_s_ = 0.0;  ///< of the packing under way
-  double clock_offset_s_ = 0.0;  ///< keeps the clock monotonic across packings and resets
-  double next_sample_s_ = 0.0, next_clock_s_ = 0.0;
-  double peak_since_sample_ = 0.0;
-  std::size_t broken_at_last_message_ = 0;
-  std::vector<BondPlace> break_places_;  ///< where the run's bonds broke, one per brokenBonds() entry
-  bool run_active_ = false;  ///< a started run has not ended yet (its end closes the bag, answers the goal)
-  uint64_t run_serial_ = 0;  ///< one per PunchRun made: with the step count, what the markers show
-  /// The run and step each marker topic last showed: markers are sent only when the world changed.
-  std::pair<uint64_t, uint64_t> markers_shown_{ ~0ull, ~0ull }, section_shown_{ ~0ull, ~0ull };
-  WallClock::time_point next_markers_ = WallClock::now();       ///< the byte-rate cap of both topics
-  WallClock::time_point next_full_markers_ = WallClock::now();  ///< ~full_marker_rate_hz
-  WallClock::time_point pace_wall_ = WallClock::now();
-  double pace_sim_s_ = 0.0;
-
-  std::mutex clock_mutex_;
-  double last_clock_s_ = -1.0;  ///< the last /clock sent (guarded by clock_mutex_)
-
-  ros::Publisher force_pub_, wrench_pub_, structure_force_pub_, structure_load_pub_, bonds_pub_, markers_pub_, section_markers_pub_, status_pub_, run_info_pub_,
+  ros::Publisher load_pub_, wrench_pub_, bonds_pub_, markers_pub_, section_markers_pub_, status_pub_, run_info_pub_,
       clock_pub_;
+  ros::Subscriber drive_sub_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
   std::unique_ptr<tf2_ros::StaticTransformBroadcaster> static_tf_;
   BagRecorder bag_;
-  std_msgs::String run_info_;  ///< engine thread
+  std::mutex run_info_mutex_;
+  std_msgs::String run_info_;
+  std::FILE* command_log_ = nullptr;  ///< engine thread
+
+  std::mutex clock_mutex_;
+  double last_clock_s_ = -1.0;  ///< the last /clock sent
+
+  /// The run and step each marker topic last showed: markers are sent only when the world changed.
+  std::pair<uint64_t, uint64_t> markers_shown_{ ~0ull, ~0ull }, section_shown_{ ~0ull, ~0ull };
+  std::chrono::steady_clock::time_point next_markers_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point next_full_markers_ = std::chrono::steady_clock::now();
+
+  std::mutex goals_mutex_;
+  std::map<uint64_t, Goal> goals_;      ///< by the tag the driver returns in its RunOutcome
+  std::deque<RunOutcome> outcomes_;     ///< of goals' runs, for pumpGoals
+  uint64_t next_goal_ = 1;
+
+  // Status timer only.
+  double status_clock_s_ = 0.0, status_rtf_ = 0.0, wall_s_per_step_ = 0.0;
+  uint64_t status_step_ = 0;
+  std::chrono::steady_clock::time_point status_wall_ = std::chrono::steady_clock::now();
+
   std::vector<ros::ServiceServer> services_;
-  ros::WallTimer status_timer_, marker_timer_;
+  ros::WallTimer status_timer_, marker_timer_, goal_timer_;
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<RidgeSimConfig>> reconfigure_;
-  std::unique_ptr<actionlib::SimpleActionServer<PunchAction>> punch_action_;
+  std::unique_ptr<actionlib::ActionServer<PunchAction>> punch_action_;
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
-  double status_rtf_ = 0.0, wall_s_per_step_ = 0.0;  ///< of the last status interval (status timer only)
-  uint64_t status_step_ = 0;
   std::unique_ptr<MasterWatch> master_watch_;
-  std::atomic<bool> shutdown_{ false }, markers_due_{ false }, failed_{ false };
-  std::thread engine_;
+  std::unique_ptr<RunDriver> driver_;  ///< last: its thread stops first
 };
 }  // namespace ice_ridge_dem::node

@@ -6,7 +6,11 @@
 #include <limits>
 
 #include "conversions.h"
+#include "markers.h"
+#include "names.h"
 #include "ice_ridge_dem/config/punch_config.h"
+#include "ice_ridge_dem/config/run_config.h"
+#include "ice_ridge_dem/config/structure_config.h"
 #include "packing_io.h"
 #include "node_options.h"
 #include "node_test_support.h"
@@ -27,32 +31,62 @@ protected:
     spec_.geometry.indenter_diameter_m = 0.6;
     spec_.threads = 1;
     // apart from each other and the indenter
-    run_ = std::make_unique<PunchRun>(spec_, describeKeel(spec_, ringOfBlocks(spec_, 8, 0.9, 0.25)));
+    run_ = std::make_unique<DrivenRun>(makePunchRun(spec_, describeKeel(spec_, ringOfBlocks(spec_, 8, 0.9, 0.25))));
     for (int s = 0; s < 20; ++s)
       run_->step();
   }
 
   PunchSpec spec_;
-  std::unique_ptr<PunchRun> run_;
+  std::unique_ptr<DrivenRun> run_;
 };
 }  // namespace
 
-TEST_F(SmallPunch, ForceMessageCopiesTheRunAndNeverCarriesNaN)
+TEST_F(SmallPunch, LoadMessageCopiesTheSampleAndNeverCarriesNaN)
 {
   const ros::Time stamp(12.5);
-  const auto msg = forceMessage(*run_, stamp, "sim/indenter", 7, Phase::Running, run_->forceN() + 10.0);
+  DrivenSample sample = run_->history().back();
+  sample.peak_since_last_n = sample.force_n + 10.0;
+  const auto msg = loadMessage(sample, stamp, "sim/indenter", 7, Phase::Running);
   ASSERT_TRUE(msg);
   EXPECT_EQ(msg->header.stamp, stamp);
   EXPECT_EQ(msg->header.frame_id, "sim/indenter");
   EXPECT_EQ(msg->run_id, 7u);
   EXPECT_EQ(msg->phase, "running");
-  EXPECT_DOUBLE_EQ(msg->displacement_m, run_->displacementM());
-  EXPECT_DOUBLE_EQ(msg->velocity_mps, spec_.indenter_velocity_mps);  // downward positive
-  EXPECT_DOUBLE_EQ(msg->force_n, run_->forceN());
-  EXPECT_DOUBLE_EQ(msg->peak_force_n, run_->forceN() + 10.0);
-  // The peak is never below the force itself.
-  EXPECT_DOUBLE_EQ(forceMessage(*run_, stamp, "f", 1, Phase::Done, -1e9)->peak_force_n, run_->forceN());
-  EXPECT_FALSE(forceMessage(*run_, stamp, "f", 1, Phase::Running, std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_EQ(msg->displacement_m, sample.displacement_m);
+  EXPECT_EQ(msg->velocity_mps, spec_.indenter_velocity_mps);  // downward positive
+  EXPECT_EQ(msg->force_n, sample.force_n);
+  EXPECT_EQ(msg->peak_force_n, sample.force_n + 10.0);
+  EXPECT_EQ(msg->bonds_broken, sample.bonds.broken);
+  for (double DrivenSample::*field : { &DrivenSample::force_n, &DrivenSample::peak_since_last_n,
+                                       &DrivenSample::displacement_m, &DrivenSample::velocity_mps })
+  {
+    DrivenSample bad = sample;
+    bad.*field = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_FALSE(loadMessage(bad, stamp, "f", 1, Phase::Running));
+    bad.*field = std::numeric_limits<double>::infinity();
+    EXPECT_FALSE(loadMessage(bad, stamp, "f", 1, Phase::Running));
+  }
+}
+
+TEST_F(SmallPunch, TheRunsSamplesCarryThePeakOfEveryStepBetweenThem)
+{
+  // Every step's force, against the samples' peaks: each sample's peak is the largest force of
+  // the steps since the sample before it, its own step's included.
+  double largest = -std::numeric_limits<double>::infinity();
+  std::size_t seen = run_->history().size();
+  for (int s = 0; s < 400; ++s)
+  {
+    run_->step();
+    largest = std::max(largest, run_->forceN());
+    if (run_->history().size() > seen)
+    {
+      seen = run_->history().size();
+      EXPECT_EQ(run_->history().back().peak_since_last_n, largest) << "step " << s;
+      EXPECT_GE(run_->history().back().peak_since_last_n, run_->history().back().force_n);
+      largest = -std::numeric_limits<double>::infinity();
+    }
+  }
+  EXPECT_GT(seen, 3u);
 }
 
 TEST_F(SmallPunch, WrenchBondsAndTransformCopyTheWorld)
@@ -60,12 +94,12 @@ TEST_F(SmallPunch, WrenchBondsAndTransformCopyTheWorld)
   std_msgs::Header header;
   header.stamp = ros::Time(3.0);
   header.frame_id = "indenter";
-  const auto wrench = wrenchMessage(*run_, header);
+  const auto wrench = bodyWrenchMessage(*run_, header, bodyTopics(Scenario::Punch).wrench_sign);
   ASSERT_TRUE(wrench);
   const World& world = run_->world();
   EXPECT_EQ(wrench->header.frame_id, "indenter");
-  EXPECT_DOUBLE_EQ(wrench->wrench.force.z, world.wallForceN(run_->indenterWall()).z());
-  EXPECT_DOUBLE_EQ(wrench->wrench.torque.x, world.wallTorqueNm(run_->indenterWall()).x());
+  EXPECT_EQ(wrench->wrench.force.z, world.wallForceN(run_->bodyWall()).z());
+  EXPECT_EQ(wrench->wrench.torque.x, world.wallTorqueNm(run_->bodyWall()).x());
 
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(wrenchMessage(header, Vec3(1.0, nan, 2.0), Vec3::Zero()));  // NaN is never published
@@ -85,10 +119,10 @@ TEST_F(SmallPunch, WrenchBondsAndTransformCopyTheWorld)
   EXPECT_LT(bonds.max_utilisation, 1.0);
   EXPECT_EQ(bondStateMessage(world, ros::Time(3.0), counts.broken + 5).broken_since_last, 0u);  // a new run
 
-  const auto tf = indenterTransform(*run_, ros::Time(3.0), "a/world", "a/indenter");
+  const auto tf = bodyTransform(run_->bodyPositionM(), ros::Time(3.0), "a/world", "a/indenter");
   EXPECT_EQ(tf.header.frame_id, "a/world");
   EXPECT_EQ(tf.child_frame_id, "a/indenter");
-  EXPECT_DOUBLE_EQ(tf.transform.translation.z, world.wallOffsetM(run_->indenterWall()).z());
+  EXPECT_EQ(tf.transform.translation.z, world.wallOffsetM(run_->bodyWall()).z());
   EXPECT_LT(tf.transform.translation.z, 0.0);  // moved down
   EXPECT_EQ(tf.transform.rotation.w, 1.0);
 }
@@ -142,16 +176,19 @@ TEST(Conversions, BondParamsRoundTripAndCheck)
   req.strength_pa = 1.5e5;
   req.disk_scale = 0.4;
   req.dissipation_distance_m = 3e-5;
-  const BondParams p = bondParamsFromRequest(req, BondParams());
+  const BondParams p = withBondFields(req, BondParams());
   EXPECT_FALSE(checkBondParams(p));
-  const GetBondParams::Response res = bondParamsResponse(p);
+  EXPECT_TRUE(bondFieldsDiffer(p, BondParams()));
+  EXPECT_FALSE(bondFieldsDiffer(p, p));
+  GetBondParams::Response res;
+  setBondFields(res, p);
   EXPECT_EQ(res.normal_stiffness_npm3, 2e8);
   EXPECT_EQ(res.shear_factor, 0.5);
   EXPECT_EQ(res.strength_pa, 1.5e5);
   EXPECT_EQ(res.disk_scale, 0.4);
   EXPECT_EQ(res.dissipation_distance_m, 3e-5);
   req.strength_pa = std::numeric_limits<double>::quiet_NaN();
-  const auto error = checkBondParams(bondParamsFromRequest(req, BondParams()));
+  const auto error = checkBondParams(withBondFields(req, BondParams()));
   ASSERT_TRUE(error);
   EXPECT_NE(error->find("strength_pa"), std::string::npos);
 }
@@ -160,21 +197,20 @@ TEST(Conversions, BondParamsRoundTripAndCheck)
 // range, the config's (indenterVelocityRange), refused outside it naming the field and the range.
 TEST(Conversions, PunchMotionHasTheConfigsRanges)
 {
-  PunchGeometry g;
-  g.keel_thickness_m = 1.5;
-  g.layer_thickness_m = 0.85;
-  EXPECT_FALSE(checkPunchMotion(1e-4, 0.3, g));
-  EXPECT_FALSE(checkPunchMotion(1.0, 2.35, g));
+  const RunConfig config(loadPunchFile(RIDGE_CONFIG_DIR "/punch_quick.yaml"));
+  ASSERT_EQ(config.punch()->spec.geometry.keel_thickness_m + config.punch()->spec.geometry.layer_thickness_m, 2.35);
+  EXPECT_FALSE(config.checkMotion(1e-4, 0.3));
+  EXPECT_FALSE(config.checkMotion(1.0, 2.35));
   const std::pair<double, const char*> bad[] = { { 5e-324, "4.94066e-324" }, { 9.9e-5, "9.9e-05" }, { 1.01, "1.01" },
                                                  { -0.03, "-0.03" },   { 0.0, "0" } };
   for (const auto& [velocity, printed] : bad)
-    EXPECT_EQ(checkPunchMotion(velocity, 0.3, g).value_or("accepted"),
+    EXPECT_EQ(config.checkMotion(velocity, 0.3).value_or("accepted"),
               std::string("velocity_mps: ") + printed + " is outside the allowed range [0.0001, 1]");
-  EXPECT_EQ(checkPunchMotion(std::nan(""), 0.3, g).value_or("accepted"),
+  EXPECT_EQ(config.checkMotion(std::nan(""), 0.3).value_or("accepted"),
             "velocity_mps: NaN is not allowed (allowed range [0.0001, 1])");
-  EXPECT_EQ(checkPunchMotion(0.03, 2.36, g).value_or("accepted"),
+  EXPECT_EQ(config.checkMotion(0.03, 2.36).value_or("accepted"),
             "final_displacement_m: 2.36 is outside the allowed range (0, 2.35]");
-  EXPECT_EQ(checkPunchMotion(1e-5, 0.3, g, { "indenter_velocity_mps", "final_displacement_m" }).value_or("accepted"),
+  EXPECT_EQ(config.checkMotion(1e-5, 0.3, { "indenter_velocity_mps", "final_displacement_m" }).value_or("accepted"),
             "indenter_velocity_mps: 1e-05 is outside the allowed range [0.0001, 1]");
   // The range the config reads run.indenter_velocity_mps with: the same words.
   EXPECT_EQ(indenterVelocityRange().describe(), "[0.0001, 1]");
@@ -250,7 +286,7 @@ TEST(Conversions, MarkersOfThePaperKeelFitABag)
 {
   PunchConfig config = loadPunchFile(RIDGE_CONFIG_DIR "/punch_paper.yaml", { "run.threads=1" });
   const Keel keel = describeKeel(config.spec, readPackingCsv(RIDGE_DOCS_DIR "/punch_keel_seed1.csv"));
-  const PunchRun run(config.spec, keel);
+  const DrivenRun run = makePunchRun(config.spec, keel);
   const auto markers = worldMarkers(run.world(), {}, ros::Time(1.0), "world");
   const double bytes = ros::serialization::serializationLength(markers);
   const auto section = sectionMarkers(run.world(), {}, Section(), ros::Time(1.0), "world");
@@ -554,17 +590,18 @@ Keel blockAheadOfStructure(const StructureSpec& spec)
 TEST(StructureConversions, TheWrenchIsTheLoadAlongTheTravelAndTheFrameFollowsTheAxis)
 {
   const StructureSpec spec = tinyStructureSpec();
-  StructureRun run(spec, blockAheadOfStructure(spec));
+  DrivenRun run = makeStructureRun(spec, blockAheadOfStructure(spec));
   std_msgs::Header header;
   header.stamp = ros::Time(2.5);
   header.frame_id = "structure";
   // At rest, before contact: no load, the frame at the start, at the water line.
-  const auto rest = structureWrenchMessage(run, header);
+  const double sign = bodyTopics(Scenario::Structure).wrench_sign;
+  const auto rest = bodyWrenchMessage(run, header, sign);
   ASSERT_TRUE(rest);
   EXPECT_EQ(rest->header.frame_id, "structure");
   EXPECT_EQ(rest->header.stamp, ros::Time(2.5));
   EXPECT_EQ(rest->wrench.force.x, 0.0);
-  geometry_msgs::TransformStamped tf = structureTransform(run, ros::Time(2.5), "world", "structure");
+  geometry_msgs::TransformStamped tf = bodyTransform(run.bodyPositionM(), ros::Time(2.5), "world", "structure");
   EXPECT_EQ(tf.header.frame_id, "world");
   EXPECT_EQ(tf.child_frame_id, "structure");
   EXPECT_DOUBLE_EQ(tf.transform.translation.x, spec.start_x_m);
@@ -575,16 +612,16 @@ TEST(StructureConversions, TheWrenchIsTheLoadAlongTheTravelAndTheFrameFollowsThe
   while (!run.finished())
   {
     run.step();
-    const auto w = structureWrenchMessage(run, header);
+    const auto w = bodyWrenchMessage(run, header, sign);
     ASSERT_TRUE(w);
     // force.csv's horizontal_force_n, positive along the travel (+x) in contact; z is minus
     // vertical_force_n (the force the structure puts on the keel).
-    EXPECT_EQ(w->wrench.force.x, run.horizontalForceN());
-    EXPECT_EQ(w->wrench.force.z, -run.world().wallForceN(run.structureWall()).z());
+    EXPECT_EQ(w->wrench.force.x, run.forceN());
+    EXPECT_EQ(w->wrench.force.z, -run.world().wallForceN(run.bodyWall()).z());
     most_along_x = std::max(most_along_x, w->wrench.force.x);
   }
   EXPECT_GT(most_along_x, 10.0);
-  tf = structureTransform(run, ros::Time(3.0), "world", "structure");
+  tf = bodyTransform(run.bodyPositionM(), ros::Time(3.0), "world", "structure");
   EXPECT_NEAR(tf.transform.translation.x, spec.start_x_m + spec.travel_m, 1e-4);  // within a step
   EXPECT_NEAR(tf.transform.translation.x, spec.start_x_m + run.displacementM(), 1e-12);
 }
@@ -592,7 +629,7 @@ TEST(StructureConversions, TheWrenchIsTheLoadAlongTheTravelAndTheFrameFollowsThe
 TEST(StructureConversions, MarkersDrawTheStructureWhereItIsNow)
 {
   const StructureSpec spec = tinyStructureSpec();
-  StructureRun run(spec, blockAheadOfStructure(spec));
+  DrivenRun run = makeStructureRun(spec, blockAheadOfStructure(spec));
   for (int i = 0; i < 200; ++i)
     run.step();
   const visualization_msgs::MarkerArray markers = worldMarkers(run.world(), {}, ros::Time(1.0), "world");
@@ -612,44 +649,53 @@ TEST(StructureConversions, MarkersDrawTheStructureWhereItIsNow)
 
 TEST(StructureConversions, MotionHasTheStructureConfigsRanges)
 {
-  const StructureSpec spec = tinyStructureSpec();
+  StructureConfig structure;
+  structure.spec = tinyStructureSpec();
+  const RunConfig config(structure);
   // Room ahead: half the length 2, less a block's diameter (4 radius_max 0.4725), the radius 0.4,
   // from the start -0.8: 1.455 m.
-  EXPECT_FALSE(checkStructureMotion(0.03, 0.6, spec));
-  EXPECT_FALSE(checkStructureMotion(1.0, 1.455 - 1e-9, spec));
-  const auto slow = checkStructureMotion(0.0, 0.6, spec);
+  EXPECT_FALSE(config.checkMotion(0.03, 0.6));
+  EXPECT_FALSE(config.checkMotion(1.0, 1.455 - 1e-9));
+  const auto slow = config.checkMotion(0.0, 0.6);
   ASSERT_TRUE(slow);
   EXPECT_EQ(slow->rfind("velocity_mps: 0 is outside", 0), 0u) << *slow;
-  const auto too_slow = checkStructureMotion(5e-5, 0.6, spec);  // the indenter's range: [1e-4, 1]
+  const auto too_slow = config.checkMotion(5e-5, 0.6);  // the indenter's range: [1e-4, 1]
   ASSERT_TRUE(too_slow);
   EXPECT_EQ(*too_slow, "velocity_mps: 5e-05 is outside the allowed range [0.0001, 1]");
-  EXPECT_FALSE(checkStructureMotion(1e-4, 0.6, spec));
-  const auto far = checkStructureMotion(0.03, 1.5, spec);
+  EXPECT_FALSE(config.checkMotion(1e-4, 0.6));
+  const auto far = config.checkMotion(0.03, 1.5);
   ASSERT_TRUE(far);
   EXPECT_EQ(far->rfind("final_displacement_m: 1.5 is outside", 0), 0u) << *far;
-  EXPECT_TRUE(checkStructureMotion(0.03, 0.0, spec));
-  EXPECT_TRUE(checkStructureMotion(std::nan(""), 0.6, spec));
-  const auto named = checkStructureMotion(2.0, 0.6, spec, { "structure_velocity", "travel" });
+  EXPECT_TRUE(config.checkMotion(0.03, 0.0));
+  EXPECT_TRUE(config.checkMotion(std::nan(""), 0.6));
+  const auto named = config.checkMotion(2.0, 0.6, { "structure_velocity", "travel" });
   ASSERT_TRUE(named);
   EXPECT_EQ(named->rfind("structure_velocity: 2 is outside", 0), 0u) << *named;
+  // The config reads structure.travel_m with the same range.
+  const std::string range = structureTravelRange(structure.spec).describe();
+  EXPECT_EQ(config.checkMotion(0.03, 9.0).value_or(""), "final_displacement_m: 9 is outside the allowed range " + range);
 }
 
-TEST(StructureConversions, TheLoadMessageCopiesTheRunAndNeverCarriesNaN)
+TEST(StructureConversions, TheLoadMessageCopiesTheRunsSample)
 {
   const StructureSpec spec = tinyStructureSpec();
-  StructureRun run(spec, blockAheadOfStructure(spec));
-  for (int i = 0; i < 100; ++i)
+  DrivenRun run = makeStructureRun(spec, blockAheadOfStructure(spec));
+  while (run.history().size() < 4)
     run.step();
-  const auto msg = structureLoadMessage(run, ros::Time(4.0), "structure", 3, Phase::Running, 0.0);
+  const DrivenSample& sample = run.history().back();
+  const auto msg = loadMessage(sample, ros::Time(4.0), "structure", 3, Phase::Running);
   ASSERT_TRUE(msg);
   EXPECT_EQ(msg->header.frame_id, "structure");
   EXPECT_EQ(msg->run_id, 3u);
   EXPECT_EQ(msg->phase, "running");
-  EXPECT_EQ(msg->displacement_m, run.displacementM());
-  EXPECT_DOUBLE_EQ(msg->velocity_mps, spec.velocity_mps);
-  EXPECT_EQ(msg->force_n, run.horizontalForceN());
-  EXPECT_EQ(msg->peak_force_n, std::max(0.0, run.horizontalForceN()));
+  EXPECT_EQ(msg->displacement_m, sample.displacement_m);
+  EXPECT_EQ(msg->velocity_mps, spec.velocity_mps);
+  EXPECT_EQ(msg->force_n, sample.force_n);
+  EXPECT_EQ(msg->peak_force_n, sample.peak_since_last_n);
   EXPECT_EQ(msg->bonds_broken, 0u);
-  EXPECT_EQ(structureLoadMessage(run, ros::Time(4.0), "structure", 3, Phase::Running, 1e9)->peak_force_n, 1e9);
-  EXPECT_FALSE(structureLoadMessage(run, ros::Time(4.0), "structure", 3, Phase::Running, std::nan("")));
+  const BodyTopics topics = bodyTopics(Scenario::Structure);
+  EXPECT_STREQ(topics.load_topic, "structure/load");
+  EXPECT_STREQ(topics.wrench_topic, "structure/force");
+  EXPECT_STREQ(topics.frame, "structure");
+  EXPECT_STREQ(bodyTopics(Scenario::Punch).load_topic, "indenter/force");
 }

@@ -7,7 +7,8 @@
 #include <fstream>
 #include <unistd.h>
 
-#include "ice_ridge_dem/config/punch_checkpoint.h"
+#include "ice_ridge_dem/config/run_setup.h"
+#include "ice_ridge_dem/config/structure_config.h"
 #include "ice_ridge_dem/engine/checkpoint_file.h"
 #include "ice_ridge_dem/engine/state_io.h"
 #include "node_checkpoint.h"
@@ -25,8 +26,8 @@ class NodeCheckpointTest : public ::testing::Test
 protected:
   NodeCheckpointTest()
   {
-    config_ = loadPunchFile(RIDGE_TEST_DATA "/punch_tiny.yaml", { "run.final_displacement_m=0.2" });
-    keel_ = describeKeel(config_.spec, ringOfBlocks(config_.spec, 8, 0.9, 0.25, true));
+    config_ = RunConfig(loadPunchFile(RIDGE_TEST_DATA "/punch_tiny.yaml", { "run.final_displacement_m=0.2" }));
+    keel_ = describeKeel(config_.keel(), ringOfBlocks(config_.keel(), 8, 0.9, 0.25, true));
     path_ = "/tmp/ridge_node_checkpoint_" + std::to_string(getpid()) + ".bin";
   }
   ~NodeCheckpointTest() override
@@ -34,7 +35,7 @@ protected:
     std::remove(path_.c_str());
   }
 
-  PunchConfig config_;
+  RunConfig config_;
   Keel keel_;
   std::string path_;
 };
@@ -43,9 +44,9 @@ protected:
 TEST_F(NodeCheckpointTest, ASavedRunGoesOnBitwiseWithTheNodesState)
 {
   // The run was started at another velocity than the config's next one (dynamic_reconfigure).
-  PunchSpec run_spec = config_.spec;
-  run_spec.indenter_velocity_mps = 0.05;
-  PunchRun original(run_spec, keel_);
+  RunConfig run_config = config_;
+  run_config.setMotion(0.05, config_.travelM());
+  DrivenRun original = run_config.makeRun(keel_);
   ASSERT_GT(original.bondsFormed(), 0u);
   for (int s = 0; s < 40; ++s)
     original.step();
@@ -54,12 +55,9 @@ TEST_F(NodeCheckpointTest, ASavedRunGoesOnBitwiseWithTheNodesState)
   state.run_id = 7;
   state.run_active = true;
   state.clock_offset_s = 12.25;
-  state.next_sample_s = 0.04;
   state.next_clock_s = 0.031;
-  state.peak_since_sample_n = 123.5;
-  state.broken_at_last_message = 3;
-  state.run_velocity_mps = run_spec.indenter_velocity_mps;
-  state.run_final_displacement_m = run_spec.final_displacement_m;
+  state.run_velocity_mps = run_config.velocityMps();
+  state.run_travel_m = run_config.travelM();
   state.break_places = { { Vec3(1.0, 2.0, 3.0), Vec3(4.0, 5.0, 6.0) }, { Vec3(-1.0, 0.5, -2.0), Vec3(0.0, 0.0, 0.0) } };
   writeCheckpointFile(path_, nodeCheckpointPayload(config_, keel_, original, state));
 
@@ -68,15 +66,12 @@ TEST_F(NodeCheckpointTest, ASavedRunGoesOnBitwiseWithTheNodesState)
   EXPECT_EQ(cp.state.run_id, 7u);
   EXPECT_TRUE(cp.state.run_active);
   EXPECT_EQ(cp.state.clock_offset_s, 12.25);
-  EXPECT_EQ(cp.state.next_sample_s, 0.04);
   EXPECT_EQ(cp.state.next_clock_s, 0.031);
-  EXPECT_EQ(cp.state.peak_since_sample_n, 123.5);
-  EXPECT_EQ(cp.state.broken_at_last_message, 3u);
   ASSERT_EQ(cp.state.break_places.size(), 2u);
   EXPECT_EQ(cp.state.break_places[0].b_m, Vec3(4.0, 5.0, 6.0));
   EXPECT_EQ(cp.state.break_places[1].a_m, Vec3(-1.0, 0.5, -2.0));
-  EXPECT_EQ(cp.config.spec.indenter_velocity_mps, config_.spec.indenter_velocity_mps);  // the next run's
-  EXPECT_EQ(cp.runSpec().indenter_velocity_mps, 0.05);                                  // this run's
+  EXPECT_EQ(cp.config.velocityMps(), config_.velocityMps());  // the next run's
+  EXPECT_EQ(cp.runConfig().velocityMps(), 0.05);              // this run's
   EXPECT_EQ(cp.keel.blocks.size(), keel_.blocks.size());
   ASSERT_TRUE(cp.run);
   EXPECT_EQ(cp.run->world().stepCount(), original.world().stepCount());
@@ -89,11 +84,50 @@ TEST_F(NodeCheckpointTest, ASavedRunGoesOnBitwiseWithTheNodesState)
   }
   EXPECT_EQ(cp.run->world().bondCounts().intact, original.world().bondCounts().intact);
   EXPECT_NE(original.forceN(), 0.0);  // the indenter pushes a block: the comparison is not of zeros
+  ASSERT_EQ(cp.run->history().size(), original.history().size());
+  EXPECT_EQ(cp.run->history().back().force_n, original.history().back().force_n);
+}
+
+TEST(NodeCheckpoint, AStructureRunIsSavedAndGoesOnBitwiseToo)
+{
+  const RunConfig config(loadStructureFile(RIDGE_CONFIG_DIR "/structure_quick.yaml", { "run.threads=1" }));
+  const StructureSpec& spec = config.structure()->spec;
+  // A ring of blocks under the layer, and one touching the structure's front, pushed along.
+  std::vector<ParticleSpec> blocks = ringOfBlocks(config.keel(), 6, 0.6, 0.25);
+  ParticleSpec front;
+  front.id = 6;
+  front.radius_m = 0.25;
+  front.position_m = Vec3(spec.start_x_m + 0.5 * spec.diameter_m + 0.25 + 1e-3, 0.0, layerUndersideZM(config.keel()) - 0.25);
+  blocks.push_back(front);
+  const Keel keel = describeKeel(config.keel(), blocks);
+  DrivenRun original = config.makeRun(keel);
+  for (int s = 0; s < 200; ++s)
+    original.step();
+  NodeRunState state;
+  state.phase = Phase::Running;
+  state.run_id = 2;
+  state.run_active = true;
+  state.run_velocity_mps = config.velocityMps();
+  state.run_travel_m = config.travelM();
+  const std::string path = "/tmp/ridge_node_checkpoint_structure_" + std::to_string(getpid()) + ".bin";
+  writeCheckpointFile(path, nodeCheckpointPayload(config, keel, original, state));
+  const NodeCheckpoint cp = readNodeCheckpoint(path);
+  std::remove(path.c_str());
+  EXPECT_EQ(cp.config.scenario(), Scenario::Structure);
+  ASSERT_TRUE(cp.run);
+  for (int s = 0; s < 300; ++s)
+  {
+    original.step();
+    cp.run->step();
+    ASSERT_EQ(cp.run->forceN(), original.forceN()) << "step " << s;
+  }
+  EXPECT_GT(original.forceN(), 0.0);  // the structure pushes the block: not a comparison of zeros
+  EXPECT_EQ(cp.run->meanForceN(), original.meanForceN());
 }
 
 TEST_F(NodeCheckpointTest, OtherCheckpointsAndBadFilesAreRefusedWithTheReason)
 {
-  const PunchRun run(config_.spec, keel_);
+  const DrivenRun run = config_.makeRun(keel_);
   NodeRunState state;
   const auto refusal = [&](const std::string& payload) -> std::string {
     writeCheckpointFile(path_, payload);
@@ -107,10 +141,10 @@ TEST_F(NodeCheckpointTest, OtherCheckpointsAndBadFilesAreRefusedWithTheReason)
     }
     return "accepted";
   };
-  // A checkpoint of ridge_dem punch is not a node's.
+  // A checkpoint of ridge_dem is not a node's.
   StateWriter cli;
-  savePunchSetup(cli, "ridge_dem punch", config_, keel_);
-  EXPECT_NE(refusal(cli.bytes()).find("a checkpoint of 'ridge_dem punch', not of ridge_sim_node"), std::string::npos);
+  saveRunSetup(cli, "ridge_dem", config_, keel_);
+  EXPECT_NE(refusal(cli.bytes()).find("a checkpoint of 'ridge_dem', not of ridge_sim_node"), std::string::npos);
   // There is no run to go on with while packing.
   state.phase = Phase::Packing;
   EXPECT_EQ(refusal(nodeCheckpointPayload(config_, keel_, run, state)), "corrupt: its phase is 0");

@@ -14,8 +14,8 @@ const Phase kPhases[] = { Phase::Packing, Phase::Ready,   Phase::Running, Phase:
                           Phase::Done,    Phase::Stopped, Phase::Failed };
 const PhaseEvent kEvents[] = { PhaseEvent::Start,       PhaseEvent::Pause,     PhaseEvent::Resume,
                                PhaseEvent::Stop,        PhaseEvent::Reset,     PhaseEvent::ChangeBonds,
-                               PhaseEvent::SaveCheckpoint, PhaseEvent::KeelReady, PhaseEvent::Finished,
-                               PhaseEvent::Unstable };
+                               PhaseEvent::SaveCheckpoint, PhaseEvent::Step,  PhaseEvent::KeelReady,
+                               PhaseEvent::Finished,    PhaseEvent::Unstable };
 }  // namespace
 
 TEST(PhaseMachine, TheAcceptedTransitionsAreExactlyThese)
@@ -29,6 +29,11 @@ TEST(PhaseMachine, TheAcceptedTransitionsAreExactlyThese)
     { { P::Running, E::Pause }, P::Paused },    { { P::Paused, E::Resume }, P::Running },
     { { P::Running, E::Stop }, P::Stopped },    { { P::Paused, E::Stop }, P::Stopped },
     { { P::Running, E::Finished }, P::Done },   { { P::Running, E::Unstable }, P::Failed },
+    { { P::Paused, E::Finished }, P::Done },  // a ~step that reaches the run's end
+    { { P::Paused, E::Step }, P::Paused },    // lockstep: a paused run is stepped,
+    { { P::Ready, E::Step }, P::Paused },     // or a new one, held at its start
+    { { P::Done, E::Step }, P::Paused },      { { P::Stopped, E::Step }, P::Paused },
+    { { P::Failed, E::Step }, P::Paused },
     { { P::Paused, E::Unstable }, P::Failed },
     { { P::Ready, E::Reset }, P::Packing },     { { P::Running, E::Reset }, P::Packing },
     { { P::Paused, E::Reset }, P::Packing },    { { P::Done, E::Reset }, P::Packing },
@@ -72,4 +77,8 @@ TEST(PhaseMachine, RefusalsSayWhyInTheServicesWords)
   EXPECT_NE(nextPhase(Phase::Paused, PhaseEvent::ChangeBonds).reason.find("~stop_punch"), std::string::npos);
   EXPECT_EQ(nextPhase(Phase::Packing, PhaseEvent::SaveCheckpoint).reason,
             "refused: the keel is being packed; there is no run to save yet");
+  EXPECT_EQ(nextPhase(Phase::Running, PhaseEvent::Step).reason,
+            "refused: the phase is running; ~step advances a paused run (~pause true first)");
+  EXPECT_EQ(nextPhase(Phase::Packing, PhaseEvent::Step).reason,
+            "refused: the phase is packing; ~step advances a paused run (~pause true first)");
 }

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
-"""rostest of the node's checkpoints (issue 13, item 3): ~save_checkpoint saves a punch; a node killed
-with SIGKILL and started again with the same ~checkpoint goes on with the same run (run id, no packing)
-and publishes the same forces, bit for bit, as the killed node did after the checkpoint; a truncated
-checkpoint stops the node at start with exit 2 and the reason."""
+"""rostest of the node's checkpoints (issue 13, item 3; a structure run's too, issue 26):
+~save_checkpoint saves the run; a node killed with SIGKILL and started again with the same ~checkpoint
+goes on with the same run (run id, no packing) and publishes the same loads, bit for bit, as the killed
+node did after the checkpoint; a truncated checkpoint stops the node at start with exit 2 and the
+reason."""
 import os
 import shutil
 import subprocess
@@ -20,12 +21,14 @@ import ridge_test_support
 
 NAME = "ridge_ckpt"
 NS = "/" + NAME + "/"
-TINY = os.path.join(rospkg.RosPack().get_path("ice_ridge_dem"), "test", "data", "punch_tiny.yaml")
+PKG = rospkg.RosPack().get_path("ice_ridge_dem")
+TINY = os.path.join(PKG, "test", "data", "punch_tiny.yaml")
+STRUCTURE = os.path.join(PKG, "config", "structure_quick.yaml")
 
 
-def start_node(checkpoint, output=subprocess.DEVNULL):
+def start_node(config, checkpoint, output=subprocess.DEVNULL):
     # rosrun execs the node, so that kill() is a SIGKILL of the node itself.
-    return subprocess.Popen(["rosrun", "ice_ridge_dem", "ridge_sim_node", "__name:=" + NAME, "_config:=" + TINY,
+    return subprocess.Popen(["rosrun", "ice_ridge_dem", "ridge_sim_node", "__name:=" + NAME, "_config:=" + config,
                              "_checkpoint:=" + checkpoint], stdout=output, stderr=subprocess.STDOUT, text=True)
 
 
@@ -41,20 +44,31 @@ class CheckpointTest(unittest.TestCase):
     def tearDown(self):
         shutil.rmtree(self.tmp, ignore_errors=True)
 
-    def test_a_killed_node_goes_on_from_its_checkpoint(self):
-        checkpoint = os.path.join(self.tmp, "run.ckpt")
+    @classmethod
+    def setUpClass(cls):
         rospy.init_node("test_ridge_checkpoint", anonymous=True)
+
+    def test_a_killed_node_goes_on_from_its_checkpoint(self):
+        self.check_kill_and_go_on(TINY, "indenter/force")
+
+    def test_b_a_structure_run_too(self):
+        self.check_kill_and_go_on(STRUCTURE, "structure/load")
+
+    def check_kill_and_go_on(self, config, load_topic):
+        checkpoint = os.path.join(self.tmp, "run.ckpt")
         forces, statuses = [], []
-        force_sub = rospy.Subscriber(NS + "indenter/force", IndenterForce, forces.append, queue_size=10000)
-        rospy.Subscriber(NS + "status", SimStatus, statuses.append, queue_size=1000)
+        force_sub = rospy.Subscriber(NS + load_topic, IndenterForce, forces.append, queue_size=10000)
+        status_sub = rospy.Subscriber(NS + "status", SimStatus, statuses.append, queue_size=1000)
+        self.addCleanup(force_sub.unregister)
+        self.addCleanup(status_sub.unregister)
         save = rospy.ServiceProxy(NS + "save_checkpoint", Trigger)
         pause = rospy.ServiceProxy(NS + "pause", SetBool)
 
-        first = start_node(checkpoint)
+        first = start_node(config, checkpoint)
         try:
             rospy.wait_for_service(NS + "start_punch", timeout=60)
             wait_until(lambda: statuses and statuses[-1].phase == "ready", 90, "the keel")
-            started = rospy.ServiceProxy(NS + "start_punch", StartPunch)(0.0, 1.0)
+            started = rospy.ServiceProxy(NS + "start_punch", StartPunch)(0.0, 0.0 if config == STRUCTURE else 1.0)
             self.assertTrue(started.success, started.message)
             wait_until(lambda: forces and forces[-1].displacement_m > 0.05, 120, "the punch to pass 5 cm")
             # Saved while paused, so that the resumed node waits until this test listens to it.
@@ -75,7 +89,7 @@ class CheckpointTest(unittest.TestCase):
         del forces[:]
         del statuses[:]
 
-        second = start_node(checkpoint)
+        second = start_node(config, checkpoint)
         try:
             wait_until(lambda: statuses and statuses[-1].phase == "paused", 90, "the resumed node, paused")
             wait_until(lambda: force_sub.get_num_connections() > 0, 30, "the force topic")
@@ -99,7 +113,7 @@ class CheckpointTest(unittest.TestCase):
             whole = f.read()
         with open(checkpoint, "wb") as f:
             f.write(whole[: len(whole) // 2])
-        third = start_node(checkpoint, subprocess.PIPE)
+        third = start_node(config, checkpoint, subprocess.PIPE)
         try:
             out, _ = third.communicate(timeout=60)
         finally:

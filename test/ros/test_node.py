@@ -319,6 +319,40 @@ class NodeTest(unittest.TestCase):
             self.assertIn(key, values)
         self.assertEqual(found.hardware_id, "ridge_sim_node")
 
+    def test_9b_a_new_goal_preempts_the_running_one_with_its_result(self):
+        """Two SimpleActionClients, as two users would (issue 26): the second goal stops the
+        first's run, which is preempted with that run's result; the second runs and succeeds."""
+        import actionlib
+        from actionlib_msgs.msg import GoalStatus
+        from ice_ridge_dem.msg import PunchAction, PunchGoal
+        deadline = time.time() + 30
+        while time.time() < deadline and self.statuses[-1].phase not in ("ready", "stopped", "done"):
+            time.sleep(0.1)
+        first = actionlib.SimpleActionClient(NS + "punch", PunchAction)
+        second = actionlib.SimpleActionClient(NS + "punch", PunchAction)
+        self.assertTrue(first.wait_for_server(rospy.Duration(30)))
+        self.assertTrue(second.wait_for_server(rospy.Duration(30)))
+        del self.forces[:]
+        first.send_goal(PunchGoal(velocity_mps=0.002, final_displacement_m=1.5))  # a long one
+        self.assertTrue(wait_until(lambda: first.get_state() == GoalStatus.ACTIVE, 30))
+        self.assertTrue(wait_until(lambda: len(self.forces) >= 3, 60))
+        first_run = self.forces[-1].run_id
+        second.send_goal(PunchGoal(velocity_mps=0.0, final_displacement_m=0.05))
+        self.assertTrue(first.wait_for_result(rospy.Duration(30)))
+        self.assertEqual(first.get_state(), GoalStatus.PREEMPTED)
+        preempted = first.get_result()
+        self.assertEqual(preempted.run_id, first_run)  # its own run's result, not an empty one
+        self.assertEqual(preempted.phase, "stopped")
+        self.assertIn("replaced by a new ~punch goal", preempted.message)
+        self.assertTrue(second.wait_for_result(rospy.Duration(120)))
+        self.assertEqual(second.get_state(), GoalStatus.SUCCEEDED, second.get_goal_status_text())
+        done = second.get_result()
+        self.assertEqual(done.run_id, first_run + 1)
+        self.assertEqual(done.phase, "done")
+        self.assertGreater(done.peak_force_n, 0.0)
+        runs = {m.run_id for m in self.forces}
+        self.assertEqual(runs, {first_run, first_run + 1})  # the first run did not go on
+
 
 if __name__ == "__main__":
     rostest.rosrun("ice_ridge_dem", "test_ridge_sim_node", NodeTest)

@@ -16,12 +16,12 @@ constexpr double kPi = 3.14159265358979323846;
 
 /// A synthetic history: force(d) and broken(d) sampled every millimetre up to 0.5 m.
 template <typename Force, typename Broken>
-std::vector<PunchSample> history(Force force, Broken broken)
+std::vector<DrivenSample> history(Force force, Broken broken)
 {
-  std::vector<PunchSample> h;
+  std::vector<DrivenSample> h;
   for (int k = 0; k <= 500; ++k)
   {
-    PunchSample s;
+    DrivenSample s;
     s.displacement_m = 1e-3 * k;
     s.time_s = s.displacement_m / 0.03;
     s.force_n = force(s.displacement_m);
@@ -92,7 +92,7 @@ TEST(PunchGeometry, TheWorldHoldsTheKeelsBlocksInOrderOfX)
     block.position_m = Vec3(x, 1.0, z);
     keel.blocks.push_back(block);
   }
-  const PunchRun run(spec, keel);
+  const DrivenRun run = makePunchRun(spec, keel);
   const ParticleStore& p = run.world().particles();
   EXPECT_EQ(p.id, (std::vector<int>{ 2, 1, 7, 4 }));
   EXPECT_EQ(p.x_m[0], Vec3(-6.0, 1.0, z));

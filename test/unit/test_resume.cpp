@@ -1,6 +1,6 @@
-// ridge_dem punch --checkpoint-interval-s and ridge_dem resume through the real binary: a run
-// killed with SIGKILL after a checkpoint and resumed writes the uninterrupted run's force.csv byte
-// for byte; bad options and bad checkpoints are refused with one line and exit 2.
+// ridge_dem punch and structure --checkpoint-interval-s and ridge_dem resume through the real
+// binary: a run killed with SIGKILL after a checkpoint and resumed writes the uninterrupted run's
+// force.csv byte for byte; bad options and bad checkpoints are refused with one line and exit 2.
 #include <algorithm>
 #include <chrono>
 #include <csignal>
@@ -45,14 +45,24 @@ ino_t inodeOf(const std::string& path)
   return ::stat(path.c_str(), &st) == 0 ? st.st_ino : 0;
 }
 
-TEST(Resume, ARunKilledAfterACheckpointAndResumedWritesTheUninterruptedRunsOutputs)
+/// The quick structure run on one thread: about 12 000 steps, a few seconds.
+std::vector<std::string> quickStructure(const std::string& out)
 {
-  const std::string dir = freshDirectory("resume_kill");
+  return { "structure", std::string(RIDGE_CONFIG_DIR) + "/structure_quick.yaml", "--out", out, "--set",
+           "run.threads=1" };
+}
+
+/// Runs `command(whole)` to its end, then `command(cut)` with checkpoints, killed with SIGKILL after
+/// its second checkpoint, and `ridge_dem resume cut`: the outputs must be the uninterrupted run's.
+void checkKillAndResume(const std::string& name, std::vector<std::string> (*command)(const std::string&),
+                        const std::vector<const char*>& outputs)
+{
+  const std::string dir = freshDirectory(name);
   const std::string whole = dir + "/whole", cut = dir + "/cut";
-  ASSERT_EQ(runBinary(quickPunch(whole), dir + "/whole.stderr"), 0) << readText(dir + "/whole.stderr");
+  ASSERT_EQ(runBinary(command(whole), dir + "/whole.stderr"), 0) << readText(dir + "/whole.stderr");
   EXPECT_FALSE(fs::exists(whole + "/checkpoint.bin"));
 
-  std::vector<std::string> args = quickPunch(cut);
+  std::vector<std::string> args = command(cut);
   args.insert(args.end(), { "--checkpoint-interval-s", "0.3" });
   const int group = startBinaryGroup(args, dir + "/cut.stderr");
   // The first checkpoint is written once the keel is packed (step 0); kill after a later one,
@@ -81,9 +91,8 @@ TEST(Resume, ARunKilledAfterACheckpointAndResumedWritesTheUninterruptedRunsOutpu
   EXPECT_EQ(resumed_log.find("from step 0 "), std::string::npos) << "resumed from the first checkpoint: " << resumed_log;
   EXPECT_EQ(readText(cut + "/force.csv"), readText(whole + "/force.csv"));
   EXPECT_GT(readText(whole + "/force.csv").size(), 1000u);
-  for (const char* name : { "keel.csv", "snapshot_peak_bonds.csv", "snapshot_peak_particles.csv",
-                            "snapshot_end_bonds.csv", "snapshot_end_particles.csv", "particle_properties.csv" })
-    EXPECT_EQ(readText(cut + "/" + name), readText(whole + "/" + name)) << name;
+  for (const char* output : outputs)
+    EXPECT_EQ(readText(cut + "/" + output), readText(whole + "/" + output)) << output;
   const nlohmann::json a = nlohmann::json::parse(readText(whole + "/summary.json"));
   const nlohmann::json b = nlohmann::json::parse(readText(cut + "/summary.json"));
   EXPECT_EQ(withoutWallClock(b), withoutWallClock(a));
@@ -91,6 +100,19 @@ TEST(Resume, ARunKilledAfterACheckpointAndResumedWritesTheUninterruptedRunsOutpu
   EXPECT_FALSE(fs::exists(checkpoint + ".partial"));
   for (const auto& entry : fs::directory_iterator(cut))
     EXPECT_EQ(entry.path().filename().string().find(".partial"), std::string::npos) << entry.path();
+}
+
+TEST(Resume, APunchKilledAfterACheckpointAndResumedWritesTheUninterruptedRunsOutputs)
+{
+  checkKillAndResume("resume_kill", quickPunch,
+                     { "keel.csv", "snapshot_peak_bonds.csv", "snapshot_peak_particles.csv", "snapshot_end_bonds.csv",
+                       "snapshot_end_particles.csv", "particle_properties.csv" });
+}
+
+TEST(Resume, AStructureRunKilledAfterACheckpointAndResumedWritesTheUninterruptedRunsOutputs)
+{
+  checkKillAndResume("resume_structure", quickStructure,
+                     { "keel.csv", "snapshot_peak_bonds.csv", "snapshot_end_particles.csv", "particle_properties.csv" });
 }
 
 /// The one line of stderr, or all of it when there is more than one.

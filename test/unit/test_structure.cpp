@@ -89,10 +89,10 @@ TEST(StructureGeometry, TheStructureStandsThroughTheKeelAndItsFootprintIsCleared
   EXPECT_EQ(clear[0].id, 2);
   EXPECT_EQ(clear[1].id, 3);
 
-  const StructureRun run(spec, keel);
+  const DrivenRun run = makeStructureRun(spec, keel);
   EXPECT_EQ(run.blocksRemoved(), 3u);
   EXPECT_EQ(run.world().particles().size(), 2u);
-  const WallSpec& pile = run.world().walls()[run.structureWall()];
+  const WallSpec& pile = run.world().walls()[run.bodyWall()];
   EXPECT_EQ(pile.name, "structure");
   EXPECT_EQ(pile.type, WallType::Ring);
   EXPECT_EQ(pile.inner_radius_m, 0.0);
@@ -110,11 +110,11 @@ TEST(StructureGeometry, TheStructureStandsThroughTheKeelAndItsFootprintIsCleared
 TEST(StructureKinematics, TheStructureMovesAlongXAtItsVelocityAndStopsAtItsTravel)
 {
   const StructureSpec spec = tinySpec();
-  StructureRun run(spec, tinyKeel());
+  DrivenRun run = makeStructureRun(spec, tinyKeel());
   const double dt = run.world().timeStepS();
   for (int k = 0; k < 50; ++k)
     run.step();
-  const Vec3 offset = run.world().wallOffsetM(run.structureWall());
+  const Vec3 offset = run.world().wallOffsetM(run.bodyWall());
   EXPECT_NEAR(offset.x(), 50 * dt * 0.03, 1e-12);
   EXPECT_EQ(offset.y(), 0.0);
   EXPECT_EQ(offset.z(), 0.0);
@@ -122,14 +122,14 @@ TEST(StructureKinematics, TheStructureMovesAlongXAtItsVelocityAndStopsAtItsTrave
   while (!run.finished())
     run.step();
   EXPECT_NEAR(run.displacementM(), spec.travel_m, 0.03 * dt + 1e-12);
-  for (const StructureSample& s : run.history())
+  for (const DrivenSample& s : run.history())
     EXPECT_NEAR(s.displacement_m, 0.03 * s.time_s, 1e-12);
   EXPECT_NEAR(run.history().back().displacement_m, run.displacementM(), 1e-15);
   // The steady mean is over the steps past steady_from_m.
   EXPECT_NEAR(static_cast<double>(run.steadySteps()), (spec.travel_m - spec.steady_from_m) / (0.03 * dt), 2.0);
-  EXPECT_GE(run.peakHorizontalForceN(), run.meanHorizontalForceN());
-  for (const StructureSample& s : run.history())
-    EXPECT_LE(s.horizontal_force_n, run.peakHorizontalForceN());
+  EXPECT_GE(run.peakForceN(), run.meanForceN());
+  for (const DrivenSample& s : run.history())
+    EXPECT_LE(s.force_n, run.peakForceN());
 }
 
 TEST(StructureLoad, ABlockAheadPushesBackAgainstTheTravelAndOneBehindDoesNot)
@@ -141,18 +141,18 @@ TEST(StructureLoad, ABlockAheadPushesBackAgainstTheTravelAndOneBehindDoesNot)
   // On the travel's line, 5 cm ahead of the structure's face; another 5 cm behind its back.
   Keel keel;
   keel.blocks = { block(0, spec.start_x_m + 0.4 + r + 0.05, 0.0, z), block(1, spec.start_x_m - 0.4 - r - 0.05, 0.0, z) };
-  StructureRun run(spec, keel);
+  DrivenRun run = makeStructureRun(spec, keel);
   double largest = 0.0, most_along_x = 0.0, most_lateral = 0.0;
   while (!run.finished())
   {
     run.step();
-    const Vec3& load = run.world().wallForceN(run.structureWall());
-    largest = std::max(largest, run.horizontalForceN());
+    const Vec3& load = run.world().wallForceN(run.bodyWall());
+    largest = std::max(largest, run.forceN());
     most_along_x = std::min(most_along_x, load.x());
     most_lateral = std::max(most_lateral, std::abs(load.y()));
   }
   EXPECT_GT(largest, 10.0);  // the block's friction on the layer is about 60 N
-  EXPECT_EQ(run.peakHorizontalForceN(), largest);
+  EXPECT_EQ(run.peakForceN(), largest);
   EXPECT_EQ(most_along_x, -largest);       // the load on the structure points against its travel, +x
   EXPECT_LT(most_lateral, 1e-6 * largest);  // a block on the axis pushes straight back
   const ParticleStore& p = run.world().particles();
@@ -169,14 +169,14 @@ TEST(StructureLoad, ABlockAheadPushesBackAgainstTheTravelAndOneBehindDoesNot)
   }
 }
 
-TEST(StructureRun, TheSameRunOnOneOrTwoThreadsIsTheSameBitForBit)
+TEST(StructureRuns, TheSameRunOnOneOrTwoThreadsIsTheSameBitForBit)
 {
   StructureSpec one = tinySpec();
   one.travel_m = 0.03;
   one.steady_from_m = 0.01;
   StructureSpec two = one;
   two.keel.threads = 2;
-  StructureRun a(one, tinyKeel()), b(two, tinyKeel());
+  DrivenRun a = makeStructureRun(one, tinyKeel()), b = makeStructureRun(two, tinyKeel());
   while (!a.finished())
     a.step();
   while (!b.finished())
@@ -185,20 +185,20 @@ TEST(StructureRun, TheSameRunOnOneOrTwoThreadsIsTheSameBitForBit)
   ASSERT_EQ(a.history().size(), b.history().size());
   for (std::size_t k = 0; k < a.history().size(); ++k)
   {
-    EXPECT_EQ(a.history()[k].horizontal_force_n, b.history()[k].horizontal_force_n) << k;
-    EXPECT_EQ(a.history()[k].vertical_force_n, b.history()[k].vertical_force_n) << k;
+    EXPECT_EQ(a.history()[k].force_n, b.history()[k].force_n) << k;
+    EXPECT_EQ(a.history()[k].load_n.z(), b.history()[k].load_n.z()) << k;
     EXPECT_EQ(a.history()[k].bonds.broken, b.history()[k].bonds.broken) << k;
   }
-  EXPECT_EQ(a.peakHorizontalForceN(), b.peakHorizontalForceN());
-  EXPECT_EQ(a.meanHorizontalForceN(), b.meanHorizontalForceN());
+  EXPECT_EQ(a.peakForceN(), b.peakForceN());
+  EXPECT_EQ(a.meanForceN(), b.meanForceN());
 }
 
-TEST(StructureRun, NeedsABoxDomainAndThePunchNeedsTheCylinder)
+TEST(StructureRuns, NeedsABoxDomainAndThePunchNeedsTheCylinder)
 {
   StructureSpec spec = tinySpec();
   spec.keel.geometry.domain_box.reset();
-  EXPECT_THROW(StructureRun(spec, tinyKeel()), std::invalid_argument);
-  EXPECT_THROW(PunchRun(tinySpec().keel, tinyKeel()), std::invalid_argument);
+  EXPECT_THROW(makeStructureRun(spec, tinyKeel()), std::invalid_argument);
+  EXPECT_THROW(makePunchRun(tinySpec().keel, tinyKeel()), std::invalid_argument);
 }
 }  // namespace
 }  // namespace ice_ridge_dem

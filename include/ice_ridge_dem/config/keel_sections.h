@@ -32,6 +32,20 @@ void readBondSection(const YamlMap& bond, PunchSpec& spec);
 /// The shared keys of `run`: the time step fractions, seed, output interval, threads, work chunks
 /// and skin. The caller reads its own keys and finishes the section.
 void readRunSection(const YamlMap& run, PunchSpec& spec);
+/// `drive` (optional: absent, the schedule; finished): drive.mode (schedule | command |
+/// compliant), and the keys of that mode: command_timeout_s and command_file when commands move
+/// the body (mode command, or compliant with support: command), mass_kg, stiffness_npm,
+/// damping_ratio and support when compliant; a key of another mode is refused by name. The
+/// command file is read (its path made absolute, into `command_file`), and a compliant body must
+/// be slow enough for the step (ten steps a radian at the largest step the keel can have). Reads
+/// the run section first.
+void readDriveSection(const YamlMap& top, PunchSpec& spec, std::string& command_file);
+/// The drive section as read (the keys of its mode), into `node`.
+void driveSectionToYaml(YAML::Node& node, const DriveSettings& drive, const std::string& command_file);
+/// The largest step a keel of the spec can run at, s: time_step_fraction of the Rayleigh step of
+/// a block of geometry.keel.radius_max_m (the smallest block and the bonds make it smaller).
+double largestKeelTimeStepS(const PunchSpec& spec);
+
 /// Rejects a run of more than limits::kMaxRunSteps steps; `run_time_s` is the run's length,
 /// named by `key` with `length_from` (e.g. "run.final_displacement_m over
 /// run.indenter_velocity_mps"). The step is at most time_step_fraction of the Rayleigh step of

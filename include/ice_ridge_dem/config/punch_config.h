@@ -16,6 +16,7 @@ struct PunchConfig
   PunchSpec spec;
   std::string packing_file;  ///< a saved keel.csv to reuse instead of packing ("" packs anew)
   long max_blocks = 0;       ///< packing.max_blocks: a larger keel is refused (limits.h)
+  std::string command_file;  ///< drive.command_file, absolute ("": none); its commands are in spec.drive.replay
 };
 
 /// The allowed range of run.indenter_velocity_mps, m/s: [limits::kMinIndenterVelocityMps,
@@ -28,9 +29,6 @@ Range finalDisplacementRange(const PunchGeometry& geometry);
 /// Reads and validates a punch config, with "key.path=value" overrides applied first. Throws
 /// ConfigError naming the file, the key and the allowed range.
 PunchConfig loadPunchFile(const std::string& file, const std::vector<std::string>& overrides = {});
-/// The same from YAML text (a checkpoint's copy of the resolved config); `name` stands for the
-/// file in messages.
-PunchConfig loadPunchText(const std::string& text, const std::string& name);
 /// The same from a parsed YAML tree.
 PunchConfig readPunchConfig(const YAML::Node& root, const std::string& file);
 

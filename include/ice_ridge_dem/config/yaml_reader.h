@@ -37,6 +37,11 @@ struct Range
   std::string describe() const;
 };
 
+/// "NAME: VALUE is outside the allowed range RANGE" (or "NAME: NaN is not allowed (allowed range
+/// RANGE)") when `value` is outside `range`, else nothing: the one line of a service or a request
+/// field checked against a config key's range.
+std::optional<std::string> outsideRange(const std::string& name, double value, const Range& range);
+
 /// Strict reader of one YAML mapping: every read names its dotted key in errors, and finish()
 /// rejects keys nobody read (a misspelt key is an error, never silently ignored).
 class YamlMap

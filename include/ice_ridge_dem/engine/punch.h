@@ -8,6 +8,8 @@
 
 #include "ice_ridge_dem/engine/bond_law.h"
 #include "ice_ridge_dem/engine/body_forces.h"
+#include "ice_ridge_dem/engine/drive.h"
+#include "ice_ridge_dem/engine/driven_run.h"
 #include "ice_ridge_dem/engine/material.h"
 #include "ice_ridge_dem/engine/packing.h"
 #include "ice_ridge_dem/engine/particles.h"
@@ -46,6 +48,9 @@ struct PunchSpec
   double time_step_bond_fraction = 0.6; ///< of the bonded stability bound (docs/time_step_study.md)
   double indenter_velocity_mps = 0.03;  ///< downward
   double final_displacement_m = 1.0;
+  /// How the driven body moves (the indenter here, the structure in a structure run): the
+  /// schedule of the velocity and travel above (the default), commands, or a compliant body.
+  DriveSettings drive;
   std::uint64_t seed = 1;
   double output_interval_s = 0.05;      ///< force history sampling
   int threads = 2;
@@ -91,15 +96,6 @@ WorldSettings keelWorldSettings(const PunchSpec& spec, const std::vector<Particl
 /// time step by them (time_step_bond_fraction); returns the number of bonds formed.
 std::size_t addKeelAndBonds(World& world, const PunchSpec& spec, const std::vector<ParticleSpec>& blocks);
 
-/// One sample of the punch history.
-struct PunchSample
-{
-  double time_s = 0.0;
-  double displacement_m = 0.0;  ///< of the indenter, downward positive
-  double force_n = 0.0;         ///< vertical resultant of contact and bond loads of the blocks on it, up positive
-  BondCounts bonds;
-};
-
 enum class FailureMode
 {
   Continuous,  ///< bonds break steadily; the force stays near the cohesionless level
@@ -123,45 +119,13 @@ struct FailureRule
 /// bonds, and a multiple of the run's mean breaking rate over the window); otherwise
 /// minimal when fewer than minimal_broken_fraction of the bonds broke; otherwise continuous.
 /// A run without bonds is continuous (the cohesionless level).
-FailureMode classifyFailure(const std::vector<PunchSample>& history, std::size_t bonds_formed,
+FailureMode classifyFailure(const std::vector<DrivenSample>& history, std::size_t bonds_formed,
                             const FailureRule& rule = FailureRule());
 
-/// A punch run on a packed keel: the world with the layer, the indenter and the domain wall,
-/// bonds formed, the indenter driven down at constant velocity.
-class PunchRun
-{
-public:
-  PunchRun(const PunchSpec& spec, const Keel& keel);
-
-  /// One time step; records the peak from every step and a sample every output interval.
-  void step();
-  bool finished() const;
-  double displacementM() const;
-  /// Current indenter force, N (up positive).
-  double forceN() const;
-  double peakForceN() const { return peak_force_n_; }
-  double displacementAtPeakM() const { return displacement_at_peak_m_; }
-  std::size_t bondsFormed() const { return bonds_formed_; }
-  const std::vector<PunchSample>& history() const { return history_; }
-  const World& world() const { return world_; }
-  std::size_t indenterWall() const { return indenter_; }
-
-  /// Saves the run for a checkpoint (punch_state.cpp): the world (World::saveState), the bonds
-  /// formed, the peak so far and the history (the rows of force.csv so far).
-  void saveState(StateWriter& out) const;
-  /// Loads a saveState into a run built from the same spec and keel: it then continues bitwise
-  /// as the saved run would have. Throws StateError when the state does not fit.
-  void loadState(StateReader& in);
-
-private:
-  void sample();
-
-  PunchSpec spec_;
-  std::size_t indenter_ = 0;      // declared before world_: buildPunchWorld sets both
-  std::size_t bonds_formed_ = 0;
-  World world_;
-  std::uint64_t steps_per_sample_ = 1;
-  double peak_force_n_ = 0.0, displacement_at_peak_m_ = 0.0;
-  std::vector<PunchSample> history_;
-};
+/// The punch run on a packed keel: the world with the layer, the indenter and the domain wall,
+/// bonds formed; its driven body is the indenter, travelling down (its samples' displacement is
+/// the indenter's, downward positive, and their force the vertical resultant of the blocks'
+/// contact and bond loads on it, up positive), by spec.drive: the schedule of
+/// run.indenter_velocity_mps to run.final_displacement_m by default.
+DrivenRun makePunchRun(const PunchSpec& spec, const Keel& keel);
 }  // namespace ice_ridge_dem

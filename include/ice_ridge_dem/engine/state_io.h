@@ -153,6 +153,8 @@ public:
     raw(c.data(), n * element, table);
   }
   bool atEnd() const { return at_ == size_; }
+  /// Bytes left to read: a count of elements that cannot fit in them is corrupt.
+  std::size_t remaining() const { return size_ - at_; }
 
 private:
   void need(std::uint64_t n, const char* what) const

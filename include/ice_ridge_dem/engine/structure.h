@@ -36,57 +36,14 @@ double structureBottomZM(const StructureSpec& spec);
 /// removed, as if the structure had been set through the keel before the bonds froze.
 std::vector<ParticleSpec> blocksClearOfStructure(const StructureSpec& spec, const std::vector<ParticleSpec>& blocks);
 
-/// One sample of the structure's load history. The loads are the resultant of the contact and
-/// bond loads of the blocks on the structure.
-struct StructureSample
-{
-  double time_s = 0.0;
-  double displacement_m = 0.0;      ///< of the structure along +x
-  double horizontal_force_n = 0.0;  ///< against the travel (-F_x): the keel's load in the ice's drift direction
-  double lateral_force_n = 0.0;     ///< F_y
-  double vertical_force_n = 0.0;    ///< F_z, up positive
-  BondCounts bonds;
-};
-
 /// The structure run: the world with the layer (a plane at its underside, fixed), the domain's
 /// four side planes and the structure (a solid vertical cylinder from below the keel to the
 /// layer's top, passing through the layer, which walls do not touch), the keel's blocks clear of
-/// the structure, bonds formed, the structure driven along +x at constant velocity.
-class StructureRun
-{
-public:
-  /// Throws std::invalid_argument when keel.geometry.domain_box is not set.
-  StructureRun(const StructureSpec& spec, const Keel& keel);
-
-  /// One time step; takes the peak and the steady mean from every step and a sample every
-  /// output interval.
-  void step();
-  bool finished() const;
-  double displacementM() const;
-  double horizontalForceN() const;  ///< current, against the travel (StructureSample)
-  double peakHorizontalForceN() const { return peak_horizontal_force_n_; }
-  double displacementAtPeakM() const { return displacement_at_peak_m_; }
-  /// Mean horizontal force over the steps of the steady part so far (0 before it).
-  double meanHorizontalForceN() const;
-  std::uint64_t steadySteps() const { return steady_steps_; }
-  std::size_t bondsFormed() const { return bonds_formed_; }
-  std::size_t blocksRemoved() const { return blocks_removed_; }
-  const std::vector<StructureSample>& history() const { return history_; }
-  const World& world() const { return world_; }
-  std::size_t structureWall() const { return structure_; }
-
-private:
-  void sample();
-
-  StructureSpec spec_;
-  std::size_t structure_ = 0;  // declared before world_: buildStructureWorld sets these three
-  std::size_t bonds_formed_ = 0;
-  std::size_t blocks_removed_ = 0;
-  World world_;
-  std::uint64_t steps_per_sample_ = 1;
-  double peak_horizontal_force_n_ = 0.0, displacement_at_peak_m_ = 0.0;
-  double steady_force_sum_n_ = 0.0;
-  std::uint64_t steady_steps_ = 0;
-  std::vector<StructureSample> history_;
-};
+/// the structure, bonds formed. Its driven body is the structure, travelling along +x by
+/// spec.keel.drive (the schedule of structure.velocity_mps to structure.travel_m by default); its
+/// samples' force is the horizontal load against the travel (-F_x: the keel's load in the ice's
+/// drift direction), their load_n's y and z the lateral and vertical (up positive) loads, and
+/// its steady mean runs from structure.steady_from_m. Throws std::invalid_argument when
+/// keel.geometry.domain_box is not set.
+DrivenRun makeStructureRun(const StructureSpec& spec, const Keel& keel);
 }  // namespace ice_ridge_dem

@@ -77,8 +77,15 @@ public:
   /// Changes the time step (before the first step, e.g. once bonds bound it).
   void setTimeStepS(double time_step_s);
 
+  /// Sets wall k's velocity from now on: the wall then moves at it until set again (a driven
+  /// body's, drive.h; replaces the velocity schedule of its spec).
+  void setWallVelocity(std::size_t k, const Vec3& velocity_mps);
+
   /// Advances the world by one time step.
   void step();
+  /// The forces at the current state, as the first step evaluates them (nothing when they are
+  /// current): for a driven body whose first half kick needs its load at the start.
+  void evaluateForces();
   /// The energy guard of the step (it runs every energy_check_interval steps), now: throws
   /// InstabilityError when the run created energy. A run calls it after its last step, so that
   /// a short run is checked too.

@@ -1,4 +1,4 @@
-#include "ice_ridge_dem/config/punch_checkpoint.h"
+#include "ice_ridge_dem/config/run_setup.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -6,10 +6,11 @@
 
 namespace ice_ridge_dem
 {
-void savePunchSetup(StateWriter& out, const std::string& kind, const PunchConfig& config, const Keel& keel)
+void saveRunSetup(StateWriter& out, const std::string& kind, const RunConfig& config, const Keel& keel)
 {
   out.text(kind);
-  const std::string config_yaml = YAML::Dump(punchConfigToYaml(config));
+  out.text(config.name());
+  const std::string config_yaml = YAML::Dump(config.toYaml());
   out.text(config_yaml);
   out.u64(fnv1a64(config_yaml));
   out.u64(keel.blocks.size());
@@ -25,16 +26,24 @@ void savePunchSetup(StateWriter& out, const std::string& kind, const PunchConfig
   out.u8(keel.settled ? 1 : 0);
 }
 
-void loadPunchSetup(StateReader& in, const std::string& kind, const std::string& name, PunchConfig& config, Keel& keel)
+RunConfig loadRunSetup(StateReader& in, const std::string& kind, const std::string& name, Keel& keel)
 {
   if (const std::string found = in.text("its kind"); found != kind)
     throw StateError("a checkpoint of " + (found.size() < 40 ? "'" + found + "'" : std::string("another program")) +
                      ", not of " + kind);
+  const std::string scenario = in.text("its scenario");
+  if (scenario != scenarioName(Scenario::Punch) && scenario != scenarioName(Scenario::Structure))
+    throw StateError("corrupt: its scenario is '" + scenario.substr(0, 40) + "'");
   const std::string config_yaml = in.text("its config");
   if (in.u64("its config") != fnv1a64(config_yaml))
     throw StateError("corrupt: its config does not match the config's hash");
-  config = loadPunchText(config_yaml, name + " (its config)");
-  keel.blocks.resize(in.u64("its keel"));
+  RunConfig config = loadRunText(config_yaml,
+                                 scenario == scenarioName(Scenario::Structure) ? Scenario::Structure : Scenario::Punch,
+                                 name + " (its config)");
+  const std::uint64_t blocks = in.u64("its keel");
+  if (blocks > in.remaining() / 40)  // each block is 40 bytes
+    throw StateError("corrupt: it counts " + std::to_string(blocks) + " blocks");
+  keel.blocks.resize(blocks);
   for (ParticleSpec& block : keel.blocks)
   {
     block.id = static_cast<int>(static_cast<std::int64_t>(in.u64("its keel")));
@@ -45,5 +54,6 @@ void loadPunchSetup(StateReader& in, const std::string& kind, const std::string&
   keel.porosity = in.f64("its keel");
   keel.pack_sim_time_s = in.f64("its keel");
   keel.settled = in.u8("its keel") != 0;
+  return config;
 }
 }  // namespace ice_ridge_dem

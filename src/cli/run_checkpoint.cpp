@@ -1,14 +1,14 @@
-// The payload of a punch checkpoint: the setup (kind, resolved config, keel), the job's figures,
-// the snapshots and the run, in this order.
-#include "ice_ridge_dem/config/punch_checkpoint.h"
+// The payload of a ridge_dem checkpoint: the setup (kind, scenario, resolved config, keel), the
+// job's figures, the snapshots and the run, in this order.
+#include "ice_ridge_dem/config/run_setup.h"
 #include "ice_ridge_dem/engine/state_io.h"
-#include "punch_job.h"
+#include "run_job.h"
 
 namespace ice_ridge_dem
 {
 namespace
 {
-constexpr const char* kPunchKind = "ridge_dem punch";
+constexpr const char* kRunKind = "ridge_dem";
 }
 
 std::string checkpointPath(const std::string& out_dir)
@@ -16,10 +16,10 @@ std::string checkpointPath(const std::string& out_dir)
   return out_dir + "/checkpoint.bin";
 }
 
-std::string punchCheckpointPayload(const PunchJob& job, const PunchRun& run, const PunchSnapshots& snapshots)
+std::string runCheckpointPayload(const RunJob& job, const DrivenRun& run, const PunchSnapshots& snapshots)
 {
   StateWriter out;
-  savePunchSetup(out, kPunchKind, job.config, job.keel);
+  saveRunSetup(out, kRunKind, job.config, job.keel);
   out.text(job.input);
   out.f64(job.checkpoint_interval_s);
   out.u8(job.keel_loaded ? 1 : 0);
@@ -31,12 +31,12 @@ std::string punchCheckpointPayload(const PunchJob& job, const PunchRun& run, con
   return out.bytes();
 }
 
-ResumedPunch resumePunch(const std::string& payload, const std::string& name)
+ResumedRun resumeRun(const std::string& payload, const std::string& name)
 {
   StateReader in(payload.data(), payload.size());
-  ResumedPunch resumed;
-  PunchJob& job = resumed.job;
-  loadPunchSetup(in, kPunchKind, name, job.config, job.keel);
+  ResumedRun resumed;
+  RunJob& job = resumed.job;
+  job.config = loadRunSetup(in, kRunKind, name, job.keel);
   job.input = in.text("its job");
   job.checkpoint_interval_s = in.f64("its job");
   job.keel_loaded = in.u8("its job") != 0;
@@ -44,7 +44,7 @@ ResumedPunch resumePunch(const std::string& payload, const std::string& name)
   job.run_wall_s = in.f64("its job");
   job.snapshots = in.u8("its job") != 0;
   resumed.snapshots.loadState(in);
-  resumed.run = std::make_unique<PunchRun>(job.config.spec, job.keel);
+  resumed.run = std::make_unique<DrivenRun>(job.config.makeRun(job.keel));
   resumed.run->loadState(in);
   if (!in.atEnd())
     throw StateError("corrupt: bytes are left after its state");

@@ -1,0 +1,211 @@
+// The run loop of ridge_dem punch, structure and resume: checkpoints, progress, and the outputs
+// every driven run has; the scenarios' own outputs are in punch_command.cpp and
+// structure_command.cpp.
+#include "run_job.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "commands.h"
+#include "csv_writers.h"
+#include "ice_ridge_dem/config/yaml_reader.h"
+#include "ice_ridge_dem/engine/checkpoint_file.h"
+#include "packing_io.h"
+#include "progress.h"
+#include "run_summary.h"
+
+namespace ice_ridge_dem
+{
+std::vector<std::string> runOutputNames(Scenario scenario)
+{
+  std::vector<std::string> names{ "keel.csv", "force.csv", "summary.json", "force.png", "snapshot_peak_bonds.csv",
+                                  "snapshot_peak_particles.csv", "snapshot_end_bonds.csv",
+                                  "snapshot_end_particles.csv", "particle_properties.csv" };
+  if (scenario == Scenario::Structure)
+    names.insert(names.begin() + 4, { "bonds_plan.png", "bonds_side.png" });
+  return names;
+}
+
+std::string driveColumnsHeader(const DriveSettings& drive)
+{
+  switch (drive.mode)
+  {
+    case DriveMode::Schedule:
+      return "";
+    case DriveMode::Command:
+      return ",velocity_mps";
+    case DriveMode::Compliant:
+      return ",velocity_mps,relative_displacement_m,relative_velocity_mps";
+  }
+  return "";
+}
+
+std::string driveColumns(const DriveSettings& drive, const DrivenSample& s)
+{
+  char text[96];
+  if (drive.mode == DriveMode::Command)
+    std::snprintf(text, sizeof text, ",%.9g", s.velocity_mps);
+  else if (drive.mode == DriveMode::Compliant)
+    std::snprintf(text, sizeof text, ",%.9g,%.9g,%.9g", s.velocity_mps, s.relative_displacement_m,
+                  s.relative_velocity_mps);
+  else
+    text[0] = '\0';
+  return text;
+}
+
+nlohmann::json driveSummary(const DrivenRun& run)
+{
+  const DriveMotion& drive = run.drive();
+  const DriveSettings& d = drive.settings();
+  nlohmann::json out;
+  out["mode"] = driveModeName(d.mode);
+  if (drive.takesCommands())
+  {
+    out["commands_taken"] = drive.commandsTaken().size();
+    out["command_timeout_s"] = d.command_timeout_s;
+  }
+  if (d.mode == DriveMode::Compliant)
+  {
+    const double omega_radps = naturalAngularFrequencyRadps(d);
+    out["support"] = supportDriveName(d.support);
+    out["natural_frequency_hz"] = omega_radps / (2.0 * M_PI);
+    out["damping_coefficient_nspm"] = dampingCoefficientNspm(d);
+    out["support_displacement_m"] = drive.supportDisplacementM();
+    out["relative_displacement_m"] = drive.bodyDisplacementM() - drive.supportDisplacementM();
+    double largest_m = 0.0;
+    for (const DrivenSample& s : run.history())
+      largest_m = std::max(largest_m, std::abs(s.relative_displacement_m));
+    out["max_relative_displacement_m"] = largest_m;
+    const DriveEnergy& e = drive.energy();
+    out["energy"] = { { "kinetic_j", e.kinetic_j },
+                      { "spring_j", e.spring_j },
+                      { "damping_dissipated_j", e.damping_dissipated_j },
+                      { "load_work_j", e.load_work_j },
+                      { "support_work_j", e.support_work_j },
+                      { "balance_j", e.balanceJ() } };
+  }
+  return out;
+}
+
+void checkReplayable(const RunConfig& config, const std::string& input)
+{
+  const DriveSettings& d = config.keel().drive;
+  const bool commanded = d.mode == DriveMode::Command || (d.mode == DriveMode::Compliant && d.support == SupportDrive::Command);
+  if (commanded && config.commandFile().empty())
+    throw ConfigError(input, "drive.command_file",
+                      "missing: ridge_dem replays the commands of this file (time_s,velocity_mps); commands over ROS "
+                      "are the node's (ridge_sim_node, ~drive/command)");
+  if (commanded && d.replay.empty())
+    throw ConfigError(input, "drive.command_file", config.commandFile() + " holds no commands");
+}
+
+void prepareKeel(RunJob& job, const std::vector<ParticleSpec>& loaded, const char* command)
+{
+  const PunchSpec& spec = job.config.keel();
+  const auto pack_start = std::chrono::steady_clock::now();
+  if (loaded.empty())
+  {
+    std::fprintf(stderr, "%s: packing %d blocks by buoyancy under the layer (seed %llu)...\n", command,
+                 keelBlockCount(spec), static_cast<unsigned long long>(spec.seed));
+    job.keel = packKeel(spec);
+  }
+  else
+  {
+    job.keel = describeKeel(spec, loaded);
+    job.keel.settled = true;
+    job.keel_loaded = true;
+  }
+  job.packing_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - pack_start).count();
+  std::fprintf(stderr, "%s: keel of %zu blocks, thickness %.2f m, porosity %.3f (%s, %.1f s)\n", command,
+               job.keel.blocks.size(), job.keel.thickness_m, job.keel.porosity,
+               loaded.empty() ? (job.keel.settled ? "packed" : "packed, NOT settled") : "loaded", job.packing_wall_s);
+}
+
+int finishRun(RunJob& job, DrivenRun& run, PunchSnapshots& snapshots, OutputSet& outputs, const char* command)
+{
+  const PunchSpec& spec = job.config.keel();
+  writePackingCsv(outputs.stagedPath("keel.csv"), job.keel.blocks);
+  Progress progress(command);
+  nlohmann::json summary;
+  summary["status"] = "ok";
+  int exit_code = kExitOk;
+  const auto start = std::chrono::steady_clock::now();
+  const auto wallS = [&] {
+    return job.run_wall_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  // A checkpoint at once when the run is new (the packing is saved), then every interval of wall time.
+  const std::string checkpoint = checkpointPath(job.out_dir);
+  auto last_checkpoint = start;
+  // A checkpoint that cannot be written (a full disk) does not stop the run: the previous one
+  // stays in place, and the run goes on to write its outputs.
+  const auto saveCheckpoint = [&] {
+    const double before = job.run_wall_s;
+    job.run_wall_s = wallS();
+    try
+    {
+      writeCheckpointFile(checkpoint, runCheckpointPayload(job, run, snapshots));
+    }
+    catch (const std::runtime_error& e)
+    {
+      std::remove((checkpoint + ".partial").c_str());
+      std::fprintf(stderr, "%s: warning: checkpoint not written: %s\n", command, e.what());
+    }
+    job.run_wall_s = before;
+    last_checkpoint = std::chrono::steady_clock::now();
+  };
+  if (job.checkpoint_interval_s > 0.0 && run.world().stepCount() == 0)
+    saveCheckpoint();
+  char detail[160];
+  const double travel_m = run.drive().travelM();
+  try
+  {
+    while (!run.finished())
+    {
+      run.step();
+      if (job.snapshots)
+        snapshots.afterStep(run);
+      std::snprintf(detail, sizeof detail, "d = %.3f m, F = %.1f kN, peak %.1f kN, bonds broken %zu",
+                    run.displacementM(), run.forceN() / 1e3, run.peakForceN() / 1e3,
+                    run.world().brokenBonds().size());
+      progress.update(run.drive().travelledM() / travel_m, detail);
+      if (job.checkpoint_interval_s > 0.0 && !run.finished() &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >=
+              job.checkpoint_interval_s)
+        saveCheckpoint();
+    }
+    run.world().checkEnergyNow();  // a run shorter than the guard's interval is checked too
+  }
+  catch (const InstabilityError& e)
+  {
+    std::fprintf(stderr, "%s: %s: stopped: %s\n", command, job.input.c_str(), e.what());
+    summary["status"] = "unstable";
+    summary["message"] = e.what();
+    exit_code = kExitUnstable;
+  }
+  const double wall_s = wallS();
+  const World& world = run.world();
+  if (job.snapshots)
+    snapshots.write(outputs, run.world());
+  summary["particle_count"] = world.particles().size();
+  summary["porosity"] = job.keel.porosity;
+  summary["keel_thickness_m"] = job.keel.thickness_m;
+  summary["keel_settled"] = job.keel.settled;
+  summary["packing_wall_s"] = job.packing_wall_s;
+  summary["bond_count_initial"] = run.bondsFormed();
+  summary["bonds_broken"] = world.brokenBonds().size();
+  summary["final_displacement_m"] = run.displacementM();
+  summary["drive"] = driveSummary(run);
+  summary["config"] = yamlToJson(job.config.toYaml());
+  addRunFigures(summary, world, wall_s, spec.threads, spec.seed);
+  const std::string result = job.config.scenario() == Scenario::Structure
+                                 ? writeStructureOutputs(job, run, outputs, summary, command)
+                                 : writePunchOutputs(job, run, outputs, summary, command);
+  outputs.commit();
+  // The run has ended and DIR holds its outputs: a checkpoint left there (this run's, or an
+  // older run's) must not be resumed over them.
+  std::remove(checkpoint.c_str());
+  std::remove((checkpoint + ".partial").c_str());
+  progress.finish(result);
+  return exit_code;
+}
+}  // namespace ice_ridge_dem
