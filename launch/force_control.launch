@@ -20,17 +20,17 @@
     <param name="config" value="$(arg config)"/>
     <rosparam param="set" subst_value="true">[drive.mode=command, drive.command_timeout_s=$(arg command_timeout_s)]</rosparam>
     <param name="autostart" value="true"/>
-    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="real_time_factor" type="double" value="$(arg real_time_factor)"/>
     <param name="record" value="$(arg record)"/>
     <param name="bag_dir" value="$(arg bag_dir)"/>
     <param name="command_log" value="$(arg command_log)"/>
   </node>
   <node pkg="ice_ridge_dem" type="force_controller" name="force_controller" output="screen" required="true">
     <param name="sim" value="/ridge_sim"/>
-    <param name="setpoint_n" value="$(arg setpoint_n)"/>
-    <param name="kp_mps_per_n" value="$(arg kp_mps_per_n)"/>
-    <param name="ki_mps_per_ns" value="$(arg ki_mps_per_ns)"/>
-    <param name="max_speed_mps" value="$(arg max_speed_mps)"/>
+    <param name="setpoint_n" type="double" value="$(arg setpoint_n)"/>
+    <param name="kp_mps_per_n" type="double" value="$(arg kp_mps_per_n)"/>
+    <param name="ki_mps_per_ns" type="double" value="$(arg ki_mps_per_ns)"/>
+    <param name="max_speed_mps" type="double" value="$(arg max_speed_mps)"/>
     <param name="log" value="$(arg controller_log)"/>
   </node>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find ice_ridge_dem)/config/ridge_sim.rviz"/>

@@ -68,13 +68,23 @@ public:
     else
       wrongType(name, "a number", v);
   }
+  /// A list of strings, or one string of words separated by white space (rosrun's `_name:=` sets
+  /// only scalars).
   void read(const std::string& name, std::vector<std::string>& out) const
   {
     XmlRpc::XmlRpcValue v;
     if (!get(name, v))
       return;
+    if (v.getType() == XmlRpc::XmlRpcValue::TypeString)
+    {
+      std::istringstream words(static_cast<std::string>(v));
+      out.clear();
+      for (std::string word; words >> word;)
+        out.push_back(word);
+      return;
+    }
     if (v.getType() != XmlRpc::XmlRpcValue::TypeArray)
-      wrongType(name, "a list of strings", v);
+      wrongType(name, "a list of strings or a string", v);
     out.clear();
     for (int k = 0; k < v.size(); ++k)
     {

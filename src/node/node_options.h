@@ -15,8 +15,9 @@ namespace ice_ridge_dem::node
 struct NodeOptions
 {
   std::string config_file;
-  /// ~set: "dotted.key=value" overrides of the config, as ridge_dem's --set (e.g.
-  /// ["drive.mode=command"]), applied in order before it is read.
+  /// ~set: "dotted.key=value" overrides of the config, as ridge_dem's --set, applied in order
+  /// before it is read: a list of strings (a launch file's rosparam), or one string of overrides
+  /// separated by white space (rosrun's _set:="drive.mode=command drive.command_timeout_s=1").
   std::vector<std::string> overrides;
   std::optional<long> seed;          ///< none: the config's run.seed
   bool autostart = false;
