@@ -90,7 +90,7 @@ nlohmann::json driveSummary(const DrivenRun& run)
 void checkReplayable(const RunConfig& config, const std::string& input)
 {
   const DriveSettings& d = config.keel().drive;
-  const bool commanded = d.mode == DriveMode::Command || (d.mode == DriveMode::Compliant && d.support == SupportDrive::Command);
+  const bool commanded = takesCommands(d);
   if (commanded && config.commandFile().empty())
     throw ConfigError(input, "drive.command_file",
                       "missing: ridge_dem replays the commands of this file (time_s,velocity_mps); commands over ROS "

@@ -187,7 +187,7 @@ void readDriveSection(const YamlMap& top, PunchSpec& s, std::string& command_fil
   if (compliant)
     d.support = drive.choice("support", { "schedule", "command" }, "schedule") == "command" ? SupportDrive::Command
                                                                                             : SupportDrive::Schedule;
-  const bool commanded = d.mode == DriveMode::Command || (compliant && d.support == SupportDrive::Command);
+  const bool commanded = takesCommands(d);
   const std::string by_commands = "when commands move the body (drive.mode: command, or compliant with support: command)";
   refuseUnused(drive, "command_timeout_s", commanded, by_commands);
   refuseUnused(drive, "command_file", commanded, by_commands);

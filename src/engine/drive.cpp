@@ -66,25 +66,36 @@ DriveMotion::DriveMotion(const DriveSettings& settings, double velocity_mps, dou
     updateEnergy();
 }
 
+bool takesCommands(const DriveSettings& s)
+{
+  return s.mode == DriveMode::Command || (s.mode == DriveMode::Compliant && s.support == SupportDrive::Command);
+}
+
+std::optional<std::string> checkDriveCommand(const DriveSettings& s, double velocity_mps)
+{
+  if (!takesCommands(s))
+    return std::string("drive.mode is ") + driveModeName(s.mode) +
+           (s.mode == DriveMode::Compliant ? " with drive.support: schedule" : "") +
+           ": the body follows its schedule and takes no commands";
+  if (!std::isfinite(velocity_mps) || std::abs(velocity_mps) > s.max_command_speed_mps)
+  {
+    std::ostringstream out;
+    out << "velocity_mps: " << velocity_mps << " is outside the allowed range [" << -s.max_command_speed_mps << ", "
+        << s.max_command_speed_mps << "]; the body keeps its last valid command";
+    return out.str();
+  }
+  return std::nullopt;
+}
+
 bool DriveMotion::takesCommands() const
 {
-  return settings_.mode == DriveMode::Command ||
-         (settings_.mode == DriveMode::Compliant && settings_.support == SupportDrive::Command);
+  return ice_ridge_dem::takesCommands(settings_);
 }
 
 std::optional<std::string> DriveMotion::command(double time_s, double velocity_mps)
 {
-  if (!takesCommands())
-    return std::string("drive.mode is ") + driveModeName(settings_.mode) +
-           (settings_.mode == DriveMode::Compliant ? " with drive.support: schedule" : "") +
-           ": the body follows its schedule and takes no commands";
-  if (!std::isfinite(velocity_mps) || std::abs(velocity_mps) > settings_.max_command_speed_mps)
-  {
-    std::ostringstream s;
-    s << "velocity_mps: " << velocity_mps << " is outside the allowed range [" << -settings_.max_command_speed_mps
-      << ", " << settings_.max_command_speed_mps << "]; the body keeps its last valid command";
-    return s.str();
-  }
+  if (auto refused = checkDriveCommand(settings_, velocity_mps))
+    return refused;
   commanded_mps_ = velocity_mps;
   last_command_s_ = time_s;
   timed_out_ = false;

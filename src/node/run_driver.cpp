@@ -214,10 +214,24 @@ void RunDriver::engineLoop()
   }
   catch (const std::exception& e)
   {
-    listener_.onLog(true, std::string("stopped on an internal error: ") + e.what());
+    // The run under way ends as failed (its goal and bag are answered), the commands still to
+    // come are refused, and the node is told to shut down.
+    const std::string why = std::string("stopped on an internal error: ") + e.what();
     failed_ = true;
+    shutdown_ = true;
+    setPhase(Phase::Failed, why);
+    try
+    {
+      endRun();
+    }
+    catch (const std::exception&)
+    {
+      // the run's result cannot be read: its end goes unanswered
+    }
+    listener_.onFailed(why);
+    return;
   }
-  if (run_active_ && !failed_)
+  if (run_active_)
   {
     // A clean shutdown ends the run under way as it stands (its bag and goal are answered).
     Phase phase = Phase::Stopped;
@@ -266,9 +280,9 @@ void RunDriver::waitForWork(std::chrono::milliseconds timeout)
   wake_.wait_for(lock, timeout, [this] { return !queue_.empty() || shutdown_ || markers_due_; });
 }
 
-void RunDriver::serveQueue()
+void RunDriver::serveQueue(bool steps_too)
 {
-  for (;;)
+  while (!stopping())
   {
     Pending pending;
     {
@@ -278,6 +292,8 @@ void RunDriver::serveQueue()
         work_ = drive_pending_.has_value();
         return;
       }
+      if (!steps_too && queue_.front().command.kind == DriverCommand::Kind::Step)
+        return;
       pending = std::move(queue_.front());
       queue_.pop_front();
     }
@@ -286,9 +302,9 @@ void RunDriver::serveQueue()
     {
       reply = serve(pending.command);
     }
-    catch (...)
+    catch (const std::exception& e)
     {
-      pending.reply.set_exception(std::current_exception());
+      pending.reply.set_value(DriverReply{ false, std::string("the engine stopped on an internal error: ") + e.what() });
       throw;
     }
     pending.reply.set_value(reply);
@@ -324,14 +340,21 @@ DriverReply RunDriver::serve(const DriverCommand& c)
       return replyOf(true, "resumed");
     case Kind::Reset:
     {
-      if (!apply(PhaseEvent::Reset, &reason))
-        return replyOf(false, reason);
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (const PhaseTransition t = nextPhase(phase_, PhaseEvent::Reset); !t.accepted)
+          return DriverReply{ false, t.reason, run_id_ };
+      }
       if (run_active_)
+      {
+        setPhase(Phase::Stopped, "stopped by ~reset");
         endRun();
+      }
       reset_pending_ = true;
       uint64_t seed = 0;
       {
         std::lock_guard<std::mutex> lock(mutex_);
+        phase_ = Phase::Packing;
         message_ = "packing a new keel";
         seed = config_.keel().seed;
       }
@@ -385,10 +408,17 @@ DriverReply RunDriver::setParams(const DriverCommand& c)
 
 DriverReply RunDriver::start(const DriverCommand& c, bool paused)
 {
+  double velocity = 0.0, travel = 0.0;
   Phase phase = Phase::Packing;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     phase = phase_;
+    if (phase == Phase::Packing)  // the phase machine's words, before any value is looked at
+      return DriverReply{ false, nextPhase(phase_, PhaseEvent::Start).reason, run_id_ };
+    velocity = c.velocity_mps == 0.0 ? config_.velocityMps() : c.velocity_mps;
+    travel = c.travel_m == 0.0 ? config_.travelM() : c.travel_m;
+    if (const auto error = config_.checkMotion(velocity, travel))
+      return DriverReply{ false, "refused: " + *error + " (0 keeps the config's value)", run_id_ };
   }
   if (c.replace && (phase == Phase::Running || phase == Phase::Paused))
   {
@@ -397,30 +427,29 @@ DriverReply RunDriver::start(const DriverCommand& c, bool paused)
       std::lock_guard<std::mutex> lock(mutex_);
       message_ = "stopped: replaced by a new ~punch goal";
     }
-    endRun();
+    endRun(true);
   }
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (const PhaseTransition t = nextPhase(phase_, PhaseEvent::Start); !t.accepted)
       return DriverReply{ false, t.reason, run_id_ };
-    const double velocity = c.velocity_mps == 0.0 ? config_.velocityMps() : c.velocity_mps;
-    const double travel = c.travel_m == 0.0 ? config_.travelM() : c.travel_m;
-    if (const auto error = config_.checkMotion(velocity, travel))
-      return DriverReply{ false, "refused: " + *error + " (0 keeps the config's value)", run_id_ };
     config_.setMotion(velocity, travel);
-    phase_ = paused ? Phase::Paused : Phase::Running;
-    message_ = paused ? "paused at the start (~step advances it)" : "running";
-    ++run_id_;
   }
   makeRun();
   publishRunInfo();
+  {
+    // The new run's phase and id with its snapshot, at once.
+    std::lock_guard<std::mutex> lock(mutex_);
+    phase_ = paused ? Phase::Paused : Phase::Running;
+    message_ = paused ? "paused at the start (~step advances it)" : "running";
+    ++run_id_;
+    commands_refused_ = 0;
+    drive_pending_.reset();  // a command sent before the run does not move it at its start
+  }
+  updateSnapshot();
   run_goal_ = c.goal;
   run_active_ = true;
   refusal_logged_ = false;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    commands_refused_ = 0;
-  }
   listener_.onRunStarted(run_id_);
   // The run's first sample (t = 0), as ridge_dem's force.csv begins with it.
   const DrivenSample& first = run_->history().front();
@@ -448,6 +477,7 @@ void RunDriver::makeRun()
   ++run_serial_;
   break_places_.clear();
   samples_published_ = run_->history().size();
+  commands_logged_ = run_->drive().commandsTaken().size();
   next_clock_s_ = 0.0;
   updateSnapshot();
 }
@@ -546,11 +576,15 @@ void RunDriver::adoptCheckpoint(NodeCheckpoint& checkpoint)
        << " s, d = " << run_->displacementM() << " m";
   listener_.onLog(false, line.str());
   publishRunInfo();
+  commands_logged_ = 0;
   if (s.run_active)
   {
     run_active_ = true;
     listener_.onRunStarted(s.run_id);
+    logCommands();  // the log holds the run's commands from its start, those before the save too
   }
+  else
+    commands_logged_ = run_->drive().commandsTaken().size();
 }
 
 // Saves the run between two steps to the checkpoint file.
@@ -595,12 +629,13 @@ DriverReply RunDriver::saveCheckpoint()
 
 // The end of a run (done, stopped or failed): its result for the listener (the bag closes, the
 // goal is answered).
-void RunDriver::endRun()
+void RunDriver::endRun(bool replaced)
 {
   if (!run_active_)
     return;
   run_active_ = false;
   RunOutcome outcome;
+  outcome.replaced = replaced;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     outcome.run_id = run_id_;
@@ -644,7 +679,14 @@ void RunDriver::takeDriveCommand()
     refusal_logged_ = true;
     return;
   }
-  listener_.onCommandTaken(run_id_, run_->drive().commandsTaken().back());
+  logCommands();
+}
+
+void RunDriver::logCommands()
+{
+  const std::vector<VelocityCommand>& taken = run_->drive().commandsTaken();
+  for (; commands_logged_ < taken.size(); ++commands_logged_)
+    listener_.onCommandTaken(run_id_, taken[commands_logged_]);
 }
 
 bool RunDriver::stepOnce()
@@ -653,10 +695,10 @@ bool RunDriver::stepOnce()
   {
     takeDriveCommand();
     if (!stepping_)
-      serveQueue();
+      serveQueue(false);
     std::lock_guard<std::mutex> lock(mutex_);
-    if (phase_ != Phase::Running && phase_ != Phase::Paused)
-      return false;  // stopped by a command just served
+    if (stepping_ ? phase_ != Phase::Paused : phase_ != Phase::Running)
+      return false;  // paused or stopped by a command just served
   }
   try
   {
@@ -670,6 +712,7 @@ bool RunDriver::stepOnce()
     endRun();
     return false;
   }
+  logCommands();  // a replayed command file's, taken in the step
   const World& world = run_->world();
   if (world.brokenBonds().size() != break_places_.size())
     appendBreakPlaces(world, break_places_);  // where they broke: before the blocks move on
@@ -775,6 +818,18 @@ DriverReply RunDriver::stepLockstep(const DriverCommand& c)
     steps = static_cast<uint64_t>(std::ceil(c.duration_s / dt - 1e-9));
     steps = std::max<uint64_t>(steps, 1);
   }
+  if (c.drive_velocity_mps)
+  {
+    // Checked before anything changes: a refused request starts no run.
+    std::optional<std::string> refused;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      refused = checkDriveCommand((phase_before == Phase::Paused ? run_config_ : config_).keel().drive,
+                                  *c.drive_velocity_mps);
+    }
+    if (refused)
+      return replyOf(false, "refused: " + *refused);
+  }
   if (phase_before != Phase::Paused)
   {
     // A ready keel (or a run that ended): a new run of the config's velocity and travel, held
@@ -785,9 +840,12 @@ DriverReply RunDriver::stepLockstep(const DriverCommand& c)
   }
   if (c.drive_velocity_mps)
   {
-    if (const auto refused = run_->command(*c.drive_velocity_mps))
-      return replyOf(false, "refused: " + *refused);
-    listener_.onCommandTaken(run_id_, run_->drive().commandsTaken().back());
+    run_->command(*c.drive_velocity_mps);  // checked above
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      drive_pending_.reset();  // the request's command is the one in force, not a topic's before it
+    }
+    logCommands();
   }
   stepping_ = true;
   uint64_t taken = 0;
@@ -799,7 +857,7 @@ DriverReply RunDriver::stepLockstep(const DriverCommand& c)
     ++taken;
     if (secondsBetween(slice_start, WallClock::now()) >= kSliceS)
     {
-      serveQueue();  // other commands, between slices
+      serveQueue(false);  // other commands, between slices (a ~step waits for this one's end)
       updateSnapshot();
       if (markers_due_.exchange(false))
         listener_.onMarkers(run_.get(), run_serial_, break_places_, clockS());

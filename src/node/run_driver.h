@@ -80,6 +80,7 @@ struct RunOutcome
   double peak_force_n = 0.0, displacement_at_peak_m = 0.0;
   std::string failure_mode;  ///< continuous | critical | minimal ("" for a structure run)
   uint32_t bonds_broken = 0;
+  bool replaced = false;     ///< stopped by a Start with `replace` (a new ~punch goal): preempted
 };
 
 /// The driver's news, on the engine thread between two steps. An implementation must not wait
@@ -110,6 +111,9 @@ public:
                          double clock_s) = 0;
   /// A line for the log: `warning` false is information.
   virtual void onLog(bool warning, const std::string& line) = 0;
+  /// The engine thread stopped on an internal error (its run ended as failed, its commands are
+  /// refused from now on): the node should shut down.
+  virtual void onFailed(const std::string& why) = 0;
 };
 
 struct DriverOptions
@@ -184,7 +188,9 @@ private:
 
   void engineLoop();
   void turn();
-  void serveQueue();
+  /// Serves the queued commands in order; `steps_too` false leaves a Step at the front (and what
+  /// follows it) for the next turn, so that no ~step runs inside another step.
+  void serveQueue(bool steps_too = true);
   DriverReply serve(const DriverCommand& command);
   DriverReply start(const DriverCommand& command, bool paused = false);
   DriverReply setParams(const DriverCommand& command);
@@ -200,7 +206,9 @@ private:
   /// the end of the run); false when the run ended.
   bool stepOnce();
   void takeDriveCommand();
-  void endRun();
+  /// Tells the listener of the commands the run took since the last call.
+  void logCommands();
+  void endRun(bool replaced = false);
   void waitForWork(std::chrono::milliseconds timeout);
   void updateSnapshot();
   bool stopping() const { return shutdown_; }
@@ -241,6 +249,7 @@ private:
   double clock_offset_s_ = 0.0;  ///< keeps the clock monotonic across packings and resets
   double next_clock_s_ = 0.0;
   std::size_t samples_published_ = 0;
+  std::size_t commands_logged_ = 0;
   std::vector<BondPlace> break_places_;
   std::chrono::steady_clock::time_point pace_wall_ = std::chrono::steady_clock::now();
   double pace_sim_s_ = 0.0;

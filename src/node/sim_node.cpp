@@ -106,6 +106,7 @@ SimNode::~SimNode()
 
 void SimNode::stop()
 {
+  stopped_ = true;
   status_timer_.stop();
   marker_timer_.stop();
   driver_->stop();
@@ -195,6 +196,12 @@ void SimNode::onRunEnded(const RunOutcome& outcome)
     return;
   std::lock_guard<std::mutex> lock(goals_mutex_);
   outcomes_.push_back(outcome);
+}
+
+void SimNode::onFailed(const std::string& why)
+{
+  ROS_FATAL("ridge_sim: %s", why.c_str());
+  ros::requestShutdown();  // main then stops the node and exits 1 (failed())
 }
 
 void SimNode::onLog(bool warning, const std::string& line)
@@ -426,8 +433,11 @@ RidgeSimConfig SimNode::reconfigureValues() const
 
 void SimNode::syncReconfigure()
 {
-  if (reconfigure_)
-    reconfigure_->updateConfig(reconfigureValues());
+  if (!reconfigure_)
+    return;
+  // Read and sent under the server's lock, so that a set_parameters call meanwhile is not undone.
+  boost::recursive_mutex::scoped_lock lock(reconfigure_mutex_);
+  reconfigure_->updateConfig(reconfigureValues());
 }
 
 void SimNode::reconfigure(RidgeSimConfig& requested, uint32_t)
@@ -466,6 +476,13 @@ void SimNode::reconfigure(RidgeSimConfig& requested, uint32_t)
 
 void SimNode::onGoal(GoalHandle handle)
 {
+  if (stopped_)
+  {
+    PunchResult result;
+    result.message = "rejected: the node is shutting down";
+    handle.setRejected(result, result.message);
+    return;
+  }
   const auto goal = handle.getGoal();
   handle.setAccepted("accepted");
   DriverCommand c;
@@ -474,8 +491,6 @@ void SimNode::onGoal(GoalHandle handle)
   c.travel_m = goal->final_displacement_m;
   c.replace = true;
   std::lock_guard<std::mutex> lock(goals_mutex_);
-  for (auto& [tag, other] : goals_)
-    other.replaced = true;
   c.goal = next_goal_++;
   Goal entry;
   entry.handle = handle;
@@ -503,9 +518,9 @@ void SimNode::onCancel(GoalHandle handle)
 
 void SimNode::pumpGoals()
 {
-  // Collected under the lock, answered outside it: actionlib takes its own lock, which it holds
-  // while it calls onGoal and onCancel (which take this one).
+  // Collected under the lock, answered outside it: actionlib takes its own lock in these calls.
   std::vector<std::pair<GoalHandle, PunchResult>> aborted, succeeded, cancelled;
+  bool started = false;
   {
     std::lock_guard<std::mutex> lock(goals_mutex_);
     for (auto it = goals_.begin(); it != goals_.end();)
@@ -514,25 +529,32 @@ void SimNode::pumpGoals()
       if (!goal.started && goal.start.valid() &&
           goal.start.wait_for(std::chrono::seconds(0)) == std::future_status::ready)
       {
-        const DriverReply reply = goal.start.get();
+        DriverReply reply;
+        try
+        {
+          reply = goal.start.get();
+        }
+        catch (const std::exception& e)
+        {
+          reply.message = std::string("not started: ") + e.what();
+        }
         if (!reply.success)
         {
           PunchResult result;
           result.message = reply.message;
-          result.run_id = reply.run_id;
           result.phase = phaseName(driver_->status().phase);
           aborted.emplace_back(goal.handle, result);
           it = goals_.erase(it);
           continue;
         }
-        goal.started = true;
+        goal.started = started = true;
         goal.run_id = reply.run_id;
-        if (goal.cancel_requested || goal.replaced)
+        if (goal.cancel_requested)
         {
           DriverCommand c;
           c.kind = DriverCommand::Kind::Stop;
           c.goal = it->first;
-          c.reason = goal.replaced ? "stopped: replaced by a new ~punch goal" : "stopped: the ~punch goal was cancelled";
+          c.reason = "stopped: the ~punch goal was cancelled";
           driver_->submit(c);
         }
       }
@@ -553,7 +575,7 @@ void SimNode::pumpGoals()
       result.bonds_broken = o.bonds_broken;
       if (o.phase == Phase::Done)
         succeeded.emplace_back(it->second.handle, result);
-      else if (it->second.cancel_requested || it->second.replaced)
+      else if (it->second.cancel_requested || o.replaced)
         cancelled.emplace_back(it->second.handle, result);
       else
         aborted.emplace_back(it->second.handle, result);
@@ -567,5 +589,7 @@ void SimNode::pumpGoals()
     handle.setSucceeded(result, result.message);
   for (auto& [handle, result] : cancelled)
     handle.setCanceled(result, result.message);
+  if (started)
+    syncReconfigure();  // the goal's velocity and travel are the next run's now
 }
 }  // namespace ice_ridge_dem::node

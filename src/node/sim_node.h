@@ -69,7 +69,6 @@ private:
     uint32_t run_id = 0;
     bool started = false;
     bool cancel_requested = false;
-    bool replaced = false;  ///< a newer goal replaced it: its run was stopped (preempted)
   };
 
   // RunListener: the engine thread's news.
@@ -83,6 +82,7 @@ private:
   void onMarkers(const DrivenRun* run, uint64_t serial, const std::vector<BondPlace>& broken,
                  double clock_s) override;
   void onLog(bool warning, const std::string& line) override;
+  void onFailed(const std::string& why) override;
 
   // Services, topics, the action and dynamic_reconfigure (spinner threads).
   bool setBondParams(SetBondParams::Request& req, SetBondParams::Response& res);
@@ -138,6 +138,7 @@ private:
   std::map<uint64_t, Goal> goals_;      ///< by the tag the driver returns in its RunOutcome
   std::deque<RunOutcome> outcomes_;     ///< of goals' runs, for pumpGoals
   uint64_t next_goal_ = 1;
+  std::atomic<bool> stopped_{ false };  ///< stop() was called: new goals are rejected
 
   // Status timer only.
   double status_clock_s_ = 0.0, status_rtf_ = 0.0, wall_s_per_step_ = 0.0;

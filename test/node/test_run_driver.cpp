@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <mutex>
+#include <unistd.h>
 #include <vector>
 
 #include "ice_ridge_dem/config/punch_config.h"
@@ -52,6 +53,11 @@ public:
     outcomes.push_back(outcome);
   }
   void onMarkers(const DrivenRun*, uint64_t, const std::vector<BondPlace>&, double) override {}
+  void onFailed(const std::string& why) override
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    failures.push_back(why);
+  }
   void onLog(bool warning, const std::string& line) override
   {
     std::lock_guard<std::mutex> lock(mutex);
@@ -68,7 +74,7 @@ public:
   }
 
   std::mutex mutex;
-  std::vector<std::string> run_infos, warnings, infos;
+  std::vector<std::string> run_infos, warnings, infos, failures;
   std::vector<uint32_t> started;
   std::vector<Sample> samples;
   std::vector<VelocityCommand> commands;
@@ -270,4 +276,115 @@ TEST_F(CommandDriverTest, DriveCommandsTakeEffectAtTheNextStepAndARefusalIsLogge
   EXPECT_FALSE(refused.success);
   EXPECT_EQ(refused.step, after.step);
   driver->stop();
+}
+
+TEST_F(DriverTest, APauseWhileRunningTakesNoStepAfterItsAnswer)
+{
+  Recorder recorder;
+  auto driver = makeDriver(recorder);
+  for (int k = 0; k < 5; ++k)
+  {
+    ASSERT_TRUE(driver->call(command(DriverCommand::Kind::Start)).success);
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    const DriverReply paused = driver->call(command(DriverCommand::Kind::Pause));
+    ASSERT_TRUE(paused.success) << paused.message;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    EXPECT_EQ(driver->status().snapshot.step, paused.step) << "round " << k;
+    // A ~step right behind a pause, in one batch: exactly its steps, none after its answer.
+    const DriverReply stepped = driver->call(step(7));
+    ASSERT_TRUE(stepped.success) << stepped.message;
+    EXPECT_EQ(stepped.step, paused.step + 7);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    EXPECT_EQ(driver->status().snapshot.step, stepped.step);
+    ASSERT_TRUE(driver->call(command(DriverCommand::Kind::Stop)).success);
+  }
+  driver->stop();
+}
+
+TEST_F(DriverTest, AResetDuringARunEndsItAsStoppedByTheReset)
+{
+  Recorder recorder;
+  auto driver = makeDriver(recorder);
+  ASSERT_TRUE(driver->call(command(DriverCommand::Kind::Start)).success);
+  const DriverReply reset = driver->call(command(DriverCommand::Kind::Reset));
+  ASSERT_TRUE(reset.success) << reset.message;
+  ASSERT_EQ(recorder.outcomes.size(), 1u);
+  EXPECT_EQ(recorder.outcomes[0].phase, Phase::Stopped);
+  EXPECT_EQ(recorder.outcomes[0].message, "stopped by ~reset");
+  driver->stop();
+}
+
+TEST_F(CommandDriverTest, ARefusedStepStartsNoRunAndTheRequestsCommandWinsOverATopicsBeforeIt)
+{
+  Recorder recorder;
+  auto driver = makeDriver(recorder);
+  const DriverReply refused = driver->call(step(5, 3.0));
+  EXPECT_FALSE(refused.success);
+  EXPECT_NE(refused.message.find("velocity_mps: 3 is outside the allowed range [-1, 1]"), std::string::npos)
+      << refused.message;
+  EXPECT_EQ(driver->status().phase, Phase::Ready);
+  EXPECT_EQ(driver->status().run_id, 0u);
+  EXPECT_TRUE(recorder.started.empty());
+  ASSERT_TRUE(driver->call(step(3)).success);  // a run, held at its start
+  driver->driveCommand(0.05);                   // on the topic, not yet taken ...
+  const DriverReply moved = driver->call(step(10, 0.01));  // ... and the request's own command
+  ASSERT_TRUE(moved.success);
+  const double dt = driver->status().snapshot.time_step_s;
+  EXPECT_NEAR(moved.displacement_m, 10 * dt * 0.01, 1e-15);
+  ASSERT_EQ(recorder.commands.size(), 1u);
+  EXPECT_EQ(recorder.commands[0].velocity_mps, 0.01);
+  driver->stop();
+}
+
+TEST_F(CommandDriverTest, AResumedRunsCommandLogStartsAtItsStart)
+{
+  const std::string path = "/tmp/ridge_driver_resume_" + std::to_string(getpid()) + ".ckpt";
+  DriverOptions options;
+  options.checkpoint_file = path;
+  std::vector<VelocityCommand> before;
+  {
+    Recorder recorder;
+    auto driver = makeDriver(recorder, options);
+    ASSERT_TRUE(driver->call(step(5, 0.01)).success);
+    ASSERT_TRUE(driver->call(step(5, 0.02)).success);
+    ASSERT_TRUE(driver->call(command(DriverCommand::Kind::SaveCheckpoint)).success);
+    driver->stop();
+    before = recorder.commands;
+  }
+  ASSERT_EQ(before.size(), 2u);
+  Recorder recorder;
+  RunDriver resumed(options, config_, keel_, std::make_unique<NodeCheckpoint>(readNodeCheckpoint(path)), recorder);
+  resumed.start();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (resumed.status().phase != Phase::Paused && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(resumed.call(step(5, 0.03)).success);
+  resumed.stop();
+  std::remove(path.c_str());
+  ASSERT_EQ(recorder.commands.size(), 3u);  // the two before the save, then the new one
+  EXPECT_EQ(recorder.commands[0].time_s, before[0].time_s);
+  EXPECT_EQ(recorder.commands[1].velocity_mps, 0.02);
+  EXPECT_EQ(recorder.commands[2].velocity_mps, 0.03);
+}
+
+TEST_F(DriverTest, AnInternalErrorStopsTheEngineAndTellsTheListener)
+{
+  config_.keel().drive.command_timeout_s = 0.0;  // past the config's checks: the run cannot be made
+  Recorder recorder;
+  RunDriver driver(DriverOptions{}, config_, keel_, nullptr, recorder);
+  driver.start();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!driver.failed() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_TRUE(driver.failed());
+  {
+    std::lock_guard<std::mutex> lock(recorder.mutex);
+    ASSERT_EQ(recorder.failures.size(), 1u);
+    EXPECT_NE(recorder.failures[0].find("stopped on an internal error: DriveMotion"), std::string::npos)
+        << recorder.failures[0];
+  }
+  EXPECT_EQ(driver.status().phase, Phase::Failed);
+  const DriverReply late = driver.call(command(DriverCommand::Kind::Start), std::chrono::seconds(5));
+  EXPECT_FALSE(late.success);
+  driver.stop();
 }

@@ -53,6 +53,12 @@ struct DriveSettings
   SupportDrive support = SupportDrive::Schedule;  ///< compliant: what moves the support
 };
 
+/// True when commands move the body or its support (mode command, or compliant on command).
+bool takesCommands(const DriveSettings& settings);
+/// Why a drive of these settings refuses a command of `velocity_mps` (the mode takes none, or it
+/// is not finite or faster than max_command_speed_mps), or nothing when it takes it.
+std::optional<std::string> checkDriveCommand(const DriveSettings& settings, double velocity_mps);
+
 /// Undamped natural angular frequency sqrt(k / m) of a compliant body, rad/s.
 double naturalAngularFrequencyRadps(const DriveSettings& settings);
 /// Dashpot coefficient c = 2 zeta sqrt(k m) of a compliant body, N s/m.
