@@ -17,15 +17,15 @@ find_package(nlohmann_json REQUIRED)
 find_package(OpenMP REQUIRED)
 
 add_message_files(FILES IndenterForce.msg BondState.msg SimStatus.msg)
-add_service_files(FILES SetBondParams.srv GetBondParams.srv StartPunch.srv Step.srv)
+add_service_files(FILES SetBondParams.srv GetBondParams.srv StartPunch.srv Step.srv GetPhysicsProperties.srv)
 add_action_files(FILES Punch.action)
-generate_messages(DEPENDENCIES std_msgs actionlib_msgs)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs actionlib_msgs)
 generate_dynamic_reconfigure_options(cfg/RidgeSim.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ridge_engine ridge_config
-  CATKIN_DEPENDS message_runtime std_msgs actionlib_msgs
+  CATKIN_DEPENDS message_runtime ${RIDGE_ROS_COMPONENTS}
 )
 
 # ---------------------------------------------------------------------------------------------
@@ -45,13 +45,14 @@ target_include_directories(ridge_engine PUBLIC include)
 target_link_libraries(ridge_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 # sqrt inlines as one instruction when it need not set errno; no result changes.
 target_compile_options(ridge_engine PRIVATE -fno-math-errno)
-# The engine (above all the SIMD kernels) runs on the host's full vector width (the scripts
-# build on the machine that runs; turn RIDGE_NATIVE_KERNEL off to build a binary for other
-# machines). No fused multiply-adds anywhere the engine's code compiles, its inline laws in the
+# The engine (above all the SIMD kernels) runs on the host's full vector width when
+# RIDGE_NATIVE_KERNEL is on: scripts/lib.bash turns it on, since the scripts build on the machine
+# that runs. It is off by default, so that an install built elsewhere (catkin_make install, a
+# package) runs on any x86-64. No fused multiply-adds anywhere the engine's code compiles, its inline laws in the
 # tests and tools included (PUBLIC): every SIMD lane rounds as scalar code does, whatever the
 # thread count, and results are the same with the option on or off (checked: the paper keel's
 # force.csv is byte-identical).
-option(RIDGE_NATIVE_KERNEL "Compile the engine for this machine's vector unit" ON)
+option(RIDGE_NATIVE_KERNEL "Compile the engine for this machine's vector unit (scripts/lib.bash: ON)" OFF)
 target_compile_options(ridge_engine PUBLIC -ffp-contract=off)
 if(RIDGE_NATIVE_KERNEL)
   target_compile_options(ridge_engine PRIVATE -march=native)
@@ -83,9 +84,10 @@ set_target_properties(ridge_dem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEV
 
 # ROS node: a thin layer over the engine (the only targets that include ROS). Its conversions,
 # phase machine and options are a library of their own, tested without a master (test/node).
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 add_library(ridge_node_core STATIC src/node/conversions.cpp src/node/markers.cpp src/node/phase_machine.cpp
   src/node/node_options.cpp src/node/node_checkpoint.cpp src/node/section.cpp src/node/run_driver.cpp)
-target_include_directories(ridge_node_core PUBLIC src/node ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
+target_include_directories(ridge_node_core PUBLIC src/node)
 target_link_libraries(ridge_node_core PUBLIC ridge_config ${catkin_LIBRARIES})
 add_dependencies(ridge_node_core ${PROJECT_NAME}_generate_messages_cpp)
 add_executable(ridge_sim_node src/node/ridge_sim_node.cpp src/node/sim_node.cpp src/node/bag_recorder.cpp
@@ -93,7 +95,13 @@ add_executable(ridge_sim_node src/node/ridge_sim_node.cpp src/node/sim_node.cpp 
 target_link_libraries(ridge_sim_node ridge_node_core)
 add_dependencies(ridge_sim_node ${PROJECT_NAME}_gencfg)
 
-catkin_install_python(PROGRAMS scripts/force_plot scripts/force_controller DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# The tools a user of the package runs (rosrun ice_ridge_dem NAME). The other executables in
+# scripts/ work on the source checkout itself (they build it, test it, survey its binary, make a
+# fresh chroot of it) and have no meaning in an install space: they are not installed.
+catkin_install_python(PROGRAMS scripts/force_plot scripts/force_controller scripts/drive_figures
+  scripts/study_figures scripts/plot_scene.py scripts/time_step_study.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+#catkin_lint: ignore uninstalled_script
 
 install(TARGETS ridge_engine ridge_config ridge_dem ridge_sim_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

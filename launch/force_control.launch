@@ -33,5 +33,5 @@
     <param name="max_speed_mps" type="double" value="$(arg max_speed_mps)"/>
     <param name="log" value="$(arg controller_log)"/>
   </node>
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find ice_ridge_dem)/config/ridge_sim.rviz"/>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find ice_ridge_dem)/config/ridge_sim.rviz -f section"/>
 </launch>

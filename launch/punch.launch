@@ -27,7 +27,8 @@
     <param name="section_plane" value="$(arg section_plane)"/>
     <param name="section_width_m" value="$(arg section_width_m)"/>
   </node>
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find ice_ridge_dem)/config/ridge_sim.rviz"/>
+  <!-- The fixed frame follows ~frame_prefix: rviz -f overrides the config file's. -->
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find ice_ridge_dem)/config/ridge_sim.rviz -f $(arg frame_prefix)section"/>
   <!-- record:=true: the node writes one bag per punch run (bag_dir/ridge_sim_<start>_run<N>.bag, unique across
        node starts) of the force, bond, status and run_info topics. -->
 </launch>

@@ -59,7 +59,7 @@ build_workspace() {
   local log="${REPO_ROOT}/build/build.log"
   if ! (cd "${WORKSPACE}" && catkin_make -j2 --source "${REPO_ROOT}" -DPYTHON_EXECUTABLE=/usr/bin/python3 \
         -DPython3_EXECUTABLE=/usr/bin/python3 \
-        -DCMAKE_BUILD_TYPE=Release "$@") \
+        -DCMAKE_BUILD_TYPE=Release -DRIDGE_NATIVE_KERNEL=ON "$@") \
       >"${log}" 2>&1; then
     tail -n 60 "${log}" >&2
     echo "error: the build failed; full log in ${log}" >&2

@@ -4,6 +4,9 @@
 #include <string>
 
 #include <ros/time.h>
+#include <boost/make_shared.hpp>
+#include <ros/message_traits.h>
+#include <ros/this_node.h>
 #include <rosbag/bag.h>
 
 namespace ice_ridge_dem::node
@@ -26,25 +29,36 @@ public:
   bool isOpen() const;
   std::string path() const;
 
+  /// How a topic is recorded: latched topics are played back latched (rosbag play reads the
+  /// connection header's `latching`), as rosbag record keeps them.
+  enum class Latching
+  {
+    No,
+    Yes,
+  };
+
   /// Writes a message; a write error closes the bag with one log line (the run goes on).
   template <typename Message>
-  void write(const std::string& topic, const ros::Time& stamp, const Message& message)
+  void write(const std::string& topic, const ros::Time& stamp, const Message& message,
+             Latching latching = Latching::No)
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    writeLocked(topic, stamp, message, false);
+    writeLocked(topic, stamp, message, false, latching);
   }
 
   /// Writes a message and closes the chunk after it: it and all before it are then on disk.
   template <typename Message>
-  void writeAndSync(const std::string& topic, const ros::Time& stamp, const Message& message)
+  void writeAndSync(const std::string& topic, const ros::Time& stamp, const Message& message,
+                    Latching latching = Latching::No)
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    writeLocked(topic, stamp, message, true);
+    writeLocked(topic, stamp, message, true, latching);
   }
 
 private:
   template <typename Message>
-  void writeLocked(const std::string& topic, const ros::Time& stamp, const Message& message, bool sync)
+  void writeLocked(const std::string& topic, const ros::Time& stamp, const Message& message, bool sync,
+                   Latching latching)
   {
     if (!bag_)
       return;
@@ -53,7 +67,10 @@ private:
       // rosbag closes a chunk that exceeds the threshold after a write; 0 closes this one.
       if (sync)
         bag_->setChunkThreshold(0);
-      bag_->write(topic, std::max(stamp, ros::TIME_MIN), message);
+      if (latching == Latching::Yes)
+        bag_->write(topic, std::max(stamp, ros::TIME_MIN), message, latchedHeader<Message>());
+      else
+        bag_->write(topic, std::max(stamp, ros::TIME_MIN), message);
       if (sync)
         bag_->setChunkThreshold(kChunkBytes);
     }
@@ -63,6 +80,19 @@ private:
     }
   }
   void failed(const std::string& what);  // mutex_ held
+  /// The connection header of a latched publisher of this node (rosbag takes a given header as
+  /// it is: the type, its md5 sum and definition must be in it).
+  template <typename Message>
+  static boost::shared_ptr<ros::M_string> latchedHeader()
+  {
+    auto header = boost::make_shared<ros::M_string>();
+    (*header)["type"] = ros::message_traits::datatype<Message>();
+    (*header)["md5sum"] = ros::message_traits::md5sum<Message>();
+    (*header)["message_definition"] = ros::message_traits::definition<Message>();
+    (*header)["callerid"] = ros::this_node::getName();
+    (*header)["latching"] = "1";
+    return header;
+  }
 
   mutable std::mutex mutex_;
   std::unique_ptr<rosbag::Bag> bag_;

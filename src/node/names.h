@@ -27,6 +27,7 @@ constexpr const char* kReset = "reset";
 constexpr const char* kPause = "pause";
 constexpr const char* kSaveCheckpoint = "save_checkpoint";
 constexpr const char* kStep = "step";
+constexpr const char* kGetPhysicsProperties = "get_physics_properties";
 constexpr const char* kPunchAction = "punch";
 
 // tf frames (each after ~frame_prefix).

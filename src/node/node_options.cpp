@@ -1,5 +1,7 @@
 #include "node_options.h"
 
+#include "run_driver.h"
+
 #include <cctype>
 #include <cmath>
 #include <limits>
@@ -132,9 +134,8 @@ std::optional<std::string> checkNodeOptions(const NodeOptions& o)
     return "~marker_max_bytes_per_s: " + number(o.marker_max_bytes_per_s) + " is outside the allowed range (0, 1e9]";
   if (!in(o.status_rate_hz, 0.0, 100.0))
     return "~status_rate_hz: " + number(o.status_rate_hz) + " is outside the allowed range (0, 100]";
-  if (!(o.real_time_factor >= 0.0 && o.real_time_factor <= 1e6))
-    return "~real_time_factor: " + number(o.real_time_factor) +
-           " is outside the allowed range [0, 1e6] (0: as fast as possible)";
+  if (const auto error = checkRealTimeFactor(o.real_time_factor, "~real_time_factor"))
+    return error;
   if (o.seed && (*o.seed < 0 || *o.seed > std::numeric_limits<int>::max()))
     return "~seed: " + std::to_string(*o.seed) + " is outside the allowed range [0, 2147483647] (-1: the config's)";
   for (char c : o.frame_prefix)

@@ -23,14 +23,33 @@ double secondsBetween(WallClock::time_point a, WallClock::time_point b)
 constexpr double kSliceS = 0.02;
 }  // namespace
 
+std::optional<std::string> checkRealTimeFactor(double factor, const std::string& name)
+{
+  if (factor == 0.0 || (factor >= 1e-3 && factor <= 1e6))
+    return std::nullopt;
+  std::ostringstream s;
+  s << name << ": " << factor << " is outside the allowed values 0 (as fast as possible) or [0.001, 1e+06]";
+  if (std::isnan(factor))
+    return name + ": NaN is not allowed (0, as fast as possible, or [0.001, 1e+06])";
+  return s.str();
+}
+
 RunDriver::RunDriver(const DriverOptions& options, RunConfig config, std::vector<ParticleSpec> keel_file,
                      std::unique_ptr<NodeCheckpoint> resume, RunListener& listener)
   : options_(options)
   , listener_(listener)
   , keel_file_(std::move(keel_file))
   , config_(resume ? resume->config : std::move(config))
+  , real_time_factor_(options.real_time_factor)
   , resume_(std::move(resume))
 {
+}
+
+void RunDriver::setRealTimeFactor(double factor)
+{
+  real_time_factor_ = factor;
+  pace_reset_ = true;
+  wake_.notify_all();
 }
 
 RunDriver::~RunDriver()
@@ -189,6 +208,9 @@ void RunDriver::updateSnapshot()
     s.bonds_broken = static_cast<uint32_t>(world.bondCounts().broken);
     s.has_body = true;
     s.body_position_m = run_->bodyPositionM();
+    s.gravity_mps2 = world.settings().gravity_mps2;
+    s.water = world.settings().water;
+    s.drive_mode = run_->drive().mode();
   }
   else
     s.sim_time_s = packing_time_s_;
@@ -750,7 +772,7 @@ bool RunDriver::stepOnce()
 // factor, wait (at most a slice, so that commands are served).
 void RunDriver::pace()
 {
-  const double factor = options_.real_time_factor;
+  const double factor = real_time_factor_;
   const double ahead_s = run_->world().timeS() - pace_sim_s_ - factor * secondsBetween(pace_wall_, WallClock::now());
   if (ahead_s <= 0.0)
     return;
@@ -763,7 +785,12 @@ void RunDriver::pace()
 void RunDriver::advance()
 {
   const auto start = WallClock::now();
-  const double factor = options_.real_time_factor;
+  const double factor = real_time_factor_;
+  if (pace_reset_.exchange(false))
+  {
+    pace_wall_ = start;  // a new pace counts from now
+    pace_sim_s_ = run_->world().timeS();
+  }
   if (factor > 0.0 &&
       pace_sim_s_ + factor * secondsBetween(pace_wall_, start) > run_->world().timeS() + 0.5 * factor)
   {

@@ -125,6 +125,12 @@ struct DriverOptions
   std::string config_file;        ///< for run_info and messages
 };
 
+/// Why `factor` cannot pace a run (~real_time_factor, dynamic_reconfigure), or nothing: 0 (as
+/// fast as possible) or in [1e-3, 1e6]. Slower than a thousandth of real time a run is still
+/// running days later (the paper's punch: 33 s of simulated time in 9 hours), which is a stop,
+/// not a pace; 5e-324 was taken and held a run at step 1 for good.
+std::optional<std::string> checkRealTimeFactor(double factor, const std::string& name);
+
 /// The largest Step of one call: its steps, or the steps its duration_s takes.
 constexpr uint64_t kMaxLockstepSteps = 1000000;
 
@@ -161,6 +167,10 @@ public:
   void driveCommand(double velocity_mps);
   /// Asks for onMarkers at the next chance.
   void markersDue();
+  /// Paces the run to `factor` from now on (0: as fast as possible); checked by the caller
+  /// (checkRealTimeFactor). Takes effect within a slice, in any phase.
+  void setRealTimeFactor(double factor);
+  double realTimeFactor() const { return real_time_factor_; }
 
   /// What the status reports, without waiting for the engine.
   struct Status
@@ -235,6 +245,8 @@ private:
   std::optional<double> drive_pending_;
   std::atomic<bool> work_{ false };  ///< a command or a drive command waits (checked every step)
   std::atomic<bool> shutdown_{ false }, markers_due_{ false }, failed_{ false };
+  std::atomic<double> real_time_factor_{ 0.0 };
+  std::atomic<bool> pace_reset_{ false };  ///< the factor changed: pacing starts afresh
 
   // Engine-thread state.
   std::unique_ptr<NodeCheckpoint> resume_;

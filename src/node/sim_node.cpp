@@ -50,9 +50,11 @@ SimNode::SimNode(ros::NodeHandle& nh, const NodeOptions& options, const RunConfi
   run_info_pub_ = nh.advertise<std_msgs::String>(names::kRunInfo, 1, true);
   if (options_.publish_clock)
     clock_pub_ = root.advertise<rosgraph_msgs::Clock>(names::kClock, 10);
-  tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
+  tf_pub_ = root.advertise<tf2_msgs::TFMessage>(
+      "/tf", 100, [this](const ros::SingleSubscriberPublisher& s) { onTfSubscriber(s); });
   static_tf_ = std::make_unique<tf2_ros::StaticTransformBroadcaster>();
-  static_tf_->sendTransform(sectionTransform(options_.section, ros::Time(0), world_frame_, section_frame_));
+  section_tf_ = sectionTransform(options_.section, ros::Time(0), world_frame_, section_frame_);
+  static_tf_->sendTransform(section_tf_);
 
   DriverOptions driver;
   driver.real_time_factor = options_.real_time_factor;
@@ -73,6 +75,7 @@ SimNode::SimNode(ros::NodeHandle& nh, const NodeOptions& options, const RunConfi
   services_.push_back(nh.advertiseService(names::kPause, &SimNode::pause, this));
   services_.push_back(nh.advertiseService(names::kSaveCheckpoint, &SimNode::saveCheckpoint, this));
   services_.push_back(nh.advertiseService(names::kStep, &SimNode::step, this));
+  services_.push_back(nh.advertiseService(names::kGetPhysicsProperties, &SimNode::getPhysicsProperties, this));
   punch_action_ = std::make_unique<actionlib::ActionServer<PunchAction>>(
       nh, names::kPunchAction, [this](GoalHandle g) { onGoal(g); }, [this](GoalHandle g) { onCancel(g); }, false);
   punch_action_->start();
@@ -80,7 +83,7 @@ SimNode::SimNode(ros::NodeHandle& nh, const NodeOptions& options, const RunConfi
   diagnostics_->setHardwareID("ridge_sim_node");
   diagnostics_->add("simulation", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
     const RunDriver::Status s = driver_->status();
-    fillDiagnostics(status, s.snapshot, s.phase, s.message, status_rtf_, options_.real_time_factor, wall_s_per_step_);
+    fillDiagnostics(status, s.snapshot, s.phase, s.message, status_rtf_, driver_->realTimeFactor(), wall_s_per_step_);
     status.add("drive_commands_refused", s.commands_refused);
   });
   // dynamic_reconfigure on the node's name: first the config's values, then the callback.
@@ -126,6 +129,12 @@ void SimNode::stop()
 void SimNode::onClock(double clock_s)
 {
   publishClock(clock_s);
+  if (options_.publish_clock)
+  {
+    rosgraph_msgs::Clock clock;
+    clock.clock = ros::Time(clock_s);
+    bag_.write(names::kClock, clock.clock, clock);  // a bag played back with --clock needs none; rviz's does
+  }
 }
 
 void SimNode::onRunInfo(const std::string& yaml)
@@ -172,7 +181,10 @@ void SimNode::onSample(const DrivenRun& run, const DrivenSample& sample, const D
   const BondState bonds = bondStateMessage(run.world(), stamp, previous ? previous->bonds.broken : 0);
   bonds_pub_.publish(bonds);
   bag_.write(bonds_pub_.getTopic(), stamp, bonds);
-  tf_->sendTransform(bodyTransform(run.bodyPositionM(), stamp, world_frame_, body_frame_));
+  tf2_msgs::TFMessage tf;
+  tf.transforms.push_back(bodyTransform(run.bodyPositionM(), stamp, world_frame_, body_frame_));
+  tf_pub_.publish(tf);
+  bag_.write("/tf", stamp, tf);
 }
 
 void SimNode::onCommandTaken(uint32_t, const VelocityCommand& command)
@@ -223,24 +235,28 @@ void SimNode::onMarkers(const DrivenRun* run, uint64_t serial, const std::vector
   const std::pair<uint64_t, uint64_t> shown{ serial, world.stepCount() };
   const ros::Time stamp(clock_s);
   double bytes = 0.0;
-  // Each topic on its own: a subscriber that comes while paused gets the world as it is now.
-  const auto send = [&](ros::Publisher& pub, std::pair<uint64_t, uint64_t>& last, const auto& make) {
-    if (pub.getNumSubscribers() == 0 || last == shown)
+  // Each topic on its own: a subscriber that comes while paused gets the world as it is now. A
+  // bag records the section (latched, as it is published), with a subscriber or without.
+  const auto send = [&](ros::Publisher& pub, std::pair<uint64_t, uint64_t>& last, const auto& make, bool bagged) {
+    const bool record = bagged && bag_.isOpen();
+    if ((pub.getNumSubscribers() == 0 && !record) || last == shown)
       return;
     const visualization_msgs::MarkerArray markers = make();
     pub.publish(markers);
+    if (record)
+      bag_.write(pub.getTopic(), stamp, markers, BagRecorder::Latching::Yes);
     last = shown;
     bytes += ros::serialization::serializationLength(markers);
   };
   if (now >= next_full_markers_)
   {
     const double sent = bytes;
-    send(markers_pub_, markers_shown_, [&] { return worldMarkers(world, broken, stamp, world_frame_); });
+    send(markers_pub_, markers_shown_, [&] { return worldMarkers(world, broken, stamp, world_frame_); }, false);
     if (bytes > sent)
       next_full_markers_ = now + wallSeconds(1.0 / options_.full_marker_rate_hz);
   }
   send(section_markers_pub_, section_shown_,
-       [&] { return sectionMarkers(world, broken, options_.section, stamp, world_frame_); });
+       [&] { return sectionMarkers(world, broken, options_.section, stamp, world_frame_); }, true);
   next_markers_ = now + wallSeconds(bytes / options_.marker_max_bytes_per_s);
 }
 
@@ -260,7 +276,14 @@ void SimNode::openBag(uint32_t run_id)
     std::lock_guard<std::mutex> lock(run_info_mutex_);
     info = run_info_;
   }
-  bag_.writeAndSync(run_info_pub_.getTopic(), ros::Time(driver_->status().snapshot.clock_s), info);
+  // What rviz needs of a bag played back: the latched run_info and /tf_static first, then the
+  // samples' /tf, /clock and the section markers as they come; a new bag shows the section again.
+  const ros::Time stamp(driver_->status().snapshot.clock_s);
+  bag_.write(run_info_pub_.getTopic(), stamp, info, BagRecorder::Latching::Yes);
+  tf2_msgs::TFMessage statics;
+  statics.transforms.push_back(section_tf_);
+  bag_.writeAndSync("/tf_static", stamp, statics, BagRecorder::Latching::Yes);
+  section_shown_ = { ~0ull, ~0ull };
   ROS_INFO("ridge_sim: recording run %u to %s", run_id, path.c_str());
 }
 
@@ -298,8 +321,17 @@ void SimNode::onStatusTimer()
   status_rtf_ = real_time_factor;
   publishStatus(status, real_time_factor);
   publishClock(snapshot.clock_s);
-  if (snapshot.has_body && status.phase != Phase::Running)  // a running body's tf comes with its samples
-    tf_->sendTransform(bodyTransform(snapshot.body_position_m, ros::Time(snapshot.clock_s), world_frame_, body_frame_));
+  // A body standing still (not running): its tf once as the phase begins, at a new stamp.
+  const std::pair<Phase, uint32_t> idle{ status.phase, status.run_id };
+  if (status.phase != Phase::Running && idle != idle_tf_sent_ && snapshot.clock_s != last_tf_stamp_s_)
+    if (const auto tf = idleTransform())
+    {
+      tf_pub_.publish(*tf);
+      idle_tf_sent_ = idle;
+      last_tf_stamp_s_ = snapshot.clock_s;
+    }
+  if (status.phase == Phase::Running)
+    idle_tf_sent_ = { Phase::Running, status.run_id };
   diagnostics_->force_update();  // under use_sim_time the updater's own period stands still while idle
   std::vector<GoalHandle> active;
   {
@@ -317,10 +349,28 @@ void SimNode::onStatusTimer()
     g.publishFeedback(feedback);
 }
 
+std::optional<tf2_msgs::TFMessage> SimNode::idleTransform() const
+{
+  const EngineSnapshot snapshot = driver_->status().snapshot;
+  if (!snapshot.has_body)
+    return std::nullopt;
+  tf2_msgs::TFMessage tf;
+  tf.transforms.push_back(bodyTransform(snapshot.body_position_m, ros::Time(snapshot.clock_s), world_frame_,
+                                        body_frame_));
+  return tf;
+}
+
+void SimNode::onTfSubscriber(const ros::SingleSubscriberPublisher& subscriber)
+{
+  if (driver_ && driver_->status().phase != Phase::Running)  // running: the samples' tf comes anyway
+    if (const auto tf = idleTransform())
+      subscriber.publish(*tf);
+}
+
 void SimNode::publishStatus(const RunDriver::Status& status, double real_time_factor)
 {
   const SimStatus s = statusMessage(status.snapshot, status.phase, status.message, status.run_id, real_time_factor,
-                                    options_.real_time_factor);
+                                    driver_->realTimeFactor());
   status_pub_.publish(s);
   bag_.writeAndSync(status_pub_.getTopic(), s.header.stamp, s);  // at most a status interval lost to a crash
 }
@@ -412,6 +462,28 @@ bool SimNode::step(Step::Request& req, Step::Response& res)
   return true;
 }
 
+bool SimNode::getPhysicsProperties(GetPhysicsProperties::Request&, GetPhysicsProperties::Response& res)
+{
+  const RunDriver::Status s = driver_->status();
+  res.time_step_s = s.snapshot.time_step_s;
+  res.target_real_time_factor = driver_->realTimeFactor();
+  res.real_time_factor = std::isfinite(status_rtf_) ? status_rtf_ : 0.0;
+  res.paused = s.phase == Phase::Paused;
+  res.phase = phaseName(s.phase);
+  res.gravity_mps2.x = s.snapshot.gravity_mps2.x();
+  res.gravity_mps2.y = s.snapshot.gravity_mps2.y();
+  res.gravity_mps2.z = s.snapshot.gravity_mps2.z();
+  res.has_water = s.snapshot.water.has_value();
+  if (s.snapshot.water)
+  {
+    res.water_level_m = s.snapshot.water->level_m;
+    res.water_density_kgpm3 = s.snapshot.water->density_kgpm3;
+    res.water_drag_coefficient = s.snapshot.water->drag_coefficient;
+  }
+  res.drive_mode = driveModeName(s.snapshot.drive_mode);
+  return true;
+}
+
 void SimNode::onDriveCommand(const std_msgs::Float64& command)
 {
   driver_->driveCommand(command.data);
@@ -428,6 +500,7 @@ RidgeSimConfig SimNode::reconfigureValues() const
   setBondFields(c, s.bonds);
   c.indenter_velocity_mps = s.velocity_mps;
   c.final_displacement_m = s.travel_m;
+  c.real_time_factor = driver_->realTimeFactor();
   return c;
 }
 
@@ -442,7 +515,22 @@ void SimNode::syncReconfigure()
 
 void SimNode::reconfigure(RidgeSimConfig& requested, uint32_t)
 {
-  const RidgeSimConfig current = reconfigureValues();
+  RidgeSimConfig current = reconfigureValues();
+  // The pace, in any phase: at once.
+  if (requested.real_time_factor != current.real_time_factor)
+  {
+    if (const auto error = checkRealTimeFactor(requested.real_time_factor, "real_time_factor"))
+    {
+      ROS_WARN("ridge_sim: dynamic_reconfigure: refused: %s; nothing changed", error->c_str());
+      requested.real_time_factor = current.real_time_factor;
+    }
+    else
+    {
+      driver_->setRealTimeFactor(requested.real_time_factor);
+      current.real_time_factor = requested.real_time_factor;
+      ROS_INFO("ridge_sim: dynamic_reconfigure: real_time_factor %g", requested.real_time_factor);
+    }
+  }
   const RunDriver::Status status = driver_->status();
   const BondParams p = withBondFields(requested, status.bonds);
   const bool bonds_changed = bondFieldsDiffer(p, status.bonds);

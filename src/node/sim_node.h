@@ -21,12 +21,13 @@
 #include <std_msgs/String.h>
 #include <std_srvs/SetBool.h>
 #include <std_srvs/Trigger.h>
+#include <tf2_msgs/TFMessage.h>
 #include <tf2_ros/static_transform_broadcaster.h>
-#include <tf2_ros/transform_broadcaster.h>
 
 #include "bag_recorder.h"
 #include "conversions.h"
 #include "ice_ridge_dem/GetBondParams.h"
+#include "ice_ridge_dem/GetPhysicsProperties.h"
 #include "ice_ridge_dem/PunchAction.h"
 #include "ice_ridge_dem/RidgeSimConfig.h"
 #include "ice_ridge_dem/SetBondParams.h"
@@ -96,6 +97,7 @@ private:
   bool pause(std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res);
   bool saveCheckpoint(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool step(Step::Request& req, Step::Response& res);
+  bool getPhysicsProperties(GetPhysicsProperties::Request& req, GetPhysicsProperties::Response& res);
   void onDriveCommand(const std_msgs::Float64& command);
   void onGoal(GoalHandle goal);
   void onCancel(GoalHandle goal);
@@ -107,6 +109,12 @@ private:
   void reconfigure(RidgeSimConfig& requested, uint32_t level);
 
   void onStatusTimer();
+  /// The driven body's transform now, from the snapshot (nothing before the first keel).
+  std::optional<tf2_msgs::TFMessage> idleTransform() const;
+  /// /tf: sent with every sample while a run steps; when it stands still (ready, paused, done,
+  /// ...), once on entering the phase and to every new subscriber, never twice at one stamp to
+  /// the same listener (tf2 warns of repeated data).
+  void onTfSubscriber(const ros::SingleSubscriberPublisher& subscriber);
   void publishStatus(const RunDriver::Status& status, double real_time_factor);
   void publishClock(double clock_s);
   void openBag(uint32_t run_id);
@@ -117,10 +125,12 @@ private:
   const std::string session_ = newSession();  ///< makes bag names unique across node starts
 
   ros::Publisher load_pub_, wrench_pub_, bonds_pub_, markers_pub_, section_markers_pub_, status_pub_, run_info_pub_,
-      clock_pub_;
+      clock_pub_, tf_pub_;
   ros::Subscriber drive_sub_;
-  std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
   std::unique_ptr<tf2_ros::StaticTransformBroadcaster> static_tf_;
+  geometry_msgs::TransformStamped section_tf_;  ///< /tf_static, also the first message of every bag
+  std::pair<Phase, uint32_t> idle_tf_sent_{ Phase::Packing, ~0u };  ///< status timer only
+  double last_tf_stamp_s_ = -1.0;  ///< status timer only
   BagRecorder bag_;
   std::mutex run_info_mutex_;
   std_msgs::String run_info_;

@@ -1,7 +1,10 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 
+#include "ice_ridge_dem/engine/body_forces.h"
+#include "ice_ridge_dem/engine/drive.h"
 #include "ice_ridge_dem/engine/vector.h"
 
 namespace ice_ridge_dem::node
@@ -21,6 +24,9 @@ struct EngineSnapshot
   uint32_t bonds_broken = 0;
   bool has_body = false;        ///< a run exists (not while the first keel is packed)
   Vec3 body_position_m = Vec3::Zero();  ///< where the driven body's reference point is (tf)
+  Vec3 gravity_mps2 = Vec3::Zero();     ///< the run's world's (~get_physics_properties)
+  std::optional<Water> water;
+  DriveMode drive_mode = DriveMode::Schedule;
 };
 
 }  // namespace ice_ridge_dem::node

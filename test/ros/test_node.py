@@ -353,6 +353,64 @@ class NodeTest(unittest.TestCase):
         runs = {m.run_id for m in self.forces}
         self.assertEqual(runs, {first_run, first_run + 1})  # the first run did not go on
 
+    def idle_tf_and_diagnostics(self, phase):
+        """A new /tf listener gets the indenter's frame, and /diagnostics comes, in `phase`."""
+        from diagnostic_msgs.msg import DiagnosticArray
+        from tf2_msgs.msg import TFMessage
+        self.wait_phase(phase, 60)
+        frames = []
+        sub = rospy.Subscriber("/tf", TFMessage, lambda m: frames.extend(t.child_frame_id for t in m.transforms))
+        try:
+            self.assertTrue(wait_until(lambda: "indenter" in frames, 5), "no /tf of the indenter while " + phase)
+        finally:
+            sub.unregister()
+        array = rospy.wait_for_message("/diagnostics", DiagnosticArray, timeout=5)
+        found = next((s for s in array.status if "simulation" in s.name), None)
+        self.assertIsNotNone(found, phase)
+        self.assertEqual({kv.key: kv.value for kv in found.values}["phase"], phase)
+
+    def test_9c_tf_diagnostics_physics_and_pace_in_every_phase(self):
+        """/tf and /diagnostics in every phase under use_sim_time (the clock stands still while
+        idle); ~get_physics_properties; the pace set by dynamic_reconfigure while running, its
+        refusals quoting the value given; SimStatus's phase constants (issue 29)."""
+        import dynamic_reconfigure.client
+        from ice_ridge_dem.srv import GetPhysicsProperties
+        self.assertEqual((SimStatus.PHASE_PACKING, SimStatus.PHASE_READY, SimStatus.PHASE_RUNNING,
+                          SimStatus.PHASE_PAUSED, SimStatus.PHASE_DONE, SimStatus.PHASE_STOPPED,
+                          SimStatus.PHASE_FAILED),
+                         ("packing", "ready", "running", "paused", "done", "stopped", "failed"))
+        self.idle_tf_and_diagnostics("done")
+        physics = rospy.ServiceProxy(NS + "get_physics_properties", GetPhysicsProperties)()
+        self.assertGreater(physics.time_step_s, 0.0)
+        self.assertEqual(physics.gravity_mps2.z, -9.81)
+        self.assertTrue(physics.has_water)
+        self.assertEqual(physics.water_density_kgpm3, 1028.0)
+        self.assertEqual(physics.drive_mode, "schedule")
+        self.assertEqual(physics.phase, "done")
+        self.assertFalse(physics.paused)
+        started = self.start(0.002, 1.5)
+        self.assertTrue(started.success, started.message)
+        client = dynamic_reconfigure.client.Client("/ridge_sim", timeout=30)
+        paced = client.update_configuration({"real_time_factor": 0.5})  # while running: taken
+        self.assertEqual(paced["real_time_factor"], 0.5)
+        self.assertTrue(wait_until(lambda: self.statuses[-1].target_real_time_factor == 0.5, 10))
+        time.sleep(2.5)
+        self.assertLess(self.statuses[-1].real_time_factor, 0.6)
+        self.assertGreater(self.statuses[-1].real_time_factor, 0.2)
+        for bad in (-1.0, 5e-324):
+            refused = client.update_configuration({"real_time_factor": bad})
+            self.assertEqual(refused["real_time_factor"], 0.5, bad)
+        self.assertEqual(rospy.ServiceProxy(NS + "get_physics_properties", GetPhysicsProperties)()
+                         .target_real_time_factor, 0.5)
+        client.update_configuration({"real_time_factor": 0.0})
+        self.assertTrue(self.pause(True).success)
+        self.idle_tf_and_diagnostics("paused")
+        self.assertTrue(rospy.ServiceProxy(NS + "get_physics_properties", GetPhysicsProperties)().paused)
+        self.stop()
+        self.idle_tf_and_diagnostics("stopped")
+        self.assertTrue(self.reset().success)
+        self.idle_tf_and_diagnostics("ready")
+
 
 if __name__ == "__main__":
     rostest.rosrun("ice_ridge_dem", "test_ridge_sim_node", NodeTest)
