@@ -121,7 +121,7 @@ void writeParticlesHeader(std::FILE* out)
 void writeParticlesRows(std::FILE* out, const World& world)
 {
   const ParticleStore& p = world.particles();
-  for (std::size_t i = 0; i < p.size(); ++i)
+  for (const std::size_t i : world.addedOrder())  // the user's order, not the World's
   {
     const Vec3 &x = p.x_m[i], &v = p.v_mps[i], &w = p.omega_radps[i], &f = p.force_n[i], &t = p.torque_nm[i];
     std::fprintf(out,
@@ -135,7 +135,7 @@ void writeParticleProperties(std::FILE* out, const World& world)
 {
   std::fputs("id,radius_m,mass_kg,kinematic\n", out);
   const ParticleStore& p = world.particles();
-  for (std::size_t i = 0; i < p.size(); ++i)
+  for (const std::size_t i : world.addedOrder())
     std::fprintf(out, "%d,%.9g,%.9g,%d\n", p.id[i], p.radius_m[i], p.mass_kg[i], p.kinematic[i] ? 1 : 0);
 }
 
@@ -162,19 +162,41 @@ void writeBondsHeader(std::FILE* out)
 void writeBondsRows(std::FILE* out, const World& world)
 {
   const ParticleStore& p = world.particles();
-  const auto rows = [&](const BondTable& table, bool pairs) {
+  const std::vector<std::size_t>& added = world.addedPosition();
+  // The rows in the user's order: by the pair's places in the order the particles were added,
+  // the earlier one first, as the bonds would stand had the World kept that order.
+  std::vector<std::pair<std::size_t, std::size_t>> rows;  // (first particle, second) by index
+  std::vector<std::size_t> row_of;
+  const auto write = [&](const BondTable& table, bool pairs) {
+    rows.clear();
     for (std::size_t k = 0; k < table.size(); ++k)
+    {
+      std::size_t a = table.i[k], b = table.j[k];
+      if (pairs && added[a] > added[b])
+        std::swap(a, b);
+      rows.emplace_back(a, b);
+    }
+    row_of.resize(table.size());
+    for (std::size_t k = 0; k < row_of.size(); ++k)
+      row_of[k] = k;
+    std::sort(row_of.begin(), row_of.end(), [&](std::size_t x, std::size_t y) {
+      const std::size_t ax = added[rows[x].first], ay = added[rows[y].first];
+      if (ax != ay)
+        return ax < ay;
+      return pairs ? added[rows[x].second] < added[rows[y].second] : rows[x].second < rows[y].second;
+    });
+    for (const std::size_t k : row_of)
     {
       const BondTrial t = table.trial(k);
       const double intact = 1.0 - table.damage[k];
-      std::fprintf(out, "%.9g,%d,%d,%s,%.9g,%.9g,%.9g,%.9g,%.9g\n", world.timeS(), p.id[table.i[k]],
-                   pairs ? p.id[table.j[k]] : -1, bondStatusName(table.state[k]), table.damage[k],
+      std::fprintf(out, "%.9g,%d,%d,%s,%.9g,%.9g,%.9g,%.9g,%.9g\n", world.timeS(), p.id[rows[k].first],
+                   pairs ? p.id[rows[k].second] : -1, bondStatusName(table.state[k]), table.damage[k],
                    intact * t.normal_force_n, intact * t.shear_force_n.norm(), intact * std::abs(t.twist_moment_nm),
                    intact * t.bending_moment_nm.norm());
     }
   };
-  rows(world.pairBonds(), true);
-  rows(world.wallBonds(), false);
+  write(world.pairBonds(), true);
+  write(world.wallBonds(), false);
   for (const BrokenBond& b : world.brokenBonds())
     std::fprintf(out, "%.9g,%d,%d,broken,1,0,0,0,0\n", world.timeS(), b.id_a, b.id_b);
 }

@@ -23,6 +23,7 @@ void takeOverContacts(BondTable& bonds, const std::vector<std::uint8_t>& touchin
 
 std::size_t World::formBonds(const BondParams& params, double gap_m)
 {
+  orderParticles();
   bond_params_ = params;
   // Bonds formed before hand their pairs' contacts back first (those bonded again take them over
   // again below).

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
+#include <type_traits>
 
 namespace ice_ridge_dem
 {
@@ -24,16 +25,32 @@ std::uint64_t spreadBits(std::uint32_t a)
 
 std::vector<std::size_t> orderInSlabs(const std::vector<ParticleSpec>& specs)
 {
-  std::vector<std::size_t> order(specs.size());
-  std::iota(order.begin(), order.end(), std::size_t{ 0 });
-  if (specs.empty())
-    return order;
-  Vec3 lo = specs[0].position_m;
-  double r_max = 0.0;
+  std::vector<Vec3> x;
+  std::vector<double> r;
+  std::vector<int> id;
   for (const ParticleSpec& p : specs)
   {
-    lo = lo.cwiseMin(p.position_m);
-    r_max = std::max(r_max, p.radius_m);
+    x.push_back(p.position_m);
+    r.push_back(p.radius_m);
+    id.push_back(p.id);
+  }
+  return orderInSlabs(x, r, id);
+}
+
+std::vector<std::size_t> orderInSlabs(const std::vector<Vec3>& x_m, const std::vector<double>& radius_m,
+                                      const std::vector<int>& id)
+{
+  const std::size_t n = x_m.size();
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{ 0 });
+  if (n == 0)
+    return order;
+  Vec3 lo = x_m[0];
+  double r_max = 0.0;
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    lo = lo.cwiseMin(x_m[k]);
+    r_max = std::max(r_max, radius_m[k]);
   }
   // Cells of the largest radius: slabs along x, each walked along a Z-order curve in y-z.
   const double cell = r_max > 0.0 ? r_max : 1.0;
@@ -45,21 +62,22 @@ std::vector<std::size_t> orderInSlabs(const std::vector<ParticleSpec>& specs)
     std::uint32_t slab;
     std::uint64_t curve;
   };
-  std::vector<Key> keys(specs.size());
-  for (std::size_t k = 0; k < specs.size(); ++k)
+  std::vector<Key> keys(n);
+  for (std::size_t k = 0; k < n; ++k)
   {
-    const Vec3& x = specs[k].position_m;
+    const Vec3& x = x_m[k];
     keys[k].slab = cellIndex(x.x(), lo.x());
     keys[k].curve = spreadBits(cellIndex(x.y(), lo.y())) | (spreadBits(cellIndex(x.z(), lo.z())) << 1);
   }
+  // A total order (ties by x, then id; ids are unique): any permutation of the same particles
+  // comes out in the same order.
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     const Key &ka = keys[a], &kb = keys[b];
     if (ka.slab != kb.slab)
       return ka.slab < kb.slab;
     if (ka.curve != kb.curve)
       return ka.curve < kb.curve;
-    const ParticleSpec &pa = specs[a], &pb = specs[b];
-    return pa.position_m.x() != pb.position_m.x() ? pa.position_m.x() < pb.position_m.x() : pa.id < pb.id;
+    return x_m[a].x() != x_m[b].x() ? x_m[a].x() < x_m[b].x() : id[a] < id[b];
   });
   return order;
 }
@@ -71,6 +89,17 @@ std::vector<ParticleSpec> orderedInSlabs(std::vector<ParticleSpec> specs)
   for (std::size_t k : orderInSlabs(specs))
     ordered.push_back(std::move(specs[k]));
   return ordered;
+}
+
+void ParticleStore::reorder(const std::vector<std::size_t>& order)
+{
+  forEachParticleColumn(*this, [&order](auto& column) {
+    std::remove_reference_t<decltype(column)> moved;
+    moved.reserve(column.size());
+    for (std::size_t k : order)
+      moved.push_back(column[k]);
+    column.swap(moved);
+  });
 }
 
 std::size_t ParticleStore::add(const ParticleSpec& spec, double density_kgpm3)

@@ -276,8 +276,10 @@ void World::removeBrokenBonds()
       else
         step::handContactBack(table, k, contacts_.walls);
       BrokenBond broken;
-      broken.id_a = particles_.id[table.i[k]];
-      broken.id_b = pairs ? particles_.id[table.j[k]] : -1;
+      // The pair in the order the particles were added (addedOrder): the user's order.
+      const bool swapped = pairs && added_position_[table.i[k]] > added_position_[table.j[k]];
+      broken.id_a = particles_.id[swapped ? table.j[k] : table.i[k]];
+      broken.id_b = pairs ? particles_.id[swapped ? table.i[k] : table.j[k]] : -1;
       broken.wall = pairs ? -1 : table.j[k];
       broken.time_s = time_s_;
       broken_bonds_.push_back(broken);

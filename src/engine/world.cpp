@@ -37,7 +37,38 @@ World::World(const WorldSettings& settings)
 std::size_t World::addParticle(const ParticleSpec& spec)
 {
   forces_current_ = false;
-  return particles_.add(spec, settings_.particle_material.density_kgpm3);
+  order_pending_ = true;
+  const std::size_t i = particles_.add(spec, settings_.particle_material.density_kgpm3);
+  added_order_.push_back(i);
+  added_position_.push_back(i);
+  return i;
+}
+
+void World::orderParticles()
+{
+  if (!order_pending_)
+    return;
+  order_pending_ = false;
+  const bool indexed = step_count_ > 0 || contacts_.pairs.size() > 0 || contacts_.walls.size() > 0 ||
+                       pair_bonds_.size() > 0 || wall_bonds_.size() > 0;
+  if (indexed)
+    return;  // the tables refer to the indices as they are: keep them
+  const std::vector<std::size_t> order = orderInSlabs(particles_.x_m, particles_.radius_m, particles_.id);
+  bool identity = true;
+  for (std::size_t k = 0; k < order.size() && identity; ++k)
+    identity = order[k] == k;
+  if (identity)
+    return;
+  particles_.reorder(order);
+  // order[k] is the old index of the particle now at k; the added position follows it.
+  std::vector<std::size_t> position(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k)
+    position[k] = added_position_[order[k]];
+  added_position_ = position;
+  for (std::size_t k = 0; k < position.size(); ++k)
+    added_order_[position[k]] = k;
+  spin_stop_nms_.clear();
+  neighbors_.restoreBuild({}, neighbors_.buildCount());  // the positions at the build were by the old indices
 }
 
 std::size_t World::addWall(const WallSpec& spec)
@@ -88,6 +119,7 @@ void World::evaluateForces()
 
 void World::evaluateForcesNow()
 {
+  orderParticles();
   ParticleStore& p = particles_;
   std::fill(p.force_n.begin(), p.force_n.end(), Vec3::Zero());
   std::fill(p.torque_nm.begin(), p.torque_nm.end(), Vec3::Zero());

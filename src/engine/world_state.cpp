@@ -11,30 +11,8 @@ namespace ice_ridge_dem
 {
 namespace
 {
-// The lists. Store is the table or its const, F is called on every column in order.
-
-template <typename Store, typename F>
-void forEachParticleColumn(Store& p, F&& f)
-{
-  f(p.id);
-  f(p.radius_m);
-  f(p.mass_kg);
-  f(p.inv_mass_per_kg);
-  f(p.inertia_kgm2);
-  f(p.inv_inertia_per_kgm2);
-  f(p.x_m);
-  f(p.v_mps);
-  f(p.omega_radps);
-  f(p.force_n);  // the loads of the last evaluation: the next step's first half kick reads them
-  f(p.torque_nm);
-  f(p.rolling_resistance_nm);
-  f(p.body_force_n);
-  f(p.body_torque_nm);
-  f(p.external_force_n);
-  f(p.kinematic);
-  f(p.schedule_index);
-  // p.schedules are not plain values: saved after the columns (saveSchedules)
-}
+// The lists. Store is the table or its const, F is called on every column in order (the
+// particles' own, forEachParticleColumn, is in particles.h: reordering walks it too).
 
 template <typename Store, typename F>
 void forEachPairContactColumn(Store& c, F&& f)

@@ -5,7 +5,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
+#include <map>
+#include <random>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -140,4 +145,99 @@ TEST(Outputs, AnUnstableRunsSummaryHoldsNoNullAndTheLastGoodLedger)
               1e-6 * std::abs(energy.last()[energy.column("balance_j")]));
 }
 }  // namespace
+
+/// `scene` with its particle lines in another order (`reorder` of the list of them).
+std::string withParticlesReordered(const std::string& scene, void (*reorder)(std::vector<std::string>&))
+{
+  const std::size_t at = scene.find("particles:\n") + std::string("particles:\n").size();
+  std::vector<std::string> lines;
+  std::istringstream rest(scene.substr(at));
+  for (std::string line; std::getline(rest, line);)
+    if (line.find("- {id:") != std::string::npos)
+      lines.push_back(line);
+  reorder(lines);
+  std::string out = scene.substr(0, at);
+  for (const std::string& line : lines)
+    out += line + "\n";
+  return out;
+}
+
+/// The rows of a CSV after its header, by their first two fields (time and id, or the pair).
+std::map<std::string, std::string> rowsByKey(const std::string& csv, int key_fields)
+{
+  std::map<std::string, std::string> rows;
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  for (; std::getline(in, line);)
+  {
+    std::size_t end = 0;
+    for (int k = 0; k < key_fields; ++k)
+      end = line.find(',', end) + 1;
+    rows[line.substr(0, end)] = line.substr(end);
+  }
+  return rows;
+}
+
+// Issue 28: a scene's particles in any order run the same (the World sorts them into its own
+// order) and the outputs keep the file's order and ids.
+TEST(Outputs, AShuffledSceneRunsTheSameAndWritesItsParticlesInTheFilesOrder)
+{
+  const std::string scene = readText(example("buoyant_rise.yaml"));
+  const std::string shuffled = writeTempFile("shuffled_rise.yaml", withParticlesReordered(scene, [](std::vector<std::string>& l) {
+    std::shuffle(l.begin(), l.end(), std::mt19937(42));
+  }));
+  const std::vector<std::string> overrides{ "duration_s=0.3", "output_interval_s=0.1", "solver.threads=2" };
+  const CliRun a = runCli("scene", example("buoyant_rise.yaml"), overrides, "rise_in_order");
+  const CliRun b = runCli("scene", shuffled, overrides, "rise_shuffled");
+  ASSERT_EQ(a.exit_code, 0) << a.stderr_text;
+  ASSERT_EQ(b.exit_code, 0) << b.stderr_text;
+  const std::string pa = readText(a.out_dir + "/particles.csv"), pb = readText(b.out_dir + "/particles.csv");
+  EXPECT_EQ(rowsByKey(pa, 2), rowsByKey(pb, 2));  // every particle, every time: the same to the digit
+  EXPECT_NE(pa, pb);                               // ... in another order of rows: the file's
+  const CsvTable rows = b.csv("particles.csv");
+  std::vector<int> ids_in_file;
+  std::istringstream lines(readText(shuffled).substr(readText(shuffled).find("particles:")));
+  for (std::string line; std::getline(lines, line);)
+    if (const std::size_t at = line.find("{id: "); at != std::string::npos)
+      ids_in_file.push_back(std::stoi(line.substr(at + 5)));
+  ASSERT_EQ(ids_in_file.size(), 300u);
+  for (std::size_t k = 0; k < ids_in_file.size(); ++k)
+    EXPECT_EQ(static_cast<int>(rows.at(k, "id")), ids_in_file[k]) << "row " << k;
+}
+
+TEST(Outputs, AReversedBondedSceneBreaksTheSameBondsAndWritesThemByItsIds)
+{
+  const std::string chain = readText(testData("bonded_chain.yaml"));
+  const std::string reversed = writeTempFile("reversed_chain.yaml", withParticlesReordered(chain, [](std::vector<std::string>& l) {
+    std::reverse(l.begin(), l.end());
+  }));
+  const std::vector<std::string> overrides{ "bond.strength_pa=2e4", "duration_s=0.3" };  // the ceiling bond breaks
+  const CliRun a = runCli("scene", testData("bonded_chain.yaml"), overrides, "chain_in_order");
+  const CliRun b = runCli("scene", reversed, overrides, "chain_reversed");
+  ASSERT_EQ(a.exit_code, 0) << a.stderr_text;
+  ASSERT_EQ(b.exit_code, 0) << b.stderr_text;
+  EXPECT_EQ(rowsByKey(readText(a.out_dir + "/particles.csv"), 2), rowsByKey(readText(b.out_dir + "/particles.csv"), 2));
+  // The bonds by their pair, either way round: the same states and loads.
+  const auto bonds = [](const std::string& csv) {
+    std::map<std::string, std::string> out;
+    for (auto [key, value] : rowsByKey(csv, 3))
+    {
+      std::istringstream fields(key);
+      std::string t, x, y;
+      std::getline(fields, t, ',');
+      std::getline(fields, x, ',');
+      std::getline(fields, y, ',');
+      if (y != "-1" && std::stoi(x) > std::stoi(y))
+        std::swap(x, y);
+      out[t + "," + x + "," + y] = value;
+    }
+    return out;
+  };
+  const std::map<std::string, std::string> ba = bonds(readText(a.out_dir + "/bonds.csv"));
+  EXPECT_EQ(ba, bonds(readText(b.out_dir + "/bonds.csv")));
+  EXPECT_NE(readText(a.out_dir + "/bonds.csv").find(",broken,"), std::string::npos);
+  // In the reversed file's order of ids: the pair (2, 1) is written 2 first.
+  EXPECT_NE(readText(b.out_dir + "/bonds.csv").find(",2,1,"), std::string::npos);
+}
 }  // namespace ice_ridge_dem::test

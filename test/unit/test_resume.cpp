@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <thread>
+#include <tuple>
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -20,11 +21,12 @@ namespace
 {
 namespace fs = std::filesystem;
 
-/// The quick punch on one thread: about 34 000 steps, a few seconds.
+/// The quick punch on one thread, 0.9 m: about 100 000 steps, two seconds or more (several
+/// checkpoints 0.3 s apart, however fast the machine is that day).
 std::vector<std::string> quickPunch(const std::string& out)
 {
   return { "punch", std::string(RIDGE_CONFIG_DIR) + "/punch_quick.yaml", "--out", out, "--set", "run.threads=1",
-           "--snapshots" };
+           "--set", "run.final_displacement_m=0.9", "--snapshots" };
 }
 
 /// summary.json without its wall-clock figures.
@@ -38,11 +40,15 @@ nlohmann::json withoutWallClock(nlohmann::json summary)
   return summary;
 }
 
-/// The inode of `path` (0 when it does not exist): each checkpoint is a new file renamed into place.
-ino_t inodeOf(const std::string& path)
+/// Which file stands at `path`, as (inode, modification time in ns, size); all 0 when none. Each
+/// checkpoint is a new file renamed into place; its inode alone may be the freed one of the file
+/// it replaced, so the time and size tell it apart too.
+std::tuple<ino_t, long long, long long> fileAt(const std::string& path)
 {
   struct stat st;
-  return ::stat(path.c_str(), &st) == 0 ? st.st_ino : 0;
+  if (::stat(path.c_str(), &st) != 0)
+    return { 0, 0, 0 };
+  return { st.st_ino, st.st_mtim.tv_sec * 1000000000LL + st.st_mtim.tv_nsec, static_cast<long long>(st.st_size) };
 }
 
 /// The quick structure run on one thread: about 12 000 steps, a few seconds.
@@ -69,19 +75,20 @@ void checkKillAndResume(const std::string& name, std::vector<std::string> (*comm
   // which replaces it under a new inode.
   const std::string checkpoint = cut + "/checkpoint.bin";
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
-  ino_t first = 0;
+  const std::tuple<ino_t, long long, long long> none{ 0, 0, 0 };
+  std::tuple<ino_t, long long, long long> first = none;
   while (std::chrono::steady_clock::now() < deadline)
   {
-    const ino_t now = inodeOf(checkpoint);
-    if (first == 0)
+    const auto now = fileAt(checkpoint);
+    if (first == none)
       first = now;
-    else if (now != 0 && now != first)
+    else if (now != none && now != first)
       break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   ASSERT_EQ(kill(-group, SIGKILL), 0);
   waitForProcess(group);
-  ASSERT_NE(first, 0u) << readText(dir + "/cut.stderr");
+  ASSERT_NE(first, none) << readText(dir + "/cut.stderr");
   ASSERT_TRUE(fs::exists(checkpoint)) << readText(dir + "/cut.stderr");
   ASSERT_FALSE(fs::exists(cut + "/force.csv")) << "the run ended before the kill: the test proves nothing";
 

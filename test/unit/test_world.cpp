@@ -1,5 +1,6 @@
 // The engine through its C++ API: contact bookkeeping, neighbour search, stability guard.
 #include <cmath>
+#include <optional>
 #include <random>
 #include <algorithm>
 #include <set>
@@ -463,10 +464,12 @@ TEST(BondTable, RemovingBrokenBondsOnSeveralThreadsKeepsEveryColumnAsOneThreadDo
   }
 }
 
-TEST(Determinism, OneToFourThreadsGiveBitwiseIdenticalStates)
+TEST(Determinism, OneToFourThreadsAndAnyInputOrderGiveBitwiseIdenticalStates)
 {
   // Bonds to the lid and the wall too, weak enough that some fail while the packing shifts:
-  // rebuilds, failures and the geometry bonds all run on every thread count.
+  // rebuilds, failures and the geometry bonds all run on every thread count. The blocks come in
+  // the slab order, and shuffled twice: the World sorts them into its own order, the same for any
+  // permutation, so every run is the same to the bit, and addedOrder maps back to the input's.
   BuoyantPackingSpec spec;
   spec.count = 150;
   spec.domain_radius_m = 2.5;
@@ -474,14 +477,12 @@ TEST(Determinism, OneToFourThreadsGiveBitwiseIdenticalStates)
   const BuoyantPacking packing = packUnderLid(spec);
   struct Final
   {
-    std::vector<Vec3> x, v, omega;
+    std::vector<Vec3> x, v, omega;  // by block id
     std::size_t broken = 0;
     Vec3 lid_force = Vec3::Zero();
     double balance_j = 0.0;
   };
-  std::vector<Final> finals;
-  for (int threads : { 1, 2, 3, 4 })
-  {
+  const auto run = [&](int threads, std::optional<unsigned> shuffle) {
     WorldSettings s;
     s.water = Water();
     s.time_step_s = 1.2e-4;
@@ -492,11 +493,14 @@ TEST(Determinism, OneToFourThreadsGiveBitwiseIdenticalStates)
       wall.bonded = true;
       world.addWall(wall);
     }
-    for (const ParticleSpec& p : orderedInSlabs(packing.particles))
+    std::vector<ParticleSpec> blocks = orderedInSlabs(packing.particles);
+    if (shuffle)
+      std::shuffle(blocks.begin(), blocks.end(), std::mt19937(*shuffle));
+    for (const ParticleSpec& p : blocks)
       world.addParticle(p);
     BondParams bonds;
     bonds.strength_pa = 1e3;  // the paper's weakest: some break while the packing shifts
-    ASSERT_GT(world.formBonds(bonds, 0.01), 100u);
+    EXPECT_GT(world.formBonds(bonds, 0.01), 100u);
     for (int k = 0; k < 800; ++k)
       world.step();
     // The split is real: more than two chunks hold work, so several run at once.
@@ -506,21 +510,38 @@ TEST(Determinism, OneToFourThreadsGiveBitwiseIdenticalStates)
       busy += cuts[c + 1] > cuts[c] ? 1 : 0;
     EXPECT_GT(busy, 4);
     const ParticleStore& p = world.particles();
-    finals.push_back({ p.x_m, p.v_mps, p.omega_radps, world.brokenBonds().size(), world.wallForceN(0),
-                       world.energy().balanceJ() });
-  }
-  EXPECT_GT(finals[0].broken, 0u);
+    for (std::size_t k = 0; k < blocks.size(); ++k)
+      EXPECT_EQ(p.id[world.addedOrder()[k]], blocks[k].id) << k;  // the input's order, kept
+    for (std::size_t i = 0; i < p.size(); ++i)
+      EXPECT_EQ(world.addedOrder()[world.addedPosition()[i]], i);
+    Final f{ std::vector<Vec3>(p.size()), std::vector<Vec3>(p.size()), std::vector<Vec3>(p.size()),
+             world.brokenBonds().size(), world.wallForceN(0), world.energy().balanceJ() };
+    for (std::size_t i = 0; i < p.size(); ++i)
+    {
+      f.x[p.id[i]] = p.x_m[i];
+      f.v[p.id[i]] = p.v_mps[i];
+      f.omega[p.id[i]] = p.omega_radps[i];
+    }
+    return f;
+  };
+  std::vector<std::pair<std::string, Final>> finals;
+  for (int threads : { 1, 2, 3, 4 })
+    finals.emplace_back(std::to_string(threads) + " threads", run(threads, std::nullopt));
+  finals.emplace_back("shuffled, 1 thread", run(1, 11u));
+  finals.emplace_back("shuffled otherwise, 3 threads", run(3, 12u));
+  EXPECT_GT(finals[0].second.broken, 0u);
   for (std::size_t t = 1; t < finals.size(); ++t)
   {
-    SCOPED_TRACE("threads " + std::to_string(t + 1));
-    EXPECT_EQ(finals[t].broken, finals[0].broken);
-    EXPECT_EQ(finals[t].lid_force, finals[0].lid_force);
-    EXPECT_EQ(finals[t].balance_j, finals[0].balance_j);
-    for (std::size_t i = 0; i < finals[0].x.size(); ++i)
+    SCOPED_TRACE(finals[t].first);
+    const Final &a = finals[0].second, &b = finals[t].second;
+    EXPECT_EQ(b.broken, a.broken);
+    EXPECT_EQ(b.lid_force, a.lid_force);
+    EXPECT_EQ(b.balance_j, a.balance_j);
+    for (std::size_t i = 0; i < a.x.size(); ++i)
     {
-      EXPECT_EQ(finals[t].x[i], finals[0].x[i]) << "particle " << i;
-      EXPECT_EQ(finals[t].v[i], finals[0].v[i]) << "particle " << i;
-      EXPECT_EQ(finals[t].omega[i], finals[0].omega[i]) << "particle " << i;
+      EXPECT_EQ(b.x[i], a.x[i]) << "block " << i;
+      EXPECT_EQ(b.v[i], a.v[i]) << "block " << i;
+      EXPECT_EQ(b.omega[i], a.omega[i]) << "block " << i;
     }
   }
 }

@@ -30,6 +30,9 @@ struct ParticleSpec
 std::vector<ParticleSpec> orderedInSlabs(std::vector<ParticleSpec> specs);
 /// The same order as indices into `specs`: orderedInSlabs(specs)[k] is specs[order[k]].
 std::vector<std::size_t> orderInSlabs(const std::vector<ParticleSpec>& specs);
+/// The same order of particles given by their columns (positions, radii, ids).
+std::vector<std::size_t> orderInSlabs(const std::vector<Vec3>& x_m, const std::vector<double>& radius_m,
+                                      const std::vector<int>& id);
 
 /// Particles in structure-of-arrays form. Index i is an array slot; id[i] is the stable id.
 /// force/torque hold contact plus bond loads (what particles.csv reports); body loads are separate.
@@ -49,5 +52,35 @@ struct ParticleStore
   std::size_t size() const { return id.size(); }
   /// Appends a particle of uniform density; returns its index.
   std::size_t add(const ParticleSpec& spec, double density_kgpm3);
+  /// Puts the particles in `order`: index k then holds the particle that was at order[k] (every
+  /// column of forEachParticleColumn moves; the schedules stay, their indices move with them).
+  void reorder(const std::vector<std::size_t>& order);
 };
+
+/// Calls f on every per-particle column of `p` (a ParticleStore or its const), in one order: the
+/// one list, which checkpoints (world_state.cpp) and reordering (ParticleStore::reorder) walk, so
+/// that a column added to the store and to this list is saved and moved with the others (a test
+/// checks that the list names every member).
+template <typename Store, typename F>
+void forEachParticleColumn(Store& p, F&& f)
+{
+  f(p.id);
+  f(p.radius_m);
+  f(p.mass_kg);
+  f(p.inv_mass_per_kg);
+  f(p.inertia_kgm2);
+  f(p.inv_inertia_per_kgm2);
+  f(p.x_m);
+  f(p.v_mps);
+  f(p.omega_radps);
+  f(p.force_n);  // the loads of the last evaluation: the next step's first half kick reads them
+  f(p.torque_nm);
+  f(p.rolling_resistance_nm);
+  f(p.body_force_n);
+  f(p.body_torque_nm);
+  f(p.external_force_n);
+  f(p.kinematic);
+  f(p.schedule_index);
+  // p.schedules are not per particle (the kinematic ones index them): saved after the columns
+}
 }  // namespace ice_ridge_dem

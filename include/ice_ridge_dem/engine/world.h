@@ -65,7 +65,19 @@ class World
 public:
   explicit World(const WorldSettings& settings);
 
+  /// Adds a particle. The World keeps its particles in an order of its own, slabs along x walked
+  /// along a Z-order curve (orderInSlabs): before the first bonds or force evaluation it sorts
+  /// the particles added so far, whatever order they came in, so that the step's chunks are
+  /// slabs of the assembly (its parallel speed does not depend on the input's order) and the
+  /// order, a total one, is the same for any permutation of the same particles (so are the
+  /// results, to the bit). Indices refer to that order; addedOrder() maps back. Returns the index
+  /// it has until that sort.
   std::size_t addParticle(const ParticleSpec& spec);
+  /// The particles in the order they were added: addedOrder()[k] is the index of the k-th one
+  /// (outputs keyed by the user walk this, so that they keep the user's order).
+  const std::vector<std::size_t>& addedOrder() const { return added_order_; }
+  /// Where the particle of index i was added: addedPosition()[i] (the inverse of addedOrder).
+  const std::vector<std::size_t>& addedPosition() const { return added_position_; }
   std::size_t addWall(const WallSpec& spec);
 
   /// Forms freeze bonds now (the formation instant): between particles whose surfaces are at most
@@ -195,6 +207,9 @@ private:
   void checkEnergyGrowth();                          // step_checks.cpp
   /// The forces at the current state without a step (t = 0, or after particles were added).
   void evaluateForcesNow();
+  /// Sorts the particles added since the last sort into the World's order (addParticle), while
+  /// nothing refers to their indices yet (no contacts, bonds or steps); otherwise keeps them.
+  void orderParticles();
   // The interaction loops of one chunk, over [begin, end) of their (particle-sorted) table;
   // a bond loop also evaluates the contact of its bonded pair.
   void addPairContacts(std::size_t begin, std::size_t end, ChunkLoads& out, double increment_dt);  // step_contacts.cpp
@@ -208,6 +223,8 @@ private:
   HertzMindlinParams pair_params_;
   std::vector<HertzMindlinParams> wall_params_;
   ParticleStore particles_;
+  std::vector<std::size_t> added_order_, added_position_;
+  bool order_pending_ = false;  ///< particles were added since the last orderParticles
   std::vector<WallSpec> walls_;
   std::vector<Vec3> wall_offset_m_, wall_velocity_mps_, wall_force_n_, wall_torque_nm_;
   double wall_travel_since_build_m_ = 0.0;
