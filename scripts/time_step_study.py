@@ -1,11 +1,14 @@
 #!/usr/bin/env python3
-"""The time-step study of docs/time_step_study.md: the punch on several seeds at several fractions of
-the Rayleigh step, plus the head-on restitution (over 16 contact onsets within a step) and the bonded
-pair's peak at the same steps.
+"""The time-step study of docs/time_step_study.md: the punch (or, with --structure, the keel against
+the structure) on several seeds at several fractions of the Rayleigh step, plus the head-on
+restitution (over 16 contact onsets within a step) and the bonded pair's peak at the same steps.
 
 Usage: scripts/time_step_study.py OUT_DIR [--config config/punch_paper.yaml] [--seeds 1,2,3,4,5]
        [--fractions 0.1,0.2,0.3,0.4,0.5,0.6] [--bond-fraction B] [--displacement-m 0.1] [--threads 2]
-       [--markdown FILE]
+       [--structure] [--markdown FILE]
+
+--structure runs `ridge_dem structure` (default config config/structure_paper.yaml, its whole travel
+unless --displacement-m is given) and compares the peak and the steady mean of the horizontal load.
 
 --bond-fraction sets run.time_step_bond_fraction for every punch run (default: the config's); its
 runs are named seedS_fF_bB.
@@ -62,6 +65,14 @@ def punch_row(summary):
     }
 
 
+def structure_row(summary):
+    row = punch_row(summary)
+    row["peak_kn"] = summary.get("peak_horizontal_force_n", math.nan) / 1e3
+    row["mean_kn"] = summary.get("mean_horizontal_force_n", math.nan) / 1e3
+    row["mode"] = summary.get("status")
+    return row
+
+
 def restitution_over_phases(out_dir, dt_s, radius_m, speed_mps, phases=16):
     """Head-on restitution of the pair of test/data/pair_collision.yaml, radius `radius_m`, closing
     at `speed_mps` (each at half of it), run `phases` times with the pair starting (1 mm + k/phases
@@ -98,14 +109,19 @@ def bonded_pair_peak_n(out_dir, dt_s):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("out_dir")
-    parser.add_argument("--config", default=os.path.join(ROOT, "config", "punch_paper.yaml"))
+    parser.add_argument("--config", help="default config/punch_paper.yaml, or structure_paper.yaml with --structure")
     parser.add_argument("--seeds", default="1,2,3,4,5")
     parser.add_argument("--fractions", default="0.1,0.2,0.3,0.4,0.5,0.6")
     parser.add_argument("--bond-fraction", type=float, help="run.time_step_bond_fraction (default: the config's)")
-    parser.add_argument("--displacement-m", type=float, default=0.1)
+    parser.add_argument("--displacement-m", type=float, help="the punch's final displacement (default 0.1 m) or the "
+                        "structure's travel (default: the config's)")
+    parser.add_argument("--structure", action="store_true", help="the keel against the structure")
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--markdown", help="write the tables to this file")
     a = parser.parse_args()
+    a.config = a.config or os.path.join(ROOT, "config", "structure_paper.yaml" if a.structure else "punch_paper.yaml")
+    if a.displacement_m is None and not a.structure:
+        a.displacement_m = 0.1
     seeds = [int(s) for s in a.seeds.split(",")]
     fractions = [float(x) for x in a.fractions.split(",")]
     if not (1 <= len(seeds) <= 100 and 1 <= len(fractions) <= 20):
@@ -123,18 +139,25 @@ def main():
             # in the same OUT_DIR does not take these runs for its own.
             out = os.path.join(a.out_dir, "seed%d_f%g" % (seed, fraction) +
                                ("_b%g" % a.bond_fraction if a.bond_fraction is not None else ""))
-            args = ["punch", a.config, "--set", "run.seed=%d" % seed, "--set", "run.time_step_fraction=%g" % fraction,
-                    "--set", "run.final_displacement_m=%g" % a.displacement_m, "--set", "run.threads=%d" % a.threads]
+            args = ["structure" if a.structure else "punch", a.config, "--set", "run.seed=%d" % seed,
+                    "--set", "run.time_step_fraction=%g" % fraction, "--set", "run.threads=%d" % a.threads]
+            if a.displacement_m is not None:
+                args += ["--set", ("structure.travel_m=%g" if a.structure else "run.final_displacement_m=%g")
+                         % a.displacement_m]
             if a.bond_fraction is not None:
                 args += ["--set", "run.time_step_bond_fraction=%g" % a.bond_fraction]
             if keel:
                 args += ["--set", "packing.file=" + keel]
-            rows[(seed, fraction)] = punch_row(run(args, out))
+            rows[(seed, fraction)] = (structure_row if a.structure else punch_row)(run(args, out))
             keel = keel or os.path.join(out, "keel.csv")
             r = rows[(seed, fraction)]
-            print("seed %d  fraction %.2f  dt %.3g s  peak %.1f kN at %.1f mm  %s  broken %d  %.1f s" %
-                  (seed, fraction, r["dt_s"], r["peak_kn"], r["at_mm"], r["mode"], r["broken"], r["wall_s"]),
+            print("seed %d  fraction %.2f  dt %.3g s  peak %.1f kN at %.1f mm  %s%s  broken %d  %.1f s" %
+                  (seed, fraction, r["dt_s"], r["peak_kn"], r["at_mm"], r["mode"],
+                   "  steady mean %.1f kN" % r["mean_kn"] if a.structure else "", r["broken"], r["wall_s"]),
                   flush=True)
+    if a.structure:
+        structure_tables(a, seeds, fractions, rows)
+        return
 
     lines = ["| fraction | dt (s) | mean peak (kN) | vs 0.1 | seed min-max (kN) | at peak (mm) | modes | broken "
              "(mean) | ledger drift / work | wall (s, mean) | " +
@@ -162,6 +185,38 @@ def main():
     lines.append("|---|" + "---|" * len(fractions))
     for seed in seeds:
         lines.append("| %d | " % seed + " | ".join("%.1f %s" % (rows[(seed, f)]["peak_kn"], rows[(seed, f)]["mode"][:4])
+                                                for f in fractions) + " |")
+    text = "\n".join(lines) + "\n"
+    print(text)
+    if a.markdown:
+        with open(a.markdown, "w") as f:
+            f.write(text)
+
+
+def structure_tables(a, seeds, fractions, rows):
+    """The structure's table: peak and steady mean against the smallest fraction's, seed by seed."""
+    lines = ["| fraction | dt (s) | mean peak (kN) | vs %g | largest seed change | mean steady load (kN) | vs %g | "
+             "largest seed change | broken (mean) | ledger drift / work | wall (s, mean) | real-time factor |"
+             % (fractions[0], fractions[0]),
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    ref_peak = statistics.mean(rows[(s, fractions[0])]["peak_kn"] for s in seeds)
+    ref_mean = statistics.mean(rows[(s, fractions[0])]["mean_kn"] for s in seeds)
+    for fraction in fractions:
+        group = [rows[(s, fraction)] for s in seeds]
+        peak = statistics.mean(r["peak_kn"] for r in group)
+        mean = statistics.mean(r["mean_kn"] for r in group)
+        seed_peak = max(abs(rows[(s, fraction)]["peak_kn"] / rows[(s, fractions[0])]["peak_kn"] - 1.0) for s in seeds)
+        seed_mean = max(abs(rows[(s, fraction)]["mean_kn"] / rows[(s, fractions[0])]["mean_kn"] - 1.0) for s in seeds)
+        lines.append("| %.2g | %.3g | %.1f | %+.1f %% | %.1f %% | %.1f | %+.1f %% | %.1f %% | %.0f | %.2g | %.1f | %.2f |" % (
+            fraction, group[0]["dt_s"], peak, 100.0 * (peak / ref_peak - 1.0), 100.0 * seed_peak, mean,
+            100.0 * (mean / ref_mean - 1.0), 100.0 * seed_mean, statistics.mean(r["broken"] for r in group),
+            statistics.mean(r["ledger"] for r in group), statistics.mean(r["wall_s"] for r in group),
+            statistics.mean(r["rtf"] for r in group)))
+    lines.append("")
+    lines.append("| seed | " + " | ".join("%g: peak / steady (kN)" % f for f in fractions) + " |")
+    lines.append("|---|" + "---|" * len(fractions))
+    for seed in seeds:
+        lines.append("| %d | " % seed + " | ".join("%.1f / %.1f" % (rows[(seed, f)]["peak_kn"], rows[(seed, f)]["mean_kn"])
                                                 for f in fractions) + " |")
     text = "\n".join(lines) + "\n"
     print(text)
