@@ -1,14 +1,14 @@
 // ridge_dem calibrate: the value of one config key whose seed-mean peak meets a measured peak.
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 
 #include "calibration.h"
 #include "cli_options.h"
 #include "commands.h"
+#include "csv_writers.h"
+#include "dir_lock.h"
 #include "ice_ridge_dem/config/punch_config.h"
 #include "ice_ridge_dem/config/yaml_reader.h"
 #include "sweep_runner.h"
@@ -62,12 +62,6 @@ CalibrateCommandLine parseCalibrateCommandLine(const std::vector<std::string>& a
   return cmd;
 }
 
-std::string shortest(double v)
-{
-  char text[32];
-  return std::string(text, std::to_chars(text, text + sizeof text, v).ptr);
-}
-
 /// The parameter's value in the config (with its overrides): a positive number, or a ConfigError.
 double startingValue(const CalibrateCommandLine& cmd)
 {
@@ -90,6 +84,42 @@ double startingValue(const CalibrateCommandLine& cmd)
     throw ConfigError(cmd.config, cmd.parameter,
                       "an integer key (" + text + "); --parameter needs a real-valued key such as bond.strength_pa");
   return v;
+}
+
+/// What a calibration is of (DIR/calibration_plan.json): a rerun of the same command into its DIR
+/// goes on from its finished steps, any other calibration there is refused.
+nlohmann::json calibrationPlan(const CalibrateCommandLine& cmd)
+{
+  const std::string config = fs::absolute(cmd.config).lexically_normal().string();
+  return { { "config", config },           { "config_hash", configFileHash(config) },
+           { "overrides", cmd.overrides }, { "parameter", cmd.parameter },
+           { "target_peak_n", cmd.target_peak_n }, { "tolerance", cmd.tolerance },
+           { "seeds", cmd.seeds } };
+}
+
+/// Why DIR cannot take this calibration ("" when it can: a new DIR, or one of the same
+/// calibration cut before its answer).
+std::string whyNotInto(const std::string& out_dir, const nlohmann::json& plan)
+{
+  std::error_code ec;
+  if (fs::exists(out_dir + "/calibration.json", ec))
+    return "holds a finished calibration (calibration.json): give another --out, or remove it to calibrate again";
+  const std::string plan_path = out_dir + "/calibration_plan.json";
+  if (fs::exists(plan_path, ec))
+  {
+    std::string why;
+    const std::optional<nlohmann::json> old = readJsonFile(plan_path, &why);
+    if (!old)
+      return "holds a calibration_plan.json that cannot be read (" + why + ")";
+    if (*old != plan)
+      return "holds another calibration (of " + old->value("parameter", std::string("?")) + " to a peak of " +
+             old->value("target_peak_n", nlohmann::json()).dump() + " N; its plan differs from this one, or its "
+             "config was edited): give another --out";
+    return "";
+  }
+  if (fs::exists(out_dir + "/steps", ec))
+    return "holds calibration steps without a calibration_plan.json: give another --out";
+  return "";
 }
 
 struct StepResult
@@ -116,6 +146,15 @@ int runCalibrateCommand(const std::vector<std::string>& args)
   }
   const std::string out_dir = fs::absolute(cmd.out_dir).lexically_normal().string();
   fs::create_directories(out_dir);
+  // One calibration per directory, never two at once: its steps' sweeps and its answer would mix.
+  const DirectoryLock lock(out_dir, "ridge_dem calibrate " + cmd.config + " --out " + out_dir);
+  const nlohmann::json calibration_plan = calibrationPlan(cmd);
+  if (const std::string why = whyNotInto(out_dir, calibration_plan); !why.empty())
+  {
+    std::fprintf(stderr, "ridge_dem calibrate: --out %s %s\n", out_dir.c_str(), why.c_str());
+    return kExitBadInput;
+  }
+  replaceFile(out_dir + "/calibration_plan.json", calibration_plan.dump(1) + "\n");
   nlohmann::json runs = nlohmann::json::array(), steps = nlohmann::json::array();
   std::vector<CalibrationPoint> points;
   std::vector<StepResult> results;
@@ -123,7 +162,7 @@ int runCalibrateCommand(const std::vector<std::string>& args)
   for (int step = 0; step < kMaxCalibrationSteps && !converged; ++step)
   {
     SweepGrid grid{ fs::absolute(cmd.config).lexically_normal().string(), cmd.overrides, { cmd.parameter },
-                    { { shortest(value) } }, cmd.seeds, false };
+                    { { shortestNumber(value) } }, cmd.seeds, false };
     char name[16];
     std::snprintf(name, sizeof name, "/steps/%02d", step);
     const std::string step_dir = out_dir + name;
@@ -164,7 +203,7 @@ int runCalibrateCommand(const std::vector<std::string>& args)
     const double off = result.point.peak_mean_n / cmd.target_peak_n - 1.0;
     converged = std::abs(off) <= cmd.tolerance;
     std::fprintf(stderr, "ridge_dem calibrate: step %d: %s = %s: seed-mean peak %.1f kN (%.1f to %.1f), %+.1f %%\n",
-                 step, cmd.parameter.c_str(), shortest(value).c_str(), result.point.peak_mean_n / 1e3,
+                 step, cmd.parameter.c_str(), shortestNumber(value).c_str(), result.point.peak_mean_n / 1e3,
                  result.peak_min_n / 1e3, result.peak_max_n / 1e3, 100.0 * off);
     if (!converged)
       value = nextCalibrationValue(points, cmd.target_peak_n);
@@ -183,10 +222,10 @@ int runCalibrateCommand(const std::vector<std::string>& args)
                                   { "peak_min_n", best.peak_min_n },    { "peak_max_n", best.peak_max_n },
                                   { "seeds", cmd.seeds },               { "failure_modes", best.failure_modes },
                                   { "steps", steps },                   { "runs", runs } };
-  std::ofstream(out_dir + "/calibration.json") << report.dump(2) << "\n";
+  replaceFile(out_dir + "/calibration.json", report.dump(2) + "\n");
   std::fprintf(stderr, "ridge_dem calibrate: %s %s = %s (seed-mean peak %.1f kN, target %.1f kN); %s/calibration.json\n",
                converged ? "converged:" : "NOT converged, closest:", cmd.parameter.c_str(),
-               shortest(best.point.value).c_str(), best.point.peak_mean_n / 1e3, cmd.target_peak_n / 1e3,
+               shortestNumber(best.point.value).c_str(), best.point.peak_mean_n / 1e3, cmd.target_peak_n / 1e3,
                out_dir.c_str());
   return converged ? kExitOk : kExitFailure;
 }

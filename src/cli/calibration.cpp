@@ -8,10 +8,18 @@ namespace ice_ridge_dem
 {
 namespace
 {
+// Rounded to `digits` significant digits, the nearest double to the decimal (1.3e8, not
+// 129999999.99999999): the power of ten it scales by is always >= 1, hence exact.
 double roundSignificant(double v, int digits)
 {
-  const double scale = std::pow(10.0, digits - 1 - static_cast<int>(std::floor(std::log10(v))));
-  return std::round(v * scale) / scale;
+  const int exponent = digits - 1 - static_cast<int>(std::floor(std::log10(v)));
+  if (exponent >= 0)
+  {
+    const double scale = std::pow(10.0, exponent);
+    return std::round(v * scale) / scale;
+  }
+  const double scale = std::pow(10.0, -exponent);
+  return std::round(v / scale) * scale;
 }
 
 double logPeak(double peak_n)

@@ -1,5 +1,7 @@
 #include "csv_writers.h"
 
+#include "ice_ridge_dem/engine/file_read.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -37,7 +39,7 @@ void OutputFile::close()
   }
 }
 
-OutputSet::OutputSet(std::string dir, std::vector<std::string> all_names)
+OutputSet::OutputSet(std::string dir, std::vector<std::string> all_names, const std::string& command)
   : dir_(std::move(dir)), all_names_(std::move(all_names))
 {
   std::error_code ec;
@@ -53,6 +55,7 @@ OutputSet::OutputSet(std::string dir, std::vector<std::string> all_names)
     throw std::runtime_error("cannot write in the output directory " + dir_ + ": " + std::strerror(errno));
   std::fclose(file);
   std::remove(probe.c_str());
+  lock_ = std::make_unique<DirectoryLock>(dir_, command);
 }
 
 OutputSet::~OutputSet()
@@ -110,6 +113,45 @@ void writeTextFile(const std::string& path, const std::string& text)
   OutputFile out(path);
   std::fputs(text.c_str(), out.get());
   out.close();
+}
+
+void replaceFile(const std::string& path, const std::string& text)
+{
+  const std::string partial = path + ".partial";
+  try
+  {
+    writeTextFile(partial, text);
+    std::filesystem::rename(partial, path);
+  }
+  catch (...)
+  {
+    std::error_code ec;
+    std::filesystem::remove(partial, ec);
+    throw;
+  }
+}
+
+std::optional<nlohmann::json> readJsonFile(const std::string& path, std::string* why)
+{
+  std::string text;
+  try
+  {
+    text = readRegularFile(path, file_bounds::kSmallJson);
+  }
+  catch (const FileReadError& e)
+  {
+    if (why)
+      *why = e.what();
+    return std::nullopt;
+  }
+  nlohmann::json json = nlohmann::json::parse(text, nullptr, false);
+  if (json.is_discarded())
+  {
+    if (why)
+      *why = path + ": not JSON";
+    return std::nullopt;
+  }
+  return json;
 }
 
 void writeParticlesHeader(std::FILE* out)

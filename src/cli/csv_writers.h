@@ -1,11 +1,14 @@
 #pragma once
 
 #include <cstdio>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "dir_lock.h"
 #include "ice_ridge_dem/engine/world.h"
 
 namespace ice_ridge_dem
@@ -35,12 +38,16 @@ private:
 class OutputSet
 {
 public:
-  /// Creates DIR if needed; throws std::runtime_error naming it when it cannot be.
-  OutputSet(std::string dir, std::vector<std::string> all_names);
+  /// Creates DIR if needed and locks it for this run (DirectoryLock: a second writer is refused,
+  /// DirectoryInUse, naming this one's pid and `command`); throws std::runtime_error naming DIR
+  /// when it cannot be created or written.
+  OutputSet(std::string dir, std::vector<std::string> all_names, const std::string& command = "ridge_dem");
   ~OutputSet();  ///< removes temporary files of outputs that were not committed
   OutputSet(const OutputSet&) = delete;
   OutputSet& operator=(const OutputSet&) = delete;
 
+  /// The outputs a run of this set may write (commit removes the others' older files).
+  void setNames(std::vector<std::string> all_names) { all_names_ = std::move(all_names); }
   /// The temporary path output `name` is written to until commit().
   std::string stagedPath(const std::string& name);
   /// Renames every staged output into place (one never written is skipped, and an older file of
@@ -50,6 +57,7 @@ public:
 private:
   std::string dir_;
   std::vector<std::string> all_names_, staged_;
+  std::unique_ptr<DirectoryLock> lock_;
 };
 
 /// Throws std::runtime_error naming `path` when a file cannot be written there (a directory, a
@@ -58,6 +66,13 @@ private:
 void checkWritable(const std::string& path);
 /// Writes `text` to `path` through an OutputFile (errors checked).
 void writeTextFile(const std::string& path, const std::string& text);
+/// Writes `text` to PATH.partial and renames it to `path`: `path` holds its old contents or the
+/// whole new text, never a part. On an error (a full disk) the partial file is removed and
+/// std::runtime_error names it.
+void replaceFile(const std::string& path, const std::string& text);
+/// The JSON document in `path` (a regular file of at most file_bounds::kSmallJson), or nothing
+/// when it is missing, not such a file, or not JSON; `why` (optional) then says which.
+std::optional<nlohmann::json> readJsonFile(const std::string& path, std::string* why = nullptr);
 
 /// particles.csv rows: one per particle, contact-plus-bond force and torque (body loads excluded).
 void writeParticlesHeader(std::FILE* out);

@@ -7,6 +7,7 @@
 
 #include "cli_options.h"
 #include "commands.h"
+#include "dir_lock.h"
 #include "ice_ridge_dem/config/yaml_reader.h"
 
 namespace
@@ -102,6 +103,11 @@ int main(int argc, char** argv)
     }
   }
   catch (const ice_ridge_dem::ConfigError& e)
+  {
+    std::fprintf(stderr, "ridge_dem %s: %s\n", sub.c_str(), e.what());
+    return ice_ridge_dem::kExitBadInput;
+  }
+  catch (const ice_ridge_dem::DirectoryInUse& e)  // refused before anything was written
   {
     std::fprintf(stderr, "ridge_dem %s: %s\n", sub.c_str(), e.what());
     return ice_ridge_dem::kExitBadInput;

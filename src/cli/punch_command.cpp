@@ -65,7 +65,7 @@ ax.legend(lines, [line.get_label() for line in lines], loc="upper right")
 fig.savefig(png, format="png", dpi=100)
 )PY";
 
-/// Plots force.png with kPlotScript. Returns "" on success, otherwise why not.
+/// Plots force.png with kPlotScript. Returns "" on success, otherwise why not (runPlotScript).
 std::string plotForce(const std::string& force_csv, const std::string& png, double peak_n, double at_m,
                       const std::string& mode, std::size_t bonds)
 {
@@ -74,7 +74,7 @@ std::string plotForce(const std::string& force_csv, const std::string& png, doub
                 mode.c_str(), bonds);
   std::snprintf(peak_kn, sizeof peak_kn, "%.6g", peak_n / 1e3);
   std::snprintf(at, sizeof at, "%.6g", at_m);
-  return runPlotScript(kPlotScript, { force_csv, png, title, peak_kn, at });
+  return runPlotScript(kPlotScript, { force_csv, png, title, peak_kn, at }, { png });
 }
 }  // namespace
 
@@ -98,7 +98,7 @@ int runPunchCommand(const CommandLine& cmd)
     std::fprintf(stderr, "ridge_dem punch: %s\n", e.what());
     return kExitBadInput;
   }
-  OutputSet outputs(cmd.out_dir, runOutputNames(Scenario::Punch));
+  OutputSet outputs(cmd.out_dir, runOutputNames(Scenario::Punch), "ridge_dem punch " + cmd.input);
   prepareKeel(job, loaded, "ridge_dem punch");
   DrivenRun run = job.config.makeRun(job.keel);
   PunchSnapshots snapshots;

@@ -43,9 +43,13 @@ int runResumeCommand(const std::vector<std::string>& args)
     std::fprintf(stderr, "ridge_dem resume: %s: cannot resume: a directory, not a checkpoint file\n", path.c_str());
     return kExitBadInput;
   }
+  // The directory locked first: another ridge_dem writing it (a punch, a second resume) is
+  // refused before its checkpoint is read.
+  std::unique_ptr<OutputSet> outputs;
   ResumedRun resumed;
   try
   {
+    outputs = std::make_unique<OutputSet>(dir, runOutputNames(Scenario::Punch), "ridge_dem resume " + dir);
     resumed = resumeRun(readCheckpointFile(path), path);
   }
   catch (const StateError& e)
@@ -66,7 +70,7 @@ int runResumeCommand(const std::vector<std::string>& args)
   std::fprintf(stderr, "ridge_dem resume: %s: the run of %s from step %llu (t = %.4g s, d = %.4g m)\n", dir.c_str(),
                job.input.c_str(), static_cast<unsigned long long>(run.world().stepCount()), run.world().timeS(),
                run.displacementM());
-  OutputSet outputs(dir, runOutputNames(job.config.scenario()));
-  return finishRun(job, *resumed.run, resumed.snapshots, outputs, "ridge_dem resume");
+  outputs->setNames(runOutputNames(job.config.scenario()));
+  return finishRun(job, *resumed.run, resumed.snapshots, *outputs, "ridge_dem resume");
 }
 }  // namespace ice_ridge_dem

@@ -145,9 +145,8 @@ int finishRun(RunJob& job, DrivenRun& run, PunchSnapshots& snapshots, OutputSet&
     {
       writeCheckpointFile(checkpoint, runCheckpointPayload(job, run, snapshots));
     }
-    catch (const std::runtime_error& e)
+    catch (const std::runtime_error& e)  // it removed its partial file
     {
-      std::remove((checkpoint + ".partial").c_str());
       std::fprintf(stderr, "%s: warning: checkpoint not written: %s\n", command, e.what());
     }
     job.run_wall_s = before;

@@ -41,7 +41,8 @@ int runSceneCommand(const CommandLine& cmd)
       std::max(1.0, std::round(std::min(scene.output_interval_s / dt, static_cast<double>(total_steps)))));
 
   OutputSet outputs(cmd.out_dir, { "particle_properties.csv", "particles.csv", "walls.csv", "energy.csv",
-                                   "bonds.csv", "summary.json" });
+                                   "bonds.csv", "summary.json" },
+                    "ridge_dem scene " + cmd.input);
   OutputFile properties_csv(outputs.stagedPath("particle_properties.csv"));
   writeParticleProperties(properties_csv.get(), world);
   properties_csv.close();

@@ -88,7 +88,7 @@ int runStructureCommand(const CommandLine& cmd)
     std::fprintf(stderr, "%s: %s\n", kCommand, e.what());
     return kExitBadInput;
   }
-  OutputSet outputs(cmd.out_dir, runOutputNames(Scenario::Structure));
+  OutputSet outputs(cmd.out_dir, runOutputNames(Scenario::Structure), std::string(kCommand) + " " + cmd.input);
   prepareKeel(job, loaded, kCommand);
   DrivenRun run = job.config.makeRun(job.keel);
   std::fprintf(stderr, "%s: %zu blocks cut away for the structure, %zu bonds\n", kCommand, run.blocksRemoved(),

@@ -123,7 +123,8 @@ fig.savefig(side_png, format="png", dpi=100)
 std::string plotStructureForce(const std::string& force_csv, const std::string& png, const StructurePlotInfo& info)
 {
   return runPlotScript(kForceScript, { force_csv, png, number(info.peak_n), number(info.displacement_at_peak_m),
-                                       number(info.mean_n), number(info.steady_from_m), number(info.iso_n) });
+                                       number(info.mean_n), number(info.steady_from_m), number(info.iso_n) },
+                       { png });
 }
 
 std::string plotStructureBonds(const std::string& bonds_csv, const std::string& particles_csv,
@@ -134,6 +135,7 @@ std::string plotStructureBonds(const std::string& bonds_csv, const std::string& 
                        { bonds_csv, particles_csv, properties_csv, plan_png, side_png, number(info.diameter_m),
                          number(info.start_x_m), number(info.velocity_mps), number(info.layer_underside_z_m),
                          number(info.structure_bottom_z_m), number(info.layer_top_z_m), number(info.peak_n),
-                         number(info.displacement_at_peak_m) });
+                         number(info.displacement_at_peak_m) },
+                       { plan_png, side_png });
 }
 }  // namespace ice_ridge_dem

@@ -1,6 +1,8 @@
 // runs.csv: one row per run of a sweep, from the runs' summary.json.
 #include <filesystem>
-#include <fstream>
+#include <sstream>
+
+#include "csv_writers.h"
 
 #include "sweep_runner.h"
 
@@ -35,9 +37,8 @@ std::vector<nlohmann::json> sweepSummaries(const std::string& out_dir, const Swe
   std::vector<nlohmann::json> out;
   for (const SweepRun& run : plan.runs)
   {
-    nlohmann::json s = nlohmann::json::parse(std::ifstream(sweepRunDir(out_dir, run.index) + "/summary.json"),
-                                             nullptr, false);
-    out.push_back(s.is_discarded() ? nlohmann::json() : s);
+    const nlohmann::json s = readJsonFile(sweepRunDir(out_dir, run.index) + "/summary.json").value_or(nlohmann::json());
+    out.push_back(s.is_object() ? s : nlohmann::json());
   }
   return out;
 }
@@ -46,7 +47,8 @@ int collectSweep(const std::string& out_dir, const SweepPlan& plan)
 {
   const std::vector<nlohmann::json> summaries = sweepSummaries(out_dir, plan);
   const std::string path = out_dir + "/runs.csv";
-  std::ofstream out(path + ".partial");
+  // Written whole or not at all: a full disk is an error (exit 1), never a short table.
+  std::ostringstream out;
   for (const std::string& key : plan.keys)
     out << csvField(key) << ",";
   out << "seed,peak_force_n,displacement_at_peak_m,failure_mode,bonds_broken,plug_shear_stress_pa,wall_s,status\n";
@@ -68,8 +70,7 @@ int collectSweep(const std::string& out_dir, const SweepPlan& plan)
     }
     out << "," << csvField(status) << "\n";
   }
-  out.close();
-  fs::rename(path + ".partial", path);
+  replaceFile(path, out.str());
   return missing;
 }
 }  // namespace ice_ridge_dem

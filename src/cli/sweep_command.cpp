@@ -1,9 +1,11 @@
 // ridge_dem sweep: a grid of punch runs over seeds, through GNU parallel or a Slurm job array.
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 
 #include "cli_options.h"
 #include "commands.h"
+#include "dir_lock.h"
 #include "ice_ridge_dem/config/yaml_reader.h"
 #include "sweep_runner.h"
 
@@ -65,6 +67,9 @@ int runSweepCommand(const std::vector<std::string>& args)
   SweepCommandLine cmd;
   SweepPlan plan;
   std::string out_dir;
+  // One sweep at a time in a directory (its tasks lock their own runs): a second one into the
+  // same --out, or a --collect while it runs, is refused naming the first one's pid.
+  std::unique_ptr<DirectoryLock> lock;
   try
   {
     cmd = parseSweepCommandLine(args);
@@ -73,6 +78,9 @@ int runSweepCommand(const std::vector<std::string>& args)
     if (!cmd.collect_dir.empty())
     {
       out_dir = absolute(cmd.collect_dir);
+      if (std::error_code ec; !fs::is_directory(out_dir, ec))
+        throw ConfigError(out_dir, "", "no such directory: not a sweep directory (give the --out of a sweep)");
+      lock = std::make_unique<DirectoryLock>(out_dir, "ridge_dem sweep --collect " + out_dir);
       plan = readSweepPlan(out_dir);
       const int missing = collectSweep(out_dir, plan);
       std::fprintf(stderr, "ridge_dem sweep: %zu of %zu runs done; table %s/runs.csv\n", plan.runs.size() - missing,
@@ -81,6 +89,8 @@ int runSweepCommand(const std::vector<std::string>& args)
     }
     out_dir = absolute(cmd.out_dir);
     plan = makeSweepPlan(readSweepFile(cmd.sweep_file), cmd.sweep_file, out_dir + "/keels");
+    fs::create_directories(out_dir);
+    lock = std::make_unique<DirectoryLock>(out_dir, "ridge_dem sweep " + cmd.sweep_file + " --out " + out_dir);
     writeSweepPlan(out_dir, plan);
   }
   catch (const ConfigError& e)

@@ -1,11 +1,16 @@
 #include "sweep_plan.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <set>
 
 #include "ice_ridge_dem/config/punch_config.h"
+#include "ice_ridge_dem/config/keel_file.h"
 #include "ice_ridge_dem/config/yaml_reader.h"
+#include "ice_ridge_dem/engine/checkpoint_file.h"
+#include "ice_ridge_dem/engine/file_read.h"
+#include "ice_ridge_dem/engine/parallel.h"
 
 namespace ice_ridge_dem
 {
@@ -133,10 +138,13 @@ SweepGrid readSweepFile(const std::string& file)
       if (!values[v].IsScalar())
         set.fail(key, "value " + std::to_string(v + 1) + " is not a single value");
       // A keel file, like the base, is relative to the sweep file (the tasks may start elsewhere).
+      // Each value is kept as YAML text that reads back as the same value (an override is
+      // parsed as YAML: a path with " #" in it must come back whole).
       const fs::path text = values[v].Scalar();
       const bool relative_file = key == "packing.file" && !text.empty() && text.is_relative();
-      texts.push_back(relative_file ? (fs::absolute(file).parent_path() / text).lexically_normal().string()
-                                    : values[v].Scalar());
+      const YAML::Node value =
+          relative_file ? YAML::Node((fs::absolute(file).parent_path() / text).lexically_normal().string()) : values[v];
+      texts.push_back(yamlText(value));
     }
     grid.keys.push_back(key);
     grid.values.push_back(texts);
@@ -164,12 +172,36 @@ SweepGrid readSweepFile(const std::string& file)
   return grid;
 }
 
+std::string configFileHash(const std::string& path)
+{
+  char hex[20];
+  std::snprintf(hex, sizeof hex, "%016llx",
+                static_cast<unsigned long long>(fnv1a64(readRegularFile(path, file_bounds::kConfig))));
+  return hex;
+}
+
 SweepPlan makeSweepPlan(const SweepGrid& grid, const std::string& error_file, const std::string& keel_dir)
 {
   SweepPlan plan;
   plan.base_config = grid.base_config;
+  try
+  {
+    plan.base_config_hash = configFileHash(grid.base_config);
+  }
+  catch (const FileReadError& e)
+  {
+    throw ConfigError(error_file, "base", e.what());
+  }
   plan.keys = grid.keys;
   const PunchConfig base = loadRun(grid, grid.base_overrides, error_file, "base");
+  try
+  {
+    readConfiguredKeel(base, grid.base_config);  // the base's own keel file, checked now too
+  }
+  catch (const ConfigError& e)
+  {
+    throw ConfigError(error_file, "base", e.what());
+  }
   const bool keel_changes = std::any_of(grid.keys.begin(), grid.keys.end(), keyChangesTheKeel);
   plan.keel_dir = keel_changes || !base.packing_file.empty() ? std::string() : keel_dir;
 
@@ -182,6 +214,15 @@ SweepPlan makeSweepPlan(const SweepGrid& grid, const std::string& error_file, co
       std::vector<std::string> overrides = grid.base_overrides;
       overrides.push_back(grid.keys[k] + "=" + value);
       const PunchConfig config = loadRun(grid, overrides, error_file, "set." + grid.keys[k]);
+      if (grid.keys[k] == "packing.file")  // read and checked now, not when its run starts
+        try
+        {
+          readConfiguredKeel(config, error_file);
+        }
+        catch (const ConfigError& e)
+        {
+          throw ConfigError(error_file, "set.packing.file", e.what());
+        }
       const std::string resolved = punchConfigValue(config, grid.keys[k]);
       if (resolved.empty())
         throw ConfigError(error_file, "set." + grid.keys[k], "not a single value of the punch config");
@@ -228,25 +269,50 @@ nlohmann::json sweepPlanToJson(const SweepPlan& plan)
   for (const SweepRun& run : plan.runs)
     runs.push_back({ { "index", run.index }, { "seed", run.seed }, { "values", run.values },
                      { "overrides", run.overrides } });
-  return { { "base_config", plan.base_config }, { "keys", plan.keys },   { "keel_dir", plan.keel_dir },
+  return { { "base_config", plan.base_config }, { "base_config_hash", plan.base_config_hash },
+           { "keys", plan.keys },               { "keel_dir", plan.keel_dir },
            { "threads_per_run", plan.threads_per_run }, { "runs", runs } };
 }
 
-SweepPlan sweepPlanFromJson(const nlohmann::json& json)
+SweepPlan sweepPlanFromJson(const nlohmann::json& json, const std::string& file)
 {
+  const auto corrupt = [&](const std::string& what) { return ConfigError(file, "", "not a sweep plan: " + what); };
   SweepPlan plan;
-  plan.base_config = json.at("base_config").get<std::string>();
-  plan.keys = json.at("keys").get<std::vector<std::string>>();
-  plan.keel_dir = json.at("keel_dir").get<std::string>();
-  plan.threads_per_run = json.at("threads_per_run").get<int>();
-  for (const nlohmann::json& entry : json.at("runs"))
+  try
   {
-    SweepRun run;
-    run.index = entry.at("index").get<int>();
-    run.seed = entry.at("seed").get<std::uint64_t>();
-    run.values = entry.at("values").get<std::vector<std::string>>();
-    run.overrides = entry.at("overrides").get<std::vector<std::string>>();
-    plan.runs.push_back(run);
+    if (!json.is_object())
+      throw corrupt("not a JSON object");
+    plan.base_config = json.at("base_config").get<std::string>();
+    plan.base_config_hash = json.at("base_config_hash").get<std::string>();
+    plan.keys = json.at("keys").get<std::vector<std::string>>();
+    plan.keel_dir = json.at("keel_dir").get<std::string>();
+    plan.threads_per_run = json.at("threads_per_run").get<int>();
+    if (plan.threads_per_run < 1 || plan.threads_per_run > kMaxThreads)
+      throw corrupt("threads_per_run " + std::to_string(plan.threads_per_run) + " is outside [1, " +
+                    std::to_string(kMaxThreads) + "]");
+    if (plan.keys.empty() || plan.keys.size() > static_cast<std::size_t>(kMaxSweepKeys))
+      throw corrupt(std::to_string(plan.keys.size()) + " keys");
+    const nlohmann::json& runs = json.at("runs");
+    if (!runs.is_array() || runs.empty() || runs.size() > static_cast<std::size_t>(kMaxSweepRuns))
+      throw corrupt("its runs are not a list of 1 to " + std::to_string(kMaxSweepRuns));
+    for (const nlohmann::json& entry : runs)
+    {
+      SweepRun run;
+      run.index = entry.at("index").get<int>();
+      run.seed = entry.at("seed").get<std::uint64_t>();
+      run.values = entry.at("values").get<std::vector<std::string>>();
+      run.overrides = entry.at("overrides").get<std::vector<std::string>>();
+      if (run.index != static_cast<int>(plan.runs.size()))
+        throw corrupt("run " + std::to_string(plan.runs.size()) + " has the index " + std::to_string(run.index));
+      if (run.values.size() != plan.keys.size())
+        throw corrupt("run " + std::to_string(run.index) + " has " + std::to_string(run.values.size()) +
+                      " values for " + std::to_string(plan.keys.size()) + " keys");
+      plan.runs.push_back(run);
+    }
+  }
+  catch (const nlohmann::json::exception& e)
+  {
+    throw corrupt(e.what());
   }
   return plan;
 }

@@ -45,6 +45,9 @@ struct SweepRun
 struct SweepPlan
 {
   std::string base_config;
+  /// FNV-1a of the base config's bytes when the sweep was planned: a sweep resumed after the
+  /// base was edited would mix two configs in one table, and is refused instead.
+  std::string base_config_hash;
   std::vector<std::string> keys;
   std::vector<SweepRun> runs;
   std::string keel_dir;  ///< where the one keel per seed is kept; "" when every run packs its own
@@ -69,5 +72,9 @@ SweepGrid readSweepFile(const std::string& file);
 SweepPlan makeSweepPlan(const SweepGrid& grid, const std::string& error_file, const std::string& keel_dir);
 
 nlohmann::json sweepPlanToJson(const SweepPlan& plan);
-SweepPlan sweepPlanFromJson(const nlohmann::json& json);
+/// The plan of a sweep.json, checked: throws ConfigError naming `file` when it is not one (a
+/// missing or mistyped field, run indices out of order, a run's values not one per key).
+SweepPlan sweepPlanFromJson(const nlohmann::json& json, const std::string& file);
+/// The hash of a base config file as a plan records it (base_config_hash).
+std::string configFileHash(const std::string& path);
 }  // namespace ice_ridge_dem

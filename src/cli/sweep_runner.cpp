@@ -6,13 +6,14 @@
 #include <fstream>
 #include <memory>
 
-#include <fcntl.h>
-#include <sys/file.h>
 #include <unistd.h>
 
 #include "commands.h"
+#include "csv_writers.h"
+#include "dir_lock.h"
 #include "ice_ridge_dem/config/punch_config.h"
 #include "ice_ridge_dem/config/yaml_reader.h"
+#include "ice_ridge_dem/engine/file_read.h"
 #include "ice_ridge_dem/engine/punch.h"
 #include "packing_io.h"
 #include "process.h"
@@ -41,37 +42,6 @@ std::string shellWord(const std::string& s)
     out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
 }
-
-/// An exclusive flock on a file, released when this goes out of scope.
-class FileLock
-{
-public:
-  explicit FileLock(const std::string& path) : fd_(::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644))
-  {
-    if (fd_ < 0 || ::flock(fd_, LOCK_EX) != 0)
-      throw std::runtime_error("cannot lock " + path);
-  }
-  /// The lock if no one holds it, else nothing (without waiting).
-  static std::unique_ptr<FileLock> tryLock(const std::string& path)
-  {
-    const int fd = ::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-    if (fd < 0)
-      throw std::runtime_error("cannot lock " + path);
-    if (::flock(fd, LOCK_EX | LOCK_NB) != 0)
-    {
-      ::close(fd);
-      return nullptr;
-    }
-    return std::unique_ptr<FileLock>(new FileLock(fd));
-  }
-  ~FileLock() { ::close(fd_); }
-  FileLock(const FileLock&) = delete;
-  FileLock& operator=(const FileLock&) = delete;
-
-private:
-  explicit FileLock(int locked_fd) : fd_(locked_fd) {}
-  int fd_;
-};
 
 /// The seed's keel in the plan's keel directory, packed by the first task that needs it; the
 /// other tasks of the seed wait on the lock and then load it.
@@ -106,23 +76,32 @@ std::string sweepRunDir(const std::string& out_dir, int index)
 void writeSweepPlan(const std::string& out_dir, const SweepPlan& plan)
 {
   const nlohmann::json json = sweepPlanToJson(plan);
-  if (fs::exists(planPath(out_dir)))
+  std::error_code ec;
+  if (fs::exists(planPath(out_dir), ec))
   {
-    if (nlohmann::json::parse(std::ifstream(planPath(out_dir)), nullptr, false) == json)
+    const std::optional<nlohmann::json> old = readJsonFile(planPath(out_dir));
+    if (old == json)
       return;
+    nlohmann::json same_but_hash = json;
+    if (old && old->is_object() && old->contains("base_config_hash"))
+      same_but_hash["base_config_hash"] = (*old)["base_config_hash"];
+    if (old == same_but_hash)
+      throw ConfigError(planPath(out_dir), "",
+                        "the base config " + plan.base_config + " changed since this sweep began (its runs ran on "
+                        "the old one: a table of both would mix two configs); restore it, or give another --out");
     throw ConfigError(planPath(out_dir), "", "this directory holds another sweep; give another --out");
   }
   fs::create_directories(out_dir + "/runs");
-  std::ofstream(planPath(out_dir) + ".partial") << json.dump(1) << "\n";
-  fs::rename(planPath(out_dir) + ".partial", planPath(out_dir));
+  replaceFile(planPath(out_dir), json.dump(1) + "\n");
 }
 
 SweepPlan readSweepPlan(const std::string& out_dir)
 {
-  const nlohmann::json json = nlohmann::json::parse(std::ifstream(planPath(out_dir)), nullptr, false);
-  if (json.is_discarded())
-    throw ConfigError(planPath(out_dir), "", "missing or unreadable: not a sweep directory");
-  return sweepPlanFromJson(json);
+  std::string why;
+  const std::optional<nlohmann::json> json = readJsonFile(planPath(out_dir), &why);
+  if (!json)
+    throw ConfigError(planPath(out_dir), "", "cannot read it: " + why + " (not a sweep directory?)");
+  return sweepPlanFromJson(*json, planPath(out_dir));
 }
 
 int runSweepTask(const std::string& out_dir, int index)
@@ -131,6 +110,20 @@ int runSweepTask(const std::string& out_dir, int index)
   if (index < 0 || index >= static_cast<int>(plan.runs.size()))
     throw ConfigError(planPath(out_dir), "", "no run " + std::to_string(index) + " (the sweep has " +
                                                  std::to_string(plan.runs.size()) + ")");
+  // A task may start hours after the plan (a Slurm array): never on an edited base.
+  std::string base_now;
+  try
+  {
+    base_now = configFileHash(plan.base_config);
+  }
+  catch (const FileReadError& e)
+  {
+    throw ConfigError(planPath(out_dir), "base_config", e.what());
+  }
+  if (base_now != plan.base_config_hash)
+    throw ConfigError(planPath(out_dir), "base_config",
+                      plan.base_config + " changed since this sweep was planned: its runs would mix two configs; "
+                      "restore it, or plan a new sweep into another --out");
   const SweepRun& run = plan.runs[static_cast<std::size_t>(index)];
   const std::string dir = sweepRunDir(out_dir, index);
   char label[64];
@@ -163,7 +156,7 @@ int runSweepTask(const std::string& out_dir, int index)
   try
   {
     if (!plan.keel_dir.empty())
-      cmd.overrides.push_back("packing.file=" + sharedKeel(plan, run));
+      cmd.overrides.push_back(quotedOverride("packing.file", sharedKeel(plan, run)));
     code = runPunchCommand(cmd);
   }
   catch (const std::exception& e)
@@ -174,8 +167,8 @@ int runSweepTask(const std::string& out_dir, int index)
   ::dup2(terminal, fileno(stderr));
   ::close(terminal);
 
-  const nlohmann::json summary = nlohmann::json::parse(std::ifstream(dir + "/summary.json"), nullptr, false);
-  if (summary.is_discarded())
+  const nlohmann::json summary = readJsonFile(dir + "/summary.json").value_or(nlohmann::json());
+  if (!summary.is_object())
   {
     std::fprintf(stderr, "ridge_dem sweep: %s failed (exit %d), see %s/run.log\n", label, code, dir.c_str());
     return code == kExitOk ? kExitFailure : code;

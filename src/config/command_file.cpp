@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ice_ridge_dem/engine/file_read.h"
+
 namespace ice_ridge_dem
 {
 namespace
@@ -23,22 +25,17 @@ bool parseWhole(const std::string& text, double& value)
 
 std::vector<VelocityCommand> readCommandCsv(const std::string& path, double max_speed_mps)
 {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status))
-    throw std::runtime_error("cannot read command file " + path + ": no such file");
-  if (!std::filesystem::is_regular_file(status))
-    throw std::runtime_error("cannot read command file " + path + ": not a regular file");
-  const auto size = std::filesystem::file_size(path, ec);
-  if (ec || size > kMaxCommandFileBytes)
-    throw std::runtime_error("cannot read command file " + path + ": larger than " +
-                             std::to_string(kMaxCommandFileBytes >> 20) + " MiB");
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw std::runtime_error("cannot read command file " + path);
-  std::stringstream content;
-  content << in.rdbuf();
-  const std::string text = content.str();
+  if (const std::string why = whyNotReadable(path, kMaxCommandFileBytes); !why.empty())
+    throw std::runtime_error("cannot read command file " + path + ": " + why);
+  std::string text;
+  try
+  {
+    text = readRegularFile(path, kMaxCommandFileBytes);
+  }
+  catch (const FileReadError& e)
+  {
+    throw std::runtime_error(std::string("cannot read command file (") + e.what() + ")");
+  }
   const auto fail = [&](std::size_t line, const std::string& what) {
     throw std::runtime_error(path + ": line " + std::to_string(line) + ": " + what);
   };

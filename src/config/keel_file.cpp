@@ -11,6 +11,7 @@
 #include "ice_ridge_dem/config/limits.h"
 #include "ice_ridge_dem/config/scene_config.h"
 #include "ice_ridge_dem/config/yaml_reader.h"
+#include "ice_ridge_dem/engine/file_read.h"
 
 namespace ice_ridge_dem
 {
@@ -28,15 +29,17 @@ bool parseWhole(const std::string& text, Number& value)
 
 std::vector<ParticleSpec> readPackingCsv(const std::string& path)
 {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw std::runtime_error("cannot read packing file " + path + ": it is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw std::runtime_error("cannot read packing file " + path);
-  std::stringstream content;
-  content << in.rdbuf();
-  const std::string text = content.str();
+  if (const std::string why = whyNotReadable(path, file_bounds::kKeel); !why.empty())
+    throw std::runtime_error("cannot read packing file " + path + ": " + (why == "is a directory, not a file" ? "it is a directory" : why));
+  std::string text;
+  try
+  {
+    text = readRegularFile(path, file_bounds::kKeel);
+  }
+  catch (const FileReadError& e)
+  {
+    throw std::runtime_error(std::string("cannot read packing file (") + e.what() + ")");
+  }
   const auto fail = [&](std::size_t line, const std::string& what) {
     throw std::runtime_error(path + ": line " + std::to_string(line) + ": " + what);
   };

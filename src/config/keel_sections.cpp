@@ -1,7 +1,6 @@
 #include "ice_ridge_dem/config/keel_sections.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -48,9 +47,7 @@ void checkKeelSize(const YamlMap& top, const PunchSpec& spec, long max_blocks)
 
 std::string yamlReal(double value)
 {
-  char text[32];
-  const std::to_chars_result written = std::to_chars(text, text + sizeof text, value);
-  std::string out(text, written.ptr);
+  std::string out = shortestNumber(value);
   if (out.find_first_of(".en") == std::string::npos)  // no point, exponent, inf or nan
     out += ".0";
   return out;
@@ -110,9 +107,9 @@ void readBondSection(const YamlMap& bond, PunchSpec& s)
 
 void readRunSection(const YamlMap& run, PunchSpec& s)
 {
-  s.time_step_fraction = run.number("time_step_fraction", Range{ 0.0, 1.0, true, false, false }, s.time_step_fraction);
-  s.time_step_bond_fraction =
-      run.number("time_step_bond_fraction", Range{ 0.0, 1.0, true, false, false }, s.time_step_bond_fraction);
+  const Range fraction = Range::closed(limits::kMinTimeStepFraction, 1.0);
+  s.time_step_fraction = run.number("time_step_fraction", fraction, s.time_step_fraction);
+  s.time_step_bond_fraction = run.number("time_step_bond_fraction", fraction, s.time_step_bond_fraction);
   s.seed = static_cast<std::uint64_t>(run.integer("seed", 0, 2147483647L));
   s.output_interval_s = run.number("output_interval_s", Range{ 0.0, 10.0, true, false, false });
   s.threads = static_cast<int>(run.integer("threads", 1, kMaxThreads, s.threads));

@@ -34,7 +34,7 @@ BondRanges BondRanges::paper()
   r.normal_stiffness_npm3 = Range::closed(1e3, 1e9);
   r.strength_pa = Range::closed(1e3, 1e9);
   r.disk_scale = Range::closed(0.1, 1.0);
-  r.dissipation_distance_m = Range{ 0.0, 1e-3, true, false, false };
+  r.dissipation_distance_m = Range::closed(kMinDissipationDistanceM, 1e-3);
   return r;
 }
 

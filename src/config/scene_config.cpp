@@ -222,7 +222,8 @@ SceneConfig loadSceneFile(const std::string& file, const std::vector<std::string
 
   scene.duration_s = top.number("duration_s", Range::positive());
   scene.output_interval_s = top.number("output_interval_s", Range::positive());
-  scene.time_step_fraction = top.number("time_step_fraction", Range{ 0.0, 1.0, true, false, false }, 0.2);
+  scene.time_step_fraction =
+      top.number("time_step_fraction", Range::closed(limits::kMinTimeStepFraction, 1.0), 0.2);
   scene.time_step_explicit = top.has("time_step_s");
   world.time_step_s = top.number("time_step_s", Range{ 0.0, 1.0, true, false, false }, 0.0);
   world.gravity_mps2 = top.vector3("gravity_mps2", Range::closed(-limits::kMaxGravityMps2, limits::kMaxGravityMps2),

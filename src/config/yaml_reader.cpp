@@ -7,6 +7,8 @@
 #include <map>
 #include <sstream>
 
+#include "ice_ridge_dem/engine/file_read.h"
+
 namespace ice_ridge_dem
 {
 namespace
@@ -134,15 +136,19 @@ std::string Range::describe() const
   return std::string(lo_open ? "(" : "[") + formatNumber(lo) + ", " + formatNumber(hi) + (hi_open ? ")" : "]");
 }
 
+std::string shortestNumber(double value)
+{
+  char text[32];
+  return std::string(text, std::to_chars(text, text + sizeof text, value).ptr);
+}
+
 std::optional<std::string> outsideRange(const std::string& name, double value, const Range& range)
 {
   if (range.contains(value))
     return std::nullopt;
   if (std::isnan(value))
     return name + ": NaN is not allowed (allowed range " + range.describe() + ")";
-  std::ostringstream s;
-  s << name << ": " << value << " is outside the allowed range " << range.describe();
-  return s.str();
+  return name + ": " + shortestNumber(value) + " is outside the allowed range " + range.describe();
 }
 
 YamlMap::YamlMap(const YAML::Node& node, std::string file, std::string path)
@@ -213,9 +219,10 @@ double YamlMap::number(const std::string& key, const Range& range) const
     read_.insert(key);
     fail(key, "missing required key" + misspellingHint(key) + ": a number in the allowed range " + range.describe());
   }
-  const double v = toNumber(key, required(key));
-  if (!range.contains(v))
-    fail(key, formatNumber(v) + " is outside the allowed range " + range.describe());
+  const YAML::Node n = required(key);
+  const double v = toNumber(key, n);
+  if (!range.contains(v))  // quoted as the user wrote it: 100.0001 is not "100", 5e-324 not 4.94066e-324
+    fail(key, n.Scalar() + " is outside the allowed range " + range.describe());
   return v;
 }
 
@@ -297,7 +304,7 @@ Vec3 YamlMap::vector3(const std::string& key, const Range& component_range) cons
   {
     v[d] = toNumber(key, n[d]);
     if (!component_range.contains(v[d]))
-      fail(key, "component " + formatNumber(v[d]) + " is outside the allowed range " + component_range.describe());
+      fail(key, "component " + n[d].Scalar() + " is outside the allowed range " + component_range.describe());
   }
   return v;
 }
@@ -359,6 +366,20 @@ void YamlMap::finish() const
     fail(key, "unknown key" + (best.empty() ? std::string() : " (did you mean '" + best + "'?)") +
                   "; allowed here: " + allowed);
   }
+}
+
+std::string yamlText(const YAML::Node& node)
+{
+  YAML::Emitter out;
+  out << YAML::Flow << node;
+  return out.c_str();
+}
+
+std::string quotedOverride(const std::string& key, const std::string& text)
+{
+  YAML::Emitter out;
+  out << YAML::DoubleQuoted << text;
+  return key + "=" + out.c_str();
 }
 
 void applyOverrides(YAML::Node& root, const std::vector<std::string>& overrides, const std::string& file)
@@ -435,17 +456,21 @@ void applyOverrides(YAML::Node& root, const std::vector<std::string>& overrides,
 
 YAML::Node loadYamlFile(const std::string& file)
 {
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec))
-    throw ConfigError(file, "", "is a directory, not a YAML file");
+  if (const std::string why = whyNotReadable(file, file_bounds::kConfig); !why.empty())
+    throw ConfigError(file, "", why == "no such file" ? "cannot open the file: no such file" : why);
+  std::string text;
+  try
+  {
+    text = readRegularFile(file, file_bounds::kConfig);
+  }
+  catch (const FileReadError& e)
+  {
+    throw ConfigError(file, "", std::string("cannot read the file (") + e.what() + ")");
+  }
   YAML::Node root;
   try
   {
-    root = YAML::LoadFile(file);
-  }
-  catch (const YAML::BadFile&)
-  {
-    throw ConfigError(file, "", "cannot open the file");
+    root = YAML::Load(text);
   }
   catch (const YAML::Exception& e)
   {

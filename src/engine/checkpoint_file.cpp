@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <unistd.h>
 
+#include "ice_ridge_dem/engine/file_read.h"
 #include "ice_ridge_dem/engine/state_io.h"
 
 namespace ice_ridge_dem
@@ -77,20 +78,28 @@ void writeCheckpointFile(const std::string& path, const std::string& payload)
   const int fd = ::open(partial.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0)
     throw writeError(partial, "create");
-  writeAll(fd, kMagic, sizeof kMagic, partial);
-  writeAll(fd, header.bytes().data(), header.bytes().size(), partial);
-  writeAll(fd, payload.data(), payload.size(), partial);
-  if (::fsync(fd) != 0)
+  try
   {
-    const int error = errno;
-    ::close(fd);
-    errno = error;
-    throw writeError(partial, "sync");
+    writeAll(fd, kMagic, sizeof kMagic, partial);
+    writeAll(fd, header.bytes().data(), header.bytes().size(), partial);
+    writeAll(fd, payload.data(), payload.size(), partial);
+    if (::fsync(fd) != 0)
+    {
+      const int error = errno;
+      ::close(fd);
+      errno = error;
+      throw writeError(partial, "sync");
+    }
+    if (::close(fd) != 0)
+      throw writeError(partial, "close");
+    if (std::rename(partial.c_str(), path.c_str()) != 0)
+      throw writeError(path, ("rename " + partial + " to").c_str());
   }
-  if (::close(fd) != 0)
-    throw writeError(partial, "close");
-  if (std::rename(partial.c_str(), path.c_str()) != 0)
-    throw writeError(path, ("rename " + partial + " to").c_str());
+  catch (...)
+  {
+    ::unlink(partial.c_str());  // a failed save leaves the last good checkpoint and nothing else
+    throw;
+  }
   // The rename itself reaches the disk with the directory.
   const int dir = ::open(directoryOf(path).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dir >= 0)
@@ -102,12 +111,17 @@ void writeCheckpointFile(const std::string& path, const std::string& payload)
 
 std::string readCheckpointFile(const std::string& path)
 {
-  std::ifstream file(path, std::ios::binary);
-  if (!file)
-    throw StateError(std::string("cannot open it: ") + std::strerror(errno));
-  std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  if (file.bad())
-    throw StateError("cannot read it");
+  if (const std::string why = whyNotReadable(path, file_bounds::kCheckpoint); !why.empty())
+    throw StateError(why == "no such file" ? "cannot open it: " + why : why);
+  std::string bytes;
+  try
+  {
+    bytes = readRegularFile(path, file_bounds::kCheckpoint);
+  }
+  catch (const FileReadError& e)
+  {
+    throw StateError(std::string("cannot read it (") + e.what() + ")");
+  }
   const std::size_t magic_bytes = std::min(bytes.size(), sizeof kMagic);
   if (bytes.empty() || std::memcmp(bytes.data(), kMagic, magic_bytes) != 0)
     throw StateError(bytes.empty() ? "truncated: the file is empty" : "not a ridge_dem checkpoint (no RIDGECKP header)");

@@ -5,9 +5,10 @@
 #include <cctype>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 #include <xmlrpcpp/XmlRpcValue.h>
+
+#include "ice_ridge_dem/config/yaml_reader.h"
 
 namespace ice_ridge_dem::node
 {
@@ -117,9 +118,7 @@ private:
 
 std::string number(double v)
 {
-  std::ostringstream s;
-  s << v;
-  return s.str();
+  return shortestNumber(v);  // the value as given: 100.0001 is not "100"
 }
 }  // namespace
 
@@ -141,6 +140,11 @@ std::optional<std::string> checkNodeOptions(const NodeOptions& o)
   for (char c : o.frame_prefix)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '/'))
       return "~frame_prefix: \"" + o.frame_prefix + "\" may hold only letters, digits, '_' and '/'";
+  // tf2 refuses frame ids with a leading '/' (tf's old global names), and "a//world" is no name.
+  if (!o.frame_prefix.empty() && o.frame_prefix.front() == '/')
+    return "~frame_prefix: \"" + o.frame_prefix + "\" may not start with '/': tf2 frame ids are relative, e.g. \"left/\"";
+  if (o.frame_prefix.find("//") != std::string::npos)
+    return "~frame_prefix: \"" + o.frame_prefix + "\" may not hold \"//\"";
   if (!(o.section.width_m > 0.0 && o.section.width_m <= 100.0))
     return "~section_width_m: " + number(o.section.width_m) + " is outside the allowed range (0, 100]";
   if (o.overrides.size() > 1000)

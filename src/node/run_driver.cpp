@@ -27,11 +27,9 @@ std::optional<std::string> checkRealTimeFactor(double factor, const std::string&
 {
   if (factor == 0.0 || (factor >= 1e-3 && factor <= 1e6))
     return std::nullopt;
-  std::ostringstream s;
-  s << name << ": " << factor << " is outside the allowed values 0 (as fast as possible) or [0.001, 1e+06]";
   if (std::isnan(factor))
     return name + ": NaN is not allowed (0, as fast as possible, or [0.001, 1e+06])";
-  return s.str();
+  return name + ": " + shortestNumber(factor) + " is outside the allowed values 0 (as fast as possible) or [0.001, 1e+06]";
 }
 
 RunDriver::RunDriver(const DriverOptions& options, RunConfig config, std::vector<ParticleSpec> keel_file,
@@ -329,6 +327,7 @@ void RunDriver::serveQueue(bool steps_too)
       pending.reply.set_value(DriverReply{ false, std::string("the engine stopped on an internal error: ") + e.what() });
       throw;
     }
+    updateSnapshot();  // once answered, status() is the state the answer left (a pause's last step)
     pending.reply.set_value(reply);
   }
 }
@@ -638,7 +637,6 @@ DriverReply RunDriver::saveCheckpoint()
   }
   catch (const std::exception& e)
   {
-    std::remove((options_.checkpoint_file + ".partial").c_str());
     return replyOf(false, std::string("not saved: ") + e.what());
   }
   std::ostringstream message;

@@ -187,6 +187,10 @@ TEST(Conversions, BondParamsRoundTripAndCheck)
   EXPECT_EQ(res.strength_pa, 1.5e5);
   EXPECT_EQ(res.disk_scale, 0.4);
   EXPECT_EQ(res.dissipation_distance_m, 3e-5);
+  req.dissipation_distance_m = 5e-324;  // a denormal: the envelope's slope overflows
+  EXPECT_EQ(checkBondParams(withBondFields(req, BondParams())).value_or("accepted"),
+            "dissipation_distance_m: 5e-324 is outside the allowed range [1e-09, 0.001]");
+  req.dissipation_distance_m = 3e-5;
   req.strength_pa = std::numeric_limits<double>::quiet_NaN();
   const auto error = checkBondParams(withBondFields(req, BondParams()));
   ASSERT_TRUE(error);
@@ -201,7 +205,7 @@ TEST(Conversions, PunchMotionHasTheConfigsRanges)
   ASSERT_EQ(config.punch()->spec.geometry.keel_thickness_m + config.punch()->spec.geometry.layer_thickness_m, 2.35);
   EXPECT_FALSE(config.checkMotion(1e-4, 0.3));
   EXPECT_FALSE(config.checkMotion(1.0, 2.35));
-  const std::pair<double, const char*> bad[] = { { 5e-324, "4.94066e-324" }, { 9.9e-5, "9.9e-05" }, { 1.01, "1.01" },
+  const std::pair<double, const char*> bad[] = { { 5e-324, "5e-324" }, { 9.9e-5, "9.9e-05" }, { 1.01, "1.01" },
                                                  { -0.03, "-0.03" },   { 0.0, "0" } };
   for (const auto& [velocity, printed] : bad)
     EXPECT_EQ(config.checkMotion(velocity, 0.3).value_or("accepted"),
@@ -241,6 +245,14 @@ TEST(NodeOptions, ValuesOutsideTheirRangesAreNamed)
   bad = o;
   bad.frame_prefix = "a b";
   EXPECT_NE(checkNodeOptions(bad)->find("~frame_prefix"), std::string::npos);
+  for (const char* absolute : { "/abs/", "/", "a//b/" })
+  {
+    bad.frame_prefix = absolute;
+    EXPECT_EQ(checkNodeOptions(bad).value_or("accepted").rfind("~frame_prefix: \"" + std::string(absolute), 0), 0u)
+        << absolute;
+  }
+  bad.frame_prefix = "left/";
+  EXPECT_FALSE(checkNodeOptions(bad));
   bad = o;
   bad.seed = -5;
   EXPECT_NE(checkNodeOptions(bad)->find("~seed"), std::string::npos);
@@ -254,6 +266,9 @@ TEST(NodeOptions, ValuesOutsideTheirRangesAreNamed)
     EXPECT_NE(checkNodeOptions(bad).value_or("").find("~section_width_m: "), std::string::npos) << width;
     EXPECT_NE(checkNodeOptions(bad).value_or("").find("(0, 100]"), std::string::npos) << width;
   }
+  bad = o;
+  bad.section.width_m = 100.0001;  // quoted as given: it was "100 is outside (0, 100]"
+  EXPECT_EQ(checkNodeOptions(bad).value_or(""), "~section_width_m: 100.0001 is outside the allowed range (0, 100]");
 }
 
 TEST(Conversions, DiagnosticsWarnBelowThePaceAndErrOnAFailedRun)

@@ -140,7 +140,7 @@ TEST_F(DriverTest, CommandsAreAnsweredInOrderAndRefusedInTheWrongPhase)
   DriverCommand bad = command(Kind::Start);
   bad.velocity_mps = 5e-324;
   EXPECT_EQ(driver->call(bad).message,
-            "refused: velocity_mps: 4.94066e-324 is outside the allowed range [0.0001, 1] (0 keeps the config's value)");
+            "refused: velocity_mps: 5e-324 is outside the allowed range [0.0001, 1] (0 keeps the config's value)");
   const DriverReply started = driver->call(command(Kind::Start));
   ASSERT_TRUE(started.success) << started.message;
   EXPECT_EQ(started.run_id, 1u);

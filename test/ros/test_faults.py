@@ -80,6 +80,9 @@ class FaultsTest(unittest.TestCase):
             tiny = f.read()
         list_value = self.write("list_value.yaml", tiny.replace("strength_pa: 1.3e5", "strength_pa: [1, 2]"))
         list_section = self.write("list_section.yaml", tiny.replace("\nbond:\n", "\nbond: [1]\nunused:\n"))
+        fifo = os.path.join(self.tmp, "checkpoint.fifo")
+        if not os.path.exists(fifo):
+            os.mkfifo(fifo)  # opened, it would hang the node before it heeds SIGINT
         cases = [
             (["_config:=" + self.tmp], "is a directory"),
             (["_config:=" + list_value], "bond.strength_pa"),
@@ -93,6 +96,14 @@ class FaultsTest(unittest.TestCase):
             (["_config:=" + TINY, "_frame_prefix:=a b"], "~frame_prefix"),
             (["_config:=" + TINY, "_section_plane:=xy"], '~section_plane: "xy" is not one of xz, yz'),
             (["_config:=" + TINY, "_section_width_m:=0"], "~section_width_m: 0 is outside the allowed range (0, 100]"),
+            # issue 29, hostile retest: quoted as given ("100 is outside (0, 100]" before), a
+            # leading '/' tf2 refuses, a denormal pace that never stepped, a directory and a FIFO
+            # as the checkpoint (basic_filebuf::underflow, a hang)
+            (["_config:=" + TINY, "_section_width_m:=100.0001"], "~section_width_m: 100.0001 is outside"),
+            (["_config:=" + TINY, "_frame_prefix:=/abs/"], "~frame_prefix: \"/abs/\" may not start with '/'"),
+            (["_config:=" + TINY, "_real_time_factor:=5e-324"], "~real_time_factor: 5e-324 is outside"),
+            (["_config:=" + TINY, "_checkpoint:=" + self.tmp], "is a directory, not a file"),
+            (["_config:=" + TINY, "_checkpoint:=" + fifo], "not a regular file"),
         ]
         for k, case in enumerate(cases):
             params, expected = case[:2]

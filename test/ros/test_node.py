@@ -87,7 +87,7 @@ class NodeTest(unittest.TestCase):
         # issue 13, item 15: 5e-324 m/s was taken, a run that never ends; the config's range
         never_ends = self.start(5e-324, 0.0)
         self.assertFalse(never_ends.success)
-        self.assertIn("velocity_mps: 4.94066e-324 is outside the allowed range [0.0001, 1]", never_ends.message)
+        self.assertIn("velocity_mps: 5e-324 is outside the allowed range [0.0001, 1]", never_ends.message)
         self.assertEqual(self.statuses[-1].phase, "ready")
         # No ~checkpoint: nowhere to save to.
         saved = rospy.ServiceProxy(NS + "save_checkpoint", Trigger)()
@@ -246,7 +246,7 @@ class NodeTest(unittest.TestCase):
         slow = client.update_configuration({"indenter_velocity_mps": 5e-324})  # outside [1e-4, 1]
         self.assertEqual(slow["indenter_velocity_mps"], velocity)
         wait_until(lambda: "indenter_velocity_mps" in self.statuses[-1].message, 10)  # the status says why
-        self.assertIn("indenter_velocity_mps: 4.94066e-324 is outside the allowed range [0.0001, 1]",
+        self.assertIn("indenter_velocity_mps: 5e-324 is outside the allowed range [0.0001, 1]",
                       self.statuses[-1].message)
         self.assertEqual(self.get_bonds().disk_scale, 0.5)
         started = self.start(0.002, 0.0)  # the travel set above

@@ -143,9 +143,9 @@ TEST(BadInputSurvey, AbsurdPunchValuesAreRefusedNamingTheirKey)
     { "material.youngs_modulus_pa=1e-300", { "material.youngs_modulus_pa: 1e-300", "[1e+07, 1e+13]" } },
     { "material.youngs_modulus_pa=1e5", { "material.youngs_modulus_pa: 100000", "[1e+07, 1e+13]" } },
     { "geometry.keel.radius_min_m=1e-300", { "geometry.keel.radius_min_m", "[0.0001, 10]" } },
-    { "run.time_step_bond_fraction=1e-300", { "run.time_step_bond_fraction: ", "more than the 1e+10" } },
+    { "run.time_step_bond_fraction=1e-300", { "run.time_step_bond_fraction: 1e-300", "[0.0001, 1]" } },
     { "material.density_kgpm3=1e-300", { "run.indenter_velocity_mps", "material.density_kgpm3" } },
-    { "run.time_step_fraction=1e-300", { "run.indenter_velocity_mps", "run.time_step_fraction" } },
+    { "run.time_step_fraction=1e-300", { "run.time_step_fraction: 1e-300", "[0.0001, 1]" } },
   };
   for (std::size_t k = 0; k < cases.size(); ++k)
   {

@@ -272,7 +272,8 @@ TEST(BondValidation, BadBondParametersAreRejected)
     { "bond.shear_factor=6", "[0, 5]" },                { "bond.shear_factor=-1", "[0, 5]" },
     { "bond.strength_pa=-1", "> 0" },                   { "bond.strength_pa=.nan", "NaN" },
     { "bond.disk_scale=0", "[0.001, 1]" },              { "bond.disk_scale=1.5", "[0.001, 1]" },
-    { "bond.dissipation_distance_m=0", "> 0" },         { "bond.geometry_strength_factor=-2", "> 0" },
+    { "bond.dissipation_distance_m=0", ">= 1e-09" },    { "bond.geometry_strength_factor=-2", "> 0" },
+    { "bond.dissipation_distance_m=5e-324", ">= 1e-09" },
     { "bond.gap_m=-0.01", ">= 0" },                     { "bond.create=sometimes", "touching | none" },
     { "bond.strenght_pa=1e5", "did you mean 'strength_pa'" },
   };

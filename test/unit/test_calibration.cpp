@@ -72,6 +72,10 @@ TEST(Calibration, StepsAreRoundedToFourDigitsAndBoundedToAFactorOfTen)
   EXPECT_EQ(nextCalibrationValue({ { 1.3e5, 616e3 } }, 792e3), 1.671e5);
   EXPECT_EQ(nextCalibrationValue({ { 1e5, 1.0 } }, 792e3), 1e6);  // a peak of ~0: at most x10
   EXPECT_EQ(nextCalibrationValue({ { 1e5, 0.0 } }, 792e3), 2e5);
+  // Past 10^4 the rounding is the double nearest the decimal: 1.3e8 prints as 1.3e8, never as
+  // 129999999.99999999 in a message or a run's override.
+  EXPECT_EQ(nextCalibrationValue({ { 1e8, 792e3 / 1.3 } }, 792e3), 1.3e8);
+  EXPECT_EQ(nextCalibrationValue({ { 7e9, 792e3 / 1.2345678 } }, 792e3), 8.642e9);
 }
 }  // namespace
 }  // namespace ice_ridge_dem
@@ -120,6 +124,30 @@ TEST(CalibrateCommand, FindsTheStrengthOfATargetPeakOnTheTinyPunch)
                     "/runs/0000/summary.json"));
   EXPECT_EQ(s["config"]["bond"]["strength_pa"].get<double>(), value);
   EXPECT_EQ(s["peak_force_n"].get<double>(), pa);
+  // A second calibration into the same --out is refused before it runs anything, and the first
+  // one's answer is kept byte for byte (it was overwritten, after a failure for the wrong reason).
+  const std::string answer = readText(out + "/calibration.json");
+  const std::vector<std::string> other = { "calibrate", testData("punch_tiny.yaml"), "--target-peak-n", "13e3",
+                                           "--seeds", "1", "--out", out };
+  EXPECT_EQ(runBinary(other, out + ".again"), 2);
+  EXPECT_NE(readText(out + ".again").find("holds a finished calibration (calibration.json)"), std::string::npos)
+      << readText(out + ".again");
+  EXPECT_EQ(readText(out + "/calibration.json"), answer);
+  // Cut before its answer, the same command goes on from its finished steps (running none of
+  // them again: the same answer); another calibration there is refused.
+  fs::remove(out + "/calibration.json");
+  const std::string first_run = readText(out + "/steps/00/runs/0000/summary.json");  // with its wall_s
+  EXPECT_EQ(runBinary(other, out + ".other"), 2);
+  EXPECT_NE(readText(out + ".other").find("holds another calibration (of bond.strength_pa to a peak of 12000"),
+            std::string::npos)
+      << readText(out + ".other");
+  ASSERT_EQ(runBinary({ "calibrate", testData("punch_tiny.yaml"), "--target-peak-n", "12e3", "--seeds", "1,3",
+                        "--tolerance", "0.02", "--out", out, "--set", "run.final_displacement_m=0.1" },
+                      out + ".resumed"),
+            0)
+      << readText(out + ".resumed");
+  EXPECT_EQ(readText(out + "/calibration.json"), answer);
+  EXPECT_EQ(readText(out + "/steps/00/runs/0000/summary.json"), first_run) << "a finished step ran again";
 }
 
 TEST(CalibrateCommand, BadArgumentsExitTwoNamingTheKeyAndWriteNothing)

@@ -1,7 +1,11 @@
 // Checkpoints of the engine: a World saved and loaded steps on bitwise as the original, every
 // member of every table is saved, and a checkpoint file that is truncated, corrupt or of another
 // format version is refused with the reason.
+#include <sys/resource.h>
+
+#include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -289,6 +293,36 @@ TEST(CheckpointFile, RoundTripsAndRefusesTruncatedCorruptOrOtherVersions)
   EXPECT_EQ(refusal(path), "not a ridge_dem checkpoint (no RIDGECKP header)");
   std::remove(path.c_str());
   EXPECT_EQ(refusal(path).rfind("cannot open it", 0), 0u) << refusal(path);
+}
+
+TEST(CheckpointFile, AFailedSaveKeepsTheLastGoodOneAndLeavesNoPartialFile)
+{
+  // A file size limit stands in for a full disk: a write past it fails with EFBIG (its signal
+  // ignored). A failed save used to leave a 147 kB checkpoint.bin.partial behind.
+  const std::string dir = test::freshDirectory("checkpoint_file_full");
+  const std::string path = dir + "/checkpoint.bin";
+  writeCheckpointFile(path, "the last good one");
+  const std::string good = fileText(path);
+  struct rlimit before {};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &before), 0);
+  struct rlimit limit = before;
+  limit.rlim_cur = 64 * 1024;
+  void (*handler)(int) = std::signal(SIGXFSZ, SIG_IGN);
+  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &limit), 0);
+  std::string message;
+  try
+  {
+    writeCheckpointFile(path, std::string(1 << 20, 'x'));
+  }
+  catch (const std::runtime_error& e)
+  {
+    message = e.what();
+  }
+  setrlimit(RLIMIT_FSIZE, &before);
+  std::signal(SIGXFSZ, handler);
+  EXPECT_EQ(message, "cannot write " + path + ".partial: File too large");
+  EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
+  EXPECT_EQ(fileText(path), good);
 }
 }  // namespace
 }  // namespace ice_ridge_dem

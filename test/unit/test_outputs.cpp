@@ -58,6 +58,22 @@ TEST(Outputs, APunchWriteErrorIsAnError)
   EXPECT_FALSE(fs::exists(out + "/keel.csv")) << "one run's outputs or none";
 }
 
+TEST(Outputs, APictureThatCannotBeWrittenIsAnErrorNamingIt)
+{
+  // The tiny punch's force.csv, keel.csv and summary.json fit in the limit; its 40 kB force.png
+  // does not. It used to exit 0 without the picture, blaming matplotlib.
+  const std::string out = freshDirectory("outputs_png_write_error_dir");
+  const CliRun run =
+      runRidgeDem({ "punch", testData("punch_tiny.yaml"), "--out", out }, "outputs_png_write_error", kFileSizeLimit);
+  EXPECT_EQ(run.exit_code, 1) << run.stderr_text;
+  EXPECT_NE(run.stderr_text.find("cannot write " + out + "/.force.png.partial: File too large"), std::string::npos)
+      << run.stderr_text;
+  EXPECT_EQ(run.stderr_text.find("matplotlib"), std::string::npos) << run.stderr_text;
+  EXPECT_FALSE(fs::exists(out + "/summary.json")) << "one run's outputs or none";
+  for (const auto& entry : fs::directory_iterator(out))
+    EXPECT_EQ(entry.path().filename().string().find(".partial"), std::string::npos) << entry.path();
+}
+
 TEST(Outputs, AKilledRunLeavesThePreviousRunsOutputsTogether)
 {
   // A long run killed as soon as its keel is packed and saved: keel.csv used to be replaced at

@@ -203,7 +203,7 @@ TEST(PunchConfig, BadKeysAndValuesAreRejected)
     { "packing.max_blocks=1e12", "expected an integer" },
     // Issue 13, items 1 and 15: a run that never ends (the node accepted 5e-324 m/s too); the
     // range is the one the node checks (indenterVelocityRange).
-    { "run.indenter_velocity_mps=5e-324", "4.94066e-324 is outside the allowed range [0.0001, 1]" },
+    { "run.indenter_velocity_mps=5e-324", "5e-324 is outside the allowed range [0.0001, 1]" },
     { "run.indenter_velocity_mps=9e-5", "[0.0001, 1]" },
     { "material.poisson_ratio=0.5", "[0, 0.5)" },
   };
@@ -216,9 +216,11 @@ TEST(PunchConfig, BadKeysAndValuesAreRejected)
     EXPECT_NE(run.stderr_text.find(cases[k].second), std::string::npos) << run.stderr_text;
     EXPECT_FALSE(std::filesystem::exists(run.out_dir + "/force.csv"));
   }
-  // Within the velocity's range, the run's length still bounds the step count: here a step of
-  // 1e-7 Rayleigh steps, 6.6e10 steps for the 0.3 m.
-  const CliRun tiny_step = runCli("punch", quickConfig(), { "run.time_step_fraction=1e-7" }, "punch_bad_steps");
+  // Within the ranges of the velocity and the step, the run's length still bounds the step count:
+  // the slowest punch at the smallest step, 2e10 steps for the 0.3 m.
+  const CliRun tiny_step =
+      runCli("punch", quickConfig(), { "run.time_step_fraction=1e-4", "run.indenter_velocity_mps=1e-4" },
+             "punch_bad_steps");
   EXPECT_EQ(tiny_step.exit_code, 2) << tiny_step.stderr_text;
   EXPECT_NE(tiny_step.stderr_text.find("more than the 1e+10 a run may take"), std::string::npos) << tiny_step.stderr_text;
 }

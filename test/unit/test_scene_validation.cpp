@@ -61,7 +61,7 @@ TEST(SceneValidation, BadValuesAreRejectedWithTheirKeyAndRange)
     { { "duration_s=abc" }, "duration_s", "expected a number" },
     { { "duration_s=-1" }, "duration_s", "> 0" },
     { { "time_step_s=0" }, "time_step_s", "(0, 1]" },
-    { { "time_step_fraction=1.5" }, "time_step_fraction", "(0, 1]" },
+    { { "time_step_fraction=1.5" }, "time_step_fraction", "[0.0001, 1]" },
     { { "output_interval_s=1e-9" }, "output_interval_s", "at least the time step" },
     { { "water.density_kgpm3=0" }, "water.density_kgpm3", "(0, 100000]" },
     { { "water.drag_coefficient=-1" }, "water.drag_coefficient", "[0, 100]" },

@@ -293,6 +293,7 @@ TEST(StructureConfig, BadKeysAndValuesAreOneLineNamingTheKeyAndItsRange)
     { "iso19906.friction_angle_deg=90", "[0, 90)" },
     { "bond.bond_to_indenter=true", "unknown key" },
     { "run.threads=65", "[1, 64]" },
+    { "run.time_step_fraction=1e-300", "1e-300 is outside the allowed range [0.0001, 1]" },  // it named the velocity
   };
   for (std::size_t k = 0; k < cases.size(); ++k)
     expectRejected(quickConfig(), { cases[k].first }, cases[k].first.substr(0, cases[k].first.find('=')),

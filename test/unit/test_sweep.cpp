@@ -149,9 +149,19 @@ TEST(Sweep, AKeelFileOfTheSweepIsRelativeToItAndNoKeelIsPackedThen)
   const std::string file = sweepFile("keel_file_sweep", "set:\n  packing.file: [keels/mine.csv]\n"
                                                         "  bond.strength_pa: [1e5]\nseeds: [1]\n");
   const std::string out = freshDirectory("sweep_keel_file") + "/out";
+  // The keel file is read when the sweep is planned, not when its run starts: missing, refused.
+  ASSERT_EQ(runBinary({ "sweep", file, "--out", out, "--slurm" }, out + ".stderr"), 2);
+  EXPECT_NE(readText(out + ".stderr").find("set.packing.file: "), std::string::npos) << readText(out + ".stderr");
+  EXPECT_NE(readText(out + ".stderr").find("keels/mine.csv: no such file"), std::string::npos)
+      << readText(out + ".stderr");
+  EXPECT_FALSE(fs::exists(out + "/sweep.json"));
+  const CliRun keel = runCli("punch", testData("punch_tiny.yaml"), { "run.final_displacement_m=0.01" }, "sweep_keel");
+  ASSERT_EQ(keel.exit_code, 0) << keel.stderr_text;
+  fs::create_directories(fs::path(file).parent_path() / "keels");
+  fs::copy_file(keel.out_dir + "/keel.csv", fs::path(file).parent_path() / "keels/mine.csv");
   ASSERT_EQ(runBinary({ "sweep", file, "--out", out, "--slurm" }, out + ".stderr"), 0) << readText(out + ".stderr");
   const nlohmann::json plan = nlohmann::json::parse(std::ifstream(out + "/sweep.json"));
-  EXPECT_EQ(plan["keel_dir"], "");  // a swept packing key: every run loads (or packs) its own
+  EXPECT_EQ(plan["keel_dir"], "");  // a swept packing key: every run loads its own
   const std::string expected = "packing.file=" + (fs::path(file).parent_path() / "keels/mine.csv").string();
   const auto overrides = plan["runs"][0]["overrides"].get<std::vector<std::string>>();
   EXPECT_NE(std::find(overrides.begin(), overrides.end(), expected), overrides.end()) << plan.dump();

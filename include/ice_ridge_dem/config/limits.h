@@ -41,6 +41,12 @@ constexpr long kMaxBenchParticles = kDefaultMaxKeelBlocks;
 /// is 33 times the paper's 0.03 m/s: beyond it the test is no longer the slow push it models.
 constexpr double kMinIndenterVelocityMps = 1e-4;
 constexpr double kMaxIndenterVelocityMps = 1.0;
+/// Smallest fraction of a stability bound a time step may be (run.time_step_fraction,
+/// run.time_step_bond_fraction, a scene's time_step_fraction). The time-step study
+/// (docs/time_step_study.md) finds the paper's peak within 1 % from 0.1 to 0.4; at 1e-4 a run
+/// costs a thousand times that and resolves nothing more, and 1e-300 made a run of 1e300 steps
+/// that was refused naming the velocity.
+constexpr double kMinTimeStepFraction = 1e-4;
 /// Timed steps of `ridge_dem bench`.
 constexpr long kMaxBenchSteps = 1000000000;
 }  // namespace ice_ridge_dem::limits

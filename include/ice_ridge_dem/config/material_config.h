@@ -12,6 +12,8 @@ namespace ice_ridge_dem
 Material readMaterial(const YamlMap& map, const Material& base, bool rigid_allowed);
 /// Reads a water mapping (level, density, drag coefficient).
 Water readWater(const YamlMap& map);
+/// The shortest softening a config may give a bond, m (BondRanges::dissipation_distance_m).
+constexpr double kMinDissipationDistanceM = 1e-9;
 /// Allowed ranges of the freeze-bond keys.
 struct BondRanges
 {
@@ -20,7 +22,10 @@ struct BondRanges
   /// r_B = BDS min(R_i, R_j): a disk of less than a thousandth of the radius carries next to
   /// nothing before it breaks, and at 1e-300 its area is zero and the bond's stresses NaN.
   Range disk_scale = Range::closed(1e-3, 1.0);
-  Range dissipation_distance_m = Range::positive();
+  /// At least a nanometre: a bond softening over less is brittle to within what a separation
+  /// resolves (a double at 100 m from the origin carries 1e-14 m), and a denormal such as 5e-324
+  /// makes the envelope's slope -strength / distance overflow to -inf.
+  Range dissipation_distance_m = { kMinDissipationDistanceM, 1e308, false, false, false };
 
   /// The paper's ranges (Table 1), for punch runs.
   static BondRanges paper();

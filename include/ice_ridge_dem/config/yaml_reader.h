@@ -37,6 +37,10 @@ struct Range
   std::string describe() const;
 };
 
+/// The shortest text that reads back as exactly `value` (100.0001, 5e-324, 1.3e+08): how a
+/// message quotes the number a user gave.
+std::string shortestNumber(double value);
+
 /// "NAME: VALUE is outside the allowed range RANGE" (or "NAME: NaN is not allowed (allowed range
 /// RANGE)") when `value` is outside `range`, else nothing: the one line of a service or a request
 /// field checked against a config key's range.
@@ -92,6 +96,12 @@ private:
 /// Applies "dotted.key=value" overrides (the CLI's --set) to a YAML tree; sequence elements are
 /// addressed by index ("particles.0.radius_m"). Throws ConfigError on a malformed override.
 void applyOverrides(YAML::Node& root, const std::vector<std::string>& overrides, const std::string& file);
+
+/// "key=VALUE" with VALUE a YAML scalar that reads back as exactly `text` (yaml-cpp quotes it when
+/// it must: a path with " #", ": " or a line break), the override every tool builds from a string.
+std::string quotedOverride(const std::string& key, const std::string& text);
+/// A YAML node as YAML text that reads back as the same node (an override's value).
+std::string yamlText(const YAML::Node& node);
 
 /// Loads a YAML file; a missing file or a syntax error is a ConfigError.
 YAML::Node loadYamlFile(const std::string& file);
