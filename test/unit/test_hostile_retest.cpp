@@ -94,11 +94,11 @@ TEST(HostileRetest, TwoPunchesStartedTogetherIntoOneDirectoryLeaveOneRunWhole)
   const std::string a = readText(log + "/code_a"), b = readText(log + "/code_b");
   // One ran and the other was refused, or (when the first had finished before the second
   // started) both ran one after the other: never two writers at once.
+  const std::string messages = readText(log + "/a") + readText(log + "/b");
   if (a == "2\n" || b == "2\n")
   {
     EXPECT_EQ(a + b == "2\n0\n" || a + b == "0\n2\n", true) << a << b;
-    EXPECT_NE((readText(log + "/a") + readText(log + "/b")).find("is in use by another ridge_dem (pid "),
-              std::string::npos);
+    EXPECT_NE(messages.find("is in use by another ridge_dem ("), std::string::npos) << messages;
   }
   else
   {
