@@ -98,7 +98,7 @@ add_dependencies(ridge_sim_node ${PROJECT_NAME}_gencfg)
 # The tools a user of the package runs (rosrun ice_ridge_dem NAME). The other executables in
 # scripts/ work on the source checkout itself (they build it, test it, survey its binary, make a
 # fresh chroot of it) and have no meaning in an install space: they are not installed.
-catkin_install_python(PROGRAMS scripts/force_plot scripts/force_controller scripts/drive_figures
+catkin_install_python(PROGRAMS scripts/force_plot scripts/force_controller scripts/punch_goal scripts/drive_figures
   scripts/study_figures scripts/plot_scene.py scripts/time_step_study.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 #catkin_lint: ignore uninstalled_script

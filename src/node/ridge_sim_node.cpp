@@ -68,6 +68,24 @@ void onInterrupt(int)
   g_interrupted = true;
   ros::requestShutdown();
 }
+
+// As gazebo_ros and stage_ros do: a node that publishes /clock sets /use_sim_time when no one has,
+// so that this node (roscpp reads the parameter when its first NodeHandle starts: actionlib's
+// stamps) and every node and tool started after it keep the simulated time its messages carry.
+// A /use_sim_time set false is kept, with a warning: the stamps then disagree with wall time.
+void adoptSimulatedTime()
+{
+  bool publish_clock = true;
+  ros::param::get("~publish_clock", publish_clock);  // a bad value is refused later, with the others
+  if (!publish_clock)
+    return;
+  bool sim_time = false;
+  if (!ros::param::get("/use_sim_time", sim_time))
+    ros::param::set("/use_sim_time", true);
+  else if (!sim_time)
+    ROS_WARN("ridge_sim: /use_sim_time is false, yet this node's messages are stamped with simulated time (from 0 s) "
+             "and it publishes /clock: tools will see them 1.8e9 s old; set it true, or ~publish_clock false");
+}
 }  // namespace
 }  // namespace ice_ridge_dem::node
 
@@ -77,6 +95,7 @@ int main(int argc, char** argv)
   ros::init(argc, argv, "ridge_sim", ros::init_options::NoSigintHandler);
   std::signal(SIGINT, onInterrupt);
   std::signal(SIGTERM, onInterrupt);
+  adoptSimulatedTime();
   ros::NodeHandle nh("~");
   try
   {
