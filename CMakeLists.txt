@@ -101,6 +101,7 @@ add_dependencies(ridge_sim_node ${PROJECT_NAME}_gencfg)
 catkin_install_python(PROGRAMS scripts/force_plot scripts/force_controller scripts/punch_goal scripts/drive_figures
   scripts/study_figures scripts/plot_scene.py scripts/time_step_study.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS scripts/paraview_picture.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})  # runs under pvbatch
 #catkin_lint: ignore uninstalled_script
 
 install(TARGETS ridge_engine ridge_config ridge_dem ridge_sim_node

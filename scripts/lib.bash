@@ -27,7 +27,7 @@ RIDGE_PACKAGES=(
   libactionlib-dev libactionlib-msgs-dev python3-actionlib python3-actionlib-msgs
   libdiagnostic-updater-dev libdiagnostic-msgs-dev python3-diagnostic-msgs
   libeigen3-dev libyaml-cpp-dev libgtest-dev libbenchmark-dev nlohmann-json3-dev
-  python3-matplotlib python3-yaml python3-numpy
+  python3-matplotlib python3-yaml python3-numpy "python3-vtk9|python3-paraview"
   parallel slurmctld slurmd slurm-client munge
 )
 
@@ -35,8 +35,18 @@ RIDGE_PACKAGES=(
 ensure_packages() {
   local missing=()
   local pkg
+  local alternative found
+  # "a|b": either package will do (python3-vtk9 and python3-paraview, which conflict, both give
+  # VTK's Python modules to the tests); the first is installed when neither is.
   for pkg in "${RIDGE_PACKAGES[@]}" "$@"; do
-    dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q 'install ok installed' || missing+=("$pkg")
+    found=0
+    for alternative in ${pkg//|/ }; do
+      if dpkg-query -W -f='${Status}' "$alternative" 2>/dev/null | grep -q 'install ok installed'; then
+        found=1
+        break
+      fi
+    done
+    [ "${found}" -eq 1 ] || missing+=("${pkg%%|*}")
   done
   [ ${#missing[@]} -eq 0 ] && return 0
   echo "Installing Debian packages: ${missing[*]}" >&2

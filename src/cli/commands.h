@@ -16,6 +16,7 @@ struct CommandLine
   std::string out_dir;                 ///< --out
   std::vector<std::string> overrides;  ///< --set key=value, in order
   bool snapshots = false;              ///< punch --snapshots: bond snapshots at the peak and the end
+  bool vtk = false;                    ///< --vtk: ParaView files of every output sample in DIR/vtk (vtk_output.h)
   double checkpoint_interval_s = 0.0;  ///< punch and structure --checkpoint-interval-s: wall time between checkpoints (0: none)
 };
 

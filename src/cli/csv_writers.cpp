@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace ice_ridge_dem
 {
@@ -62,7 +63,7 @@ OutputSet::~OutputSet()
 {
   std::error_code ec;
   for (const std::string& name : staged_)
-    std::filesystem::remove(dir_ + "/." + name + ".partial", ec);
+    std::filesystem::remove_all(dir_ + "/." + name + ".partial", ec);
 }
 
 std::string OutputSet::stagedPath(const std::string& name)
@@ -77,7 +78,7 @@ void OutputSet::commit()
   std::error_code ec;
   for (const std::string& name : all_names_)
     if (std::find(staged_.begin(), staged_.end(), name) == staged_.end())
-      std::filesystem::remove(dir_ + "/" + name, ec);
+      std::filesystem::remove_all(dir_ + "/" + name, ec);
   for (const std::string& name : staged_)
   {
     const std::string from = dir_ + "/." + name + ".partial", to = dir_ + "/" + name;
@@ -85,9 +86,11 @@ void OutputSet::commit()
     // an older run's file of that name goes too.
     if (!std::filesystem::exists(from, ec))
     {
-      std::filesystem::remove(to, ec);
+      std::filesystem::remove_all(to, ec);
       continue;
     }
+    if (std::filesystem::is_directory(from, ec))
+      std::filesystem::remove_all(to, ec);  // a staged directory (vtk/) replaces the older one whole
     if (std::rename(from.c_str(), to.c_str()) != 0)
       throw std::runtime_error("cannot rename " + from + " to " + to + ": " + std::strerror(errno));
   }
@@ -201,46 +204,67 @@ void writeBondsHeader(std::FILE* out)
   std::fputs("time_s,id_a,id_b,state,damage,normal_force_n,shear_force_n,normal_moment_nm,shear_moment_nm\n", out);
 }
 
-void writeBondsRows(std::FILE* out, const World& world)
+std::vector<BondRow> bondRows(const World& world)
 {
   const ParticleStore& p = world.particles();
   const std::vector<std::size_t>& added = world.addedPosition();
+  std::vector<BondRow> rows;
   // The rows in the user's order: by the pair's places in the order the particles were added,
   // the earlier one first, as the bonds would stand had the World kept that order.
-  std::vector<std::pair<std::size_t, std::size_t>> rows;  // (first particle, second) by index
-  std::vector<std::size_t> row_of;
-  const auto write = [&](const BondTable& table, bool pairs) {
-    rows.clear();
+  const auto add = [&](const BondTable& table, bool pairs) {
+    const std::size_t first = rows.size();
     for (std::size_t k = 0; k < table.size(); ++k)
     {
-      std::size_t a = table.i[k], b = table.j[k];
-      if (pairs && added[a] > added[b])
-        std::swap(a, b);
-      rows.emplace_back(a, b);
-    }
-    row_of.resize(table.size());
-    for (std::size_t k = 0; k < row_of.size(); ++k)
-      row_of[k] = k;
-    std::sort(row_of.begin(), row_of.end(), [&](std::size_t x, std::size_t y) {
-      const std::size_t ax = added[rows[x].first], ay = added[rows[y].first];
-      if (ax != ay)
-        return ax < ay;
-      return pairs ? added[rows[x].second] < added[rows[y].second] : rows[x].second < rows[y].second;
-    });
-    for (const std::size_t k : row_of)
-    {
+      BondRow row;
+      row.a = table.i[k];
+      row.b = table.j[k];
+      row.to_wall = !pairs;
+      if (pairs && added[row.a] > added[row.b])
+        std::swap(row.a, row.b);
+      row.state = table.state[k];
+      row.damage = table.damage[k];
       const BondTrial t = table.trial(k);
       const double intact = 1.0 - table.damage[k];
-      std::fprintf(out, "%.9g,%d,%d,%s,%.9g,%.9g,%.9g,%.9g,%.9g\n", world.timeS(), p.id[rows[k].first],
-                   pairs ? p.id[rows[k].second] : -1, bondStatusName(table.state[k]), table.damage[k],
-                   intact * t.normal_force_n, intact * t.shear_force_n.norm(), intact * std::abs(t.twist_moment_nm),
-                   intact * t.bending_moment_nm.norm());
+      row.normal_force_n = intact * t.normal_force_n;
+      row.shear_force_n = intact * t.shear_force_n.norm();
+      row.normal_moment_nm = intact * std::abs(t.twist_moment_nm);
+      row.shear_moment_nm = intact * t.bending_moment_nm.norm();
+      rows.push_back(row);
     }
+    std::sort(rows.begin() + static_cast<std::ptrdiff_t>(first), rows.end(), [&](const BondRow& x, const BondRow& y) {
+      if (added[x.a] != added[y.a])
+        return added[x.a] < added[y.a];
+      return pairs ? added[x.b] < added[y.b] : x.b < y.b;
+    });
   };
-  write(world.pairBonds(), true);
-  write(world.wallBonds(), false);
-  for (const BrokenBond& b : world.brokenBonds())
-    std::fprintf(out, "%.9g,%d,%d,broken,1,0,0,0,0\n", world.timeS(), b.id_a, b.id_b);
+  add(world.pairBonds(), true);
+  add(world.wallBonds(), false);
+  if (!world.brokenBonds().empty())
+  {
+    std::unordered_map<int, std::size_t> index_of_id;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      index_of_id.emplace(p.id[i], i);
+    for (const BrokenBond& b : world.brokenBonds())
+    {
+      BondRow row;
+      row.a = index_of_id.at(b.id_a);
+      row.to_wall = b.id_b < 0;
+      row.b = row.to_wall ? static_cast<std::size_t>(b.wall) : index_of_id.at(b.id_b);
+      row.state = BondStatus::Broken;
+      row.damage = 1.0;
+      rows.push_back(row);
+    }
+  }
+  return rows;
+}
+
+void writeBondsRows(std::FILE* out, const World& world)
+{
+  const ParticleStore& p = world.particles();
+  for (const BondRow& r : bondRows(world))
+    std::fprintf(out, "%.9g,%d,%d,%s,%.9g,%.9g,%.9g,%.9g,%.9g\n", world.timeS(), p.id[r.a], r.to_wall ? -1 : p.id[r.b],
+                 bondStatusName(r.state), r.damage, r.normal_force_n, r.shear_force_n, r.normal_moment_nm,
+                 r.shear_moment_nm);
 }
 
 void writeEnergyHeader(std::FILE* out)

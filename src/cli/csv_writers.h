@@ -48,7 +48,8 @@ public:
 
   /// The outputs a run of this set may write (commit removes the others' older files).
   void setNames(std::vector<std::string> all_names) { all_names_ = std::move(all_names); }
-  /// The temporary path output `name` is written to until commit().
+  /// The temporary path output `name` (a file, or a directory such as vtk/) is written to until
+  /// commit().
   std::string stagedPath(const std::string& name);
   /// Renames every staged output into place (one never written is skipped, and an older file of
   /// its name removed); throws std::runtime_error when one cannot be.
@@ -82,6 +83,19 @@ void writeParticleProperties(std::FILE* out, const World& world);
 /// walls.csv rows: one per wall, its displacement and the resultant load the particles exert on it.
 void writeWallsHeader(std::FILE* out);
 void writeWallsRows(std::FILE* out, const World& world);
+/// One bond formed, as bonds.csv and the VTK output show it: `a` and `b` are World indices (b
+/// the wall's for a geometry bond), the earlier-added particle first; loads as bonds.csv's.
+struct BondRow
+{
+  std::size_t a = 0, b = 0;
+  bool to_wall = false;
+  BondStatus state = BondStatus::Intact;
+  double damage = 0.0;
+  double normal_force_n = 0.0, shear_force_n = 0.0, normal_moment_nm = 0.0, shear_moment_nm = 0.0;
+};
+/// Every bond formed, in bonds.csv's order: the tables' bonds by the user's order of their
+/// particles (pairs, then geometry bonds), then the broken ones in the order they failed.
+std::vector<BondRow> bondRows(const World& world);
 /// bonds.csv rows: every bond formed, with its state and the loads it transmits now (normal force
 /// tension positive, the others magnitudes); broken bonds as `broken` with zero loads.
 void writeBondsHeader(std::FILE* out);

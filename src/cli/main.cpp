@@ -13,10 +13,10 @@
 namespace
 {
 const char* const kUsage =
-    "usage: ridge_dem scene SCENE.yaml --out DIR [--set key=value]...\n"
-    "       ridge_dem punch CONFIG.yaml --out DIR [--set key=value]... [--snapshots] [--checkpoint-interval-s T]\n"
+    "usage: ridge_dem scene SCENE.yaml --out DIR [--set key=value]... [--vtk]\n"
+    "       ridge_dem punch CONFIG.yaml --out DIR [--set key=value]... [--snapshots] [--vtk] [--checkpoint-interval-s T]\n"
     "       ridge_dem resume DIR [--checkpoint-interval-s T]\n"
-    "       ridge_dem structure CONFIG.yaml --out DIR [--set key=value]... [--checkpoint-interval-s T]\n"
+    "       ridge_dem structure CONFIG.yaml --out DIR [--set key=value]... [--vtk] [--checkpoint-interval-s T]\n"
     "       ridge_dem sweep SWEEP.yaml --out DIR [--jobs N] [--slurm]\n"
     "       ridge_dem sweep --collect DIR\n"
     "       ridge_dem calibrate CONFIG.yaml --target-peak-n F --out DIR [--parameter KEY] [--seeds 1,2,3]\n"
@@ -42,6 +42,8 @@ void parseCommandLine(const std::vector<std::string>& args, ice_ridge_dem::Comma
       cmd.overrides.push_back(ice_ridge_dem::optionValue(args, k));
     else if (args[k] == "--snapshots" && allow_snapshots)
       cmd.snapshots = true;
+    else if (args[k] == "--vtk")
+      cmd.vtk = true;
     else if (args[k] == "--checkpoint-interval-s" && allow_checkpoints)
     {
       const std::string option = args[k];  // optionValue moves k on
@@ -79,20 +81,21 @@ int main(int argc, char** argv)
     ice_ridge_dem::CommandLine cmd;
     if (sub == "scene")
     {
-      parseCommandLine(args, cmd, false, false, "ridge_dem scene SCENE.yaml --out DIR [--set key=value]...");
+      parseCommandLine(args, cmd, false, false, "ridge_dem scene SCENE.yaml --out DIR [--set key=value]... [--vtk]");
       return ice_ridge_dem::runSceneCommand(cmd);
     }
     if (sub == "punch")
     {
       parseCommandLine(args, cmd, true, true,
-                       "ridge_dem punch CONFIG.yaml --out DIR [--set key=value]... [--snapshots] "
+                       "ridge_dem punch CONFIG.yaml --out DIR [--set key=value]... [--snapshots] [--vtk] "
                        "[--checkpoint-interval-s T]");
       return ice_ridge_dem::runPunchCommand(cmd);
     }
     if (sub == "structure")
     {
       parseCommandLine(args, cmd, false, true,
-                       "ridge_dem structure CONFIG.yaml --out DIR [--set key=value]... [--checkpoint-interval-s T]");
+                       "ridge_dem structure CONFIG.yaml --out DIR [--set key=value]... [--vtk] "
+                       "[--checkpoint-interval-s T]");
       return ice_ridge_dem::runStructureCommand(cmd);
     }
     if (!sub.empty() && sub != "--help" && sub != "-h" && sub != "help")
@@ -117,6 +120,8 @@ int main(int argc, char** argv)
     std::fprintf(stderr, "ridge_dem: %s\n", e.what());
     return ice_ridge_dem::kExitFailure;
   }
-  std::fputs(kUsage, stderr);
-  return ice_ridge_dem::kExitBadInput;
+  // Asked for (--help): the usage on stdout, exit 0; no subcommand at all: on stderr, exit 2.
+  const bool asked = !sub.empty();
+  std::fputs(kUsage, asked ? stdout : stderr);
+  return asked ? ice_ridge_dem::kExitOk : ice_ridge_dem::kExitBadInput;
 }

@@ -84,6 +84,7 @@ int runPunchCommand(const CommandLine& cmd)
   job.input = cmd.input;
   job.out_dir = cmd.out_dir;
   job.snapshots = cmd.snapshots;
+  job.vtk = cmd.vtk;
   job.checkpoint_interval_s = cmd.checkpoint_interval_s;
   std::vector<ParticleSpec> loaded;
   try

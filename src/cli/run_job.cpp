@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <memory>
 
 #include "commands.h"
 #include "csv_writers.h"
@@ -13,6 +14,7 @@
 #include "packing_io.h"
 #include "progress.h"
 #include "run_summary.h"
+#include "vtk_output.h"
 
 namespace ice_ridge_dem
 {
@@ -20,7 +22,7 @@ std::vector<std::string> runOutputNames(Scenario scenario)
 {
   std::vector<std::string> names{ "keel.csv", "force.csv", "summary.json", "force.png", "snapshot_peak_bonds.csv",
                                   "snapshot_peak_particles.csv", "snapshot_end_bonds.csv",
-                                  "snapshot_end_particles.csv", "particle_properties.csv" };
+                                  "snapshot_end_particles.csv", "particle_properties.csv", "vtk" };
   if (scenario == Scenario::Structure)
     names.insert(names.begin() + 4, { "bonds_plan.png", "bonds_side.png" });
   return names;
@@ -154,6 +156,22 @@ int finishRun(RunJob& job, DrivenRun& run, PunchSnapshots& snapshots, OutputSet&
   };
   if (job.checkpoint_interval_s > 0.0 && run.world().stepCount() == 0)
     saveCheckpoint();
+  // The ParaView series: every output sample; a resumed run's earlier samples are on disk from
+  // the process before (in the staged directory), the later ones are written again.
+  std::unique_ptr<VtkSeries> vtk;
+  const bool fresh = run.world().stepCount() == 0;
+  std::size_t vtk_written = fresh ? 0 : run.history().size();
+  if (job.vtk)
+  {
+    vtk = std::make_unique<VtkSeries>(outputs.stagedPath("vtk"));
+    if (fresh)
+      vtk->clear();
+  }
+  const auto writeVtk = [&] {
+    for (; vtk && vtk_written < run.history().size(); ++vtk_written)
+      vtk->write(vtk_written, run.world());
+  };
+  writeVtk();
   char detail[160];
   const double travel_m = run.drive().travelM();
   try
@@ -161,6 +179,7 @@ int finishRun(RunJob& job, DrivenRun& run, PunchSnapshots& snapshots, OutputSet&
     while (!run.finished())
     {
       run.step();
+      writeVtk();
       if (job.snapshots)
         snapshots.afterStep(run);
       std::snprintf(detail, sizeof detail, "d = %.3f m, F = %.1f kN, peak %.1f kN, bonds broken %zu",
@@ -185,6 +204,16 @@ int finishRun(RunJob& job, DrivenRun& run, PunchSnapshots& snapshots, OutputSet&
   const World& world = run.world();
   if (job.snapshots)
     snapshots.write(outputs, run.world());
+  if (vtk)
+  {
+    std::vector<double> times_s;
+    for (const DrivenSample& s : run.history())
+      times_s.push_back(s.time_s);
+    if (const std::size_t missing = vtk->writeCollection(times_s))
+      std::fprintf(stderr, "%s: warning: %zu samples of the VTK series are missing from %s (a resumed run whose "
+                   "earlier files were removed); vtk/run.pvd lists the others\n", command, missing,
+                   vtk->directory().c_str());
+  }
   summary["particle_count"] = world.particles().size();
   summary["porosity"] = job.keel.porosity;
   summary["keel_thickness_m"] = job.keel.thickness_m;

@@ -27,6 +27,7 @@ struct RunJob
   double run_wall_s = 0.0;             ///< wall time the run took before this process (resume)
   double checkpoint_interval_s = 0.0;  ///< wall time between checkpoints; 0: none
   bool snapshots = false;              ///< --snapshots (a structure run always takes them, for its pictures)
+  bool vtk = false;                    ///< --vtk: DIR/vtk, a ParaView series of every output sample
 };
 
 /// The outputs of a run of `scenario` in DIR (OutputSet's names).

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <optional>
 
 #include <nlohmann/json.hpp>
@@ -12,6 +13,7 @@
 #include "ice_ridge_dem/config/scene_config.h"
 #include "ice_ridge_dem/config/yaml_reader.h"
 #include "progress.h"
+#include "vtk_output.h"
 
 namespace ice_ridge_dem
 {
@@ -41,7 +43,7 @@ int runSceneCommand(const CommandLine& cmd)
       std::max(1.0, std::round(std::min(scene.output_interval_s / dt, static_cast<double>(total_steps)))));
 
   OutputSet outputs(cmd.out_dir, { "particle_properties.csv", "particles.csv", "walls.csv", "energy.csv",
-                                   "bonds.csv", "summary.json" },
+                                   "bonds.csv", "summary.json", "vtk" },
                     "ridge_dem scene " + cmd.input);
   OutputFile properties_csv(outputs.stagedPath("particle_properties.csv"));
   writeParticleProperties(properties_csv.get(), world);
@@ -58,7 +60,19 @@ int runSceneCommand(const CommandLine& cmd)
   // summary then holds no NaN).
   EnergyReport last_output_energy = world.energy();
   double last_output_time_s = world.timeS();
+  std::unique_ptr<VtkSeries> vtk;
+  if (cmd.vtk)
+  {
+    vtk = std::make_unique<VtkSeries>(outputs.stagedPath("vtk"));
+    vtk->clear();
+  }
+  std::vector<double> vtk_times_s;
   const auto write_outputs = [&] {
+    if (vtk)
+    {
+      vtk->write(vtk_times_s.size(), world);
+      vtk_times_s.push_back(world.timeS());
+    }
     writeParticlesRows(particles_csv.get(), world);
     writeWallsRows(walls_csv.get(), world);
     writeEnergyRow(energy_csv.get(), world);
@@ -120,6 +134,8 @@ int runSceneCommand(const CommandLine& cmd)
   summary["energy_time_s"] = last_output_time_s;
   for (OutputFile* csv : { &particles_csv, &walls_csv, &energy_csv, &bonds_csv })
     csv->close();
+  if (vtk)
+    vtk->writeCollection(vtk_times_s);
   writeTextFile(outputs.stagedPath("summary.json"), summary.dump(2) + "\n");
   outputs.commit();
   progress.finish(std::to_string(world.stepCount()) + " steps");

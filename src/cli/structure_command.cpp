@@ -74,6 +74,7 @@ int runStructureCommand(const CommandLine& cmd)
   job.input = cmd.input;
   job.out_dir = cmd.out_dir;
   job.snapshots = true;  // the bond pictures are drawn from the peak's snapshot
+  job.vtk = cmd.vtk;
   job.checkpoint_interval_s = cmd.checkpoint_interval_s;
   std::vector<ParticleSpec> loaded;
   try

@@ -128,9 +128,13 @@ TEST(BadInputSurvey, ABadCommandLineIsOneLineNamingTheArgument)
     EXPECT_NE(text.find(message), std::string::npos) << "expected '" << message << "', got: " << text;
     EXPECT_FALSE(fs::exists(out));
   }
-  // The usage stays where it is asked for.
-  EXPECT_EQ(runBinary({ "--help" }, out + ".stderr"), 2);
+  // No subcommand: the usage on stderr, exit 2; asked for, on stdout and exit 0 (as rosrun
+  // users and scripts expect of --help).
+  EXPECT_EQ(runBinary({}, out + ".stderr"), 2);
   EXPECT_NE(readText(out + ".stderr").find("usage: ridge_dem scene"), std::string::npos);
+  const CliRun help = runRidgeDem({ "--help" }, "survey_help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.stdout_text.find("usage: ridge_dem scene"), std::string::npos);
 }
 
 // Punch values in their ranges but absurd: a modulus of 1e-300 crashed in the packing ("cannot

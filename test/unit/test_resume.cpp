@@ -29,6 +29,14 @@ std::vector<std::string> quickPunch(const std::string& out)
            "--set", "run.final_displacement_m=0.9", "--snapshots" };
 }
 
+/// The quick punch with its ParaView series (a sample every 0.5 s: 60 sets of files).
+std::vector<std::string> quickPunchVtk(const std::string& out)
+{
+  std::vector<std::string> args = quickPunch(out);
+  args.insert(args.end(), { "--set", "run.output_interval_s=0.5", "--vtk" });
+  return args;
+}
+
 /// summary.json without its wall-clock figures.
 nlohmann::json withoutWallClock(nlohmann::json summary)
 {
@@ -107,6 +115,21 @@ void checkKillAndResume(const std::string& name, std::vector<std::string> (*comm
   EXPECT_FALSE(fs::exists(checkpoint + ".partial"));
   for (const auto& entry : fs::directory_iterator(cut))
     EXPECT_EQ(entry.path().filename().string().find(".partial"), std::string::npos) << entry.path();
+  // The ParaView series, when the run writes one: the same files, byte for byte (the samples
+  // before the checkpoint from the killed process, the later ones from the resumed one).
+  if (fs::exists(whole + "/vtk"))
+  {
+    std::size_t files = 0;
+    for (const auto& entry : fs::directory_iterator(whole + "/vtk"))
+    {
+      const std::string name = entry.path().filename().string();
+      EXPECT_EQ(readText(cut + "/vtk/" + name), readText(entry.path().string())) << name;
+      ++files;
+    }
+    EXPECT_EQ(std::distance(fs::directory_iterator(cut + "/vtk"), fs::directory_iterator()),
+              static_cast<std::ptrdiff_t>(files));
+    EXPECT_GT(files, 100u);
+  }
 }
 
 TEST(Resume, APunchKilledAfterACheckpointAndResumedWritesTheUninterruptedRunsOutputs)
@@ -114,6 +137,11 @@ TEST(Resume, APunchKilledAfterACheckpointAndResumedWritesTheUninterruptedRunsOut
   checkKillAndResume("resume_kill", quickPunch,
                      { "keel.csv", "snapshot_peak_bonds.csv", "snapshot_peak_particles.csv", "snapshot_end_bonds.csv",
                        "snapshot_end_particles.csv", "particle_properties.csv" });
+}
+
+TEST(Resume, APunchWithItsVtkSeriesKilledAndResumedWritesTheUninterruptedRunsFiles)
+{
+  checkKillAndResume("resume_vtk", quickPunchVtk, { "keel.csv", "snapshot_end_bonds.csv" });
 }
 
 TEST(Resume, AStructureRunKilledAfterACheckpointAndResumedWritesTheUninterruptedRunsOutputs)
