@@ -88,7 +88,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 add_library(ridge_node_core STATIC src/node/conversions.cpp src/node/markers.cpp src/node/phase_machine.cpp
   src/node/node_options.cpp src/node/node_checkpoint.cpp src/node/section.cpp src/node/run_driver.cpp)
 target_include_directories(ridge_node_core PUBLIC src/node)
-target_link_libraries(ridge_node_core PUBLIC ridge_config ${catkin_LIBRARIES})
+target_link_libraries(ridge_node_core PUBLIC ridge_config ridge_cli ${catkin_LIBRARIES})  # ridge_cli: the VTK series
 add_dependencies(ridge_node_core ${PROJECT_NAME}_generate_messages_cpp)
 add_executable(ridge_sim_node src/node/ridge_sim_node.cpp src/node/sim_node.cpp src/node/bag_recorder.cpp
   src/node/master_watch.cpp)

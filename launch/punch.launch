@@ -12,6 +12,8 @@
   <arg name="section_plane" default="xz" doc="the section view's plane through the indenter axis: xz or yz"/>
   <arg name="section_width_m" default="1.0" doc="the section view's slab width, m, (0, 100]"/>
   <arg name="checkpoint" default="" doc="a file: ~save_checkpoint saves the run there, and the node goes on from it at start when it exists"/>
+  <arg name="vtk_dir" default="" doc="a directory: each run's ParaView series in vtk_dir/runN/run.pvd, as ridge_dem --vtk"/>
+  <arg name="vtk_interval_s" default="0.0" doc="simulated time between VTK sets, s (0: every force sample)"/>
 
   <param name="use_sim_time" value="true"/>
   <node pkg="ice_ridge_dem" type="ridge_sim_node" name="ridge_sim" output="screen" required="true">
@@ -26,6 +28,8 @@
     <param name="checkpoint" value="$(arg checkpoint)"/>
     <param name="section_plane" value="$(arg section_plane)"/>
     <param name="section_width_m" value="$(arg section_width_m)"/>
+    <param name="vtk_dir" value="$(arg vtk_dir)"/>
+    <param name="vtk_interval_s" value="$(arg vtk_interval_s)"/>
   </node>
   <!-- The fixed frame follows ~frame_prefix: rviz -f overrides the config file's. -->
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find ice_ridge_dem)/config/ridge_sim.rviz -f $(arg frame_prefix)section"/>

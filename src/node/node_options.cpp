@@ -151,6 +151,8 @@ std::optional<std::string> checkNodeOptions(const NodeOptions& o)
     return "~set: " + std::to_string(o.overrides.size()) + " overrides; at most 1000";
   if (o.config_file.empty())
     return "~config: must name a punch config file";
+  if (!(o.vtk_interval_s >= 0.0 && o.vtk_interval_s <= 1e6))
+    return "~vtk_interval_s: " + number(o.vtk_interval_s) + " is outside the allowed range [0, 1e6] (0: every force sample)";
   if (o.record && o.bag_dir.empty())
     return "~bag_dir: must name a directory when ~record is true";
   return std::nullopt;
@@ -174,6 +176,8 @@ NodeOptions readNodeOptions(const ros::NodeHandle& nh, const std::string& defaul
   p.read("bag_dir", o.bag_dir);
   p.read("checkpoint", o.checkpoint_file);
   p.read("command_log", o.command_log);
+  p.read("vtk_dir", o.vtk_dir);
+  p.read("vtk_interval_s", o.vtk_interval_s);
   p.read("set", o.overrides);
   std::string plane = sectionPlaneName(o.section.plane);
   p.read("section_plane", plane);

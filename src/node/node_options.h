@@ -39,6 +39,10 @@ struct NodeOptions
   /// ~command_log: each run's drive commands as they were taken, a command file
   /// (time_s,velocity_mps) that ridge_dem replays step for step ("": none).
   std::string command_log;
+  /// ~vtk_dir: each run's ParaView series in VTK_DIR/run<N>/ while serving, as ridge_dem's --vtk
+  /// ("": none); ~vtk_interval_s of simulated time between sets (0: every force sample).
+  std::string vtk_dir;
+  double vtk_interval_s = 0.0;
   double master_check_period_s = 1.0;  ///< wall time between checks that the master still knows the node
   Section section;                   ///< ~section_plane ("xz", "yz") and ~section_width_m (1 m)
 };

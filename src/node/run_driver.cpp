@@ -476,6 +476,8 @@ DriverReply RunDriver::start(const DriverCommand& c, bool paused)
   const DrivenSample& first = run_->history().front();
   listener_.onSample(*run_, first, nullptr, clockS(), run_id_, paused ? Phase::Paused : Phase::Running);
   samples_published_ = 1;
+  openVtkSeries(true);
+  writeVtkSample(first);
   pace_wall_ = WallClock::now();
   pace_sim_s_ = 0.0;
   std::ostringstream m;
@@ -601,6 +603,7 @@ void RunDriver::adoptCheckpoint(NodeCheckpoint& checkpoint)
   if (s.run_active)
   {
     run_active_ = true;
+    openVtkSeries(false);
     listener_.onRunStarted(s.run_id);
     logCommands();  // the log holds the run's commands from its start, those before the save too
   }
@@ -676,6 +679,55 @@ void RunDriver::endRun(bool replaced)
   listener_.onRunEnded(outcome);
 }
 
+void RunDriver::openVtkSeries(bool fresh)
+{
+  vtk_.reset();
+  vtk_times_s_.clear();
+  next_vtk_s_ = 0.0;
+  if (options_.vtk_dir.empty())
+    return;
+  const std::string dir = options_.vtk_dir + "/run" + std::to_string(run_id_);
+  try
+  {
+    vtk_ = std::make_unique<VtkSeries>(dir);
+    if (fresh)
+      vtk_->clear();
+  }
+  catch (const std::exception& e)
+  {
+    listener_.onLog(true, "~vtk_dir: " + std::string(e.what()) + "; run " + std::to_string(run_id_) +
+                              " goes on without its VTK series");
+    vtk_.reset();
+    return;
+  }
+  if (!fresh)  // the sets the process before wrote, at the times the interval rule gave them
+    for (const DrivenSample& sample : run_->history())
+      if (sample.time_s >= next_vtk_s_ - 1e-12)
+      {
+        vtk_times_s_.push_back(sample.time_s);
+        next_vtk_s_ = sample.time_s + options_.vtk_interval_s;
+      }
+}
+
+void RunDriver::writeVtkSample(const DrivenSample& sample)
+{
+  if (!vtk_ || sample.time_s < next_vtk_s_ - 1e-12)
+    return;
+  try
+  {
+    vtk_->write(vtk_times_s_.size(), run_->world());
+    vtk_times_s_.push_back(sample.time_s);
+    vtk_->writeCollection(vtk_times_s_);
+    next_vtk_s_ = sample.time_s + options_.vtk_interval_s;
+  }
+  catch (const std::exception& e)  // a full disk: the run goes on, its series stops here
+  {
+    listener_.onLog(true, "~vtk_dir: " + std::string(e.what()) + "; run " + std::to_string(run_id_) +
+                              "'s VTK series stops at t = " + shortestNumber(sample.time_s) + " s");
+    vtk_.reset();
+  }
+}
+
 void RunDriver::takeDriveCommand()
 {
   std::optional<double> velocity;
@@ -749,9 +801,13 @@ bool RunDriver::stepOnce()
   }
   const std::vector<DrivenSample>& history = run_->history();
   for (; samples_published_ < history.size(); ++samples_published_)
+  {
     listener_.onSample(*run_, history[samples_published_],
                        samples_published_ > 0 ? &history[samples_published_ - 1] : nullptr, clockS(), run_id_,
                        run_->finished() ? Phase::Done : phase);
+    if (samples_published_ + 1 == history.size())  // the world is at this sample's state
+      writeVtkSample(history[samples_published_]);
+  }
   if (run_->finished())
   {
     if (apply(PhaseEvent::Finished))

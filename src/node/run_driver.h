@@ -18,6 +18,7 @@
 #include "phase_machine.h"
 #include "section.h"
 #include "snapshot.h"
+#include "vtk_output.h"
 
 /// The node's run driver: the engine thread and everything it does between two steps, without
 /// ROS (tested without a master, test/node/test_run_driver.cpp). The ROS layer (sim_node.h) hands
@@ -123,6 +124,10 @@ struct DriverOptions
   bool autostart = false;         ///< start a run as soon as a keel is ready
   std::string checkpoint_file;    ///< SaveCheckpoint writes here ("": refused)
   std::string config_file;        ///< for run_info and messages
+  /// ParaView output while serving: each run's VTK series in VTK_DIR/run<N>/ (vtk_output.h), its
+  /// run.pvd rewritten with every set, so that a ParaView reload sees the run so far ("": none).
+  std::string vtk_dir;
+  double vtk_interval_s = 0.0;    ///< simulated time between sets (0: every output sample)
 };
 
 /// Why `factor` cannot pace a run (~real_time_factor, dynamic_reconfigure), or nothing: 0 (as
@@ -219,6 +224,11 @@ private:
   /// Tells the listener of the commands the run took since the last call.
   void logCommands();
   void endRun(bool replaced = false);
+  /// The VTK series of a run that starts (or is resumed): its directory, and the sample times
+  /// written so far (a resumed run's, by the interval rule over its history).
+  void openVtkSeries(bool fresh);
+  /// Writes the set of the run's latest sample when the interval says so (engine thread).
+  void writeVtkSample(const DrivenSample& sample);
   void waitForWork(std::chrono::milliseconds timeout);
   void updateSnapshot();
   bool stopping() const { return shutdown_; }
@@ -265,6 +275,9 @@ private:
   std::vector<BondPlace> break_places_;
   std::chrono::steady_clock::time_point pace_wall_ = std::chrono::steady_clock::now();
   double pace_sim_s_ = 0.0;
+  std::unique_ptr<VtkSeries> vtk_;  ///< the current run's series, when options_.vtk_dir is set
+  std::vector<double> vtk_times_s_;
+  double next_vtk_s_ = 0.0;
   std::thread engine_;
 };
 }  // namespace ice_ridge_dem::node

@@ -62,6 +62,8 @@ SimNode::SimNode(ros::NodeHandle& nh, const NodeOptions& options, const RunConfi
   driver.autostart = options_.autostart;
   driver.checkpoint_file = options_.checkpoint_file;
   driver.config_file = options_.config_file;
+  driver.vtk_dir = options_.vtk_dir;
+  driver.vtk_interval_s = options_.vtk_interval_s;
   driver_ = std::make_unique<RunDriver>(driver, config, std::move(keel_file), std::move(resume), *this);
 
   // The commands come in after the driver exists, and its thread starts last.

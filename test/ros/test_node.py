@@ -353,6 +353,38 @@ class NodeTest(unittest.TestCase):
         runs = {m.run_id for m in self.forces}
         self.assertEqual(runs, {first_run, first_run + 1})  # the first run did not go on
 
+    def test_9d_a_vtk_series_while_serving(self):
+        """~vtk_dir (node.test sets it): each run's ParaView series, VTK_DIR/run<N>/run.pvd, a set per
+        force sample, every file read back by VTK's own reader."""
+        import json
+        import xml.etree.ElementTree as ElementTree
+        vtk_dir = rospy.get_param(NS + "vtk_dir")
+        self.wait_phase_in(("ready", "stopped", "done"), 60)
+        del self.forces[:]
+        started = self.start(0.0, 0.05)
+        self.assertTrue(started.success, started.message)
+        self.wait_phase("done", 60)
+        self.assertTrue(wait_until(lambda: any(m.phase == "done" for m in self.forces if m.run_id == started.run_id), 5))
+        samples = [m for m in self.forces if m.run_id == started.run_id]
+        series = os.path.join(vtk_dir, "run%d" % started.run_id)
+        steps = [d.get("timestep") for d in ElementTree.parse(os.path.join(series, "run.pvd")).getroot().iter("DataSet")]
+        self.assertEqual(len(steps), 3 * len(samples), "a blocks, bonds and geometry file per force sample")
+        reader = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support", "read_vtk.py")
+        done = subprocess.run(["/usr/bin/python3", reader, series], capture_output=True, text=True, timeout=120)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        files = json.loads(done.stdout)["files"]
+        blocks = {f["points"] for f in files if f["part"] == 0}
+        self.assertEqual(len(blocks), 1, "every set has all the blocks")
+        self.assertGreater(blocks.pop(), 0)
+        bonds = [f for f in files if f["part"] == 1]
+        self.assertEqual({len(f["state"]) for f in bonds}, {len(bonds[0]["state"])}, "every bond formed, in every set")
+        self.assertGreater(len(bonds[0]["state"]), 0)
+        self.assertEqual(bonds[-1]["state"].count(2), samples[-1].bonds_broken)
+
+    def wait_phase_in(self, phases, timeout):
+        self.assertTrue(wait_until(lambda: self.statuses and self.statuses[-1].phase in phases, timeout),
+                        "none of %s reached" % (phases,))
+
     def idle_tf_and_diagnostics(self, phase):
         """A new /tf listener gets the indenter's frame, and /diagnostics comes, in `phase`."""
         from diagnostic_msgs.msg import DiagnosticArray
