@@ -48,7 +48,9 @@ target_compile_options(ridge_engine PRIVATE -fno-math-errno)
 # The engine (above all the SIMD kernels) runs on the host's full vector width when
 # RIDGE_NATIVE_KERNEL is on: scripts/lib.bash turns it on, since the scripts build on the machine
 # that runs. It is off by default, so that an install built elsewhere (catkin_make install, a
-# package) runs on any x86-64. No fused multiply-adds anywhere the engine's code compiles, its inline laws in the
+# package) runs on any x86-64; the two pair kernels, most of a step, are then compiled three
+# times and picked at load time (pair_bond_kernel.cpp): the paper punch runs at 0.96 of the
+# native build's speed instead of 0.46. No fused multiply-adds anywhere the engine's code compiles, its inline laws in the
 # tests and tools included (PUBLIC): every SIMD lane rounds as scalar code does, whatever the
 # thread count, and results are the same with the option on or off (checked: the paper keel's
 # force.csv is byte-identical).
@@ -56,6 +58,7 @@ option(RIDGE_NATIVE_KERNEL "Compile the engine for this machine's vector unit (s
 target_compile_options(ridge_engine PUBLIC -ffp-contract=off)
 if(RIDGE_NATIVE_KERNEL)
   target_compile_options(ridge_engine PRIVATE -march=native)
+  target_compile_definitions(ridge_engine PRIVATE RIDGE_NATIVE_KERNEL)  # no run-time clones (pair_bond_kernel.cpp)
   # GCC keeps to 256-bit vectors on AVX-512 hosts unless asked; the pair kernels gain from 512
   # (whole-process medians of the paper punch's first 0.2 m over 8 and 12 interleaved pairs:
   # 0.973 and 0.979 of the time, the same force.csv to the byte). No effect without AVX-512;

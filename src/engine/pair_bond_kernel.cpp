@@ -8,6 +8,17 @@
 #include "ice_ridge_dem/engine/bond_law.h"
 #include "ice_ridge_dem/engine/contact_law.h"
 
+// A portable build (RIDGE_NATIVE_KERNEL off: an install built for any x86-64) still runs the two
+// kernels at the host's vector width: GCC compiles each for x86-64-v4 (AVX-512), x86-64-v3 (AVX2)
+// and the baseline, and the loader picks the one the CPU runs (target_clones, an ifunc). Every
+// clone rounds as the scalar code does (no contraction, above), so the results do not depend on
+// the clone picked.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(RIDGE_NATIVE_KERNEL)
+#define RIDGE_KERNEL_CLONES [[gnu::target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")]]
+#else
+#define RIDGE_KERNEL_CLONES
+#endif
+
 namespace ice_ridge_dem
 {
 namespace
@@ -110,8 +121,8 @@ void combinePairLoads(PairBondBlock& block, std::size_t q, double nx, double ny,
   combine(block, q, nx, ny, nz);
 }
 
-void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, const PairBondColumns& bonds,
-                    std::size_t count)
+RIDGE_KERNEL_CLONES void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block,
+                                        const PairBondColumns& bonds, std::size_t count)
 {
   PairBondBlock& b = block;
   const HertzMindlinParams& contact = params.contact;
@@ -167,7 +178,8 @@ void pairBondKernel(const PairBondKernelParams& params, PairBondBlock& block, co
   }
 }
 
-void pairContactKernel(const PairBondKernelParams& params, PairContactBlock& block, std::size_t count)
+RIDGE_KERNEL_CLONES void pairContactKernel(const PairBondKernelParams& params, PairContactBlock& block,
+                                           std::size_t count)
 {
   PairContactBlock& b = block;
   const HertzMindlinParams& contact = params.contact;
