@@ -1,5 +1,7 @@
 #pragma once
 
+#include "ice_ridge_dem/engine/sphere.h"
+
 namespace ice_ridge_dem
 {
 /// The classical reading of a punch test as plug shear: the mean shear stress on the lateral
@@ -9,7 +11,6 @@ namespace ice_ridge_dem
 /// packed, as a field test measures the keel it punches, not the target of the config.
 inline double plugShearStressPa(double peak_force_n, double indenter_diameter_m, double keel_thickness_m)
 {
-  constexpr double kPi = 3.14159265358979323846;
   return peak_force_n / (kPi * indenter_diameter_m * keel_thickness_m);
 }
 }  // namespace ice_ridge_dem

@@ -11,6 +11,7 @@
 #include "csv_writers.h"
 #include "ice_ridge_dem/config/yaml_reader.h"
 #include "ice_ridge_dem/engine/checkpoint_file.h"
+#include "ice_ridge_dem/engine/sphere.h"
 #include "packing_io.h"
 #include "progress.h"
 #include "run_summary.h"
@@ -70,7 +71,7 @@ nlohmann::json driveSummary(const DrivenRun& run)
   {
     const double omega_radps = naturalAngularFrequencyRadps(d);
     out["support"] = supportDriveName(d.support);
-    out["natural_frequency_hz"] = omega_radps / (2.0 * M_PI);
+    out["natural_frequency_hz"] = omega_radps / (2.0 * kPi);
     out["damping_coefficient_nspm"] = dampingCoefficientNspm(d);
     out["support_displacement_m"] = drive.supportDisplacementM();
     out["relative_displacement_m"] = drive.bodyDisplacementM() - drive.supportDisplacementM();

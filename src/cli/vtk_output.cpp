@@ -10,6 +10,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "ice_ridge_dem/engine/sphere.h"
+
 #include "csv_writers.h"
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the VTK files are written as LittleEndian");
@@ -245,7 +247,7 @@ GeometrySurfaces geometrySurfaces(const World& world, int segments)
     const std::size_t first = g.vertices_m.size();
     for (int k = 0; k < segments; ++k)
     {
-      const double phi = 2.0 * M_PI * k / segments;
+      const double phi = 2.0 * kPi * k / segments;
       g.vertices_m.push_back(centre + radius_m * (std::cos(phi) * u + std::sin(phi) * v));
     }
     return first;

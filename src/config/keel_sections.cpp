@@ -12,6 +12,7 @@
 #include "ice_ridge_dem/config/scene_config.h"
 #include "ice_ridge_dem/engine/bond_law.h"
 #include "ice_ridge_dem/engine/parallel.h"
+#include "ice_ridge_dem/engine/sphere.h"
 
 namespace ice_ridge_dem
 {
@@ -22,10 +23,7 @@ namespace
 double keelBlockEstimate(const PunchSpec& spec)
 {
   const PunchGeometry& g = spec.geometry;
-  const double a = g.block_radius_min_m, b = g.block_radius_max_m;
-  // Mean volume of a sphere with radius uniform in [a, b]: 4/3 pi (b^4 - a^4) / (4 (b - a)).
-  const double mean_volume_m3 = b > a ? M_PI / 3.0 * (std::pow(b, 4) - std::pow(a, 4)) / (b - a)
-                                      : 4.0 / 3.0 * M_PI * a * a * a;
+  const double mean_volume_m3 = meanUniformSphereVolumeM3(g.block_radius_min_m, g.block_radius_max_m);
   return (1.0 - spec.porosity_guess) * keelDomainAreaM2(g) * g.keel_thickness_m / mean_volume_m3;
 }
 
@@ -139,7 +137,7 @@ void checkKeelRunLength(const YamlMap& top, const PunchSpec& s, const std::strin
   {
     const double stiffness_npm =
         bondStabilityStiffnessNpm(s.bond, bondSection(s.bond.disk_scale * g.block_radius_min_m).area_m2);
-    const double mass_kg = s.material.density_kgpm3 * 4.0 / 3.0 * M_PI * std::pow(g.block_radius_max_m, 3);
+    const double mass_kg = sphereMassKg(g.block_radius_max_m, s.material.density_kgpm3);
     bond_step_s = s.time_step_bond_fraction * 2.0 / std::sqrt(bondedOmegaSqPerS2(1.0 / mass_kg, stiffness_npm));
   }
   const bool bonds_set_it = bond_step_s < rayleigh_step_s;
@@ -220,7 +218,7 @@ void readDriveSection(const YamlMap& top, PunchSpec& s, std::string& command_fil
     if (omega_radps * step_s > 0.1)
     {
       std::ostringstream what;
-      what << d.stiffness_npm << " with drive.mass_kg " << d.mass_kg << " gives the body " << omega_radps / (2.0 * M_PI)
+      what << d.stiffness_npm << " with drive.mass_kg " << d.mass_kg << " gives the body " << omega_radps / (2.0 * kPi)
            << " Hz, too fast for a step of up to " << step_s << " s (run.time_step_fraction of the Rayleigh step of "
            << "a block of geometry.keel.radius_max_m): at most " << 0.01 * d.mass_kg / (step_s * step_s)
            << " N/m for this mass (ten steps a radian)";

@@ -43,7 +43,7 @@ BondParams readBondParams(const YamlMap& map, const BondParams& base, const Bond
   BondParams b;
   b.normal_stiffness_npm3 =
       map.number("normal_stiffness_npm3", ranges.normal_stiffness_npm3, base.normal_stiffness_npm3);
-  b.shear_factor = map.number("shear_factor", Range::closed(0.0, 5.0), base.shear_factor);
+  b.shear_factor = map.number("shear_factor", ranges.shear_factor, base.shear_factor);
   b.strength_pa = map.number("strength_pa", ranges.strength_pa, base.strength_pa);
   b.geometry_strength_factor = map.number("geometry_strength_factor", Range::positive(), base.geometry_strength_factor);
   b.disk_scale = map.number("disk_scale", ranges.disk_scale, base.disk_scale);

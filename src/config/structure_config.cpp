@@ -6,6 +6,7 @@
 #include "ice_ridge_dem/config/keel_sections.h"
 #include "ice_ridge_dem/config/punch_config.h"
 #include "ice_ridge_dem/config/yaml_reader.h"
+#include "ice_ridge_dem/engine/sphere.h"
 
 namespace ice_ridge_dem
 {
@@ -73,7 +74,7 @@ StructureConfig readStructureConfig(const YAML::Node& root, const std::string& f
   const YamlMap iso = top.map("iso19906");
   config.iso_cohesion_pa = iso.number("cohesion_pa", Range::closed(0.0, 1e7));
   config.iso_friction_angle_deg = iso.number("friction_angle_deg", Range{ 0.0, 90.0, false, true, false },
-                                             std::atan(s.material.friction) * 180.0 / M_PI);
+                                             std::atan(s.material.friction) * 180.0 / kPi);
   iso.finish();
   top.finish();
   checkKeelRunLength(top, s, "structure.velocity_mps", st.travel_m / st.velocity_mps,

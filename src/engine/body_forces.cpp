@@ -3,11 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ice_ridge_dem/engine/sphere.h"
+
 namespace ice_ridge_dem
 {
 namespace
 {
-constexpr double kPi = 3.14159265358979323846;
 
 double submergedFraction(const Water& water, double centre_z_m, double radius_m)
 {

@@ -1,10 +1,11 @@
 #include "ice_ridge_dem/engine/bond_law.h"
 
+#include "ice_ridge_dem/engine/sphere.h"
+
 namespace ice_ridge_dem
 {
 namespace
 {
-constexpr double kPi = 3.14159265358979323846;
 }  // namespace
 
 const char* bondStatusName(BondStatus status)

@@ -2,11 +2,12 @@
 
 #include <cmath>
 
+#include "ice_ridge_dem/engine/sphere.h"
+
 namespace ice_ridge_dem
 {
 KeelLoad dolgopolovKeelLoad(const KeelLoadInputs& in)
 {
-  constexpr double kPi = 3.14159265358979323846;
   KeelLoad out;
   out.passive_factor = std::tan(kPi / 4.0 + 0.5 * in.friction_angle_deg * kPi / 180.0);
   out.effective_buoyancy_npm3 = (1.0 - in.porosity) * (in.water_density_kgpm3 - in.ice_density_kgpm3) * in.gravity_mps2;

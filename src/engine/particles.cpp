@@ -6,6 +6,8 @@
 #include <numeric>
 #include <type_traits>
 
+#include "ice_ridge_dem/engine/sphere.h"
+
 namespace ice_ridge_dem
 {
 namespace
@@ -104,9 +106,8 @@ void ParticleStore::reorder(const std::vector<std::size_t>& order)
 
 std::size_t ParticleStore::add(const ParticleSpec& spec, double density_kgpm3)
 {
-  constexpr double kPi = 3.14159265358979323846;
   const double r = spec.radius_m;
-  const double mass = density_kgpm3 * 4.0 / 3.0 * kPi * r * r * r;
+  const double mass = sphereMassKg(r, density_kgpm3);
   const double inertia = 0.4 * mass * r * r;
   id.push_back(spec.id);
   radius_m.push_back(r);

@@ -5,25 +5,15 @@
 #include <stdexcept>
 
 #include "ice_ridge_dem/engine/packing.h"
+#include "ice_ridge_dem/engine/sphere.h"
 
 namespace ice_ridge_dem
 {
 namespace
 {
-constexpr double kPi = 3.14159265358979323846;
-
-double sphereVolume(double r)
-{
-  return 4.0 / 3.0 * kPi * r * r * r;
-}
-
-/// Mean volume of a sphere with radius uniform in [a, b]: 4/3 pi (b^4 - a^4) / (4 (b - a)).
 double meanBlockVolume(const PunchGeometry& g)
 {
-  const double a = g.block_radius_min_m, b = g.block_radius_max_m;
-  if (b <= a)
-    return sphereVolume(a);
-  return 4.0 / 3.0 * kPi * (std::pow(b, 4) - std::pow(a, 4)) / (4.0 * (b - a));
+  return meanUniformSphereVolumeM3(g.block_radius_min_m, g.block_radius_max_m);
 }
 
 WallSpec ring(const std::string& name, double inner, double outer, double bottom, double top, const Material& m)
@@ -153,7 +143,7 @@ Keel describeKeel(const PunchSpec& spec, std::vector<ParticleSpec> blocks)
   for (const ParticleSpec& p : keel.blocks)
   {
     bottoms.push_back(p.position_m.z() - p.radius_m);
-    solid += sphereVolume(p.radius_m);
+    solid += sphereVolumeM3(p.radius_m);
   }
   // The deepest 2 % of the blocks are left out: a few stragglers do not make a keel deeper.
   double lowest = underside;

@@ -32,7 +32,7 @@ std::optional<std::string> checkBondParams(const BondParams& p)
   const BondRanges r = BondRanges::paper();
   if (auto e = outsideRange("normal_stiffness_npm3", p.normal_stiffness_npm3, r.normal_stiffness_npm3))
     return e;
-  if (auto e = outsideRange("shear_factor", p.shear_factor, Range::closed(0.0, 5.0)))
+  if (auto e = outsideRange("shear_factor", p.shear_factor, r.shear_factor))
     return e;
   if (auto e = outsideRange("strength_pa", p.strength_pa, r.strength_pa))
     return e;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "ice_ridge_dem/engine/sphere.h"
+
 #include "conversions.h"
 
 namespace ice_ridge_dem::node
@@ -204,7 +206,7 @@ Marker ringMesh(const std_msgs::Header& header, int id, double inner_m, double o
   };
   for (int k = 0; k < segments; ++k)
   {
-    const double a0 = 2.0 * M_PI * k / segments, a1 = 2.0 * M_PI * (k + 1) / segments;
+    const double a0 = 2.0 * kPi * k / segments, a1 = 2.0 * kPi * (k + 1) / segments;
     quad(at(inner_m, a0, z1), at(outer_m, a0, z1), at(outer_m, a1, z1), at(inner_m, a1, z1));  // top
     quad(at(inner_m, a0, z0), at(inner_m, a1, z0), at(outer_m, a1, z0), at(outer_m, a0, z0));  // bottom
     quad(at(inner_m, a0, z0), at(inner_m, a0, z1), at(inner_m, a1, z1), at(inner_m, a1, z0));  // the hole
@@ -224,13 +226,13 @@ Marker cylinderOutline(const std_msgs::Header& header, int id, double radius_m, 
   for (int k = 0; k < segments; ++k)
     for (double z : { z0, z1 })
     {
-      m.points.push_back(at(2.0 * M_PI * k / segments, z));
-      m.points.push_back(at(2.0 * M_PI * (k + 1) / segments, z));
+      m.points.push_back(at(2.0 * kPi * k / segments, z));
+      m.points.push_back(at(2.0 * kPi * (k + 1) / segments, z));
     }
   for (int k = 0; k < verticals; ++k)
   {
-    m.points.push_back(at(2.0 * M_PI * k / verticals, z0));
-    m.points.push_back(at(2.0 * M_PI * k / verticals, z1));
+    m.points.push_back(at(2.0 * kPi * k / verticals, z0));
+    m.points.push_back(at(2.0 * kPi * k / verticals, z1));
   }
   return m;
 }

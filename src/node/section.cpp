@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "ice_ridge_dem/engine/sphere.h"
 #include "ice_ridge_dem/engine/walls.h"
 
 namespace ice_ridge_dem::node
@@ -33,7 +34,7 @@ Vec3 Section::normal() const
 
 double Section::yawRad() const
 {
-  return plane == SectionPlane::XZ ? 0.0 : 0.5 * M_PI;
+  return plane == SectionPlane::XZ ? 0.0 : 0.5 * kPi;
 }
 
 bool Section::contains(const Vec3& p) const

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "ice_ridge_dem/engine/punch.h"
+#include "ice_ridge_dem/engine/sphere.h"
 
 namespace ice_ridge_dem::node
 {
@@ -20,7 +21,7 @@ inline std::vector<ParticleSpec> ringOfBlocks(const PunchSpec& spec, int count, 
     ParticleSpec p;
     p.id = k;
     p.radius_m = radius_m;
-    const double a = 2.0 * M_PI * k / count;
+    const double a = 2.0 * kPi * k / count;
     p.position_m = Vec3(ring_m * std::cos(a), ring_m * std::sin(a), z);
     blocks.push_back(p);
   }

@@ -5,12 +5,12 @@
 #include <gtest/gtest.h>
 
 #include "ice_ridge_dem/engine/bond_law.h"
+#include "ice_ridge_dem/engine/sphere.h"
 
 namespace ice_ridge_dem
 {
 namespace
 {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kS = 1e8, kSigma = 1e5, kDiss = 2e-5;
 
 TEST(BondSection, AreaAndMomentsOfTheDisk)

@@ -7,11 +7,12 @@
 
 #include "test_support.h"
 
+#include "ice_ridge_dem/engine/sphere.h"
+
 namespace ice_ridge_dem::test
 {
 namespace
 {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kStrength = 1e5, kStiffness = 1e8;
 const double kRadiusB = 0.175;  // BDS 0.5 of R = 0.35
 const double kArea = kPi * kRadiusB * kRadiusB;

@@ -4,12 +4,12 @@
 #include <gtest/gtest.h>
 
 #include "ice_ridge_dem/engine/contact_law.h"
+#include "ice_ridge_dem/engine/sphere.h"
 
 namespace ice_ridge_dem
 {
 namespace
 {
-constexpr double kPi = 3.14159265358979323846;
 
 Material ice()
 {

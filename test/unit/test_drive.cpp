@@ -13,6 +13,7 @@
 #include "ice_ridge_dem/config/structure_config.h"
 #include "ice_ridge_dem/engine/checkpoint_file.h"
 #include "ice_ridge_dem/engine/drive.h"
+#include "ice_ridge_dem/engine/sphere.h"
 #include "ice_ridge_dem/engine/state_io.h"
 #include "ice_ridge_dem/engine/structure.h"
 #include "test_support.h"
@@ -21,7 +22,6 @@ namespace ice_ridge_dem
 {
 namespace
 {
-constexpr double kPi = 3.14159265358979323846;
 
 /// A monopile-like first mode: 200 t of modal mass at 1 Hz, 2 % of critical damping.
 DriveSettings compliantOnCommand(double frequency_hz = 1.0, double damping_ratio = 0.02)

@@ -4,12 +4,12 @@
 #include <gtest/gtest.h>
 
 #include "ice_ridge_dem/engine/keel_load.h"
+#include "ice_ridge_dem/engine/sphere.h"
 
 namespace ice_ridge_dem
 {
 namespace
 {
-constexpr double kPi = 3.14159265358979323846;
 
 /// tan phi = 3/4 gives tan(phi/2) = 1/3 and mu = tan(45 deg + phi/2) = (1 + 1/3)/(1 - 1/3) = 2.
 KeelLoadInputs roundNumbers()

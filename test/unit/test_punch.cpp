@@ -6,13 +6,13 @@
 #include <gtest/gtest.h>
 
 #include "ice_ridge_dem/engine/punch.h"
+#include "ice_ridge_dem/engine/sphere.h"
 #include "test_support.h"
 
 namespace ice_ridge_dem
 {
 namespace
 {
-constexpr double kPi = 3.14159265358979323846;
 
 /// A synthetic history: force(d) and broken(d) sampled every millimetre up to 0.5 m.
 template <typename Force, typename Broken>
@@ -175,7 +175,7 @@ TEST(PunchQuick, CohesionlessRunIsContinuousAndBuoyancyBounded)
   const CsvTable keel = readCsv(run.out_dir + "/keel.csv");
   double volume = 0.0;
   for (std::size_t r = 0; r < keel.rows.size(); ++r)
-    volume += 4.0 / 3.0 * 3.14159265358979 * std::pow(keel.at(r, "radius_m"), 3);
+    volume += 4.0 / 3.0 * kPi * std::pow(keel.at(r, "radius_m"), 3);
   const double net_buoyancy = (1028.0 - 920.0) * 9.81 * volume;
   EXPECT_GT(s["peak_force_n"].get<double>(), 0.0);
   EXPECT_LT(s["peak_force_n"].get<double>(), net_buoyancy);

@@ -9,6 +9,7 @@
 
 #include "ice_ridge_dem/engine/material.h"
 #include "ice_ridge_dem/engine/punch.h"
+#include "ice_ridge_dem/engine/sphere.h"
 #include "ice_ridge_dem/engine/world.h"
 #include "test_support.h"
 
@@ -16,7 +17,6 @@ namespace ice_ridge_dem::test
 {
 namespace
 {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kIceDensity = 920.0, kWaterDensity = 1028.0, kG = 9.81;
 
 double sphereMass(double r)

@@ -9,6 +9,7 @@
 
 #include "ice_ridge_dem/engine/keel_load.h"
 #include "ice_ridge_dem/engine/packing.h"
+#include "ice_ridge_dem/engine/sphere.h"
 #include "ice_ridge_dem/engine/structure.h"
 #include "test_support.h"
 
@@ -230,7 +231,7 @@ TEST(StructureQuick, RunsEndToEndWithItsOutputs)
   // The ISO load is the formula of the inputs the summary states.
   const nlohmann::json& iso = s["iso19906"];
   EXPECT_EQ(iso["cohesion_pa"], 8342.0);
-  EXPECT_NEAR(iso["friction_angle_deg"].get<double>(), std::atan(0.5) * 180.0 / M_PI, 1e-9);
+  EXPECT_NEAR(iso["friction_angle_deg"].get<double>(), std::atan(0.5) * 180.0 / kPi, 1e-9);
   KeelLoadInputs in;
   in.keel_thickness_m = s["keel_thickness_m"];
   in.width_m = 1.2;

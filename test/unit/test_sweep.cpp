@@ -11,6 +11,8 @@
 
 #include "test_support.h"
 
+#include "ice_ridge_dem/engine/sphere.h"
+
 namespace ice_ridge_dem::test
 {
 namespace
@@ -112,7 +114,7 @@ TEST(Sweep, RunsTheGridOverSeedsIntoRunsCsvWithOneKeelPerSeed)
     EXPECT_EQ(s["config"]["bond"]["strength_pa"].get<double>(), strengths[r]);
     EXPECT_EQ(s["seed"].get<double>(), seeds[r]);
     EXPECT_NEAR(table.at(r, "plug_shear_stress_pa"),
-                s["peak_force_n"].get<double>() / (3.14159265358979 * 0.8 * s["keel_thickness_m"].get<double>()),
+                s["peak_force_n"].get<double>() / (kPi * 0.8 * s["keel_thickness_m"].get<double>()),
                 1e-9 * table.at(r, "plug_shear_stress_pa"));
     EXPECT_GT(table.at(r, "wall_s"), 0.0);
   }

@@ -18,6 +18,8 @@ constexpr double kMinDissipationDistanceM = 1e-9;
 struct BondRanges
 {
   Range normal_stiffness_npm3 = Range::positive();
+  /// beta = S_Bt / S_Bn (physics.md's shear factor; the paper's 0.5-2, a generous 0-5 here).
+  Range shear_factor = Range::closed(0.0, 5.0);
   Range strength_pa = Range::positive();
   /// r_B = BDS min(R_i, R_j): a disk of less than a thousandth of the radius carries next to
   /// nothing before it breaks, and at 1e-300 its area is zero and the bond's stresses NaN.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "ice_ridge_dem/engine/sphere.h"
 #include "ice_ridge_dem/engine/vector.h"
 
 namespace ice_ridge_dem
@@ -23,7 +24,7 @@ inline double submergedDepthM(double water_level_m, double centre_z_m, double ra
 /// Spherical-cap volume pi h^2 (3R - h) / 3, m^3.
 inline double sphericalCapVolumeM3(double radius_m, double depth_m)
 {
-  return 3.14159265358979323846 * depth_m * depth_m * (3.0 * radius_m - depth_m) / 3.0;
+  return kPi * depth_m * depth_m * (3.0 * radius_m - depth_m) / 3.0;
 }
 /// Buoyancy rho_w g V_s (upward, acting at the centre: no torque), N. `gravity_mps2` > 0.
 inline double buoyancyForceN(const Water& water, double gravity_mps2, double centre_z_m, double radius_m)

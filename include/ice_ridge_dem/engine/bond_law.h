@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "ice_ridge_dem/engine/lane_math.h"
+#include "ice_ridge_dem/engine/sphere.h"
 #include "ice_ridge_dem/engine/vector.h"
 
 namespace ice_ridge_dem
@@ -36,7 +37,6 @@ struct BondSection
 /// section's two inverses, which the SIMD kernel reads; it forms the rest per lane from r_B).
 [[gnu::always_inline]] inline BondSection bondSection(double bond_radius_m)
 {
-  constexpr double kPi = 3.14159265358979323846;
   BondSection s;
   const double r2 = bond_radius_m * bond_radius_m;
   s.radius_m = bond_radius_m;
