@@ -159,6 +159,43 @@ YamlMap::YamlMap(const YAML::Node& node, std::string file, std::string path)
                       "expected a mapping of keys, found " + describeNode(node_));
 }
 
+namespace
+{
+thread_local KeyReadLog* t_key_read_log = nullptr;
+}
+
+KeyReadLog::KeyReadLog() : previous_(t_key_read_log)
+{
+  t_key_read_log = this;
+}
+
+KeyReadLog::~KeyReadLog()
+{
+  t_key_read_log = previous_;
+}
+
+KeyReadLog* KeyReadLog::current()
+{
+  return t_key_read_log;
+}
+
+void YamlMap::logRead(KeyRead::Kind kind, const std::string& key, bool required, const Range& range, long lo, long hi,
+                      const std::vector<std::string>& allowed) const
+{
+  if (KeyReadLog* log = t_key_read_log)
+  {
+    KeyRead read;
+    read.kind = kind;
+    read.path = keyPath(key);
+    read.required = required;
+    read.range = range;
+    read.lo = lo;
+    read.hi = hi;
+    read.allowed = allowed;
+    log->add(std::move(read));
+  }
+}
+
 std::string YamlMap::keyPath(const std::string& key) const
 {
   return path_.empty() ? key : path_ + "." + key;
@@ -214,6 +251,17 @@ double YamlMap::toNumber(const std::string& key, const YAML::Node& n) const
 
 double YamlMap::number(const std::string& key, const Range& range) const
 {
+  return readNumber(key, range, nullptr);
+}
+
+double YamlMap::readNumber(const std::string& key, const Range& range, const double* fallback) const
+{
+  logRead(KeyRead::Kind::Number, key, fallback == nullptr, range);
+  if (fallback && !has(key))
+  {
+    read_.insert(key);
+    return *fallback;
+  }
   if (!has(key))
   {
     read_.insert(key);
@@ -228,12 +276,22 @@ double YamlMap::number(const std::string& key, const Range& range) const
 
 double YamlMap::number(const std::string& key, const Range& range, double fallback) const
 {
-  read_.insert(key);
-  return has(key) ? number(key, range) : fallback;
+  return readNumber(key, range, &fallback);
 }
 
 long YamlMap::integer(const std::string& key, long lo, long hi) const
 {
+  return readInteger(key, lo, hi, nullptr);
+}
+
+long YamlMap::readInteger(const std::string& key, long lo, long hi, const long* fallback) const
+{
+  logRead(KeyRead::Kind::Integer, key, fallback == nullptr, Range::any(), lo, hi);
+  if (fallback && !has(key))
+  {
+    read_.insert(key);
+    return *fallback;
+  }
   if (!has(key))
   {
     read_.insert(key);
@@ -252,12 +310,12 @@ long YamlMap::integer(const std::string& key, long lo, long hi) const
 
 long YamlMap::integer(const std::string& key, long lo, long hi, long fallback) const
 {
-  read_.insert(key);
-  return has(key) ? integer(key, lo, hi) : fallback;
+  return readInteger(key, lo, hi, &fallback);
 }
 
 bool YamlMap::boolean(const std::string& key, bool fallback) const
 {
+  logRead(KeyRead::Kind::Boolean, key, false);
   read_.insert(key);
   if (!has(key))
     return fallback;
@@ -270,6 +328,7 @@ bool YamlMap::boolean(const std::string& key, bool fallback) const
 
 std::string YamlMap::text(const std::string& key, const std::string& fallback) const
 {
+  logRead(KeyRead::Kind::Text, key, false);
   read_.insert(key);
   if (!has(key))
     return fallback;
@@ -282,6 +341,7 @@ std::string YamlMap::text(const std::string& key, const std::string& fallback) c
 std::string YamlMap::choice(const std::string& key, const std::vector<std::string>& allowed,
                             const std::string& fallback) const
 {
+  logRead(KeyRead::Kind::Choice, key, false, Range::any(), 0, 0, allowed);
   read_.insert(key);
   if (!has(key))
     return fallback;
@@ -296,6 +356,17 @@ std::string YamlMap::choice(const std::string& key, const std::vector<std::strin
 
 Vec3 YamlMap::vector3(const std::string& key, const Range& component_range) const
 {
+  return readVector3(key, component_range, nullptr);
+}
+
+Vec3 YamlMap::readVector3(const std::string& key, const Range& component_range, const Vec3* fallback) const
+{
+  logRead(KeyRead::Kind::Vector3, key, fallback == nullptr, component_range);
+  if (fallback && !has(key))
+  {
+    read_.insert(key);
+    return *fallback;
+  }
   const YAML::Node n = required(key);
   if (!n.IsSequence() || n.size() != 3)
     fail(key, "expected a list of three numbers [x, y, z], found " + describeNode(n));
@@ -311,8 +382,7 @@ Vec3 YamlMap::vector3(const std::string& key, const Range& component_range) cons
 
 Vec3 YamlMap::vector3(const std::string& key, const Range& component_range, const Vec3& fallback) const
 {
-  read_.insert(key);
-  return has(key) ? vector3(key, component_range) : fallback;
+  return readVector3(key, component_range, &fallback);
 }
 
 Vec3 YamlMap::direction(const std::string& key, const Vec3& fallback) const
@@ -325,11 +395,15 @@ Vec3 YamlMap::direction(const std::string& key, const Vec3& fallback) const
 
 YamlMap YamlMap::map(const std::string& key) const
 {
+  // Whether a section may be left out is its reader's (has() first, or not): logged as optional,
+  // its keys' own reads say which of them are required.
+  logRead(KeyRead::Kind::Map, key, false);
   return YamlMap(required(key), file_, keyPath(key));
 }
 
 std::vector<YAML::Node> YamlMap::sequence(const std::string& key) const
 {
+  logRead(KeyRead::Kind::Sequence, key, false);
   read_.insert(key);
   std::vector<YAML::Node> out;
   if (!has(key))

@@ -46,6 +46,48 @@ std::string shortestNumber(double value);
 /// field checked against a config key's range.
 std::optional<std::string> outsideRange(const std::string& name, double value, const Range& range);
 
+/// One key a reader read (KeyReadLog): its dotted path from the file's top, what it must be, and
+/// whether the file must hold it.
+struct KeyRead
+{
+  enum class Kind
+  {
+    Number,
+    Integer,
+    Boolean,
+    Text,
+    Choice,
+    Vector3,
+    Sequence,
+    Map,
+  } kind = Kind::Number;
+  std::string path;
+  bool required = false;
+  Range range;                       ///< Number; Vector3 (each component)
+  long lo = 0, hi = 0;               ///< Integer
+  std::vector<std::string> allowed;  ///< Choice
+};
+
+/// While one is open on a thread, every YamlMap read on that thread is recorded: the keys of every
+/// config kind as their readers read them, for the gate test that tries each with bad values
+/// (test_config_gate.cpp), so that a key added to a reader is tried the day it is added.
+class KeyReadLog
+{
+public:
+  KeyReadLog();
+  ~KeyReadLog();
+  KeyReadLog(const KeyReadLog&) = delete;
+  KeyReadLog& operator=(const KeyReadLog&) = delete;
+  const std::vector<KeyRead>& reads() const { return reads_; }
+  /// The log open on this thread, or nullptr.
+  static KeyReadLog* current();
+  void add(KeyRead read) { reads_.push_back(std::move(read)); }
+
+private:
+  std::vector<KeyRead> reads_;
+  KeyReadLog* previous_ = nullptr;
+};
+
 /// Strict reader of one YAML mapping: every read names its dotted key in errors, and finish()
 /// rejects keys nobody read (a misspelt key is an error, never silently ignored).
 class YamlMap
@@ -85,6 +127,13 @@ public:
 
 private:
   YAML::Node required(const std::string& key) const;
+  /// The reads with an optional fallback (nullptr: the key is required).
+  double readNumber(const std::string& key, const Range& range, const double* fallback) const;
+  long readInteger(const std::string& key, long lo, long hi, const long* fallback) const;
+  Vec3 readVector3(const std::string& key, const Range& component_range, const Vec3* fallback) const;
+  /// Records the read in the thread's KeyReadLog, if one is open.
+  void logRead(KeyRead::Kind kind, const std::string& key, bool required, const Range& range = Range::any(),
+               long lo = 0, long hi = 0, const std::vector<std::string>& allowed = {}) const;
   double toNumber(const std::string& key, const YAML::Node& node) const;
 
   YAML::Node node_;
