@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -121,10 +122,23 @@ struct Bed
   static constexpr double kBondGapM = 0.02;
 };
 
+/// The blocks of the bed whose cylinder is 10 m in radius: a bed about 5.5 m thick, near the
+/// paper keel's 4.6 m.
+constexpr double kBaseBedBlocks = 5000.0, kBaseBedRadiusM = 10.0;
+
+/// The bed's cylinder: 10 m up to 5000 blocks, and beyond that wider with the square root of the
+/// count, so that every bed has that thickness and grows in area, as a keel under a wider
+/// structure or a whole ridge section does (80 000 blocks stood 90 m deep in the 10 m cylinder).
+double benchDomainRadiusM(long particles)
+{
+  return kBaseBedRadiusM * std::sqrt(std::max(1.0, static_cast<double>(particles) / kBaseBedBlocks));
+}
+
 Bed packBed(long particles, long seed, int threads, const std::string& packing_file)
 {
   Bed bed;
   bed.spec.count = static_cast<int>(particles);
+  bed.spec.domain_radius_m = benchDomainRadiusM(particles);
   bed.spec.seed = static_cast<std::uint64_t>(seed);
   bed.spec.threads = threads;
   const auto start = std::chrono::steady_clock::now();
@@ -175,6 +189,9 @@ struct ScalingRow
 {
   long particles = 0;
   double pack_wall_s = 0.0, ns_per_particle_step = 0.0, bytes_per_block = 0.0;
+  bool settled = false;
+  std::size_t bonds = 0;
+  double bonded_ns_per_particle_step = 0.0, bonded_ns_per_bond_step = 0.0, bonded_bytes_per_block = 0.0;
 };
 
 /// The punch config's stepping on one thread count.
@@ -190,7 +207,7 @@ nlohmann::json orNull(double value, bool valid) { return valid ? nlohmann::json(
 
 int runBenchCommand(const std::vector<std::string>& args)
 {
-  long particles = 5000, steps = 2000, seed = 1;
+  long particles = 5000, steps = 2000, seed = 1, scaling_max = 80000;
   std::vector<int> thread_list;
   std::string packing_file, json_file, punch_file;
   bool scaling = false;
@@ -199,14 +216,15 @@ int runBenchCommand(const std::vector<std::string>& args)
     { "--particles", &particles, 1, limits::kMaxBenchParticles, "the bound of a punch keel without packing.max_blocks" },
     { "--steps", &steps, 1, limits::kMaxBenchSteps, "a billion steps of the default 5000 blocks take days" },
     { "--seed", &seed, 0, 2147483647L, "as run.seed" },
+    { "--scaling-max", &scaling_max, 5000, limits::kMaxBenchParticles, "the largest bed of the scaling row" },
   };
   const auto bad = [](const std::string& what) {
     std::fprintf(stderr, "ridge_dem bench: %s\n", what.c_str());
     return kExitBadInput;
   };
   const std::string allowed =
-      "allowed: --particles N, --steps N, --seed N, --threads LIST, --packing FILE, --scaling, --punch CONFIG, "
-      "--punch-displacement-m D, --json FILE";
+      "allowed: --particles N, --steps N, --seed N, --threads LIST, --packing FILE, --scaling, --scaling-max N, "
+      "--punch CONFIG, --punch-displacement-m D, --json FILE";
   std::string threads_text = "1,2,all";
   for (std::size_t k = 0; k < args.size(); ++k)
   {
@@ -315,20 +333,38 @@ int runBenchCommand(const std::vector<std::string>& args)
     rebuilds = world.neighborSearch().buildCount() - builds_before;
   }
 
-  // The scaling row: 5000, 20 000 and 80 000 blocks on the most threads, each packed anew.
+  // The scaling row: beds of 5000, 20 000, 80 000, 320 000 and 1 000 000 blocks up to
+  // --scaling-max (all about 5.5 m thick, benchDomainRadiusM), on the most threads, each packed
+  // anew; unbonded and fully bonded, with the heap each world takes per block.
   std::vector<ScalingRow> scaling_rows;
   if (scaling)
   {
-    for (long count : { 5000L, 20000L, 80000L })
+    for (long count : { 5000L, 20000L, 80000L, 320000L, 1000000L })
     {
+      if (count > scaling_max)
+        break;
       ScalingRow row;
       row.particles = count;
       const Bed scaled = packBed(count, seed, most_threads, "");
       row.pack_wall_s = scaled.pack_wall_s;
-      const double before = heapInUseBytes();
-      World world = scaled.world(most_threads, false);
-      row.ns_per_particle_step = 1e9 * timeSteps(world, steps) / (static_cast<double>(count) * step_count);
-      row.bytes_per_block = (heapInUseBytes() - before) / static_cast<double>(count);
+      row.settled = scaled.packing.settled;
+      const double n_blocks = static_cast<double>(count);
+      double before = heapInUseBytes();
+      double unbonded_s = 0.0;
+      {
+        World world = scaled.world(most_threads, false);
+        row.bytes_per_block = (heapInUseBytes() - before) / n_blocks;
+        unbonded_s = timeSteps(world, steps);
+      }
+      row.ns_per_particle_step = 1e9 * unbonded_s / (n_blocks * step_count);
+      before = heapInUseBytes();
+      World bonded = scaled.world(most_threads, true);
+      row.bonded_bytes_per_block = (heapInUseBytes() - before) / n_blocks;
+      row.bonds = bonded.pairBonds().size();
+      const double bonded_s = timeSteps(bonded, steps);
+      row.bonded_ns_per_particle_step = 1e9 * bonded_s / (n_blocks * step_count);
+      row.bonded_ns_per_bond_step =
+          row.bonds > 0 ? 1e9 * (bonded_s - unbonded_s) / (static_cast<double>(row.bonds) * step_count) : -1.0;
       scaling_rows.push_back(row);
     }
   }
@@ -383,11 +419,16 @@ int runBenchCommand(const std::vector<std::string>& args)
   }
   if (!scaling_rows.empty())
   {
-    std::printf("\nscaling, unbonded, %d threads (O(N): ns per particle-step flat):\n", most_threads);
-    std::printf("blocks  packing s  ns per particle-step  against 5000  memory per block\n");
+    std::printf("\nscaling, %d threads, beds about 5.5 m thick (O(N): ns per particle-step flat):\n", most_threads);
+    std::printf("blocks   domain m  packing s  unbonded ns  against 5000  bytes per block  bonds     bonded ns  ns per "
+                "bond-step  bonded bytes per block\n");
     for (const ScalingRow& r : scaling_rows)
-      std::printf("%6ld  %9.1f  %20.1f  %11.2fx  %12.0f B\n", r.particles, r.pack_wall_s, r.ns_per_particle_step,
-                  r.ns_per_particle_step / scaling_rows.front().ns_per_particle_step, r.bytes_per_block);
+      std::printf("%7ld  %8.1f  %9.1f%s  %11.1f  %11.2fx  %15.0f  %8zu  %9.1f  %17.1f  %22.0f\n", r.particles,
+                  benchDomainRadiusM(r.particles), r.pack_wall_s, r.settled ? " " : "*", r.ns_per_particle_step,
+                  r.ns_per_particle_step / scaling_rows.front().ns_per_particle_step, r.bytes_per_block, r.bonds,
+                  r.bonded_ns_per_particle_step, r.bonded_ns_per_bond_step, r.bonded_bytes_per_block);
+    if (std::any_of(scaling_rows.begin(), scaling_rows.end(), [](const ScalingRow& r) { return !r.settled; }))
+      std::printf("(* not settled: the packing reached its time limit)\n");
   }
   if (!punch_rows.empty())
   {
@@ -418,9 +459,15 @@ int runBenchCommand(const std::vector<std::string>& args)
                                { "real_time_factor", r.real_time_factor } });
   for (const ScalingRow& r : scaling_rows)
     out["scaling"].push_back({ { "particles", r.particles },
+                               { "domain_radius_m", benchDomainRadiusM(r.particles) },
                                { "packing_wall_s", r.pack_wall_s },
+                               { "packing_settled", r.settled },
                                { "ns_per_particle_step", r.ns_per_particle_step },
-                               { "bytes_per_block", r.bytes_per_block } });
+                               { "bytes_per_block", r.bytes_per_block },
+                               { "bonds", r.bonds },
+                               { "bonded_ns_per_particle_step", r.bonded_ns_per_particle_step },
+                               { "bonded_ns_per_bond_step", orNull(r.bonded_ns_per_bond_step, r.bonds > 0) },
+                               { "bonded_bytes_per_block", r.bonded_bytes_per_block } });
   for (const PunchRow& r : punch_rows)
     out["punch"].push_back({ { "threads", r.threads },
                              { "config", punch_file },
