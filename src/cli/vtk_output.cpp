@@ -238,10 +238,7 @@ GeometrySurfaces geometrySurfaces(const World& world, int segments)
     }
     return std::pair<double, double>(a, b);
   };
-  double domain_m = inf;  // an inside cylinder bounds the domain: rings are clipped to it
-  for (const WallSpec& wall : world.walls())
-    if (wall.type == WallType::Cylinder && wall.inside)
-      domain_m = std::min(domain_m, wall.radius_m);
+  const double domain_m = domainRadiusM(world.walls());  // rings are clipped to it
 
   const auto circle = [&](const Vec3& centre, const Vec3& u, const Vec3& v, double radius_m) {
     const std::size_t first = g.vertices_m.size();
@@ -348,6 +345,7 @@ void VtkSeries::clear() const
 
 void VtkSeries::write(std::size_t index, const World& world)
 {
+  first_written_ = std::min(first_written_, index);
   writeBlocks(dir_ + "/" + sampleName("blocks", index), world);
   writeBonds(dir_ + "/" + sampleName("bonds", index), world);
   writeGeometry(dir_ + "/" + sampleName("geometry", index), world);
@@ -369,7 +367,9 @@ std::size_t VtkSeries::writeCollection(const std::vector<double>& times_s) const
   char line[160];
   for (std::size_t k = 0; k < times_s.size(); ++k)
   {
-    if (!hasSample(k))
+    // Only the sets of a process before (a resumed run's) are looked for on disk; this one's
+    // were written by write(), which throws when it cannot.
+    if (k < first_written_ && !hasSample(k))
     {
       ++missing;
       continue;

@@ -2,9 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ice_ridge_dem
 {
+double domainRadiusM(const std::vector<WallSpec>& walls)
+{
+  double radius_m = std::numeric_limits<double>::infinity();
+  for (const WallSpec& wall : walls)
+    if (wall.type == WallType::Cylinder && wall.inside)
+      radius_m = std::min(radius_m, wall.radius_m);
+  return radius_m;
+}
+
 WallProximity wallProximity(const WallSpec& wall, const Vec3& offset_m, const Vec3& centre_m)
 {
   WallProximity out;

@@ -147,13 +147,12 @@ struct DrawnWall
 std::vector<DrawnWall> drawnWalls(const World& world)
 {
   constexpr double inf = std::numeric_limits<double>::infinity();
-  double top_m = -inf, bottom_m = inf, domain_m = inf;
+  double top_m = -inf, bottom_m = inf;
+  const double domain_m = domainRadiusM(world.walls());
   std::vector<DrawnWall> drawn;
   for (std::size_t w = 0; w < world.walls().size(); ++w)
   {
     const WallSpec& wall = world.walls()[w];
-    if (wall.type == WallType::Cylinder && wall.inside)
-      domain_m = std::min(domain_m, wall.radius_m);
     if (wall.type != WallType::Ring)
       continue;
     const Vec3 axis = wall.point_m + world.wallOffsetM(w);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "ice_ridge_dem/engine/material.h"
 #include "ice_ridge_dem/engine/vector.h"
@@ -40,6 +41,11 @@ struct WallProximity
   double distance_m = 0.0;  ///< signed distance from the centre to the surface, > 0 on the particle side
   Vec3 normal;              ///< unit normal from the wall towards the particle centre
 };
+
+/// The radius of the domain the particles live in: the smallest cylinder with particles inside
+/// (infinity when no wall is one). A ring such as the consolidated layer reaches beyond it, so
+/// pictures of the geometry clip rings to it.
+double domainRadiusM(const std::vector<WallSpec>& walls);
 
 /// Proximity of a point to a wall displaced by `offset_m` from its spec position.
 WallProximity wallProximity(const WallSpec& wall, const Vec3& offset_m, const Vec3& centre_m);
