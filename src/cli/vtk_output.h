@@ -33,9 +33,9 @@ public:
   /// Writes sample `index` (the files' number) of `world` at its time now; throws
   /// std::runtime_error naming the file on a write error (a full disk).
   void write(std::size_t index, const World& world);
-  /// Writes run.pvd listing samples 0 .. times_s.size() - 1 at those times, those whose files
-  /// exist (written by this series or, for a resumed run, by the process before); returns how
-  /// many were missing.
+  /// Writes run.pvd listing samples 0 .. times_s.size() - 1 at those times: those this series
+  /// wrote, and of the earlier ones (a resumed run's, by the process before) those whose files
+  /// exist; returns how many were missing.
   std::size_t writeCollection(const std::vector<double>& times_s) const;
   /// True when the three files of sample `index` exist in the directory.
   bool hasSample(std::size_t index) const;
@@ -43,6 +43,7 @@ public:
 
 private:
   std::string dir_;
+  std::size_t first_written_ = static_cast<std::size_t>(-1);  ///< the first sample write() wrote
 };
 
 /// The walls of `world` as triangles and polygons (the geometry file's surfaces): vertices and,
