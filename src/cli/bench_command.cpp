@@ -167,6 +167,12 @@ Bed packBed(long particles, long seed, int threads, const std::string& packing_f
   return bed;
 }
 
+/// The bonds' extra cost over the unbonded bed, ns per bond-step; -1 without bonds.
+double nsPerBondStep(double bonded_s, double unbonded_s, std::size_t bonds, double steps)
+{
+  return bonds > 0 ? 1e9 * (bonded_s - unbonded_s) / (static_cast<double>(bonds) * steps) : -1.0;
+}
+
 double timeSteps(World& world, long steps)
 {
   const auto start = std::chrono::steady_clock::now();
@@ -318,8 +324,7 @@ int runBenchCommand(const std::vector<std::string>& args)
     bond_count = bonded.pairBonds().size();
     row.unbonded_ns = 1e9 * unbonded_s / (n * step_count);
     row.bonded_ns = 1e9 * bonded_s / (n * step_count);
-    row.bonded_ns_per_bond =
-        bond_count > 0 ? 1e9 * (bonded_s - unbonded_s) / (static_cast<double>(bond_count) * step_count) : -1.0;
+    row.bonded_ns_per_bond = nsPerBondStep(bonded_s, unbonded_s, bond_count, step_count);
     row.us_per_step = 1e6 * unbonded_s / step_count;
     row.real_time_factor = step_count * bed.settings.time_step_s / unbonded_s;
     rows.push_back(row);
@@ -363,8 +368,7 @@ int runBenchCommand(const std::vector<std::string>& args)
       row.bonds = bonded.pairBonds().size();
       const double bonded_s = timeSteps(bonded, steps);
       row.bonded_ns_per_particle_step = 1e9 * bonded_s / (n_blocks * step_count);
-      row.bonded_ns_per_bond_step =
-          row.bonds > 0 ? 1e9 * (bonded_s - unbonded_s) / (static_cast<double>(row.bonds) * step_count) : -1.0;
+      row.bonded_ns_per_bond_step = nsPerBondStep(bonded_s, unbonded_s, row.bonds, step_count);
       scaling_rows.push_back(row);
     }
   }

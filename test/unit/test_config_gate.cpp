@@ -176,7 +176,9 @@ std::size_t tryEveryKey(const Loader& load, const std::string& file, const std::
     // A number that may be anything is a key without a range check: each one is named here, by
     // choice (a position, a coordinate); a new one fails until it has a range or is named.
     if (key.kind == KeyRead::Kind::Number && key.range.lo <= -1e308 && key.range.hi >= 1e308)
+    {
       EXPECT_TRUE(unbounded_ok.count(key.path)) << file << ": " << key.path << " is read without a range";
+    }
     for (const Variant& v : variantsOf(key))
     {
       YAML::Node tree = YAML::Clone(original);
