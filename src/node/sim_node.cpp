@@ -326,7 +326,7 @@ void SimNode::onStatusTimer()
   // A body standing still (not running): its tf once as the phase begins, at a new stamp.
   const std::pair<Phase, uint32_t> idle{ status.phase, status.run_id };
   if (status.phase != Phase::Running && idle != idle_tf_sent_ && snapshot.clock_s != last_tf_stamp_s_)
-    if (const auto tf = idleTransform())
+    if (const auto tf = idleTransform(snapshot))
     {
       tf_pub_.publish(*tf);
       idle_tf_sent_ = idle;
@@ -351,9 +351,8 @@ void SimNode::onStatusTimer()
     g.publishFeedback(feedback);
 }
 
-std::optional<tf2_msgs::TFMessage> SimNode::idleTransform() const
+std::optional<tf2_msgs::TFMessage> SimNode::idleTransform(const EngineSnapshot& snapshot) const
 {
-  const EngineSnapshot snapshot = driver_->status().snapshot;
   if (!snapshot.has_body)
     return std::nullopt;
   tf2_msgs::TFMessage tf;
@@ -364,8 +363,11 @@ std::optional<tf2_msgs::TFMessage> SimNode::idleTransform() const
 
 void SimNode::onTfSubscriber(const ros::SingleSubscriberPublisher& subscriber)
 {
-  if (driver_ && driver_->status().phase != Phase::Running)  // running: the samples' tf comes anyway
-    if (const auto tf = idleTransform())
+  if (!driver_)
+    return;
+  const RunDriver::Status status = driver_->status();
+  if (status.phase != Phase::Running)  // running: the samples' tf comes anyway
+    if (const auto tf = idleTransform(status.snapshot))
       subscriber.publish(*tf);
 }
 

@@ -109,8 +109,8 @@ private:
   void reconfigure(RidgeSimConfig& requested, uint32_t level);
 
   void onStatusTimer();
-  /// The driven body's transform now, from the snapshot (nothing before the first keel).
-  std::optional<tf2_msgs::TFMessage> idleTransform() const;
+  /// The driven body's transform in `snapshot` (nothing before the first keel).
+  std::optional<tf2_msgs::TFMessage> idleTransform(const EngineSnapshot& snapshot) const;
   /// /tf: sent with every sample while a run steps; when it stands still (ready, paused, done,
   /// ...), once on entering the phase and to every new subscriber, never twice at one stamp to
   /// the same listener (tf2 warns of repeated data).
