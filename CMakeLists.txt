@@ -123,8 +123,11 @@ if(CATKIN_ENABLE_TESTING)
       RIDGE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data"
       RIDGE_EXAMPLES="${CMAKE_CURRENT_SOURCE_DIR}/examples"
       RIDGE_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+  # test/unit: the engine, the config and the CLI's library in process. test/cli: end to end, the
+  # built ridge_dem run as a user runs it (test_support: runRidgeDem, runCli, runBinary).
   file(GLOB UNIT_TESTS CONFIGURE_DEPENDS test/unit/test_*.cpp)
-  foreach(test_source ${UNIT_TESTS})
+  file(GLOB CLI_TESTS CONFIGURE_DEPENDS test/cli/test_*.cpp)
+  foreach(test_source ${UNIT_TESTS} ${CLI_TESTS})
     get_filename_component(test_name ${test_source} NAME_WE)
     catkin_add_gtest(${test_name} ${test_source} test/support/test_support.cpp)
     target_link_libraries(${test_name} ridge_cli gtest_main)
