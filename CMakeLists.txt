@@ -123,8 +123,9 @@ if(CATKIN_ENABLE_TESTING)
       RIDGE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data"
       RIDGE_EXAMPLES="${CMAKE_CURRENT_SOURCE_DIR}/examples"
       RIDGE_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
-  # test/unit: the engine, the config and the CLI's library in process. test/cli: end to end, the
-  # built ridge_dem run as a user runs it (test_support: runRidgeDem, runCli, runBinary).
+  # test/unit: the engine, the config and the CLI's library in process; no test there starts
+  # ridge_dem (test_support.cpp still names it, hence the same definitions). test/cli: end to end,
+  # the built ridge_dem run as a user runs it (test_support: runRidgeDem, runCli, runBinary).
   file(GLOB UNIT_TESTS CONFIGURE_DEPENDS test/unit/test_*.cpp)
   file(GLOB CLI_TESTS CONFIGURE_DEPENDS test/cli/test_*.cpp)
   foreach(test_source ${UNIT_TESTS} ${CLI_TESTS})
@@ -133,6 +134,9 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${test_name} ridge_cli gtest_main)
     target_include_directories(${test_name} PRIVATE test/support)
     target_compile_definitions(${test_name} PRIVATE ${RIDGE_TEST_DEFS})
+  endforeach()
+  foreach(test_source ${CLI_TESTS})
+    get_filename_component(test_name ${test_source} NAME_WE)
     add_dependencies(${test_name} ridge_dem)
   endforeach()
   foreach(test_name test_phase_machine test_conversions test_node_checkpoint test_run_driver)
