@@ -1,5 +1,5 @@
 # Two ice spheres (R = 0.35 m) collide head on at 0.6 m/s relative speed, no gravity or water.
-# The separation speed over the approach speed is the restitution, 0.8 (physics.md section 5).
+# The separation speed over the approach speed is the restitution, 0.8 (docs/model.md section 5).
 duration_s: 0.05
 output_interval_s: 0.001
 gravity_mps2: [0, 0, 0]

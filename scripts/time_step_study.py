@@ -29,8 +29,8 @@ import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 RIDGE_DEM = os.path.join(ROOT, "scripts", "ridge_dem")
-RAYLEIGH_SMALLEST_S = 7.342e-4  # T_R of the smallest paper block (physics.md, section 1)
-# (radius_m, closing speed_mps) of the head-on restitution checks: physics.md's R = 0.35 pair at
+RAYLEIGH_SMALLEST_S = 7.342e-4  # T_R of the smallest paper block (docs/model.md section 6)
+# (radius_m, closing speed_mps) of the head-on restitution checks: docs/model.md's R = 0.35 m pair at
 # 0.3 m/s (test/data/pair_collision.yaml's +-0.15 m/s, the first study's one collision), and the
 # smallest paper block at 1 m/s, the fastest closing speed the restitution tests use.
 RESTITUTION_CASES = [(0.35, 0.3), (0.2275, 1.0)]

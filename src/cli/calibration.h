@@ -14,7 +14,7 @@ struct CalibrationPoint
 /// The next value to try so that the seed-mean peak meets `target_n`, from the points so far (in
 /// the order they were run; values > 0). The peak is taken as monotone in the value, in either
 /// direction: the first step scales the value by target / peak (the peak is proportional to the
-/// bond strength, physics.md section 5); after that a secant on log(peak) against log(value), kept
+/// bond strength, docs/model.md section 5); after that a secant on log(peak) against log(value), kept
 /// strictly inside the tightest bracket once the target is bracketed (a geometric bisection when
 /// the secant leaves it) and within a factor of 10 per step before. The result is rounded to
 /// four significant digits (values a config file can hold).

@@ -317,7 +317,7 @@ World buildWorld(const SceneConfig& scene, std::string* warning)
     return world;
   std::ostringstream what;
   what << scene.world.time_step_s << " s is above the stability bound of the bonds, " << bound
-       << " s (2/omega_max, physics.md section 2)";
+       << " s (2/omega_max, docs/model.md section 2)";
   if (!scene.accept_unstable_time_step)
     throw ConfigError(scene.file, "time_step_s",
                       what.str() + "; use a smaller step or set accept_unstable_time_step: true");

@@ -42,7 +42,7 @@ inline void combine(PairBondBlock& b, std::size_t k, double nx, double ny, doubl
   b.rolling_j[k] = b.rolling[k] * b.arm_j[k];
 }
 
-/// The kinematics of a pair at its contact point (physics.md section 1): i's centre is at d
+/// The kinematics of a pair at its contact point (docs/model.md section 1): i's centre is at d
 /// from j's, dv = v_i - v_j, w the angular velocities.
 struct LaneKinematics
 {

@@ -13,7 +13,7 @@ namespace ice_ridge_dem::node
 {
 /// One bag at a time, written from any thread, that survives a SIGKILL of the node: its chunks
 /// are small and sync() closes the open one, so that everything written before the last sync is
-/// in complete chunks on disk, which `rosbag reindex` recovers (README, "Bags").
+/// in complete chunks on disk, which `rosbag reindex` recovers (docs/node.md, "Faults").
 class BagRecorder
 {
 public:

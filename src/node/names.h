@@ -1,7 +1,7 @@
 #pragma once
 
-/// The names of the node's topics, services, action and tf frames, in one place (README, "The
-/// ROS node"; ../shared/interface.md keeps them). Topics and services are private (under the
+/// The names of the node's topics, services, action and tf frames, in one place (docs/node.md
+/// lists them). Topics and services are private (under the
 /// node's name, /ridge_sim/...), but for /clock, /tf and /diagnostics.
 namespace ice_ridge_dem::node::names
 {

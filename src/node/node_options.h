@@ -11,7 +11,7 @@
 
 namespace ice_ridge_dem::node
 {
-/// Options of the node, read from its private parameters (README, "The ROS node").
+/// Options of the node, read from its private parameters (docs/node.md, "Parameters").
 struct NodeOptions
 {
   std::string config_file;

@@ -1,4 +1,4 @@
-// Freeze bonds through the real `ridge_dem scene` (physics.md sections 2 and 5).
+// Freeze bonds through the real `ridge_dem scene` (docs/model.md sections 2 and 5).
 #include <cmath>
 #include <string>
 #include <vector>
@@ -237,7 +237,7 @@ TEST(BondStability, AShortRunThatCreatesEnergyIsUnstable)
 
 TEST(BondStability, StableAtHalfTheBoundDivergingAboveIt)
 {
-  const double bound = 1.737e-4;  // physics.md: "unstable above about 1.8e-4 s"
+  const double bound = 1.737e-4;  // docs/model.md section 2: "unstable above about 1.8e-4 s"
   const CliRun probe = runCli("scene", testData("bonded_free_pair.yaml"), { "duration_s=1e-3" }, "bond_bound");
   ASSERT_EQ(probe.exit_code, 0) << probe.stderr_text;
   const double reported = probe.summary()["bond_stable_time_step_s"];

@@ -1,4 +1,4 @@
-// Physical scenarios run through the real `ridge_dem scene` on YAML files (physics.md section 5).
+// Physical scenarios run through the real `ridge_dem scene` on YAML files (docs/model.md section 5).
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -74,7 +74,7 @@ TEST(Restitution, PunchStepBoundsOneCollisionAndKeepsTheMeanOverContactOnsets)
   // damper, ~ delta^(1/4) v, is not smooth at first touch); in a keel contacts begin at every
   // point of a step, so the average over onsets is what its dissipation sees. Sixteen head-on
   // collisions of the smallest paper block at 1 m/s (the fastest speed above), collision k starting
-  // 1 mm + k/16 of one step's approach apart, at the punch's default step (physics.md section 5:
+  // 1 mm + k/16 of one step's approach apart, at the punch's default step (docs/model.md section 5:
   // e = 0.8 at any speed). docs/time_step_study.md tabulates the same over the study's steps.
   const double radius = 0.2275, speed = 1.0;
   const int onsets = 16;
@@ -107,7 +107,7 @@ TEST(Restitution, EveryInputRestitutionIsReproduced)
 
 TEST(Restitution, ClampedNormalForceGivesSlightlyMoreRebound)
 {
-  // physics.md: clamping F_N >= 0 makes e = 0.8 come out at about 0.808.
+  // docs/model.md section 1: clamping F_N >= 0 makes e = 0.8 come out at about 0.808.
   const double cor = headOnRestitution(0.35, 0.3, { "time_step_s=1e-5", "solver.clamp_normal_force=true" }, "cor_clamp");
   EXPECT_GT(cor, 0.804);
   EXPECT_LT(cor, 0.812);

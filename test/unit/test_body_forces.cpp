@@ -1,4 +1,4 @@
-// Closed-form checks of buoyancy and drag (physics.md section 3).
+// Closed-form checks of buoyancy and drag (docs/model.md section 3).
 #include <cmath>
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Closed-form checks of the freeze-bond law (physics.md section 2).
+// Closed-form checks of the freeze-bond law (docs/model.md section 2).
 #include <cmath>
 #include <random>
 

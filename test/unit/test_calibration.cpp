@@ -34,7 +34,7 @@ int stepsToConverge(const std::function<double(double)>& peak_of, double start, 
 
 TEST(Calibration, AProportionalTrendIsHitByTheFirstScaledStep)
 {
-  // The peak proportional to the strength (physics.md section 5): 1.3e5 x 792/616 in one step.
+  // The peak proportional to the strength (docs/model.md section 5): 1.3e5 x 792/616 in one step.
   double found = 0.0;
   EXPECT_EQ(stepsToConverge([](double s) { return 616e3 * s / 1.3e5; }, 1.3e5, 792e3, 1e-3, &found), 2);
   EXPECT_NEAR(found, 1.3e5 * 792.0 / 616.0, 100.0);

@@ -1,4 +1,4 @@
-// Closed-form checks of the Hertz-Mindlin law (physics.md sections 1 and 5).
+// Closed-form checks of the Hertz-Mindlin law (docs/model.md sections 1 and 5).
 #include <cmath>
 
 #include <gtest/gtest.h>

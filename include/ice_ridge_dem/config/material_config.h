@@ -18,7 +18,7 @@ constexpr double kMinDissipationDistanceM = 1e-9;
 struct BondRanges
 {
   Range normal_stiffness_npm3 = Range::positive();
-  /// beta = S_Bt / S_Bn (physics.md's shear factor; the paper's 0.5-2, a generous 0-5 here).
+  /// beta = S_Bt / S_Bn (docs/model.md's shear factor; the paper's 0.5-2, a generous 0-5 here).
   Range shear_factor = Range::closed(0.0, 5.0);
   Range strength_pa = Range::positive();
   /// r_B = BDS min(R_i, R_j): a disk of less than a thousandth of the radius carries next to

@@ -10,7 +10,7 @@
 
 namespace ice_ridge_dem
 {
-/// A punch config (interface.md, "Punch config"), validated against the paper's ranges.
+/// A punch config (docs/cli.md, "Punch-through test"), validated against the paper's ranges.
 struct PunchConfig
 {
   PunchSpec spec;

@@ -10,7 +10,7 @@
 
 namespace ice_ridge_dem
 {
-/// A scene file (interface.md, "Scene file"), validated and resolved.
+/// A scene file (docs/scenes.md), validated and resolved.
 struct SceneConfig
 {
   std::string file;                ///< where it was read, for errors found when building

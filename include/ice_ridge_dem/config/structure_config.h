@@ -10,7 +10,7 @@
 
 namespace ice_ridge_dem
 {
-/// A structure config (README, "The keel against a structure"): the punch's shared sections
+/// A structure config (docs/structure.md): the punch's shared sections
 /// (keel_sections.h) with geometry.domain (a box) instead of the cylinder, a `structure` section
 /// and the design-code reference's inputs.
 struct StructureConfig

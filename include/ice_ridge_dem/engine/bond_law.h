@@ -10,7 +10,7 @@
 
 namespace ice_ridge_dem
 {
-/// Freeze-bond parameters (paper section 2; physics.md section 2). SI units.
+/// Freeze-bond parameters (paper section 2; docs/model.md section 2). SI units.
 struct BondParams
 {
   double normal_stiffness_npm3 = 1.0e8;  ///< S_Bn, stiffness per unit area
@@ -48,7 +48,7 @@ struct BondSection
   return s;
 }
 
-/// The bonded stability bound of physics.md section 2, written once (World::bondStableTimeStepS
+/// The bonded stability bound of docs/model.md section 2, written once (World::bondStableTimeStepS
 /// and the config's step-count check use it): a bond of area A adds k = (S_Bn + 3.5 S_Bt) A to
 /// the stiffness its blocks feel, and a block of inverse mass 1/m on summed stiffness k has
 /// omega^2 = 2 k / m; the step is stable below 2 / omega_max.

@@ -144,7 +144,7 @@ inline Vec3 rotateIntoTangentPlane(const Vec3& history_m, const Vec3& normal)
 }
 
 /// One contact's Hertz-Mindlin (no slip) law, the one definition every path instantiates
-/// (physics.md section 1; LIGGGHTS normal_model_hertz.h, tangential_model_history.h): the unit
+/// (docs/model.md section 1; LIGGGHTS normal_model_hertz.h, tangential_model_history.h): the unit
 /// normal n from j to i, the overlap, the relative velocity of i at the contact point split into
 /// v_n and v_t, R*, m* and the tangential history (total form: rotated into the tangent plane,
 /// then incremented by v_t dt, capped by Coulomb with the history reset to match and no

@@ -35,7 +35,7 @@ struct VelocityCommand
   double velocity_mps = 0.0;
 };
 
-/// The config's `drive:` section (README, "Drive modes").
+/// The config's `drive:` section (docs/drive_modes.md).
 struct DriveSettings
 {
   DriveMode mode = DriveMode::Schedule;

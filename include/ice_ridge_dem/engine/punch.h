@@ -17,7 +17,7 @@
 
 namespace ice_ridge_dem
 {
-/// The punch-through test of physics.md section 4 (paper Table 1 defaults).
+/// The punch-through test of docs/model.md section 4 (paper Table 1 defaults).
 struct PunchGeometry
 {
   double domain_radius_m = 10.0;

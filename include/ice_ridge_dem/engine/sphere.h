@@ -22,7 +22,7 @@ inline double sphereMassKg(double radius_m, double density_kgpm3)
 
 /// Mean volume of a sphere whose radius is uniform in [a, b], m^3:
 /// (1 / (b - a)) int_a^b 4/3 pi r^3 dr = 4/3 pi (b^4 - a^4) / (4 (b - a)); a sphere of radius a
-/// when b <= a. (The keel's block count, physics.md's N = (1 - n) V / V_mean.)
+/// when b <= a. (The keel's block count, docs/model.md section 4: N = (1 - n) V / V_mean.)
 inline double meanUniformSphereVolumeM3(double a_m, double b_m)
 {
   if (b_m <= a_m)

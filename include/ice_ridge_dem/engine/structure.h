@@ -12,7 +12,7 @@ namespace ice_ridge_dem
 /// horizontally along +x. The structure moves and the keel's far field stays at rest: in the
 /// frame of the ice this is a ridge drifting against a fixed structure, and the domain's walls
 /// stay where they are while the structure travels away from the upstream wall and towards a
-/// downstream wall placed far enough ahead for the keel's passive failure (README, "Structure").
+/// downstream wall placed far enough ahead for the keel's passive failure (docs/structure.md).
 struct StructureSpec
 {
   /// Material, water, keel and layer geometry, packing, bonds and step settings, as the punch
