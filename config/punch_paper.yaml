@@ -1,6 +1,6 @@
 # The punch-through test of Sorsimo & Heinonen (2014), Table 1; full-scale test #0/2000
-# (Heinonen 2004) peaked at 792 kN. Freeze-bond values: the repository defaults (see README,
-# "Punch-through test"); every bond key accepts the paper's range.
+# (Heinonen 2004) peaked at 792 kN. Freeze-bond values: the repository defaults, the strength calibrated on
+# seeds 1-3 (docs/punch_runs.md); every bond key accepts the paper's range.
 material: {density_kgpm3: 920, youngs_modulus_pa: 2.7e9, poisson_ratio: 0.35,
            restitution: 0.8, friction: 0.5, rolling_friction: 0.001}
 water: {level_m: 0.0, density_kgpm3: 1028, drag_coefficient: 0.0}   # the paper names only buoyancy

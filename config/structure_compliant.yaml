@@ -1,6 +1,6 @@
 # structure_paper.yaml with a compliant structure: the same keel, bonds and travel, but the 3 m
 # cylinder is a mass on a spring and dashpot to its support, and the support moves at 0.03 m/s
-# (README, "Drive modes"). Its first mode is monopile-like: 200 t of modal mass (structure and
+# (docs/drive_modes.md). Its first mode is monopile-like: 200 t of modal mass (structure and
 # added water) at 1 Hz, 2 % of critical damping: k = m (2 pi f)^2 = 7.9 MN/m, so that the
 # keel's load of the rigid run (about 1 MN) bends it by about 0.1 m, and the ice meets a
 # structure that can vibrate in the band where ice-induced vibration of bridge piers, channel

@@ -9,12 +9,12 @@ WORKSPACE="${RIDGE_WORKSPACE:-${XDG_CACHE_HOME:-${HOME}/.cache}/ice_ridge_dem/$(
 DEVEL_SETUP="${WORKSPACE}/devel/setup.bash"
 # OpenMP threads that wait at a barrier spin 10 000 times before they sleep, not libgomp's default
 # 300 000: on a quiet machine the same speed, on a shared one (rviz, builds) 3-10x faster, since a
-# spinning thread no longer holds a core while its partner waits to be scheduled (README,
-# "Threads on a shared machine"). A value already set is kept.
+# spinning thread no longer holds a core while its partner waits to be scheduled
+# (docs/benchmarks.md, "Threads on a shared machine"). A value already set is kept.
 export GOMP_SPINCOUNT="${GOMP_SPINCOUNT:-10000}"
 
 # Every command the README, the scripts and the tests call comes from one of these (checked in a
-# fresh debootstrap chroot, README "Contributors: checking a fresh machine"): rosbash gives rosrun,
+# fresh debootstrap chroot, docs/contributing.md): rosbash gives rosrun,
 # rospack-tools rospack, python3-roslaunch roscore and roslaunch; the python3-*-msgs packages let
 # rostopic echo and rosbag read /tf, the wrench, the markers and /clock.
 RIDGE_PACKAGES=(

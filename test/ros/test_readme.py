@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
-"""rostest: the README's node tour works when typed (issue 29, item 3). The test starts the node
+"""rostest: the README's node tour works when typed. The test starts the node
 with each of the README's start lines in turn, as printed (on rostest's master instead of the
 `roscore &` line; rviz off, there is no display), and types every line of the tour two seconds
 apart, as a person would: the run is paced to real time, so that the pause, the stop and the
 action come while it runs. Under the rosrun line /use_sim_time starts unset (the node sets it);
 under the roslaunch line the bag block follows. The action's Python client and the rostopic
-action block of the README run too."""
+action block of docs/node.md run too."""
 import glob
 import os
 import re
@@ -24,12 +24,15 @@ from ridge_test_support import wait_until
 
 PKG = rospkg.RosPack().get_path("ice_ridge_dem")
 PAUSE_S = 2.0  # between two typed lines
-README = open(os.path.join(PKG, "README.md")).read()
+# The tour is in the README; the action's client and its rostopic form in the node's reference.
+DOCS = [open(os.path.join(PKG, name)).read() for name in ("README.md", "docs/node.md")]
 
 
 def block_after(marker, language="bash"):
-    """The lines of the first code block of `language` after `marker` in the README."""
-    text = README[README.index(marker):]
+    """The lines of the first code block of `language` after `marker` in the README (or, when
+    the README has no such marker, in docs/node.md)."""
+    text = next(doc for doc in DOCS if marker in doc)
+    text = text[text.index(marker):]
     fence = "```%s\n" % language
     text = text[text.index(fence) + len(fence):]
     return [line for line in text[:text.index("```")].splitlines() if line.strip()]

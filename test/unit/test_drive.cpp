@@ -77,8 +77,11 @@ void expectClosedForm(const Decay& decay, const DriveSettings& d)
   const double period_s = 2.0 * kPi / (omega_n * std::sqrt(1.0 - zeta * zeta));
   const double delta = 2.0 * kPi * zeta / std::sqrt(1.0 - zeta * zeta);
   ASSERT_GE(decay.cycles, 4);
-  EXPECT_NEAR(decay.period_s, period_s, 0.01 * period_s);
-  EXPECT_NEAR(decay.log_decrement, delta, 0.01 * delta);
+  // The integrator resolves the period and the decrement to about 1e-6 at these steps (measured:
+  // 1.000200 s and 0.125689 for zeta 0.02, each the closed form to its six digits); 1e-4 leaves
+  // room for the parabolic location of the crossings and the peaks, no more.
+  EXPECT_NEAR(decay.period_s, period_s, 1e-4 * period_s);
+  EXPECT_NEAR(decay.log_decrement, delta, 1e-4 * delta);
   std::printf("free decay: period %.6f s (closed form %.6f), log decrement %.6f (closed form %.6f), %d cycles\n",
               decay.period_s, period_s, decay.log_decrement, delta, decay.cycles);
 }
