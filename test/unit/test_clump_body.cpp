@@ -1,5 +1,5 @@
 // Rigid clumps of spheres (issue 27), the standalone parts: the mass properties of a union of
-// spheres (column integration), against closed forms.
+// spheres (column integration) and the NO_SQUISH rotation of a rigid body, against closed forms.
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "ice_ridge_dem/engine/clump_mass.h"
+#include "ice_ridge_dem/engine/rigid_rotation.h"
 #include "ice_ridge_dem/engine/sphere.h"
 
 namespace ice_ridge_dem
@@ -372,5 +373,204 @@ TEST(ClumpMass, BadInputNamesTheField)
   expectInvalid([&] { submergedUnion(good, nan); }, "water_level_z_m");
 }
 
+// ------------------------------------------------------------------------------------------------
+// NO_SQUISH rotation.
+
+/// A velocity-Verlet rotation step: half kick, free rotation, torque at the new orientation,
+/// half kick.
+void verletStep(RigidRotationState& s, const Eigen::Vector3d& moments, double dt,
+                const std::function<Vec3(const RigidRotationState&)>& torque)
+{
+  kickTorque(s, torque(s), 0.5 * dt);
+  freeRotate(s, moments, dt);
+  kickTorque(s, torque(s), 0.5 * dt);
+}
+
+struct FreeRun
+{
+  double angular_momentum_error = 0, energy_error = 0, energy_error_first_half = 0, norm_error = 0;
+  int sign_changes = 0;
+};
+/// A free asymmetric top (I = 1, 2, 3 kg m^2) spun about its intermediate axis at 1 rad/s with a
+/// 1 % perturbation, for `steps` steps of dt: the largest relative errors of the world angular
+/// momentum and the energy, and the sign changes of the body's omega_2 (the tumbles).
+FreeRun runIntermediateAxis(double dt, int steps)
+{
+  const Eigen::Vector3d moments(1.0, 2.0, 3.0);
+  const Eigen::Quaterniond q0(Eigen::AngleAxisd(0.3, Vec3(1.0, 2.0, 3.0).normalized()));
+  RigidRotationState s = makeRigidRotationState(q0, q0 * Vec3(0.01, 1.0, 0.01), moments);
+  const Vec3 l0 = worldAngularMomentum(s);
+  const double e0 = rotationalKineticEnergyJ(s, moments);
+  FreeRun run;
+  double previous = 1.0;
+  for (int n = 0; n < steps; ++n)
+  {
+    freeRotate(s, moments, dt);
+    run.angular_momentum_error = std::max(run.angular_momentum_error, (worldAngularMomentum(s) - l0).norm() / l0.norm());
+    run.energy_error = std::max(run.energy_error, relativeError(rotationalKineticEnergyJ(s, moments), e0));
+    if (n < steps / 2)
+      run.energy_error_first_half = run.energy_error;
+    run.norm_error = std::max(run.norm_error, std::abs(s.q_body_to_world.norm() - 1.0));
+    const double omega_2 = bodyAngularVelocity(s, moments).y();
+    if (omega_2 * previous < 0.0)
+      ++run.sign_changes;
+    previous = omega_2;
+  }
+  return run;
+}
+
+TEST(RigidRotation, FreeAsymmetricBodyTumblesAndConserves)
+{
+  // Spin about the intermediate axis is unstable (the Dzhanibekov effect): omega_2 reverses
+  // again and again. A free body conserves its world angular momentum exactly (every sub-flow is
+  // rotation-invariant): measured 1.4e-13 .. 3.8e-13 over 1e5 steps, checked to 1e-9. The energy error of
+  // NO_SQUISH is bounded, O((omega dt)^2): measured 9.0e-6 at omega dt = 0.01 and 2.26e-6 at
+  // 0.005 (the ratio 4.0 of a second-order scheme), no larger in the run's second half than in
+  // its first (no drift). 1e-6 needs omega dt <= 0.003 (3.6e-7 at 0.002). |q| = 1 to 3e-14.
+  // Tumbles (sign changes of omega_2) in the three runs: 51, 26, 10.
+  const FreeRun coarse = runIntermediateAxis(0.01, 100000);
+  EXPECT_LT(coarse.angular_momentum_error, 1e-9);
+  EXPECT_LT(coarse.energy_error, 1.2e-5);
+  EXPECT_LE(coarse.energy_error, 1.05 * coarse.energy_error_first_half);
+  EXPECT_LT(coarse.norm_error, 1e-12);
+  EXPECT_GE(coarse.sign_changes, 20);
+  const FreeRun fine = runIntermediateAxis(0.005, 100000);
+  EXPECT_LT(fine.angular_momentum_error, 1e-9);
+  EXPECT_NEAR(coarse.energy_error / fine.energy_error, 4.0, 0.4);
+  EXPECT_GE(fine.sign_changes, 10);
+  const FreeRun finest = runIntermediateAxis(0.002, 100000);
+  EXPECT_LT(finest.energy_error, 1e-6);
+  EXPECT_GE(finest.sign_changes, 4);
+}
+
+TEST(RigidRotation, SymmetricTopPrecessesAtTheEulerRate)
+{
+  // Prolate symmetric body, I_1 = I_2 = 2 > I_3 = 1 kg m^2. Euler's equations in the body frame:
+  // d omega_1/dt = -Omega omega_2, d omega_2/dt = Omega omega_1, omega_3 constant, with
+  // Omega = (I_3 - I_1) / I_1 omega_3: (omega_1, omega_2) turns at Omega (here -1 rad/s for
+  // omega_3 = 2 rad/s). Measured from the unwrapped angle over 10 periods at dt = 0.01 s
+  // (|omega| dt = 0.02): relative error 1.0e-6; checked to 0.5 %. The splitting does not keep
+  // omega_3 and |omega_perp| exactly (the rotations about axes 1 and 2 exchange them): they
+  // oscillate by 3.1e-6 and 1.25e-5 relative, checked to 1e-5 and 5e-5.
+  const Eigen::Vector3d moments(2.0, 2.0, 1.0);
+  const double omega_3 = 2.0, omega_perp = 0.5, dt = 0.01;
+  const double rate = (moments.z() - moments.x()) / moments.x() * omega_3;
+  const Eigen::Quaterniond q0(Eigen::AngleAxisd(-1.1, Vec3(0.3, 1.0, -0.2).normalized()));
+  RigidRotationState s = makeRigidRotationState(q0, q0 * Vec3(omega_perp, 0.0, omega_3), moments);
+  const int steps = static_cast<int>(std::round(10.0 * 2.0 * kPi / std::abs(rate) / dt));
+  double angle = 0.0, previous = 0.0, axial_error = 0.0, transverse_error = 0.0;
+  for (int n = 0; n < steps; ++n)
+  {
+    freeRotate(s, moments, dt);
+    const Vec3 w = bodyAngularVelocity(s, moments);
+    const double now = std::atan2(w.y(), w.x());
+    double turn = now - previous;
+    turn -= 2.0 * kPi * std::round(turn / (2.0 * kPi));
+    angle += turn;
+    previous = now;
+    axial_error = std::max(axial_error, relativeError(w.z(), omega_3));
+    transverse_error = std::max(transverse_error, relativeError(std::hypot(w.x(), w.y()), omega_perp));
+  }
+  const double measured = angle / (steps * dt);
+  EXPECT_LT(relativeError(measured, rate), 5e-3) << "measured " << measured << " rad/s, Euler " << rate;
+  EXPECT_LT(axial_error, 1e-5);
+  EXPECT_LT(transverse_error, 5e-5);
+}
+
+TEST(RigidRotation, TimeReversible)
+{
+  // NO_SQUISH is time-reversible: N steps forward, the momentum flipped, N steps more and the
+  // flip undone return to the initial state (to rounding: measured 3.2e-13 free, 1.4e-13 with the
+  // torque, after 2 x 2000 steps). Free, and in velocity Verlet with a torque that depends on the
+  // orientation (a body axis pulled towards world z).
+  const Eigen::Vector3d moments(1.0, 2.5, 3.0);
+  const Eigen::Quaterniond q0(Eigen::AngleAxisd(0.7, Vec3(-0.4, 1.0, 0.5).normalized()));
+  const RigidRotationState start = makeRigidRotationState(q0, Vec3(0.3, -1.2, 0.8), moments);
+  const auto restoring = [](const RigidRotationState& s) {
+    return Vec3(-4.0 * (s.q_body_to_world * Vec3::UnitX()).cross(Vec3::UnitZ()));
+  };
+  const auto none = [](const RigidRotationState&) { return Vec3(Vec3::Zero()); };
+  for (const bool torqued : { false, true })
+  {
+    RigidRotationState s = start;
+    const double dt = 0.01;
+    for (int n = 0; n < 2000; ++n)
+      verletStep(s, moments, dt, torqued ? restoring : none);
+    EXPECT_GT((s.q_body_to_world.coeffs() - start.q_body_to_world.coeffs()).norm(), 0.1);  // it moved
+    s.conjugate_momentum = -s.conjugate_momentum;
+    for (int n = 0; n < 2000; ++n)
+      verletStep(s, moments, dt, torqued ? restoring : none);
+    s.conjugate_momentum = -s.conjugate_momentum;
+    SCOPED_TRACE(torqued ? "with torque" : "free");
+    EXPECT_LT((s.q_body_to_world.coeffs() - start.q_body_to_world.coeffs()).norm(), 1e-10);
+    EXPECT_LT((s.conjugate_momentum - start.conjugate_momentum).norm() / start.conjugate_momentum.norm(), 1e-10);
+  }
+}
+
+TEST(RigidRotation, ConstantTorqueSpinsUpAboutAPrincipalAxis)
+{
+  // A body at rest under a constant torque tau along its principal axis k keeps turning about that
+  // axis, omega = tau t / I_k (closed form), through velocity-Verlet steps, and turns by the angle
+  // tau t^2 / (2 I_k) about it (velocity Verlet is exact at constant acceleration). Measured
+  // 1e-15 .. 8e-15 relative in omega, 1e-15 rad in the orientation; checked to 1e-12.
+  const Eigen::Vector3d moments(1.0, 2.0, 3.0);
+  const Eigen::Quaterniond q0(Eigen::AngleAxisd(0.4, Vec3(1.0, -1.0, 2.0).normalized()));
+  for (int k = 0; k < 3; ++k)
+  {
+    RigidRotationState s = makeRigidRotationState(q0, Vec3::Zero(), moments);
+    const Vec3 axis_world = q0 * Vec3::Unit(k);
+    const double tau = 0.3, dt = 1e-3;
+    const int steps = 1000;
+    for (int n = 0; n < steps; ++n)
+      verletStep(s, moments, dt, [&](const RigidRotationState&) { return Vec3(tau * axis_world); });
+    const double t = steps * dt;
+    const Vec3 omega = worldAngularVelocity(s, moments);
+    SCOPED_TRACE("axis " + std::to_string(k + 1));
+    EXPECT_LT((omega - tau * t / moments[k] * axis_world).norm() / (tau * t / moments[k]), 1e-12);
+    const Eigen::Quaterniond expected = Eigen::Quaterniond(Eigen::AngleAxisd(tau * t * t / (2.0 * moments[k]), axis_world)) * q0;
+    EXPECT_LT(s.q_body_to_world.angularDistance(expected), 1e-12);
+  }
+}
+
+TEST(RigidRotation, StateRoundTrip)
+{
+  // The state's read-backs invert its construction: omega_world and L_world = R I R^T omega.
+  const Eigen::Vector3d moments(0.5, 1.5, 2.0);
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(2.0, Vec3(0.1, 0.9, -0.4).normalized()));
+  const Vec3 omega(0.7, -0.2, 1.3);
+  const RigidRotationState s = makeRigidRotationState(Eigen::Quaterniond(2.0 * q.coeffs()), omega, moments);
+  EXPECT_NEAR(s.q_body_to_world.norm(), 1.0, 1e-15);
+  EXPECT_NEAR(s.conjugate_momentum.dot(Eigen::Vector4d(s.q_body_to_world.w(), s.q_body_to_world.x(),
+                                                       s.q_body_to_world.y(), s.q_body_to_world.z())),
+              0.0, 1e-14);
+  EXPECT_LT((worldAngularVelocity(s, moments) - omega).norm(), 1e-14);
+  const Eigen::Matrix3d r = q.toRotationMatrix();
+  const Vec3 l = r * moments.asDiagonal() * r.transpose() * omega;
+  EXPECT_LT((worldAngularMomentum(s) - l).norm(), 1e-14);
+  EXPECT_NEAR(rotationalKineticEnergyJ(s, moments), 0.5 * omega.dot(l), 1e-14);
+}
+
+TEST(RigidRotation, BadInputNamesTheField)
+{
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d moments(1.0, 2.0, 3.0);
+  const Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  expectInvalid([&] { makeRigidRotationState(Eigen::Quaterniond(0.0, 0.0, 0.0, 0.0), Vec3::Zero(), moments); },
+                "q_body_to_world");
+  expectInvalid([&] { makeRigidRotationState(Eigen::Quaterniond(nan, 0.0, 0.0, 1.0), Vec3::Zero(), moments); },
+                "q_body_to_world");
+  expectInvalid([&] { makeRigidRotationState(q, Vec3(0.0, inf, 0.0), moments); }, "angular_velocity_world_radps");
+  for (const double bad : { 0.0, -1.0, nan, inf })
+  {
+    const Eigen::Vector3d bad_moments(1.0, bad, 3.0);
+    expectInvalid([&] { makeRigidRotationState(q, Vec3::Zero(), bad_moments); }, "principal_moments_kgm2[1]");
+    RigidRotationState s = makeRigidRotationState(q, Vec3(0.0, 0.0, 1.0), moments);
+    expectInvalid([&] { freeRotate(s, bad_moments, 0.01); }, "principal_moments_kgm2[1]");
+  }
+  RigidRotationState s = makeRigidRotationState(q, Vec3(0.0, 0.0, 1.0), moments);
+  expectInvalid([&] { freeRotate(s, moments, nan); }, "dt_s");
+  expectInvalid([&] { kickTorque(s, Vec3(nan, 0.0, 0.0), 0.01); }, "torque_world_nm");
+  expectInvalid([&] { kickTorque(s, Vec3::UnitX(), inf); }, "duration_s");
+}
 }  // namespace
 }  // namespace ice_ridge_dem
