@@ -23,14 +23,21 @@ namespace ice_ridge_dem
 ///   zeta = (P_k q) . p / (4 I_k) = omega_k / 2.
 /// A free step of dt is the symmetric product of these exact flows about the axes
 /// 3 (dt/2), 2 (dt/2), 1 (dt), 2 (dt/2), 3 (dt/2); a torque enters as kicks of the momentum,
-/// p += t 2 S(q) (0, tau_body), half a step before and after it (velocity Verlet):
+/// p += t 2 S(q) (0, tau_body) for a kick of duration t, half a step before and after the free
+/// rotation (velocity Verlet):
 ///   kickTorque(dt/2), freeRotate(dt) [with the translation's drift], new torque, kickTorque(dt/2).
 /// Why this scheme and not a plain quaternion update (q += dt/2 q * (0, omega), renormalised):
 /// it is time-reversible and symplectic, so the energy error stays bounded (O(dt^2), no drift)
-/// over any number of steps; each sub-flow is an exact rotation, so |q| = 1 holds to rounding
+/// over any number of steps (a body tumbling about its intermediate axis: 0.09 (omega dt)^2
+/// relative, test_clump_body); each sub-flow is an exact rotation, so |q| = 1 holds to rounding
 /// without renormalising; and each sub-flow's Hamiltonian is invariant under rotations of the
-/// world frame, so a free body's world angular momentum is conserved exactly (to rounding).
-/// The explicit update drifts in energy and needs the renormalisation, which breaks all three.
+/// world frame, so a free body's world angular momentum is conserved exactly (to rounding). A
+/// first-order explicit update has none of these: its energy drifts, |q| leaves 1 unless it is
+/// renormalised, and a free body's angular momentum wanders.
+///
+/// For a clump the body frame is the principal frame of unionMassProperties (clump_mass.h): the
+/// principal moments are its principal_moments_kgm2, and a member at `offset_m` in the members'
+/// frame sits at principal_to_members^T (offset_m - centre_of_mass_m) in the body frame.
 
 /// A quaternion and a 4-vector of doubles that Eigen never aligns. The engine may be compiled
 /// for the host's vector unit (RIDGE_NATIVE_KERNEL) while the code that calls it is not, and
