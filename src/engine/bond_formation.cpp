@@ -38,6 +38,8 @@ std::size_t World::formBonds(const BondParams& params, double gap_m)
   NeighborSearch search(gap_m + tolerance_m);
   std::vector<ParticlePair> pairs;
   search.proposePairs(p, pairs, true);
+  if (!clumps_.empty())
+    removeSameClumpPairs(pairs);  // a clump's members are one rigid body
   for (const ParticlePair& pair : pairs)
   {
     const Vec3 d = p.x_m[pair.first] - p.x_m[pair.second];

@@ -136,6 +136,7 @@ std::size_t ParticleStore::add(const ParticleSpec& spec, double density_kgpm3)
   {
     schedule_index.push_back(-1);
   }
+  clump_index.push_back(-1);
   return id.size() - 1;
 }
 }  // namespace ice_ridge_dem

@@ -88,7 +88,7 @@ EnergyReport World::energy() const
     Partial& sum = partial[c];
     for (std::size_t i = begin; i < end; ++i)
     {
-      if (p.kinematic[i])
+      if (p.kinematic[i] || p.clump_index[i] >= 0)  // a clump's members: counted with their clump below
         continue;
       sum.kinetic_j +=
           0.5 * p.mass_kg[i] * p.v_mps[i].squaredNorm() + 0.5 * p.inertia_kgm2[i] * p.omega_radps[i].squaredNorm();
@@ -116,6 +116,12 @@ EnergyReport World::energy() const
     e.kinetic_j += sum.kinetic_j;
     e.potential_j += sum.potential_j;
     e.bond_elastic_j += sum.bond_elastic_j;
+  }
+  // The clumps, in their order: each a rigid body, its energy counted once.
+  for (const Clump& clump : clumps_.clumps)
+  {
+    e.kinetic_j += clumpKineticEnergyJ(clump);
+    e.potential_j += clumpPotentialJ(clump);
   }
   e.elastic_j = elastic_energy_j_;
   return e;

@@ -63,6 +63,8 @@ void World::addLoadsAndKick(double increment_dt, bool closing_kick)
     for (int q = done.first; q < done.last; ++q)
       passes_[q] = addBodyLoadsAndKick(chunk_cuts_[q], chunk_cuts_[q + 1], closing_kick);
   });
+  if (!clumps_.empty())
+    addClumpLoadsAndKick(closing_kick);  // every member has its loads now
 
   ContactSums contact;
   double bond_dissipated_j = 0.0;

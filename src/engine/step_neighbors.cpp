@@ -18,6 +18,8 @@ void World::updateNeighbors()
   if (!rebuild)
     return;
   neighbors_.proposePairs(particles_, proposed_, false, settings_.threads);
+  if (!clumps_.empty())
+    removeSameClumpPairs(proposed_);
   contacts_.replacePairs(proposed_, particles_);
   proposed_.clear();
   const double reach_extra = settings_.skin_m;

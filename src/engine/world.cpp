@@ -60,6 +60,15 @@ void World::orderParticles()
   if (identity)
     return;
   particles_.reorder(order);
+  if (!clumps_.empty())
+  {
+    std::vector<int> new_index(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+      new_index[order[k]] = static_cast<int>(k);
+    for (Clump& clump : clumps_.clumps)
+      for (int& i : clump.member_index)
+        i = new_index[static_cast<std::size_t>(i)];
+  }
   // order[k] is the old index of the particle now at k; the added position follows it.
   std::vector<std::size_t> position(order.size());
   for (std::size_t k = 0; k < order.size(); ++k)
@@ -69,6 +78,58 @@ void World::orderParticles()
     added_order_[position[k]] = k;
   spin_stop_nms_.clear();
   neighbors_.restoreBuild({}, neighbors_.buildCount());  // the positions at the build were by the old indices
+}
+
+std::size_t World::addClump(const ClumpSpec& spec)
+{
+  if (spec.members.empty())
+    throw std::invalid_argument("World::addClump: a clump needs at least one member");
+  if (settings_.water && settings_.water->drag_coefficient > 0.0)
+    throw std::invalid_argument("World::addClump: water drag on clumps is not modelled yet (drag_coefficient must be 0)");
+  std::vector<ClumpMember> members;
+  for (const ClumpMemberSpec& m : spec.members)
+    members.push_back(ClumpMember{ m.offset_m, m.radius_m });
+  const UnionMassProperties mass = unionMassProperties(members, settings_.particle_material.density_kgpm3);
+  Clump clump;
+  clump.id = spec.id;
+  clump.mass_kg = mass.mass_kg;
+  clump.volume_m3 = mass.volume_m3;
+  clump.principal_moments_kgm2 = mass.principal_moments_kgm2;
+  const Eigen::Matrix3d to_members = mass.principal_to_members;
+  const Quat principal_to_input(to_members);
+  const Quat body_to_world = spec.orientation.normalized() * principal_to_input;
+  clump.rotation = makeRigidRotationState(body_to_world, spec.angular_velocity_radps, clump.principal_moments_kgm2);
+  clump.omega_radps = worldAngularVelocity(clump.rotation, clump.principal_moments_kgm2);
+  clump.principal_to_input = principal_to_input;
+  clump.x_m = spec.position_m;
+  clump.v_mps = spec.velocity_mps;
+  const Eigen::Matrix3d rotation = clump.rotation.q_body_to_world.toRotationMatrix();
+  const int index = static_cast<int>(clumps_.size());
+  const double member_inertia_kgm2 = clump.principal_moments_kgm2[0] / static_cast<double>(members.size());
+  for (const ClumpMemberSpec& m : spec.members)
+  {
+    const Vec3 body_offset = to_members.transpose() * (m.offset_m - mass.centre_of_mass_m);
+    const Vec3 r = rotation * body_offset;
+    ParticleSpec sphere;
+    sphere.id = m.id;
+    sphere.radius_m = m.radius_m;
+    sphere.position_m = clump.x_m + r;
+    sphere.velocity_mps = clump.v_mps + clump.omega_radps.cross(r);
+    sphere.angular_velocity_radps = clump.omega_radps;
+    const std::size_t i = addParticle(sphere);
+    ParticleStore& p = particles_;
+    p.mass_kg[i] = clump.mass_kg;
+    p.inv_mass_per_kg[i] = 1.0 / clump.mass_kg;
+    p.inertia_kgm2[i] = member_inertia_kgm2;
+    p.inv_inertia_per_kgm2[i] = 1.0 / member_inertia_kgm2;
+    p.clump_index[i] = index;
+    clump.member_index.push_back(static_cast<int>(i));
+    clump.body_offset_m.push_back(body_offset);
+    clump.member_radius_m.push_back(m.radius_m);
+  }
+  clumps_.clumps.push_back(std::move(clump));
+  spin_stop_nms_.clear();
+  return static_cast<std::size_t>(index);
 }
 
 std::size_t World::addWall(const WallSpec& spec)
@@ -97,6 +158,8 @@ void World::step()
   if (!forces_current_)
     evaluateForcesNow();
   kickAndDrift();
+  if (!clumps_.empty())
+    driftClumps();  // overwrites the members' drift with their clumps'
   updateNeighbors();
   addLoadsAndKick(settings_.time_step_s, true);  // contact, bond and body forces; the closing half kick
   removeBrokenBonds();

@@ -227,6 +227,24 @@ void World::saveState(StateWriter& out) const
   out.u8(initial_energy_ ? 1 : 0);
   if (initial_energy_)
     saveEnergy(out, *initial_energy_);
+
+  // The clumps' motion; their shapes and members come from the run's config.
+  out.u64(clumps_.size());
+  for (const Clump& clump : clumps_.clumps)
+  {
+    out.u64(static_cast<std::uint64_t>(static_cast<std::int64_t>(clump.id)));
+    out.column(clump.member_index);
+    out.vec3(clump.x_m);
+    out.vec3(clump.v_mps);
+    const Quat& q = clump.rotation.q_body_to_world;
+    for (double c : { q.w(), q.x(), q.y(), q.z() })
+      out.f64(c);
+    for (int c = 0; c < 4; ++c)
+      out.f64(clump.rotation.conjugate_momentum[c]);
+    out.vec3(clump.omega_radps);
+    out.vec3(clump.force_n);
+    out.vec3(clump.torque_nm);
+  }
 }
 
 void World::loadState(StateReader& in)
@@ -324,6 +342,33 @@ void World::loadState(StateReader& in)
     loadEnergy(in, e0);
     initial_energy_ = e0;
   }
+
+  const std::uint64_t clump_count = in.u64("the clumps");
+  if (clump_count != clumps_.size())
+    throw StateError("it holds " + std::to_string(clump_count) + " clumps, this run " + std::to_string(clumps_.size()));
+  for (Clump& clump : clumps_.clumps)
+  {
+    const int id = static_cast<int>(static_cast<std::int64_t>(in.u64("the clumps")));
+    std::vector<int> members;
+    in.column(members, "clump");
+    if (id != clump.id || members != clump.member_index)
+      throw StateError("its clump " + std::to_string(id) + " is not this run's clump " + std::to_string(clump.id) +
+                       " with the same members");
+    clump.x_m = in.vec3("the clumps");
+    clump.v_mps = in.vec3("the clumps");
+    double q[4];
+    for (double& c : q)
+      c = in.f64("the clumps");
+    clump.rotation.q_body_to_world = Quat(q[0], q[1], q[2], q[3]);
+    for (int c = 0; c < 4; ++c)
+      clump.rotation.conjugate_momentum[c] = in.f64("the clumps");
+    clump.omega_radps = in.vec3("the clumps");
+    clump.force_n = in.vec3("the clumps");
+    clump.torque_nm = in.vec3("the clumps");
+  }
+  for (std::size_t i = 0; i < particle_count; ++i)
+    if (particles_.clump_index[i] < -1 || particles_.clump_index[i] >= static_cast<int>(clumps_.size()))
+      throw StateError("its particles refer to a clump out of range");
 
   // Scratch the step forms again from the state above.
   spin_stop_nms_.clear();

@@ -47,6 +47,8 @@ struct ParticleStore
   std::vector<Vec3> external_force_n;
   std::vector<std::uint8_t> kinematic;
   std::vector<int> schedule_index;  ///< into schedules, -1 for dynamic particles
+  /// The clump (World's ClumpStore, clumps.h) this particle is a member of, -1 for a free sphere.
+  std::vector<int> clump_index;
   std::vector<VelocitySchedule> schedules;
 
   std::size_t size() const { return id.size(); }
@@ -81,6 +83,7 @@ void forEachParticleColumn(Store& p, F&& f)
   f(p.external_force_n);
   f(p.kinematic);
   f(p.schedule_index);
+  f(p.clump_index);
   // p.schedules are not per particle (the kinematic ones index them): saved after the columns
 }
 }  // namespace ice_ridge_dem

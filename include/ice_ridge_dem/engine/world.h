@@ -10,6 +10,7 @@
 
 #include "ice_ridge_dem/engine/body_forces.h"
 #include "ice_ridge_dem/engine/bond_table.h"
+#include "ice_ridge_dem/engine/clumps.h"
 #include "ice_ridge_dem/engine/contact_law.h"
 #include "ice_ridge_dem/engine/contact_table.h"
 #include "ice_ridge_dem/engine/energy.h"
@@ -79,6 +80,18 @@ public:
   /// Where the particle of index i was added: addedPosition()[i] (the inverse of addedOrder).
   const std::vector<std::size_t>& addedPosition() const { return added_position_; }
   std::size_t addWall(const WallSpec& spec);
+  /// Adds a rigid clump (clumps.h): its members become particles (their ids the members' ids,
+  /// clump_index this clump's index), placed and moving as the spec says, with the mass
+  /// properties of the union of the members at the particle material's density. For the
+  /// contact law's effective mass m* a member counts with its clump's mass (its mass_kg and
+  /// inv_mass_per_kg are the clump's, as LIGGGHTS' fix multisphere does); its inertia_kgm2 is
+  /// the clump's smallest principal moment over the member count (only the rolling friction's
+  /// anti-chatter guard reads it: the members' guards together then stop the clump's spin at
+  /// most). Two members of one clump never touch or bond. Throws std::invalid_argument for an
+  /// empty clump, members unusable by unionMassProperties, or water drag (not modelled for
+  /// clumps yet). Returns the clump's index.
+  std::size_t addClump(const ClumpSpec& spec);
+  const ClumpStore& clumps() const { return clumps_; }
 
   /// Forms freeze bonds now (the formation instant): between particles whose surfaces are at most
   /// `gap_m` apart and from particles to walls marked `bonded`. Returns the number formed.
@@ -205,6 +218,15 @@ private:
   void removeBrokenBonds();                          // step_bonds.cpp
   void checkStability();                             // step_checks.cpp
   void checkEnergyGrowth();                          // step_checks.cpp
+  // The clumps' stages, run only when there are clumps (step_clumps.cpp): after kickAndDrift,
+  // each clump's first half kick and drift, its members placed and moving with it; after the
+  // interactions, its members' loads and its body loads summed and (kick) its closing half kick.
+  void driftClumps();
+  void addClumpLoadsAndKick(bool kick);
+  /// Leaves out of `pairs` those of two members of one clump.
+  void removeSameClumpPairs(std::vector<ParticlePair>& pairs) const;
+  /// The clump's potential energy of gravity and buoyancy, J (step_clumps.cpp).
+  double clumpPotentialJ(const Clump& clump) const;
   /// The forces at the current state without a step (t = 0, or after particles were added).
   void evaluateForcesNow();
   /// Sorts the particles added since the last sort into the World's order (addParticle), while
@@ -223,6 +245,9 @@ private:
   HertzMindlinParams pair_params_;
   std::vector<HertzMindlinParams> wall_params_;
   ParticleStore particles_;
+  ClumpStore clumps_;
+  /// Scratch of the clumps' buoyancy (their members in the world frame).
+  mutable std::vector<ClumpMember> clump_scratch_;
   std::vector<std::size_t> added_order_, added_position_;
   bool order_pending_ = false;  ///< particles were added since the last orderParticles
   std::vector<WallSpec> walls_;

@@ -1,0 +1,416 @@
+// Rigid clumps of spheres in the World (issue 27, step 2): closed-form checks of the clump's
+// motion through World::step, its contacts, its buoyancy, the energy ledger, the thread count
+// and checkpoints.
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "ice_ridge_dem/engine/clump_mass.h"
+#include "ice_ridge_dem/engine/state_io.h"
+#include "ice_ridge_dem/engine/world.h"
+
+using namespace ice_ridge_dem;
+
+namespace
+{
+/// A flat slab of nx x ny overlapping spheres of radius r, `pitch` apart, ids from first_id.
+ClumpSpec slab(int id, const Vec3& position_m, int first_id, int nx = 3, int ny = 2, double r = 0.3,
+               double pitch = 0.4)
+{
+  ClumpSpec c;
+  c.id = id;
+  c.position_m = position_m;
+  for (int a = 0; a < nx; ++a)
+    for (int b = 0; b < ny; ++b)
+      c.members.push_back(ClumpMemberSpec{ first_id++, Vec3((a - 0.5 * (nx - 1)) * pitch, (b - 0.5 * (ny - 1)) * pitch, 0.0), r });
+  return c;
+}
+
+/// An asymmetric L of three spheres of different radii.
+ClumpSpec lShape(int id, const Vec3& position_m, int first_id)
+{
+  ClumpSpec c;
+  c.id = id;
+  c.position_m = position_m;
+  c.members = { { first_id, Vec3(0.0, 0.0, 0.0), 0.3 },
+                { first_id + 1, Vec3(0.45, 0.0, 0.0), 0.25 },
+                { first_id + 2, Vec3(0.0, 0.35, 0.1), 0.2 } };
+  return c;
+}
+
+WorldSettings settings(double dt = 1e-4)
+{
+  WorldSettings s;
+  s.time_step_s = dt;
+  s.threads = 1;
+  return s;
+}
+
+WallSpec floorWall(const Vec3& normal = Vec3::UnitZ())
+{
+  WallSpec w;
+  w.name = "floor";
+  w.axis = normal;
+  return w;
+}
+
+double draftOf(const World& world, const Clump& clump, double level_m)
+{
+  double lowest = 1e300;
+  for (std::size_t k = 0; k < clump.member_index.size(); ++k)
+    lowest = std::min(lowest, world.particles().x_m[clump.member_index[k]].z() - clump.member_radius_m[k]);
+  return level_m - lowest;
+}
+}  // namespace
+
+TEST(ClumpWorld, AFreeClumpFallsAtGAndKeepsItsSpin)
+{
+  WorldSettings s = settings(1e-4);
+  World world(s);
+  ClumpSpec spec = lShape(1, Vec3(0.0, 0.0, 10.0), 10);
+  spec.velocity_mps = Vec3(0.5, -0.2, 1.0);
+  spec.angular_velocity_radps = Vec3(1.3, -0.7, 2.1);  // tumbling about no principal axis
+  world.addClump(spec);
+  world.evaluateForces();
+  const Clump& c0 = world.clumps().clumps[0];
+  const Vec3 momentum0 = worldAngularMomentum(c0.rotation);
+  const double rotational0 = rotationalKineticEnergyJ(c0.rotation, c0.principal_moments_kgm2);
+  const int steps = 100000;
+  for (int k = 0; k < steps; ++k)
+    world.step();
+  const Clump& c = world.clumps().clumps[0];
+  const double t = world.timeS();
+  const Vec3 expected = spec.position_m + t * spec.velocity_mps + 0.5 * t * t * s.gravity_mps2;
+  const double position_error = (c.x_m - expected).norm();
+  const double momentum_error = (worldAngularMomentum(c.rotation) - momentum0).norm() / momentum0.norm();
+  const double energy_error =
+      std::abs(rotationalKineticEnergyJ(c.rotation, c.principal_moments_kgm2) - rotational0) / rotational0;
+  RecordProperty("position_error_m", std::to_string(position_error));
+  RecordProperty("angular_momentum_error", std::to_string(momentum_error));
+  std::printf("free clump after %d steps (t = %g s): position error %.3g m, |dL|/|L| %.3g, |dT|/T %.3g\n", steps, t,
+              position_error, momentum_error, energy_error);
+  EXPECT_LT(position_error, 1e-9 * expected.norm() + 1e-9);
+  EXPECT_LT((c.v_mps - (spec.velocity_mps + t * s.gravity_mps2)).norm(), 1e-9);
+  EXPECT_LT(momentum_error, 1e-9);
+  EXPECT_LT(energy_error, 1e-4);
+  // The members ride on the body: their distances to the centre are kept.
+  const ParticleStore& p = world.particles();
+  for (std::size_t k = 0; k < c.member_index.size(); ++k)
+    EXPECT_NEAR((p.x_m[c.member_index[k]] - c.x_m).norm(), c.body_offset_m[k].norm(), 1e-12);
+  EXPECT_EQ(p.v_mps[c.member_index[1]],
+            c.v_mps + c.omega_radps.cross(p.x_m[c.member_index[1]] - c.x_m));
+}
+
+TEST(ClumpWorld, ASlabRestingOnAPlaneCarriesItsWeightAndStops)
+{
+  WorldSettings s = settings(1e-4);
+  s.particle_material.restitution = 0.2;
+  World world(s);
+  world.addWall(floorWall());
+  world.addClump(slab(1, Vec3(0.0, 0.0, 0.32), 1));
+  for (int k = 0; k < 20000; ++k)  // 2 s
+    world.step();
+  const Clump& c = world.clumps().clumps[0];
+  const double weight = c.mass_kg * 9.81;
+  std::printf("slab on a plane: |V| %.3g m/s, |omega| %.3g rad/s, wall load %.9g N against the weight %.9g N\n",
+              c.v_mps.norm(), c.omega_radps.norm(), -world.wallForceN(0).z(), weight);
+  EXPECT_LT(c.v_mps.norm(), 1e-9);
+  EXPECT_LT(c.omega_radps.norm(), 1e-9);
+  EXPECT_NEAR(-world.wallForceN(0).z(), weight, 1e-9 * weight);
+  EXPECT_NEAR(world.wallForceN(0).x(), 0.0, 1e-9 * weight);
+  // No contact between members of one clump.
+  EXPECT_EQ(world.contacts().pairs.size(), 0u);
+}
+
+namespace
+{
+/// Travel of a slab along an incline of angle theta (the plane's normal tilted about y) in
+/// `seconds`, from rest, with friction mu; and its largest |omega|.
+struct InclineRun
+{
+  double travel_m = 0.0, max_omega_radps = 0.0, acceleration_mps2 = 0.0;
+};
+
+InclineRun slideOnIncline(double theta, double mu, double seconds)
+{
+  WorldSettings s = settings(1e-4);
+  s.particle_material.restitution = 0.2;
+  s.particle_material.friction = mu;
+  World world(s);
+  const Vec3 normal(std::sin(theta), 0.0, std::cos(theta));
+  WallSpec w = floorWall(normal);
+  w.material = s.particle_material;
+  world.addWall(w);
+  ClumpSpec spec = slab(1, 0.299 * normal, 1);
+  spec.orientation = Quat(Eigen::AngleAxisd(theta, Vec3::UnitY()));
+  world.addClump(spec);
+  const Vec3 down_slope = Vec3(std::cos(theta), 0.0, -std::sin(theta));
+  // Settle on the plane for 0.2 s, then measure.
+  for (int k = 0; k < 2000; ++k)
+    world.step();
+  const Vec3 x0 = world.clumps().clumps[0].x_m;
+  const double v0 = world.clumps().clumps[0].v_mps.dot(down_slope);
+  InclineRun run;
+  const int steps = static_cast<int>(seconds / s.time_step_s);
+  for (int k = 0; k < steps; ++k)
+  {
+    world.step();
+    run.max_omega_radps = std::max(run.max_omega_radps, world.clumps().clumps[0].omega_radps.norm());
+  }
+  const Clump& c = world.clumps().clumps[0];
+  run.travel_m = (c.x_m - x0).dot(down_slope);
+  run.acceleration_mps2 = (c.v_mps.dot(down_slope) - v0) / (steps * s.time_step_s);
+  return run;
+}
+}  // namespace
+
+TEST(ClumpWorld, ASlabSlidesDownAnInclineSteeperThanItsFrictionAndStaysBelow)
+{
+  const double mu = 0.3;
+  const double steep = std::atan(mu) + 0.15, shallow = std::atan(mu) - 0.1;
+  const InclineRun slides = slideOnIncline(steep, mu, 0.5);
+  const InclineRun stays = slideOnIncline(shallow, mu, 0.5);
+  const double expected = 9.81 * (std::sin(steep) - mu * std::cos(steep));
+  std::printf("incline tan %.3f > mu %.2f: travel %.4g m, acceleration %.5g m/s^2 (g (sin - mu cos) = %.5g), max "
+              "|omega| %.3g rad/s\n",
+              std::tan(steep), mu, slides.travel_m, slides.acceleration_mps2, expected, slides.max_omega_radps);
+  std::printf("incline tan %.3f < mu %.2f: travel %.3g m, max |omega| %.3g rad/s\n", std::tan(shallow), mu,
+              stays.travel_m, stays.max_omega_radps);
+  EXPECT_NEAR(slides.acceleration_mps2, expected, 0.02 * expected);
+  EXPECT_GT(slides.travel_m, 0.1);
+  EXPECT_LT(slides.max_omega_radps, 1e-2) << "a flat slab slides, it does not roll";
+  EXPECT_LT(std::abs(stays.travel_m), 1e-4);
+}
+
+TEST(ClumpWorld, TwoClumpsCollidingHeadOnKeepTheirMomentumAndAConservativeLedger)
+{
+  const double dt = 1e-4;
+  WorldSettings s = settings(dt);
+  s.gravity_mps2 = Vec3::Zero();
+  // No friction either: the total-form Mindlin spring's ledger is not exactly conservative, for
+  // spheres as for clumps (two spheres in the same oblique collision with mu = 0.5: 0.9 % of the
+  // kinetic energy); without it the drift is velocity Verlet's, O(dt^2).
+  s.particle_material.friction = 0.0;
+  s.particle_material.restitution = 1.0;  // no damping: the ledger is conservative
+  s.particle_material.rolling_friction = 0.0;
+  World world(s);
+  ClumpSpec a = lShape(1, Vec3(-0.8, 0.0, 0.0), 1);
+  a.velocity_mps = Vec3(1.0, 0.0, 0.0);
+  ClumpSpec b = slab(2, Vec3(0.8, 0.05, 0.1), 10);
+  b.velocity_mps = Vec3(-1.5, 0.0, 0.0);
+  b.angular_velocity_radps = Vec3(0.0, 0.0, 0.5);
+  world.addClump(a);
+  world.addClump(b);
+  world.evaluateForces();
+  const auto momentum = [&] {
+    Vec3 m = Vec3::Zero();
+    for (const Clump& c : world.clumps().clumps)
+      m += c.mass_kg * c.v_mps;
+    return m;
+  };
+  const Vec3 p0 = momentum();
+  const double balance0 = world.energy().balanceJ(), kinetic0 = world.energy().kinetic_j;
+  double balance_drift = 0.0, min_distance = 1e300;
+  for (int k = 0; k < static_cast<int>(1.0 / dt); ++k)
+  {
+    world.step();
+    balance_drift = std::max(balance_drift, std::abs(world.energy().balanceJ() - balance0));
+    min_distance = std::min(min_distance, (world.clumps().clumps[0].x_m - world.clumps().clumps[1].x_m).norm());
+  }
+  const Vec3 p1 = momentum();
+  std::printf("head-on clumps: |dp| %.3g kg m/s of |p| scale %.3g; balance drift %.3g J of kinetic %.4g J; "
+              "velocities after %.4g, %.4g m/s\n",
+              (p1 - p0).norm(), world.clumps().clumps[0].mass_kg * 1.0, balance_drift, kinetic0,
+              world.clumps().clumps[0].v_mps.x(), world.clumps().clumps[1].v_mps.x());
+  EXPECT_LT(min_distance, 1.3) << "they must meet";
+  EXPECT_LT(world.clumps().clumps[0].v_mps.x(), 0.0) << "the first must bounce back";
+  EXPECT_LT((p1 - p0).norm(), 1e-10 * world.clumps().clumps[0].mass_kg);
+  EXPECT_LT(balance_drift, 1e-3 * kinetic0);
+}
+
+TEST(ClumpWorld, AFloatingSlabRidesFlatAtTheArchimedesDraftOfItsUnion)
+{
+  WorldSettings s = settings(2e-4);
+  s.particle_material.density_kgpm3 = 920.0;
+  s.water = Water{ 0.0, 1028.0, 0.0 };
+  World world(s);
+  const ClumpSpec spec = slab(1, Vec3::Zero(), 1);
+  // The Archimedes draft of the union, by bisection on a fine grid: V_s(z) = (920/1028) V.
+  std::vector<ClumpMember> members;
+  for (const ClumpMemberSpec& m : spec.members)
+    members.push_back(ClumpMember{ m.offset_m, m.radius_m });
+  const UnionMassProperties mass = unionMassProperties(members, 920.0);
+  const double target = 920.0 / 1028.0 * mass.volume_m3;
+  double lo = -0.3, hi = 0.3;  // the slab's centre height
+  for (int k = 0; k < 60; ++k)
+  {
+    const double mid = 0.5 * (lo + hi);
+    std::vector<ClumpMember> at = members;
+    for (ClumpMember& m : at)
+      m.offset_m += Vec3(0.0, 0.0, mid) - mass.centre_of_mass_m;
+    (submergedUnion(at, 0.0, 400).volume_m3 > target ? lo : hi) = mid;
+  }
+  const double z_eq = 0.5 * (lo + hi), draft_eq = 0.3 - z_eq;
+  ClumpSpec start = spec;
+  start.position_m = Vec3(0.0, 0.0, z_eq + 0.01);  // released 1 cm above its draft
+  world.addClump(start);
+  world.evaluateForces();
+  const double balance0 = world.energy().balanceJ();
+  double z_min = 1e300, z_max = -1e300, tilt = 0.0, balance_drift = 0.0;
+  for (int k = 0; k < 20000; ++k)  // 4 s, a few heave periods
+  {
+    world.step();
+    const Clump& c = world.clumps().clumps[0];
+    z_min = std::min(z_min, c.x_m.z());
+    z_max = std::max(z_max, c.x_m.z());
+    tilt = std::max(tilt, c.omega_radps.norm());
+    if (k % 64 == 0)
+      balance_drift = std::max(balance_drift, std::abs(world.energy().balanceJ() - balance0));
+  }
+  const double draft_mid = 0.3 - 0.5 * (z_min + z_max);
+  std::printf("floating slab: draft of the heave's middle %.5g m, Archimedes %.5g m (%.3g %%), heave %.4g..%.4g m, "
+              "max |omega| %.3g rad/s, balance drift %.3g J\n",
+              draft_mid, draft_eq, 100.0 * (draft_mid - draft_eq) / draft_eq, z_min, z_max, tilt, balance_drift);
+  (void)draftOf;
+  EXPECT_NEAR(draft_mid, draft_eq, 0.01 * draft_eq);
+  EXPECT_LT(tilt, 1e-9) << "a symmetric slab stays flat";
+  EXPECT_GT(z_max - z_min, 0.015) << "it heaves";
+  EXPECT_LT(balance_drift, 0.05 * mass.mass_kg * 9.81 * 0.01) << "the heave's energy, within 5 %";
+}
+
+namespace
+{
+/// Clumps and free spheres falling into a box, for the thread count and checkpoint tests.
+std::unique_ptr<World> mixedWorld(int threads)
+{
+  WorldSettings s = settings(1e-4);
+  s.threads = threads;
+  s.particle_material.restitution = 0.3;
+  s.water = Water{ 0.25, 1028.0, 0.0 };  // the lowest clumps partly under water
+  auto world = std::make_unique<World>(s);
+  world->addWall(floorWall());
+  WallSpec cylinder;
+  cylinder.name = "tank";
+  cylinder.type = WallType::Cylinder;
+  cylinder.radius_m = 3.0;
+  world->addWall(cylinder);
+  int id = 1000;
+  for (int k = 0; k < 6; ++k)
+  {
+    const Vec3 at(-1.5 + 1.5 * (k % 3), -0.2 + 0.4 * (k / 3), 0.32 + 0.8 * (k / 3) + 0.02 * k);
+    ClumpSpec c = (k % 2 == 0) ? slab(k, at, id) : lShape(k, at, id);
+    c.angular_velocity_radps = Vec3(0.3 * k, -0.2, 0.1);
+    id += 10;
+    world->addClump(c);
+  }
+  for (int k = 0; k < 20; ++k)
+  {
+    ParticleSpec p;
+    p.id = k;
+    p.radius_m = 0.2;
+    p.position_m = Vec3(-1.0 + 0.5 * (k % 5), -1.0 + 0.5 * (k / 5), 2.0);
+    world->addParticle(p);
+  }
+  return world;
+}
+
+std::string saved(const World& world)
+{
+  StateWriter out;
+  world.saveState(out);
+  return out.bytes();
+}
+}  // namespace
+
+TEST(ClumpWorld, ResultsAreBitwiseTheSameOnOneTwoAndFourThreads)
+{
+  std::vector<std::unique_ptr<World>> worlds;
+  for (int threads : { 1, 2, 4 })
+    worlds.push_back(mixedWorld(threads));
+  std::size_t touching = 0;  // the most contacts touching at once
+  for (int k = 0; k < 4000; ++k)
+  {
+    for (auto& w : worlds)
+      w->step();
+    touching = std::max(touching, worlds[0]->touchingContactCount());
+  }
+  std::printf("mixed clumps and spheres after 4000 steps: at most %zu contacts touching, %llu neighbour builds\n", touching,
+              static_cast<unsigned long long>(worlds[0]->neighborSearch().buildCount()));
+  EXPECT_GT(touching, 4u);
+  for (std::size_t t = 1; t < worlds.size(); ++t)
+  {
+    EXPECT_EQ(worlds[t]->particles().x_m, worlds[0]->particles().x_m);
+    EXPECT_EQ(worlds[t]->particles().v_mps, worlds[0]->particles().v_mps);
+    EXPECT_EQ(saved(*worlds[t]), saved(*worlds[0]));
+    EXPECT_EQ(worlds[t]->energy().balanceJ(), worlds[0]->energy().balanceJ());
+  }
+}
+
+TEST(ClumpWorld, AWorldWithClumpsLoadedMidRunStepsOnBitwise)
+{
+  std::unique_ptr<World> a = mixedWorld(2);
+  for (int k = 0; k < 2000; ++k)
+    a->step();
+  const std::string state = saved(*a);
+  std::unique_ptr<World> b = mixedWorld(2);
+  b->step();
+  StateReader in(state.data(), state.size());
+  b->loadState(in);
+  EXPECT_TRUE(in.atEnd());
+  EXPECT_EQ(saved(*b), state);
+  std::size_t touching = 0;
+  for (int k = 0; k < 2000; ++k)
+  {
+    a->step();
+    b->step();
+    touching = std::max(touching, a->touchingContactCount());
+  }
+  EXPECT_GT(touching, 4u);
+  EXPECT_EQ(a->particles().x_m, b->particles().x_m);
+  EXPECT_EQ(saved(*a), saved(*b));
+  // A world with other clumps refuses the state.
+  WorldSettings s = settings(1e-4);
+  s.threads = 2;
+  World other(s);
+  ParticleSpec p;
+  other.addParticle(p);
+  StateReader in2(state.data(), state.size());
+  EXPECT_THROW(other.loadState(in2), StateError);
+}
+
+TEST(ClumpWorld, MembersKeepTheirClumpThroughTheWorldsReorder)
+{
+  // Added in an order the World's slab order changes: the members' indices follow their particles.
+  World world(settings());
+  ClumpSpec c = slab(3, Vec3(5.0, 0.0, 2.0), 50);
+  std::swap(c.members[0], c.members[5]);
+  ParticleSpec p;
+  p.id = 1;
+  p.position_m = Vec3(-5.0, 0.0, 0.0);
+  world.addClump(c);
+  world.addParticle(p);
+  world.evaluateForces();
+  const ParticleStore& ps = world.particles();
+  const Clump& clump = world.clumps().clumps[0];
+  for (std::size_t k = 0; k < clump.member_index.size(); ++k)
+  {
+    EXPECT_EQ(ps.id[clump.member_index[k]], c.members[k].id);
+    EXPECT_EQ(ps.clump_index[clump.member_index[k]], 0);
+  }
+  EXPECT_EQ(ps.clump_index[world.addedOrder()[6]], -1);
+  EXPECT_EQ(ps.id[world.addedOrder()[6]], 1);
+}
+
+TEST(ClumpWorld, AddClumpRefusesWaterDragAndEmptyClumps)
+{
+  WorldSettings s = settings();
+  s.water = Water{ 0.0, 1028.0, 1.0 };
+  World with_drag(s);
+  EXPECT_THROW(with_drag.addClump(slab(1, Vec3::Zero(), 1)), std::invalid_argument);
+  World world(settings());
+  EXPECT_THROW(world.addClump(ClumpSpec()), std::invalid_argument);
+}
