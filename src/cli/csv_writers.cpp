@@ -176,6 +176,23 @@ void writeParticlesRows(std::FILE* out, const World& world)
   }
 }
 
+void writeClumpsHeader(std::FILE* out)
+{
+  std::fputs("time_s,id,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,qw,qx,qy,qz,wx_radps,wy_radps,wz_radps\n", out);
+}
+
+void writeClumpsRows(std::FILE* out, const World& world)
+{
+  for (const Clump& clump : world.clumps().clumps)
+  {
+    const Vec3 &x = clump.x_m, &v = clump.v_mps, &w = clump.omega_radps;
+    const Quat q = inputOrientation(clump);
+    std::fprintf(out, "%.9g,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", world.timeS(),
+                 clump.id, x.x(), x.y(), x.z(), v.x(), v.y(), v.z(), q.w(), q.x(), q.y(), q.z(), w.x(), w.y(),
+                 w.z());
+  }
+}
+
 void writeParticleProperties(std::FILE* out, const World& world)
 {
   std::fputs("id,radius_m,mass_kg,kinematic\n", out);

@@ -78,6 +78,10 @@ std::optional<nlohmann::json> readJsonFile(const std::string& path, std::string*
 /// particles.csv rows: one per particle, contact-plus-bond force and torque (body loads excluded).
 void writeParticlesHeader(std::FILE* out);
 void writeParticlesRows(std::FILE* out, const World& world);
+/// clumps.csv: a row per clump and output time, the centre of mass, its velocity, the input
+/// frame's orientation (w, x, y, z) and the angular velocity (world frame).
+void writeClumpsHeader(std::FILE* out);
+void writeClumpsRows(std::FILE* out, const World& world);
 /// particle_properties.csv: id,radius_m,mass_kg,kinematic, written once.
 void writeParticleProperties(std::FILE* out, const World& world);
 /// walls.csv rows: one per wall, its displacement and the resultant load the particles exert on it.

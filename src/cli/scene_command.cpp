@@ -43,7 +43,7 @@ int runSceneCommand(const CommandLine& cmd)
       std::max(1.0, std::round(std::min(scene.output_interval_s / dt, static_cast<double>(total_steps)))));
 
   OutputSet outputs(cmd.out_dir, { "particle_properties.csv", "particles.csv", "walls.csv", "energy.csv",
-                                   "bonds.csv", "summary.json", "vtk" },
+                                   "bonds.csv", "clumps.csv", "summary.json", "vtk" },
                     "ridge_dem scene " + cmd.input);
   OutputFile properties_csv(outputs.stagedPath("particle_properties.csv"));
   writeParticleProperties(properties_csv.get(), world);
@@ -56,6 +56,13 @@ int runSceneCommand(const CommandLine& cmd)
   writeParticlesHeader(particles_csv.get());
   writeWallsHeader(walls_csv.get());
   writeEnergyHeader(energy_csv.get());
+  // clumps.csv only in a scene with clumps (an older one is removed by commit otherwise).
+  std::unique_ptr<OutputFile> clumps_csv;
+  if (!world.clumps().empty())
+  {
+    clumps_csv = std::make_unique<OutputFile>(outputs.stagedPath("clumps.csv"));
+    writeClumpsHeader(clumps_csv->get());
+  }
   // The ledger of the last output: after an instability, the last state that was good (the
   // summary then holds no NaN).
   EnergyReport last_output_energy = world.energy();
@@ -77,6 +84,8 @@ int runSceneCommand(const CommandLine& cmd)
     writeWallsRows(walls_csv.get(), world);
     writeEnergyRow(energy_csv.get(), world);
     writeBondsRows(bonds_csv.get(), world);
+    if (clumps_csv)
+      writeClumpsRows(clumps_csv->get(), world);
     last_output_energy = world.energy();
     last_output_time_s = world.timeS();
   };
@@ -121,6 +130,11 @@ int runSceneCommand(const CommandLine& cmd)
   summary["ns_per_particle_step"] = particle_steps > 0.0 ? 1e9 * wall_s / particle_steps : 0.0;
   summary["particle_count"] = world.particles().size();
   summary["wall_count"] = world.walls().size();
+  std::size_t members = 0;
+  for (const Clump& clump : world.clumps().clumps)
+    members += clump.member_index.size();
+  summary["clump_count"] = world.clumps().size();
+  summary["sphere_count"] = world.particles().size() - members;  // free spheres, not members
   const std::size_t bonds_initial = world.pairBonds().size() + world.wallBonds().size() + world.brokenBonds().size();
   const BondCounts bonds = world.bondCounts();
   summary["bond_count"] = bonds_initial;
@@ -134,6 +148,8 @@ int runSceneCommand(const CommandLine& cmd)
   summary["energy_time_s"] = last_output_time_s;
   for (OutputFile* csv : { &particles_csv, &walls_csv, &energy_csv, &bonds_csv })
     csv->close();
+  if (clumps_csv)
+    clumps_csv->close();
   if (vtk)
     vtk->writeCollection(vtk_times_s);
   writeTextFile(outputs.stagedPath("summary.json"), summary.dump(2) + "\n");

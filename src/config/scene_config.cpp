@@ -115,6 +115,199 @@ ParticleSpec readParticle(const YamlMap& p, double max_speed_mps)
   return spec;
 }
 
+/// The centres of a clump's members in the world: its union's centre of mass at position_m, the
+/// offsets turned by the orientation (as World::addClump places them, to rounding).
+std::vector<Vec3> clumpMemberCentresM(const ClumpSpec& clump)
+{
+  std::vector<ClumpMember> members;
+  for (const ClumpMemberSpec& m : clump.members)
+    members.push_back(ClumpMember{ m.offset_m, m.radius_m });
+  const UnionMassProperties mass = unionMassProperties(members, 1.0);
+  std::vector<Vec3> centres;
+  for (const ClumpMemberSpec& m : clump.members)
+    centres.push_back(clump.position_m + clump.orientation * (m.offset_m - mass.centre_of_mass_m));
+  return centres;
+}
+
+ClumpSpec readClump(const YamlMap& c, double max_speed_mps)
+{
+  ClumpSpec clump;
+  clump.id = static_cast<int>(c.integer("id", 0, 2147483647L));
+  clump.position_m = c.vector3("position_m", kCoordinateRange);
+  if (c.has("orientation_wxyz"))
+  {
+    const std::vector<YAML::Node> q = c.sequence("orientation_wxyz");
+    double w[4] = { 0.0, 0.0, 0.0, 0.0 };
+    bool numbers = q.size() == 4;
+    for (std::size_t k = 0; numbers && k < 4; ++k)
+    {
+      numbers = q[k].IsScalar() && YAML::convert<double>::decode(q[k], w[k]) && std::isfinite(w[k]);
+    }
+    if (!numbers)
+      c.fail("orientation_wxyz", "expected a unit quaternion as a list of four finite numbers [w, x, y, z]");
+    const double norm = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2] + w[3] * w[3]);
+    if (!(std::abs(norm - 1.0) <= 1e-3))
+    {
+      std::ostringstream what;
+      what << "the quaternion's norm is " << norm << ", not 1 (to within 1e-3)";
+      c.fail("orientation_wxyz", what.str());
+    }
+    clump.orientation = Quat(w[0], w[1], w[2], w[3]).normalized();
+  }
+  else
+  {
+    c.accept("orientation_wxyz");
+  }
+  clump.velocity_mps = c.vector3("velocity_mps", Range::any(), Vec3::Zero());
+  checkSpeed(c, "velocity_mps", clump.velocity_mps, max_speed_mps);
+  clump.angular_velocity_radps = c.vector3("angular_velocity_radps", Range::any(), Vec3::Zero());
+  const std::vector<YAML::Node> members = c.sequence("members");
+  if (members.empty())
+    c.fail("members", "a clump needs at least one member" + c.misspellingHint("members"));
+  if (members.size() > kMaxClumpMembers)
+    c.fail("members", std::to_string(members.size()) + " members, more than the " + std::to_string(kMaxClumpMembers) +
+                          " a clump may have");
+  double reach_m = 0.0;
+  for (std::size_t k = 0; k < members.size(); ++k)
+  {
+    const YamlMap m(members[k], c.file(), c.keyPath("members") + "." + std::to_string(k));
+    ClumpMemberSpec member;
+    member.id = static_cast<int>(m.integer("id", 0, 2147483647L));
+    member.offset_m = m.vector3("offset_m", Range::closed(-kMaxClumpOffsetM, kMaxClumpOffsetM));
+    member.radius_m = m.number("radius_m", Range::closed(limits::kMinRadiusM, 100.0));
+    m.finish();
+    reach_m = std::max(reach_m, member.offset_m.norm() + member.radius_m);
+    clump.members.push_back(member);
+  }
+  // A bound of the members' surface speed about the centre of mass (within the offsets' reach
+  // of it, since the centre of mass lies inside the union).
+  checkSpeed(c, "angular_velocity_radps", clump.angular_velocity_radps * (2.0 * reach_m), max_speed_mps,
+             "surface speed bound |angular_velocity_radps| (2 x the members' reach)");
+  c.finish();
+  // One connected body: every member overlaps or touches another, joined to all the rest.
+  const std::size_t n = clump.members.size();
+  std::vector<std::size_t> root(n);
+  for (std::size_t k = 0; k < n; ++k)
+    root[k] = k;
+  const auto find = [&](std::size_t k) {
+    while (root[k] != k)
+      k = root[k] = root[root[k]];
+    return k;
+  };
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = a + 1; b < n; ++b)
+    {
+      const ClumpMemberSpec &ma = clump.members[a], &mb = clump.members[b];
+      const double reach = ma.radius_m + mb.radius_m;
+      if ((ma.offset_m - mb.offset_m).norm() <= reach * (1.0 + 1e-9))
+        root[find(a)] = find(b);
+    }
+  for (std::size_t k = 1; k < n; ++k)
+    if (find(k) != find(0))
+      c.fail("members", "member " + std::to_string(k) + " (id " + std::to_string(clump.members[k].id) +
+                            ") neither overlaps nor touches the body of member 0: a clump's members must join into "
+                            "one connected body");
+  return clump;
+}
+
+/// The scene's spheres and clump members together for the overlap and wall checks, with where
+/// each came from (a key path) and its clump (-1 for a free particle).
+struct PlacedSphere
+{
+  ParticleSpec spec;
+  std::string key;
+  int clump = -1;
+};
+
+std::vector<PlacedSphere> placedSpheres(const SceneConfig& scene)
+{
+  std::vector<PlacedSphere> out;
+  for (std::size_t k = 0; k < scene.particles.size(); ++k)
+    out.push_back(PlacedSphere{ scene.particles[k], "particles." + std::to_string(k), -1 });
+  for (std::size_t c = 0; c < scene.clumps.size(); ++c)
+  {
+    const ClumpSpec& clump = scene.clumps[c];
+    const std::vector<Vec3> centres = clumpMemberCentresM(clump);
+    for (std::size_t k = 0; k < clump.members.size(); ++k)
+    {
+      ParticleSpec spec;
+      spec.id = clump.members[k].id;
+      spec.radius_m = clump.members[k].radius_m;
+      spec.position_m = centres[k];
+      out.push_back(PlacedSphere{ spec, "clumps." + std::to_string(c) + ".members." + std::to_string(k),
+                                  static_cast<int>(c) });
+    }
+  }
+  return out;
+}
+
+/// Rejects duplicate clump ids and particle ids shared by particles and members, members placed
+/// beyond the coordinate limit, and deep overlaps between members of different clumps or members
+/// and particles (those of one clump overlap by design), as checkParticles does for particles.
+void checkClumps(const SceneConfig& scene)
+{
+  std::map<int, std::size_t> clump_ids;
+  for (std::size_t c = 0; c < scene.clumps.size(); ++c)
+  {
+    const auto [it, inserted] = clump_ids.emplace(scene.clumps[c].id, c);
+    if (!inserted)
+      throw ConfigError(scene.file, "clumps." + std::to_string(c) + ".id",
+                        "clump id " + std::to_string(scene.clumps[c].id) + " is already used by clumps." +
+                            std::to_string(it->second));
+  }
+  const std::vector<PlacedSphere> spheres = placedSpheres(scene);
+  std::map<int, std::size_t> ids;
+  for (std::size_t k = 0; k < spheres.size(); ++k)
+  {
+    const auto [it, inserted] = ids.emplace(spheres[k].spec.id, k);
+    if (!inserted)
+      throw ConfigError(scene.file, spheres[k].key + ".id",
+                        "id " + std::to_string(spheres[k].spec.id) + " is already used by " + spheres[it->second].key);
+    if (spheres[k].clump >= 0 && !(spheres[k].spec.position_m.cwiseAbs().maxCoeff() <= limits::kMaxCoordinateM))
+      throw ConfigError(scene.file, spheres[k].key + ".offset_m", "the member lies beyond the coordinate limit");
+  }
+  ParticleStore store;
+  for (const PlacedSphere& s : spheres)
+    store.add(s.spec, 1.0);
+  NeighborSearch search(0.0);
+  std::vector<ParticlePair> pairs;
+  search.proposePairs(store, pairs, true);
+  for (const ParticlePair& pair : pairs)
+  {
+    const PlacedSphere &a = spheres[pair.first], &b = spheres[pair.second];
+    if (a.clump < 0 && b.clump < 0)
+      continue;  // checkParticles' pairs
+    if (a.clump >= 0 && a.clump == b.clump)
+      continue;
+    const double overlap = a.spec.radius_m + b.spec.radius_m - (a.spec.position_m - b.spec.position_m).norm();
+    if (overlap <= 0.1 * std::min(a.spec.radius_m, b.spec.radius_m))
+      continue;
+    std::ostringstream what;
+    what << "overlaps " << a.key << " (id " << a.spec.id << ") by " << overlap
+         << " m; initial overlaps may be at most 10 % of the smaller radius";
+    throw ConfigError(scene.file, b.key, what.str());
+  }
+  for (const PlacedSphere& s : spheres)
+  {
+    if (s.clump < 0)
+      continue;
+    for (std::size_t w = 0; w < scene.walls.size(); ++w)
+    {
+      const double distance_m = wallProximity(scene.walls[w], Vec3::Zero(), s.spec.position_m).distance_m;
+      if (distance_m >= 0.9 * s.spec.radius_m)
+        continue;
+      std::ostringstream what;
+      what << "clump member " << s.spec.id << " (radius " << s.spec.radius_m << " m) ";
+      if (distance_m < 0.0)
+        what << "lies outside wall " << w << " ('" << scene.walls[w].name << "')";
+      else
+        what << "overlaps wall " << w << " ('" << scene.walls[w].name << "') by " << s.spec.radius_m - distance_m
+             << " m; initial overlaps may be at most 10 % of the radius";
+      throw ConfigError(scene.file, s.key + ".offset_m", what.str());
+    }
+  }
+}
+
 /// Rejects duplicate ids, overlapping kinematic bodies, and initial overlaps deep enough to
 /// launch particles (more than 10 % of the smaller radius).
 void checkParticles(const std::vector<ParticleSpec>& particles, const std::string& file)
@@ -269,15 +462,38 @@ SceneConfig loadSceneFile(const std::string& file, const std::vector<std::string
   for (std::size_t k = 0; k < particles.size(); ++k)
     scene.particles.push_back(
         readParticle(YamlMap(particles[k], file, "particles." + std::to_string(k)), world.max_speed_mps));
-  if (scene.particles.empty())
-    top.fail("particles", "a scene needs at least one particle" + top.misspellingHint("particles"));
+  const std::vector<YAML::Node> clumps = top.sequence("clumps");
+  for (std::size_t k = 0; k < clumps.size(); ++k)
+    scene.clumps.push_back(readClump(YamlMap(clumps[k], file, "clumps." + std::to_string(k)), world.max_speed_mps));
+  if (scene.particles.empty() && scene.clumps.empty())
+    top.fail("particles", "a scene needs at least one particle or clump" + top.misspellingHint("particles"));
   top.finish();
   checkParticles(scene.particles, file);
   checkParticlesAgainstWalls(scene);
+  if (!scene.clumps.empty())
+  {
+    if (world.water && world.water->drag_coefficient > 0.0)
+      throw ConfigError(file, "water.drag_coefficient",
+                        "water drag on clumps is not modelled yet: set it to 0 in a scene with clumps");
+    if (scene.form_bonds)
+      throw ConfigError(file, "bond",
+                        "freeze bonds in a scene with clumps are not supported yet: remove bond or set bond.create: "
+                        "none");
+    checkClumps(scene);
+  }
 
   if (!scene.time_step_explicit)
   {
-    world.time_step_s = recommendedTimeStepS(scene.particles, world.particle_material, scene.time_step_fraction);
+    // The smallest sphere, particle or clump member, sets the Rayleigh step.
+    std::vector<ParticleSpec> spheres = scene.particles;
+    for (const ClumpSpec& clump : scene.clumps)
+      for (const ClumpMemberSpec& m : clump.members)
+      {
+        ParticleSpec sphere;
+        sphere.radius_m = m.radius_m;
+        spheres.push_back(sphere);
+      }
+    world.time_step_s = recommendedTimeStepS(spheres, world.particle_material, scene.time_step_fraction);
   }
   const std::string step_origin =
       scene.time_step_explicit ? "time_step_s"
@@ -301,6 +517,8 @@ World buildWorld(const SceneConfig& scene, std::string* warning)
     world.addWall(wall);
   for (const ParticleSpec& particle : scene.particles)
     world.addParticle(particle);
+  for (const ClumpSpec& clump : scene.clumps)
+    world.addClump(clump);
   if (!scene.form_bonds)
     return world;
   world.formBonds(scene.bond, scene.bond_gap_m);

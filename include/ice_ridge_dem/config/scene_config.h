@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "ice_ridge_dem/engine/clumps.h"
 #include "ice_ridge_dem/engine/particles.h"
 #include "ice_ridge_dem/engine/walls.h"
 #include "ice_ridge_dem/engine/world.h"
@@ -26,7 +27,13 @@ struct SceneConfig
   double output_interval_s = 0.0;
   std::vector<WallSpec> walls;
   std::vector<ParticleSpec> particles;
+  std::vector<ClumpSpec> clumps;   ///< rigid clumps of spheres (clumps.h, docs/clumps.md)
 };
+
+/// Most members a clump of a scene file may have.
+constexpr std::size_t kMaxClumpMembers = 1000;
+/// Largest |component| of a member's offset_m, m.
+constexpr double kMaxClumpOffsetM = 100.0;
 
 /// Two particles (indices into the list, first < second) that overlap too deeply to start from.
 struct ParticleOverlap
