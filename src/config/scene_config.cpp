@@ -466,7 +466,7 @@ SceneConfig loadSceneFile(const std::string& file, const std::vector<std::string
   for (std::size_t k = 0; k < clumps.size(); ++k)
     scene.clumps.push_back(readClump(YamlMap(clumps[k], file, "clumps." + std::to_string(k)), world.max_speed_mps));
   if (scene.particles.empty() && scene.clumps.empty())
-    top.fail("particles", "a scene needs at least one particle or clump" + top.misspellingHint("particles"));
+    top.fail("particles", "a scene needs at least one particle" + top.misspellingHint("particles"));
   top.finish();
   checkParticles(scene.particles, file);
   checkParticlesAgainstWalls(scene);

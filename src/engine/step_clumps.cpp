@@ -1,4 +1,4 @@
-// Stage "clumps" (issue 27, docs/clumps.md), run only when the World has clumps: rigid bodies
+// Stage "clumps" (issue 27), run only when the World has clumps: rigid bodies
 // made of member spheres. The members are kicked and drifted by the particle passes like any
 // particle; driftClumps then overwrites their positions and velocities with their clump's rigid
 // motion, and addClumpLoadsAndKick, once the interaction stage has given every member its contact

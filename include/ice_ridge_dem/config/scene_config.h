@@ -27,7 +27,7 @@ struct SceneConfig
   double output_interval_s = 0.0;
   std::vector<WallSpec> walls;
   std::vector<ParticleSpec> particles;
-  std::vector<ClumpSpec> clumps;   ///< rigid clumps of spheres (clumps.h, docs/clumps.md)
+  std::vector<ClumpSpec> clumps;   ///< rigid clumps of spheres (clumps.h)
 };
 
 /// Most members a clump of a scene file may have.

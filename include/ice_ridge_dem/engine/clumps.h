@@ -10,7 +10,7 @@
 
 namespace ice_ridge_dem
 {
-/// Rigid clumps of spheres in the World (issue 27, docs/clumps.md). A clump's members are
+/// Rigid clumps of spheres in the World (issue 27). A clump's members are
 /// particles of the ParticleStore (ParticleStore::clump_index says whose), so that the neighbour
 /// search, the contacts with other particles and walls and the outputs treat them as spheres; two
 /// members of one clump never interact. The clump integrates the sum of its members' loads as one
