@@ -128,13 +128,14 @@ int runSceneCommand(const CommandLine& cmd)
   summary["wall_s"] = wall_s;
   summary["real_time_factor"] = wall_s > 0.0 ? world.timeS() / wall_s : 0.0;
   summary["ns_per_particle_step"] = particle_steps > 0.0 ? 1e9 * wall_s / particle_steps : 0.0;
-  summary["particle_count"] = world.particles().size();
-  summary["wall_count"] = world.walls().size();
+  // The blocks (free spheres and clumps, each one body) and the spheres (clump members included).
   std::size_t members = 0;
   for (const Clump& clump : world.clumps().clumps)
     members += clump.member_index.size();
+  summary["particle_count"] = world.particles().size() - members + world.clumps().size();
+  summary["sphere_count"] = world.particles().size();
   summary["clump_count"] = world.clumps().size();
-  summary["sphere_count"] = world.particles().size() - members;  // free spheres, not members
+  summary["wall_count"] = world.walls().size();
   const std::size_t bonds_initial = world.pairBonds().size() + world.wallBonds().size() + world.brokenBonds().size();
   const BondCounts bonds = world.bondCounts();
   summary["bond_count"] = bonds_initial;

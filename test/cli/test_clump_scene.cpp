@@ -16,8 +16,8 @@ TEST(ClumpScene, ASlabSettlesOnTheFloorAndIsReported)
   ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
   const nlohmann::json s = run.summary();
   EXPECT_EQ(s["clump_count"].get<int>(), 1);
-  EXPECT_EQ(s["sphere_count"].get<int>(), 1);
-  EXPECT_EQ(s["particle_count"].get<int>(), 7);
+  EXPECT_EQ(s["sphere_count"].get<int>(), 7);    // the free sphere and the slab's six members
+  EXPECT_EQ(s["particle_count"].get<int>(), 2);  // two blocks: the sphere and the slab
   const CsvTable clumps = run.csv("clumps.csv");
   EXPECT_EQ(clumps.header, (std::vector<std::string>{ "time_s", "id", "x_m", "y_m", "z_m", "vx_mps", "vy_mps",
                                                       "vz_mps", "qw", "qx", "qy", "qz", "wx_radps", "wy_radps",

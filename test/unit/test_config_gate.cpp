@@ -229,7 +229,8 @@ TEST(ConfigGate, EveryStructureKeyIsRefusedBadNamingIt)
 
 TEST(ConfigGate, EverySceneKeyIsRefusedBadNamingIt)
 {
-  for (const char* scene : { "pair_collision.yaml", "bonded_chain.yaml", "moving_wall.yaml", "floating.yaml" })
+  for (const char* scene :
+       { "pair_collision.yaml", "bonded_chain.yaml", "moving_wall.yaml", "floating.yaml", "clump_slab.yaml" })
   {
     const std::size_t tried = tryEveryKey([](const std::string& f) { loadSceneFile(f); }, testData(scene), {});
     EXPECT_GT(tried, 30u) << scene;
