@@ -19,6 +19,41 @@ void takeOverContacts(BondTable& bonds, const std::vector<std::uint8_t>& touchin
     if (const int c = bonds.contact[k]; c >= 0)
       bonds.setContactState(k, touching[c] != 0, tangential_history_m[c]);
 }
+
+/// omega_max^2 of docs/model.md section 2 over the bodies the bonds join: each bond's stiffness
+/// k_n + 3.5 k_t goes to the body of each of its (pair) ends, a body being a free sphere or a
+/// whole clump (the bonds of all its members load the one rigid body, and a member's
+/// inv_mass_per_kg is its clump's), and each body's sum acts on its inverse mass. Free spheres
+/// and clumps take this one path: without clumps every body is a sphere.
+double bondedOmegaSqMaxPerS2(const BondParams& params, const BondTable& pair_bonds, const BondTable& wall_bonds,
+                             const ParticleStore& p)
+{
+  const std::size_t n = p.size();
+  std::size_t bodies = n;
+  for (std::size_t i = 0; i < n; ++i)
+    bodies = std::max(bodies, p.clump_index[i] >= 0 ? n + static_cast<std::size_t>(p.clump_index[i]) + 1 : 0);
+  const auto body = [&](int i) {
+    return p.clump_index[i] >= 0 ? n + static_cast<std::size_t>(p.clump_index[i]) : static_cast<std::size_t>(i);
+  };
+  std::vector<double> stiffness(bodies, 0.0), inv_mass(bodies, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    inv_mass[body(static_cast<int>(i))] = p.inv_mass_per_kg[i];  // a clump's members all carry its own
+  const auto add = [&](const BondTable& table, bool pairs) {
+    for (std::size_t k = 0; k < table.size(); ++k)
+    {
+      const double k_sum = bondStabilityStiffnessNpm(params, table.section(k).area_m2);
+      stiffness[body(table.i[k])] += k_sum;
+      if (pairs)
+        stiffness[body(table.j[k])] += k_sum;
+    }
+  };
+  add(pair_bonds, true);
+  add(wall_bonds, false);
+  double omega_sq_max = 0.0;
+  for (std::size_t b = 0; b < bodies; ++b)
+    omega_sq_max = std::max(omega_sq_max, bondedOmegaSqPerS2(inv_mass[b], stiffness[b]));
+  return omega_sq_max;
+}
 }  // namespace
 
 std::size_t World::formBonds(const BondParams& params, double gap_m)
@@ -72,22 +107,7 @@ std::size_t World::formBonds(const BondParams& params, double gap_m)
 
 double World::bondStableTimeStepS() const
 {
-  const ParticleStore& p = particles_;
-  std::vector<double> stiffness(p.size(), 0.0);
-  const auto add = [&](const BondTable& table, bool pairs) {
-    for (std::size_t k = 0; k < table.size(); ++k)
-    {
-      const double k_sum = bondStabilityStiffnessNpm(bond_params_, table.section(k).area_m2);
-      stiffness[table.i[k]] += k_sum;
-      if (pairs)
-        stiffness[table.j[k]] += k_sum;
-    }
-  };
-  add(pair_bonds_, true);
-  add(wall_bonds_, false);
-  double omega_sq_max = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    omega_sq_max = std::max(omega_sq_max, bondedOmegaSqPerS2(p.inv_mass_per_kg[i], stiffness[i]));
+  const double omega_sq_max = bondedOmegaSqMaxPerS2(bond_params_, pair_bonds_, wall_bonds_, particles_);
   return omega_sq_max > 0.0 ? 2.0 / std::sqrt(omega_sq_max) : std::numeric_limits<double>::infinity();
 }
 }  // namespace ice_ridge_dem

@@ -414,3 +414,157 @@ TEST(ClumpWorld, AddClumpRefusesWaterDragAndEmptyClumps)
   World world(settings());
   EXPECT_THROW(world.addClump(ClumpSpec()), std::invalid_argument);
 }
+
+// ---- Freeze bonds with clumps (issue 27, item 2) ----
+
+namespace
+{
+/// A 1 x 2 slab (members r = 0.3 at y = -+0.2): two of them 0.6 apart in x touch member to member.
+ClumpSpec pairSlab(int id, const Vec3& position_m, int first_id) { return slab(id, position_m, first_id, 1, 2); }
+
+double memberBondStiffnessNpm(const BondParams& params, double r_m)
+{
+  return bondStabilityStiffnessNpm(params, bondSection(params.disk_scale * r_m).area_m2);
+}
+}  // namespace
+
+TEST(ClumpWorld, TheBondsStabilityBoundCountsAClumpAsOneBody)
+{
+  BondParams params;
+  World world(settings());
+  world.addClump(pairSlab(1, Vec3(-0.3, 0.0, 0.0), 1));
+  world.addClump(pairSlab(2, Vec3(0.3, 0.0, 0.0), 3));
+  ASSERT_EQ(world.formBonds(params, 0.0), 2u);  // member 1-3 and 2-4; none inside a clump
+  const double m = world.clumps().clumps[0].mass_kg, k = memberBondStiffnessNpm(params, 0.3);
+  // One body of mass m on both bonds: omega^2 = (2/m) 2 k. A per-member sum would give (2/m) k,
+  // a bound sqrt(2) too long.
+  const double expected = 2.0 / std::sqrt(2.0 / m * 2.0 * k);
+  std::printf("two clumps of %.4g kg on two bonds of %.4g N/m: bound %.6g s (per member it would be %.6g s)\n", m, k,
+              world.bondStableTimeStepS(), expected * std::sqrt(2.0));
+  EXPECT_NEAR(world.bondStableTimeStepS(), expected, 1e-12 * expected);
+
+  // The same path for free spheres: two bonded spheres, each on its one bond.
+  World spheres(settings());
+  for (int s : { 0, 1 })
+  {
+    ParticleSpec p;
+    p.id = s;
+    p.radius_m = 0.3;
+    p.position_m = Vec3(s == 0 ? -0.3 : 0.3, 0.0, 0.0);
+    spheres.addParticle(p);
+  }
+  ASSERT_EQ(spheres.formBonds(params, 0.0), 1u);
+  const double ms = spheres.particles().mass_kg[0];
+  EXPECT_NEAR(spheres.bondStableTimeStepS(), 2.0 / std::sqrt(2.0 / ms * k), 1e-12 / std::sqrt(k / ms));
+
+  // Members to a bonded wall count on the clump too: a slab on a bonded floor has two more.
+  World on_floor(settings());
+  WallSpec floor = floorWall();
+  floor.bonded = true;
+  on_floor.addWall(floor);
+  on_floor.addClump(pairSlab(1, Vec3(-0.3, 0.0, 0.3), 1));
+  on_floor.addClump(pairSlab(2, Vec3(0.3, 0.0, 0.3), 3));
+  ASSERT_EQ(on_floor.formBonds(params, 0.0), 6u);
+  const double k_wall = memberBondStiffnessNpm(params, 0.3);  // BDS R_i to a wall: the same section
+  const double expected_floor = 2.0 / std::sqrt(2.0 / m * (2.0 * k + 2.0 * k_wall));
+  EXPECT_NEAR(on_floor.bondStableTimeStepS(), expected_floor, 1e-12 * expected_floor);
+}
+
+namespace
+{
+/// Bonded clumps: a row of three 1 x 2 slabs on a bonded floor, bonded member to member, a free
+/// sphere bonded to the last, partly under water; the first slab is thrown up and a heavy sphere
+/// falls on the middle one, so bonds load, soften and break.
+std::unique_ptr<World> bondedRaft(int threads)
+{
+  WorldSettings s = settings(1e-4);
+  s.threads = threads;
+  s.particle_material.restitution = 0.3;
+  s.water = Water{ 0.25, 1028.0, 0.0 };
+  auto world = std::make_unique<World>(s);
+  WallSpec floor = floorWall();
+  floor.bonded = true;
+  world->addWall(floor);
+  for (int k = 0; k < 3; ++k)
+  {
+    ClumpSpec c = pairSlab(k, Vec3(-0.6 + 0.6 * k, 0.0, 0.3), 10 * k + 10);
+    if (k == 0)
+      c.velocity_mps = Vec3(-0.3, 0.0, 0.8);
+    world->addClump(c);
+  }
+  ParticleSpec tail;
+  tail.id = 1;
+  tail.radius_m = 0.3;
+  tail.position_m = Vec3(1.2, -0.2, 0.3);
+  world->addParticle(tail);
+  ParticleSpec hammer;
+  hammer.id = 2;
+  hammer.radius_m = 0.25;
+  hammer.position_m = Vec3(0.0, 0.0, 1.2);
+  hammer.velocity_mps = Vec3(0.0, 0.0, -3.0);
+  world->addParticle(hammer);
+  world->formBonds(BondParams(), 0.0);
+  return world;
+}
+}  // namespace
+
+TEST(ClumpWorld, BondedClumpsAreBitwiseTheSameOnOneAndTwoThreads)
+{
+  std::vector<std::unique_ptr<World>> worlds;
+  for (int threads : { 1, 2 })
+    worlds.push_back(bondedRaft(threads));
+  const std::size_t formed = worlds[0]->pairBonds().size() + worlds[0]->wallBonds().size();
+  EXPECT_EQ(formed, 4u + 1u + 7u);  // members 2 + 2, tail to a member, six members and the tail to the floor
+  for (int k = 0; k < 4000; ++k)
+    for (auto& w : worlds)
+      w->step();
+  const BondCounts counts = worlds[0]->bondCounts();
+  std::printf("bonded raft after 4000 steps: %zu bonds, %zu intact, %zu softening, %zu broken\n", formed, counts.intact,
+              counts.softening, counts.broken);
+  EXPECT_GT(counts.broken, 0u);
+  EXPECT_GT(counts.intact, 0u);
+  EXPECT_EQ(worlds[1]->particles().x_m, worlds[0]->particles().x_m);
+  EXPECT_EQ(worlds[1]->particles().v_mps, worlds[0]->particles().v_mps);
+  EXPECT_EQ(saved(*worlds[1]), saved(*worlds[0]));
+  EXPECT_EQ(worlds[1]->energy().balanceJ(), worlds[0]->energy().balanceJ());
+  EXPECT_EQ(worlds[1]->bondCounts().broken, counts.broken);
+}
+
+TEST(ClumpWorld, TwoBondedClumpsVibratingElasticallyKeepAConservativeLedger)
+{
+  // No gravity, no damping, no friction: the clumps' kinetic energy goes into the bonds' and the
+  // contacts' elastic energy and back; the bonds stay below the peak (no damage).
+  const double dt = 2e-5;
+  WorldSettings s = settings(dt);
+  s.gravity_mps2 = Vec3::Zero();
+  s.particle_material.friction = 0.0;
+  s.particle_material.restitution = 1.0;
+  s.particle_material.rolling_friction = 0.0;
+  World world(s);
+  ClumpSpec a = pairSlab(1, Vec3(-0.3, 0.0, 0.0), 1), b = pairSlab(2, Vec3(0.3, 0.0, 0.0), 3);
+  a.velocity_mps = Vec3(-0.05, 0.0, 0.0);
+  b.velocity_mps = Vec3(0.05, 0.01, 0.0);
+  b.angular_velocity_radps = Vec3(0.0, 0.0, 0.02);
+  world.addClump(a);
+  world.addClump(b);
+  ASSERT_EQ(world.formBonds(BondParams(), 0.0), 2u);
+  ASSERT_LT(dt, 0.1 * world.bondStableTimeStepS());
+  world.evaluateForces();
+  const double balance0 = world.energy().balanceJ(), kinetic0 = world.energy().kinetic_j;
+  double drift = 0.0, bond_max = 0.0, opening_max = 0.0;
+  for (int k = 0; k < 20000; ++k)
+  {
+    world.step();
+    drift = std::max(drift, std::abs(world.energy().balanceJ() - balance0));
+    bond_max = std::max(bond_max, world.energy().bond_elastic_j);
+    opening_max =
+        std::max(opening_max, (world.clumps().clumps[1].x_m - world.clumps().clumps[0].x_m).x() - 0.6);
+  }
+  std::printf("bonded clumps vibrating: kinetic %.4g J, bonds' elastic energy up to %.4g J, opening up to %.4g mm, "
+              "balance drift %.3g J\n",
+              kinetic0, bond_max, opening_max * 1e3, drift);
+  EXPECT_EQ(world.bondCounts().intact, 2u);
+  EXPECT_GT(bond_max, 0.3 * kinetic0) << "the bonds take up the motion";
+  EXPECT_LT(opening_max, 1e-3) << "below the peak";
+  EXPECT_LT(drift, 1e-3 * kinetic0);
+}

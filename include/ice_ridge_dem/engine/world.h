@@ -97,7 +97,9 @@ public:
   /// `gap_m` apart and from particles to walls marked `bonded`. Returns the number formed.
   std::size_t formBonds(const BondParams& params, double gap_m);
   /// Largest stable step of the bonded system, 2 / omega_max with omega_max^2 = max_i (2/m_i)
-  /// sum_bonds (k_n + 3.5 k_t), k = S A (docs/model.md section 2); infinite without bonds.
+  /// sum_bonds (k_n + 3.5 k_t), k = S A (docs/model.md section 2); infinite without bonds. The
+  /// max runs over bodies: a clump is one (the bonds of all its members summed on its mass), a
+  /// free sphere another.
   double bondStableTimeStepS() const;
   /// Changes the time step (before the first step, e.g. once bonds bound it).
   void setTimeStepS(double time_step_s);
