@@ -475,10 +475,6 @@ SceneConfig loadSceneFile(const std::string& file, const std::vector<std::string
     if (world.water && world.water->drag_coefficient > 0.0)
       throw ConfigError(file, "water.drag_coefficient",
                         "water drag on clumps is not modelled yet: set it to 0 in a scene with clumps");
-    if (scene.form_bonds)
-      throw ConfigError(file, "bond",
-                        "freeze bonds in a scene with clumps are not supported yet: remove bond or set bond.create: "
-                        "none");
     checkClumps(scene);
   }
 

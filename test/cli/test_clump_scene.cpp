@@ -50,7 +50,9 @@ TEST(ClumpScene, BadClumpsAreRefusedNamingTheKey)
   };
   const std::vector<Bad> cases = {
     { { "water={level_m: 0.0, drag_coefficient: 1.0}" }, "water.drag_coefficient", "drag on clumps" },
-    { { "bond={strength_pa: 1e5}" }, "bond", "not supported yet" },
+    // Bonds are allowed with clumps, and their stability bound counts the clump as one body.
+    { { "bond={strength_pa: 1e5, gap_m: 0.1}", "walls.0.bonded=true", "time_step_s=0.01" }, "time_step_s",
+      "stability bound of the bonds" },
     { { "clumps.0.members.5.offset_m=[3.0, 0.2, 0]" }, "clumps.0.members", "connected body" },
     { { "clumps.0.members.5.id=1" }, "clumps.0.members.5.id", "already used" },
     { { "clumps.0.members.5.id=100" }, "id", "already used" },
