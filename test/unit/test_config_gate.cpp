@@ -230,7 +230,8 @@ TEST(ConfigGate, EveryStructureKeyIsRefusedBadNamingIt)
 TEST(ConfigGate, EverySceneKeyIsRefusedBadNamingIt)
 {
   for (const char* scene :
-       { "pair_collision.yaml", "bonded_chain.yaml", "moving_wall.yaml", "floating.yaml", "clump_slab.yaml" })
+       { "pair_collision.yaml", "bonded_chain.yaml", "moving_wall.yaml", "floating.yaml", "clump_slab.yaml",
+         "clump_bonded_raft.yaml" })
   {
     const std::size_t tried = tryEveryKey([](const std::string& f) { loadSceneFile(f); }, testData(scene), {});
     EXPECT_GT(tried, 30u) << scene;
