@@ -241,7 +241,6 @@ void World::saveState(StateWriter& out) const
       out.f64(c);
     for (int c = 0; c < 4; ++c)
       out.f64(clump.rotation.conjugate_momentum[c]);
-    out.vec3(clump.omega_radps);
     out.vec3(clump.force_n);
     out.vec3(clump.torque_nm);
   }
@@ -362,7 +361,7 @@ void World::loadState(StateReader& in)
     clump.rotation.q_body_to_world = Quat(q[0], q[1], q[2], q[3]);
     for (int c = 0; c < 4; ++c)
       clump.rotation.conjugate_momentum[c] = in.f64("the clumps");
-    clump.omega_radps = in.vec3("the clumps");
+    clump.omega_radps = worldAngularVelocity(clump.rotation, clump.principal_moments_kgm2);  // derived, not saved
     clump.force_n = in.vec3("the clumps");
     clump.torque_nm = in.vec3("the clumps");
   }

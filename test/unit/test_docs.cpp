@@ -25,10 +25,7 @@ const fs::path kRoot = fs::canonical(fs::path(RIDGE_CONFIG_DIR) / "..");
 
 std::string readText(const fs::path& path)
 {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return test::readText(path.string());  // test_support's
 }
 
 std::vector<std::string> linesOf(const std::string& text)
