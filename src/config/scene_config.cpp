@@ -471,12 +471,7 @@ SceneConfig loadSceneFile(const std::string& file, const std::vector<std::string
   checkParticles(scene.particles, file);
   checkParticlesAgainstWalls(scene);
   if (!scene.clumps.empty())
-  {
-    if (world.water && world.water->drag_coefficient > 0.0)
-      throw ConfigError(file, "water.drag_coefficient",
-                        "water drag on clumps is not modelled yet: set it to 0 in a scene with clumps");
     checkClumps(scene);
-  }
 
   if (!scene.time_step_explicit)
   {

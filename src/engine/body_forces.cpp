@@ -28,21 +28,30 @@ double buoyancyPotentialJ(const Water& water, double gravity_mps2, double centre
   return water.density_kgpm3 * gravity_mps2 * integral;
 }
 
+Vec3 quadraticDragN(const Water& water, double radius_m, double wet_fraction, const Vec3& velocity_mps)
+{
+  const double area = kPi * radius_m * radius_m * wet_fraction;
+  return (-0.5 * water.density_kgpm3 * water.drag_coefficient * area * velocity_mps.norm()) * velocity_mps;
+}
+
+Vec3 rotationalDragNm(const Water& water, double radius_m, double wet_fraction, const Vec3& angular_velocity_radps)
+{
+  const double r5 = std::pow(radius_m, 5);
+  return (-0.5 * water.density_kgpm3 * water.drag_coefficient * wet_fraction * r5 * angular_velocity_radps.norm()) *
+         angular_velocity_radps;
+}
+
 Vec3 dragForceN(const Water& water, double centre_z_m, double radius_m, const Vec3& velocity_mps)
 {
   if (water.drag_coefficient == 0.0)
     return Vec3::Zero();
-  const double area = kPi * radius_m * radius_m * submergedFraction(water, centre_z_m, radius_m);
-  return (-0.5 * water.density_kgpm3 * water.drag_coefficient * area * velocity_mps.norm()) * velocity_mps;
+  return quadraticDragN(water, radius_m, submergedFraction(water, centre_z_m, radius_m), velocity_mps);
 }
 
 Vec3 dragTorqueNm(const Water& water, double centre_z_m, double radius_m, const Vec3& angular_velocity_radps)
 {
   if (water.drag_coefficient == 0.0)
     return Vec3::Zero();
-  const double r5 = std::pow(radius_m, 5);
-  return (-0.5 * water.density_kgpm3 * water.drag_coefficient * submergedFraction(water, centre_z_m, radius_m) *
-          r5 * angular_velocity_radps.norm()) *
-         angular_velocity_radps;
+  return rotationalDragNm(water, radius_m, submergedFraction(water, centre_z_m, radius_m), angular_velocity_radps);
 }
 }  // namespace ice_ridge_dem

@@ -3,10 +3,11 @@
 // particle; driftClumps then overwrites their positions and velocities with their clump's rigid
 // motion, and addClumpLoadsAndKick, once the interaction stage has given every member its contact
 // and bond loads, sums them onto the clump with its own body loads and gives the closing half
-// kick. The members' own per-sphere body loads (formed by the body-load pass for every particle)
+// kick. The members' own per-sphere body loads (formed by the body-load pass for every particle, drag left out)
 // are left out and cleared. Clumps are walked in their order and each clump's members in its
 // spec's order: the sums do not depend on the thread count.
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "ice_ridge_dem/engine/world.h"
@@ -95,13 +96,15 @@ void World::driftClumps()
 }
 
 // The members' contact and bond loads (rolling friction's torques included) summed onto each
-// clump, torques about its centre of mass; its gravity and buoyancy added; (kick) the closing
+// clump, torques about its centre of mass; its gravity, buoyancy and drag added (the drag's power
+// into the ledger); (kick) the closing
 // half kick and the members' velocities set from their clump's.
 void World::addClumpLoadsAndKick(bool kick)
 {
   const double h = 0.5 * settings_.time_step_s;
   const Vec3& g = settings_.gravity_mps2;
   ParticleStore& p = particles_;
+  double drag_power_w = 0.0;
   for (Clump& clump : clumps_.clumps)
   {
     Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
@@ -120,7 +123,21 @@ void World::addClumpLoadsAndKick(bool kick)
       const Submerged wet = submergedPart(clump, p, water.level_m, clump_scratch_);
       const Vec3 buoyancy(0.0, 0.0, water.density_kgpm3 * -g.z() * wet.volume_m3);
       force += buoyancy;
-      torque += (wet.centre_m - clump.x_m).cross(buoyancy);
+      const Vec3 arm = wet.centre_m - clump.x_m;
+      torque += arm.cross(buoyancy);
+      if (water.drag_coefficient > 0.0 && wet.volume_m3 > 0.0)
+      {
+        // Drag on the sphere of the union's volume with the union's wet fraction, at the centre
+        // of buoyancy with that point's velocity (docs/model.md section 3).
+        const double fraction = wet.volume_m3 / clump.volume_m3;
+        const double radius = std::cbrt(3.0 * clump.volume_m3 / (4.0 * kPi));
+        const Vec3 v_wet = clump.v_mps + clump.omega_radps.cross(arm);
+        const Vec3 drag = quadraticDragN(water, radius, fraction, v_wet);
+        const Vec3 spin_drag = rotationalDragNm(water, radius, fraction, clump.omega_radps);
+        force += drag;
+        torque += arm.cross(drag) + spin_drag;
+        drag_power_w -= drag.dot(v_wet) + spin_drag.dot(clump.omega_radps);
+      }
     }
     clump.force_n = force;
     clump.torque_nm = torque;
@@ -144,6 +161,8 @@ void World::addClumpLoadsAndKick(bool kick)
       p.omega_radps[i] = clump.omega_radps;
     }
   }
+  if (kick)
+    accumulated_.drag_dissipated_j += drag_power_w * 2.0 * h;
 }
 
 // Gravity's -M g . X and buoyancy's rho_w g V_s (z_w - z_B), the union's integral of

@@ -31,7 +31,7 @@ struct BodyLoads
     const Water& water = *settings.water;
     const double z = p.x_m[i].z(), r = p.radius_m[i];
     out.force_n.z() += buoyancyForceN(water, -g.z(), z, r);
-    if (water.drag_coefficient > 0.0)
+    if (water.drag_coefficient > 0.0 && p.clump_index[i] < 0)  // a clump's drag is its own (step_clumps.cpp)
     {
       const Vec3 drag = dragForceN(water, z, r, p.v_mps[i]);
       out.torque_nm = dragTorqueNm(water, z, r, p.omega_radps[i]);

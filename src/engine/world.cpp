@@ -84,8 +84,6 @@ std::size_t World::addClump(const ClumpSpec& spec)
 {
   if (spec.members.empty())
     throw std::invalid_argument("World::addClump: a clump needs at least one member");
-  if (settings_.water && settings_.water->drag_coefficient > 0.0)
-    throw std::invalid_argument("World::addClump: water drag on clumps is not modelled yet (drag_coefficient must be 0)");
   std::vector<ClumpMember> members;
   for (const ClumpMemberSpec& m : spec.members)
     members.push_back(ClumpMember{ m.offset_m, m.radius_m });

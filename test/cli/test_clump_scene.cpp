@@ -49,7 +49,6 @@ TEST(ClumpScene, BadClumpsAreRefusedNamingTheKey)
     std::string key, what;
   };
   const std::vector<Bad> cases = {
-    { { "water={level_m: 0.0, drag_coefficient: 1.0}" }, "water.drag_coefficient", "drag on clumps" },
     // Bonds are allowed with clumps, and their stability bound counts the clump as one body.
     { { "bond={strength_pa: 1e5, gap_m: 0.1}", "walls.0.bonded=true", "time_step_s=0.01" }, "time_step_s",
       "stability bound of the bonds" },

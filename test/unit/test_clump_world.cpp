@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -405,14 +406,117 @@ TEST(ClumpWorld, MembersKeepTheirClumpThroughTheWorldsReorder)
   EXPECT_EQ(ps.id[world.addedOrder()[6]], 1);
 }
 
-TEST(ClumpWorld, AddClumpRefusesWaterDragAndEmptyClumps)
+TEST(ClumpWorld, AddClumpRefusesAnEmptyClump)
 {
-  WorldSettings s = settings();
-  s.water = Water{ 0.0, 1028.0, 1.0 };
-  World with_drag(s);
-  EXPECT_THROW(with_drag.addClump(slab(1, Vec3::Zero(), 1)), std::invalid_argument);
   World world(settings());
   EXPECT_THROW(world.addClump(ClumpSpec()), std::invalid_argument);
+}
+
+// ---- Water drag on clumps ----
+
+namespace
+{
+/// The radius of the sphere of a clump's union volume, m.
+double equivalentRadiusM(const Clump& c) { return std::cbrt(3.0 * c.volume_m3 / (4.0 * kPi)); }
+}  // namespace
+
+TEST(ClumpWorld, ASubmergedSlabRisesAtTheTerminalSpeedOfItsDragAndTheLedgerBalances)
+{
+  // Wholly under water (the surface 100 m up), the slab's net buoyancy (rho_w - rho) g V meets the
+  // drag 1/2 rho_w C_d pi R_eq^2 v^2 of the sphere of its union's volume at
+  // v_t = sqrt(2 (rho_w - rho) g V / (rho_w C_d pi R_eq^2)).
+  WorldSettings s = settings(2e-4);
+  s.particle_material.density_kgpm3 = 920.0;
+  s.water = Water{ 100.0, 1028.0, 1.0 };
+  World world(s);
+  world.addClump(slab(1, Vec3::Zero(), 1));
+  world.evaluateForces();
+  const Clump& c = world.clumps().clumps[0];
+  const double r_eq = equivalentRadiusM(c), g = 9.81;
+  const double v_t = std::sqrt(2.0 * (1028.0 - 920.0) * g * c.volume_m3 / (1028.0 * 1.0 * kPi * r_eq * r_eq));
+  const double balance0 = world.energy().balanceJ();
+  for (int k = 0; k < 100000; ++k)  // 20 s, some twenty times v_t / (net acceleration)
+    world.step();
+  const EnergyReport e = world.energy();
+  std::printf("rising slab: %.9g m/s against v_t %.9g m/s; drag dissipated %.6g J, balance drift %.3g J\n",
+              c.v_mps.z(), v_t, e.drag_dissipated_j, e.balanceJ() - balance0);
+  EXPECT_NEAR(c.v_mps.z(), v_t, 1e-6 * v_t);
+  EXPECT_LT(std::hypot(c.v_mps.x(), c.v_mps.y()), 1e-12) << "it rises straight";
+  EXPECT_LT(c.omega_radps.norm(), 1e-12) << "without a turn";
+  EXPECT_GT(e.drag_dissipated_j, 0.9 * (1028.0 - 920.0) * g * c.volume_m3 * (c.x_m.z() - 0.0));
+  // The drag is taken at the half step's velocity (as for spheres): first order in dt, 0.047 J at
+  // this step and 0.024 J at half of it.
+  EXPECT_LT(std::abs(e.balanceJ() - balance0), 1e-5 * e.drag_dissipated_j);
+}
+
+namespace
+{
+/// A slab at the water's density spinning at 2 rad/s about z for 5 s at step dt: its final
+/// omega_z and the closed form at its final time.
+std::pair<double, double> spinDown(double dt)
+{
+  WorldSettings s = settings(dt);
+  s.particle_material.density_kgpm3 = 1028.0;
+  s.water = Water{ 100.0, 1028.0, 1.0 };
+  World world(s);
+  ClumpSpec spec = slab(1, Vec3::Zero(), 1);
+  spec.angular_velocity_radps = Vec3(0.0, 0.0, 2.0);  // a flat slab's largest moment is about z
+  world.addClump(spec);
+  world.evaluateForces();
+  const Clump& c = world.clumps().clumps[0];
+  const double i3 = c.principal_moments_kgm2[2], k = 0.5 * 1028.0 * 1.0 * std::pow(equivalentRadiusM(c), 5);
+  for (int n = 0; n < static_cast<int>(std::lround(5.0 / dt)); ++n)
+    world.step();
+  EXPECT_LT(c.v_mps.norm(), 1e-12) << "neutrally buoyant, it stays";
+  EXPECT_LT(std::hypot(c.omega_radps.x(), c.omega_radps.y()), 1e-12) << "it keeps its axis";
+  return { c.omega_radps.z(), 2.0 / (1.0 + k * 2.0 * world.timeS() / i3) };
+}
+}  // namespace
+
+TEST(ClumpWorld, ASpinningNeutrallyBuoyantSlabSlowsByTheRotationalDrag)
+{
+  // At the water's density and wholly under water, the centre of buoyancy is the centre of mass:
+  // only the spin's drag acts. Spinning about its principal axis of the largest moment I_3 it
+  // keeps that axis, and I_3 d(omega)/dt = -1/2 rho_w C_d R_eq^5 omega^2 gives
+  // omega(t) = omega_0 / (1 + k omega_0 t / I_3), k = 1/2 rho_w C_d R_eq^5. The drag is taken at
+  // the half step's spin, so the error is first order in dt: it halves with the step.
+  const auto [coarse, expected_coarse] = spinDown(2e-4);
+  const auto [fine, expected_fine] = spinDown(1e-4);
+  const double error_coarse = std::abs(coarse - expected_coarse) / expected_coarse;
+  const double error_fine = std::abs(fine - expected_fine) / expected_fine;
+  std::printf("spinning slab: omega %.9g rad/s against %.9g rad/s (relative %.3g at dt 2e-4, %.3g at 1e-4)\n",
+              coarse, expected_coarse, error_coarse, error_fine);
+  EXPECT_LT(expected_coarse, 0.9 * 2.0) << "the drag must matter over the run";
+  EXPECT_LT(error_coarse, 5e-5);
+  EXPECT_NEAR(error_coarse / error_fine, 2.0, 0.2) << "first order in the step";
+}
+
+TEST(ClumpWorld, AOneSphereClumpFeelsTheDragOfTheSphere)
+{
+  // The law is written once: a clump of one sphere and the sphere, both rising from rest, feel
+  // the same drag at the same speed; their speeds differ only by the union's integrated volume
+  // (the column integration's 1e-5).
+  WorldSettings s = settings(2e-4);
+  s.particle_material.density_kgpm3 = 920.0;
+  s.water = Water{ 100.0, 1028.0, 1.0 };
+  World world(s);
+  ClumpSpec one;
+  one.id = 1;
+  one.position_m = Vec3(-2.0, 0.0, 0.0);
+  one.members = { ClumpMemberSpec{ 1, Vec3::Zero(), 0.4 } };
+  world.addClump(one);
+  ParticleSpec sphere;
+  sphere.id = 2;
+  sphere.radius_m = 0.4;
+  sphere.position_m = Vec3(2.0, 0.0, 0.0);
+  const std::size_t i = world.addParticle(sphere);
+  for (int n = 0; n < 20000; ++n)
+    world.step();
+  const std::size_t j = world.addedOrder()[i];
+  const double v_clump = world.clumps().clumps[0].v_mps.z(), v_sphere = world.particles().v_mps[j].z();
+  std::printf("one-sphere clump %.9g m/s, sphere %.9g m/s\n", v_clump, v_sphere);
+  EXPECT_GT(v_sphere, 0.5);
+  EXPECT_NEAR(v_clump, v_sphere, 1e-4 * v_sphere);
 }
 
 // ---- Freeze bonds with clumps (issue 27, item 2) ----

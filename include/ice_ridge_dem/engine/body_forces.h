@@ -34,8 +34,13 @@ inline double buoyancyForceN(const Water& water, double gravity_mps2, double cen
 }
 /// Potential of the buoyancy force, rho_w g * integral of V_s dh, so that F_b = -dU/dz, J.
 double buoyancyPotentialJ(const Water& water, double gravity_mps2, double centre_z_m, double radius_m);
-/// Quadratic drag -1/2 rho_w C_d (pi R^2 V_s/V) |v| v on the submerged fraction, N.
+/// The drag law, once: quadratic drag -1/2 rho_w C_d (pi R^2 f) |v| v on a body of radius R
+/// whose fraction f = V_s/V is under water, N.
+Vec3 quadraticDragN(const Water& water, double radius_m, double wet_fraction, const Vec3& velocity_mps);
+/// Its rotational analogue -1/2 rho_w C_d f R^5 |omega| omega, N m (a documented choice).
+Vec3 rotationalDragNm(const Water& water, double radius_m, double wet_fraction, const Vec3& angular_velocity_radps);
+/// quadraticDragN on a sphere, f from its submerged cap, N.
 Vec3 dragForceN(const Water& water, double centre_z_m, double radius_m, const Vec3& velocity_mps);
-/// Rotational analogue -1/2 rho_w C_d (V_s/V) R^5 |omega| omega, N m (a documented choice).
+/// rotationalDragNm on a sphere, f from its submerged cap, N m.
 Vec3 dragTorqueNm(const Water& water, double centre_z_m, double radius_m, const Vec3& angular_velocity_radps);
 }  // namespace ice_ridge_dem
