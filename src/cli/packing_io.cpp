@@ -13,4 +13,18 @@ void writePackingCsv(const std::string& path, const std::vector<ParticleSpec>& p
                  p.position_m.z());
   out.close();
 }
+
+void writeSlabsCsv(const std::string& path, const std::vector<ClumpSpec>& slabs)
+{
+  OutputFile out(path);
+  std::fprintf(out.get(), "%s\n", kSlabsCsvHeader);
+  for (const ClumpSpec& slab : slabs)
+  {
+    const std::vector<Vec3> centres = clumpMemberCentresM(slab);
+    for (std::size_t k = 0; k < centres.size(); ++k)
+      std::fprintf(out.get(), "%d,%d,%.17g,%.17g,%.17g,%.17g\n", slab.id, slab.members[k].id, slab.members[k].radius_m,
+                   centres[k].x(), centres[k].y(), centres[k].z());
+  }
+  out.close();
+}
 }  // namespace ice_ridge_dem

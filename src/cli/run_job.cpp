@@ -21,11 +21,11 @@ namespace ice_ridge_dem
 {
 std::vector<std::string> runOutputNames(Scenario scenario)
 {
-  std::vector<std::string> names{ "keel.csv", "force.csv", "summary.json", "force.png", "snapshot_peak_bonds.csv",
+  std::vector<std::string> names{ "keel.csv", "slabs.csv", "force.csv", "summary.json", "force.png", "snapshot_peak_bonds.csv",
                                   "snapshot_peak_particles.csv", "snapshot_end_bonds.csv",
                                   "snapshot_end_particles.csv", "particle_properties.csv", "vtk" };
   if (scenario == Scenario::Structure)
-    names.insert(names.begin() + 4, { "bonds_plan.png", "bonds_side.png" });
+    names.insert(names.begin() + 5, { "bonds_plan.png", "bonds_side.png" });
   return names;
 }
 
@@ -108,8 +108,9 @@ void prepareKeel(RunJob& job, const std::vector<ParticleSpec>& loaded, const cha
   const auto pack_start = std::chrono::steady_clock::now();
   if (loaded.empty())
   {
-    std::fprintf(stderr, "%s: packing %d blocks by buoyancy under the layer (seed %llu)...\n", command,
-                 keelBlockCount(spec), static_cast<unsigned long long>(spec.seed));
+    std::fprintf(stderr, "%s: packing %d %s by buoyancy under the layer (seed %llu)...\n", command,
+                 keelBlockCount(spec), spec.slab_blocks ? "slab blocks" : "blocks",
+                 static_cast<unsigned long long>(spec.seed));
     job.keel = packKeel(spec);
   }
   else
@@ -119,15 +120,20 @@ void prepareKeel(RunJob& job, const std::vector<ParticleSpec>& loaded, const cha
     job.keel_loaded = true;
   }
   job.packing_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - pack_start).count();
-  std::fprintf(stderr, "%s: keel of %zu blocks, thickness %.2f m, porosity %.3f (%s, %.1f s)\n", command,
-               job.keel.blocks.size(), job.keel.thickness_m, job.keel.porosity,
+  std::fprintf(stderr, "%s: keel of %zu blocks%s, thickness %.2f m, porosity %.3f (%s, %.1f s)\n", command,
+               job.keel.blockCount(),
+               job.keel.slabs.empty() ? "" : (" (slabs of " + std::to_string(job.keel.sphereCount()) + " spheres)").c_str(),
+               job.keel.thickness_m, job.keel.porosity,
                loaded.empty() ? (job.keel.settled ? "packed" : "packed, NOT settled") : "loaded", job.packing_wall_s);
 }
 
 int finishRun(RunJob& job, DrivenRun& run, PunchSnapshots& snapshots, OutputSet& outputs, const char* command)
 {
   const PunchSpec& spec = job.config.keel();
-  writePackingCsv(outputs.stagedPath("keel.csv"), job.keel.blocks);
+  if (job.keel.slabs.empty())
+    writePackingCsv(outputs.stagedPath("keel.csv"), job.keel.blocks);
+  else
+    writeSlabsCsv(outputs.stagedPath("slabs.csv"), job.keel.slabs);
   Progress progress(command);
   nlohmann::json summary;
   summary["status"] = "ok";
@@ -215,7 +221,7 @@ int finishRun(RunJob& job, DrivenRun& run, PunchSnapshots& snapshots, OutputSet&
                    "earlier files were removed); vtk/run.pvd lists the others\n", command, missing,
                    vtk->directory().c_str());
   }
-  summary["particle_count"] = world.particles().size();
+  addBodyCounts(summary, world);
   summary["porosity"] = job.keel.porosity;
   summary["keel_thickness_m"] = job.keel.thickness_m;
   summary["keel_settled"] = job.keel.settled;

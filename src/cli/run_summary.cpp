@@ -37,6 +37,16 @@ nlohmann::json yamlToJson(const YAML::Node& node)
     return v;
   return text;
 }
+void addBodyCounts(nlohmann::json& summary, const World& world)
+{
+  std::size_t members = 0;
+  for (const Clump& clump : world.clumps().clumps)
+    members += clump.member_index.size();
+  summary["particle_count"] = world.particles().size() - members + world.clumps().size();
+  summary["sphere_count"] = world.particles().size();
+  summary["clump_count"] = world.clumps().size();
+}
+
 void addRunFigures(nlohmann::json& summary, const World& world, double wall_s, int threads, std::uint64_t seed)
 {
   const double particle_steps = static_cast<double>(world.stepCount()) * static_cast<double>(world.particles().size());

@@ -16,4 +16,7 @@ nlohmann::json yamlToJson(const YAML::Node& node);
 /// evaluation (energy_initial) and now (energy). Their balances differ by the energy the
 /// integration created or lost (a few per cent of the work done for a sound step).
 void addRunFigures(nlohmann::json& summary, const World& world, double wall_s, int threads, std::uint64_t seed);
+/// particle_count (the blocks: free spheres and clumps, each one body), sphere_count (every
+/// sphere, clump members included) and clump_count.
+void addBodyCounts(nlohmann::json& summary, const World& world);
 }  // namespace ice_ridge_dem

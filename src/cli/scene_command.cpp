@@ -10,6 +10,7 @@
 
 #include "commands.h"
 #include "csv_writers.h"
+#include "run_summary.h"
 #include "ice_ridge_dem/config/scene_config.h"
 #include "ice_ridge_dem/config/yaml_reader.h"
 #include "progress.h"
@@ -128,13 +129,7 @@ int runSceneCommand(const CommandLine& cmd)
   summary["wall_s"] = wall_s;
   summary["real_time_factor"] = wall_s > 0.0 ? world.timeS() / wall_s : 0.0;
   summary["ns_per_particle_step"] = particle_steps > 0.0 ? 1e9 * wall_s / particle_steps : 0.0;
-  // The blocks (free spheres and clumps, each one body) and the spheres (clump members included).
-  std::size_t members = 0;
-  for (const Clump& clump : world.clumps().clumps)
-    members += clump.member_index.size();
-  summary["particle_count"] = world.particles().size() - members + world.clumps().size();
-  summary["sphere_count"] = world.particles().size();
-  summary["clump_count"] = world.clumps().size();
+  addBodyCounts(summary, world);
   summary["wall_count"] = world.walls().size();
   const std::size_t bonds_initial = world.pairBonds().size() + world.wallBonds().size() + world.brokenBonds().size();
   const BondCounts bonds = world.bondCounts();

@@ -23,8 +23,7 @@ namespace
 double keelBlockEstimate(const PunchSpec& spec)
 {
   const PunchGeometry& g = spec.geometry;
-  const double mean_volume_m3 = meanUniformSphereVolumeM3(g.block_radius_min_m, g.block_radius_max_m);
-  return (1.0 - spec.porosity_guess) * keelDomainAreaM2(g) * g.keel_thickness_m / mean_volume_m3;
+  return (1.0 - spec.porosity_guess) * keelDomainAreaM2(g) * g.keel_thickness_m / meanKeelBlockVolumeM3(spec);
 }
 
 /// Rejects a keel of more blocks than `max_blocks`, saying where the number comes from.
@@ -35,7 +34,8 @@ void checkKeelSize(const YamlMap& top, const PunchSpec& spec, long max_blocks)
     return;
   std::ostringstream what;
   what << "a keel of " << blocks << " blocks (the domain's plan area x keel.thickness_m x (1 - packing.porosity_guess) "
-       << "over the mean volume of a block of keel.radius_min_m to radius_max_m) is more than packing.max_blocks = "
+       << "over the mean volume of a block, of keel.radius_min_m to radius_max_m or of packing.slab) is more than "
+       << "packing.max_blocks = "
        << max_blocks << "; the paper's keel has about 4300 blocks, packed in about 30 s on two cores, and the "
        << "time grows at least in proportion: raise packing.max_blocks (at most " << limits::kMaxKeelBlocks
        << ") to pack it anyway";
@@ -68,18 +68,72 @@ void readMaterialAndWater(const YamlMap& top, PunchSpec& s)
                                         std::to_string(s.material.density_kgpm3) + " so that the keel floats up");
 }
 
-void readKeelAndLayer(const YamlMap& geometry, PunchGeometry& g, double max_block_radius_m)
+bool slabBlocksRequested(const YamlMap& top)
+{
+  // Read before the geometry: a misspelt packing or block_shape would otherwise show as the
+  // sphere blocks' radius keys missing, so it is named here.
+  if (!top.has("packing"))
+  {
+    if (const std::string hint = top.misspellingHint("packing"); !hint.empty())
+      top.fail("packing", "not found" + hint);
+    return false;
+  }
+  const YamlMap packing = top.map("packing");
+  if (!packing.has("block_shape"))
+  {
+    if (const std::string hint = packing.misspellingHint("block_shape"); !hint.empty())
+      packing.fail("block_shape", "not found" + hint);
+    return false;
+  }
+  return packing.choice("block_shape", { "sphere", "slab" }, "sphere") == "slab";
+}
+
+void readKeelAndLayer(const YamlMap& geometry, PunchGeometry& g, double max_block_radius_m, bool slab_blocks)
 {
   const YamlMap keel = geometry.map("keel");
   g.keel_thickness_m = keel.number("thickness_m", Range{ 0.0, 50.0, true, false, false });
-  g.block_radius_min_m = keel.number("radius_min_m", Range::closed(limits::kMinRadiusM, 10.0));
-  g.block_radius_max_m =
-      keel.number("radius_max_m", Range{ g.block_radius_min_m, max_block_radius_m, false, false, false });
+  if (slab_blocks)
+  {
+    // The sizes of slab blocks are packing.slab's (readPackingSection sets the members' radius range).
+    for (const char* key : { "radius_min_m", "radius_max_m" })
+      if (keel.has(key))
+        keel.fail(key, "sphere blocks' radius; with packing.block_shape: slab the blocks' sizes are packing.slab's: "
+                       "leave it out");
+  }
+  else
+  {
+    g.block_radius_min_m = keel.number("radius_min_m", Range::closed(limits::kMinRadiusM, 10.0));
+    g.block_radius_max_m =
+        keel.number("radius_max_m", Range{ g.block_radius_min_m, max_block_radius_m, false, false, false });
+  }
   keel.finish();
   const YamlMap layer = geometry.map("consolidated_layer");
   g.layer_thickness_m = layer.number("thickness_m", Range{ 0.0, 20.0, true, false, false });
   layer.finish();
 }
+
+namespace
+{
+/// packing.slab: the slabs' thickness range, aspect ratios and members (slab_blocks.h). A side
+/// of n members with ratio r spaces them (r - 1) t / (n - 1) apart: at most t (r at most n),
+/// so that neighbours touch and the slab is one body; width at most length.
+SlabShape readSlabShape(const YamlMap& slab, double max_thickness_m)
+{
+  SlabShape shape;
+  shape.thickness_min_m = slab.number("thickness_min_m", Range::closed(0.05, max_thickness_m));
+  shape.thickness_max_m = slab.number("thickness_max_m", Range::closed(shape.thickness_min_m, max_thickness_m));
+  shape.members_along_length = static_cast<int>(slab.integer("members_along_length", 1, 16));
+  shape.members_along_width = static_cast<int>(slab.integer("members_along_width", 1, shape.members_along_length));
+  const double length_hi = shape.members_along_length;
+  shape.length_ratio_min = slab.number("length_ratio_min", Range::closed(1.0, length_hi));
+  shape.length_ratio_max = slab.number("length_ratio_max", Range::closed(shape.length_ratio_min, length_hi));
+  const double width_hi = std::min<double>(shape.members_along_width, shape.length_ratio_min);
+  shape.width_ratio_min = slab.number("width_ratio_min", Range::closed(1.0, width_hi));
+  shape.width_ratio_max = slab.number("width_ratio_max", Range::closed(shape.width_ratio_min, width_hi));
+  slab.finish();
+  return shape;
+}
+}  // namespace
 
 void readPackingSection(const YamlMap& top, PunchSpec& s, std::string& packing_file, long& max_blocks)
 {
@@ -90,6 +144,27 @@ void readPackingSection(const YamlMap& top, PunchSpec& s, std::string& packing_f
   s.packing_max_time_s = packing.number("max_time_s", Range{ 0.0, 1e4, true, false, false }, s.packing_max_time_s);
   packing_file = packing.text("file", "");
   max_blocks = packing.integer("max_blocks", 1, limits::kMaxKeelBlocks, limits::kDefaultMaxKeelBlocks);
+  s.slab_blocks.reset();
+  if (packing.choice("block_shape", { "sphere", "slab" }, "sphere") == "slab")
+  {
+    // A slab at most an eighth of the domain's width thick (as a sphere block's diameter) and
+    // half of it long.
+    const PunchGeometry& g = s.geometry;
+    const double domain_m = g.domain_box ? std::min(g.domain_box->length_m, g.domain_box->width_m) : 2.0 * g.domain_radius_m;
+    const YamlMap slab = packing.map("slab");
+    s.slab_blocks = readSlabShape(slab, 0.125 * domain_m);
+    if (const double length_m = s.slab_blocks->largestLengthM(); length_m > 0.5 * domain_m)
+      slab.fail("length_ratio_max", "the longest slab, length_ratio_max x thickness_max_m = " + shortestNumber(length_m) +
+                                        " m, must be at most half the domain's width, " +
+                                        shortestNumber(0.5 * domain_m) + " m");
+    s.geometry.block_radius_min_m = 0.5 * s.slab_blocks->thickness_min_m;  // the members' radius range
+    s.geometry.block_radius_max_m = 0.5 * s.slab_blocks->thickness_max_m;
+    if (!packing_file.empty())
+      packing.fail("file", "a keel file holds sphere blocks; a keel of slab blocks is packed from run.seed (leave "
+                           "packing.file empty)");
+  }
+  else if (packing.has("slab"))
+    packing.fail("slab", "read only with packing.block_shape: slab");
   packing.finish();
   checkKeelSize(top, s, max_blocks);
 }
@@ -259,8 +334,25 @@ void keelSectionsToYaml(YAML::Node& n, const PunchSpec& s, const std::string& pa
   n["water"]["density_kgpm3"] = yamlReal(s.water.density_kgpm3);
   n["water"]["drag_coefficient"] = yamlReal(s.water.drag_coefficient);
   n["geometry"]["keel"]["thickness_m"] = yamlReal(s.geometry.keel_thickness_m);
-  n["geometry"]["keel"]["radius_min_m"] = yamlReal(s.geometry.block_radius_min_m);
-  n["geometry"]["keel"]["radius_max_m"] = yamlReal(s.geometry.block_radius_max_m);
+  if (s.slab_blocks)
+  {
+    const SlabShape& slab = *s.slab_blocks;
+    n["packing"]["block_shape"] = "slab";
+    n["packing"]["slab"]["thickness_min_m"] = yamlReal(slab.thickness_min_m);
+    n["packing"]["slab"]["thickness_max_m"] = yamlReal(slab.thickness_max_m);
+    n["packing"]["slab"]["length_ratio_min"] = yamlReal(slab.length_ratio_min);
+    n["packing"]["slab"]["length_ratio_max"] = yamlReal(slab.length_ratio_max);
+    n["packing"]["slab"]["width_ratio_min"] = yamlReal(slab.width_ratio_min);
+    n["packing"]["slab"]["width_ratio_max"] = yamlReal(slab.width_ratio_max);
+    n["packing"]["slab"]["members_along_length"] = slab.members_along_length;
+    n["packing"]["slab"]["members_along_width"] = slab.members_along_width;
+  }
+  else
+  {
+    n["packing"]["block_shape"] = "sphere";
+    n["geometry"]["keel"]["radius_min_m"] = yamlReal(s.geometry.block_radius_min_m);
+    n["geometry"]["keel"]["radius_max_m"] = yamlReal(s.geometry.block_radius_max_m);
+  }
   n["geometry"]["consolidated_layer"]["thickness_m"] = yamlReal(s.geometry.layer_thickness_m);
   n["packing"]["porosity_guess"] = yamlReal(s.porosity_guess);
   n["packing"]["drag_coefficient"] = yamlReal(s.packing_drag_coefficient);

@@ -20,6 +20,23 @@ void saveRunSetup(StateWriter& out, const std::string& kind, const RunConfig& co
     out.f64(block.radius_m);
     out.vec3(block.position_m);
   }
+  // Slab blocks: each slab's pose and members (their mass properties are integrated again on load,
+  // to the same bits).
+  out.u64(keel.slabs.size());
+  for (const ClumpSpec& slab : keel.slabs)
+  {
+    out.u64(static_cast<std::uint64_t>(static_cast<std::int64_t>(slab.id)));
+    out.vec3(slab.position_m);
+    for (double c : { slab.orientation.w(), slab.orientation.x(), slab.orientation.y(), slab.orientation.z() })
+      out.f64(c);
+    out.u64(slab.members.size());
+    for (const ClumpMemberSpec& m : slab.members)
+    {
+      out.u64(static_cast<std::uint64_t>(static_cast<std::int64_t>(m.id)));
+      out.vec3(m.offset_m);
+      out.f64(m.radius_m);
+    }
+  }
   out.f64(keel.thickness_m);
   out.f64(keel.porosity);
   out.f64(keel.pack_sim_time_s);
@@ -50,10 +67,44 @@ RunConfig loadRunSetup(StateReader& in, const std::string& kind, const std::stri
     block.radius_m = in.f64("its keel");
     block.position_m = in.vec3("its keel");
   }
+  const std::uint64_t slabs = in.u64("its keel");
+  if (slabs > in.remaining() / 80)  // each slab is at least 80 bytes
+    throw StateError("corrupt: it counts " + std::to_string(slabs) + " slabs");
+  keel.slabs.resize(slabs);
+  for (ClumpSpec& slab : keel.slabs)
+  {
+    slab.id = static_cast<int>(static_cast<std::int64_t>(in.u64("its keel")));
+    slab.position_m = in.vec3("its keel");
+    double q[4];
+    for (double& c : q)
+      c = in.f64("its keel");
+    slab.orientation = Quat(q[0], q[1], q[2], q[3]);
+    const std::uint64_t members = in.u64("its keel");
+    if (members == 0 || members > in.remaining() / 40)  // each member is 40 bytes
+      throw StateError("corrupt: a slab counts " + std::to_string(members) + " members");
+    slab.members.resize(members);
+    for (ClumpMemberSpec& m : slab.members)
+    {
+      m.id = static_cast<int>(static_cast<std::int64_t>(in.u64("its keel")));
+      m.offset_m = in.vec3("its keel");
+      m.radius_m = in.f64("its keel");
+    }
+  }
   keel.thickness_m = in.f64("its keel");
   keel.porosity = in.f64("its keel");
   keel.pack_sim_time_s = in.f64("its keel");
   keel.settled = in.u8("its keel") != 0;
+  if (!keel.slabs.empty())
+  {
+    const double density = config.keel().material.density_kgpm3;
+    for (std::size_t k = 0; k < keel.slabs.size(); ++k)
+    {
+      std::vector<ClumpMember> members;
+      for (const ClumpMemberSpec& m : keel.slabs[k].members)
+        members.push_back(ClumpMember{ m.offset_m, m.radius_m });
+      keel.slabs[k].mass = unionMassProperties(members, density);
+    }
+  }
   return config;
 }
 }  // namespace ice_ridge_dem

@@ -42,7 +42,7 @@ StructureConfig readStructureConfig(const YAML::Node& root, const std::string& f
   box.width_m = domain.number("width_m", Range::closed(1.0, 200.0));
   domain.finish();
   g.domain_box = box;
-  readKeelAndLayer(geometry, g, 0.125 * std::min(box.length_m, box.width_m));
+  readKeelAndLayer(geometry, g, 0.125 * std::min(box.length_m, box.width_m), slabBlocksRequested(top));
   geometry.finish();
 
   // The structure stays a block's diameter (4 radius_max_m across) inside the domain's sides, and
@@ -60,6 +60,9 @@ StructureConfig readStructureConfig(const YAML::Node& root, const std::string& f
   structure.finish();
 
   readPackingSection(top, s, config.packing_file, config.max_blocks);
+  if (s.slab_blocks)
+    top.map("packing").fail("block_shape", "slab blocks run in the punch so far (ridge_dem punch); the structure's "
+                                           "keel is of spheres: sphere");
 
   const YamlMap bond = top.map("bond");
   readBondSection(bond, s);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "ice_ridge_dem/engine/world.h"
@@ -63,7 +64,8 @@ constexpr double kSoftRestitution = 0.2;
 /// Runs one settling stage with the modulus divided by `softening`; updates the positions and
 /// returns true when every block got slower than the settle speed (after `min_time_s`).
 bool settleStage(const BuoyantPackingSpec& spec, double softening, double friction, double min_time_s,
-                 double max_time_s, std::vector<ParticleSpec>& particles, BuoyantPacking& out)
+                 double max_time_s, std::vector<ParticleSpec>& particles, std::vector<ClumpSpec>& clumps,
+                 BuoyantPacking& out)
 {
   WorldSettings settings;
   settings.particle_material = spec.material;
@@ -76,10 +78,12 @@ bool settleStage(const BuoyantPackingSpec& spec, double softening, double fricti
     settings.particle_material.restitution = std::min(settings.particle_material.restitution, kSoftRestitution);
   settings.water = spec.water;
   settings.water->drag_coefficient = spec.drag_coefficient;
-  settings.skin_m = 0.1 * spec.radius_min_m;
+  settings.skin_m = 0.1 * (clumps.empty() ? spec.radius_min_m : smallestMemberRadiusM(clumps));
   // The soft stages take a larger fraction of their (longer) Rayleigh step: their contacts are
   // strongly damped and only the packed geometry is kept.
-  settings.time_step_s = recommendedTimeStepS(particles, settings.particle_material, softening > 1.0 ? 0.35 : 0.2);
+  const double fraction = softening > 1.0 ? 0.35 : 0.2;
+  settings.time_step_s = clumps.empty() ? recommendedTimeStepS(particles, settings.particle_material, fraction)
+                                        : fraction * rayleighTimeStepS(smallestMemberRadiusM(clumps), settings.particle_material);
   settings.threads = spec.threads;
   settings.work_chunks = spec.work_chunks;
 
@@ -91,6 +95,8 @@ bool settleStage(const BuoyantPackingSpec& spec, double softening, double fricti
   const std::vector<std::size_t> order = orderInSlabs(particles);
   for (std::size_t k : order)
     world.addParticle(particles[k]);
+  for (const ClumpSpec& clump : clumps)
+    world.addClump(clump);  // the World orders the members with the rest (World::orderParticles)
 
   const double check_interval_s = 0.25;
   const auto steps_per_check = static_cast<std::uint64_t>(std::ceil(check_interval_s / settings.time_step_s));
@@ -103,10 +109,11 @@ bool settleStage(const BuoyantPackingSpec& spec, double softening, double fricti
       if (spec.progress && !spec.progress(out.sim_time_s + world.timeS()))
         throw PackingCancelled();
     }
+    // Over every sphere, a slab's members included: a turning slab's ends move.
     double sum_sq = 0.0;
     for (const Vec3& v : world.particles().v_mps)
       sum_sq += v.squaredNorm();
-    const double rms_speed = std::sqrt(sum_sq / static_cast<double>(particles.size()));
+    const double rms_speed = std::sqrt(sum_sq / static_cast<double>(world.particles().size()));
     // The soft stages only bring the blocks near rest (the final stage checks rest at the real
     // stiffness): three times the settle speed.
     settled = world.timeS() >= min_time_s && rms_speed < (softening > 1.0 ? 3.0 : 1.0) * spec.settle_speed_mps;
@@ -119,15 +126,103 @@ bool settleStage(const BuoyantPackingSpec& spec, double softening, double fricti
     p.velocity_mps = Vec3::Zero();
     p.angular_velocity_radps = Vec3::Zero();
   }
+  for (std::size_t k = 0; k < clumps.size(); ++k)
+  {
+    const Clump& c = world.clumps().clumps[k];
+    clumps[k].position_m = c.x_m;
+    clumps[k].orientation = inputOrientation(c).normalized();
+    clumps[k].velocity_mps = Vec3::Zero();
+    clumps[k].angular_velocity_radps = Vec3::Zero();
+  }
   out.sim_time_s += world.timeS();
   out.steps += world.stepCount();
   return settled;
 }
 }  // namespace
 
+double smallestMemberRadiusM(const std::vector<ClumpSpec>& clumps)
+{
+  double smallest = std::numeric_limits<double>::infinity();
+  for (const ClumpSpec& c : clumps)
+    for (const ClumpMemberSpec& m : c.members)
+      smallest = std::min(smallest, m.radius_m);
+  return smallest;
+}
+
+namespace
+{
+/// The slabs' lattice: cells that hold the largest slab tilted by up to kSlabTiltMaxRad from lying
+/// flat, in layers below the lid whose slabs lie along x and along y in turn (crossed, as rubble
+/// is not stacked), each slab tilted about a random horizontal axis. A rotation by theta about
+/// any axis widens a box's half-extent h_i by at most (sin theta + 1 - cos theta) (h_j + h_k).
+constexpr double kSlabTiltMaxRad = 0.15;
+
+std::vector<ClumpSpec> seedSlabs(const BuoyantPackingSpec& spec, std::mt19937_64& rng)
+{
+  const SlabShape& shape = *spec.slabs;
+  const double widen = std::sin(kSlabTiltMaxRad) + 1.0 - std::cos(kSlabTiltMaxRad);
+  const double hl = 0.5 * shape.largestLengthM(), hw = 0.5 * shape.largestWidthM(), ht = 0.5 * shape.thickness_max_m;
+  const double gap = 0.02 * shape.thickness_max_m;
+  const double along = hl + widen * (hw + ht) + 0.5 * gap, across = hw + widen * (hl + ht) + 0.5 * gap;
+  const double half_height = ht + widen * (hl + hw) + 0.5 * gap;
+  const double plan_reach = std::hypot(along, across);
+  std::vector<ClumpSpec> seeded;
+  for (int layer = 0; static_cast<int>(seeded.size()) < spec.count; ++layer)
+  {
+    const bool along_x = layer % 2 == 0;
+    const double ex = along_x ? along : across, ey = along_x ? across : along;
+    const double z = spec.lid_z_m - half_height - 2.0 * half_height * layer;
+    const double reach_x = spec.box ? 0.5 * spec.box->length_m - ex : spec.domain_radius_m - plan_reach;
+    const double reach_y = spec.box ? 0.5 * spec.box->width_m - ey : spec.domain_radius_m - plan_reach;
+    if (std::min(reach_x, reach_y) < 0.0)
+      throw std::invalid_argument("packUnderLid: the domain is narrower than the largest slab");
+    const int n_x = static_cast<int>(reach_x / (2.0 * ex)), n_y = static_cast<int>(reach_y / (2.0 * ey));
+    for (int b = -n_y; b <= n_y && static_cast<int>(seeded.size()) < spec.count; ++b)
+      for (int a = -n_x; a <= n_x && static_cast<int>(seeded.size()) < spec.count; ++a)
+      {
+        const double x = 2.0 * ex * a, y = 2.0 * ey * b;
+        if (!spec.box && std::hypot(x, y) > reach_x)
+          continue;
+        const std::uint64_t bits_t = rng(), bits_l = rng(), bits_w = rng(), bits_axis = rng(), bits_tilt = rng();
+        ClumpSpec slab = drawSlab(shape, bits_t, bits_l, bits_w, static_cast<int>(seeded.size()));
+        const double axis_angle = uniformFromBits(bits_axis, 0.0, 2.0 * kPi);
+        const Quat tilt(Eigen::AngleAxisd(uniformFromBits(bits_tilt, 0.0, kSlabTiltMaxRad),
+                                          Vec3(std::cos(axis_angle), std::sin(axis_angle), 0.0)));
+        const Quat yaw(Eigen::AngleAxisd(along_x ? 0.0 : 0.5 * kPi, Vec3::UnitZ()));
+        slab.orientation = (tilt * yaw).normalized();
+        slab.position_m = Vec3(x, y, z);
+        seeded.push_back(std::move(slab));
+      }
+  }
+  // Each slab's mass properties once, for every stage's World (about 1 ms each; independent).
+  const double density = spec.material.density_kgpm3;
+#pragma omp parallel for schedule(dynamic, 16) num_threads(spec.threads)
+  for (std::size_t k = 0; k < seeded.size(); ++k)
+  {
+    std::vector<ClumpMember> members;
+    for (const ClumpMemberSpec& m : seeded[k].members)
+      members.push_back(ClumpMember{ m.offset_m, m.radius_m });
+    seeded[k].mass = unionMassProperties(members, density);
+  }
+  return seeded;
+}
+}  // namespace
+
 BuoyantPacking packUnderLid(const BuoyantPackingSpec& spec)
 {
   std::mt19937_64 rng(spec.seed);
+  if (spec.slabs)
+  {
+    std::vector<ParticleSpec> none;
+    std::vector<ClumpSpec> slabs = seedSlabs(spec, rng);
+    BuoyantPacking out;
+    settleStage(spec, spec.modulus_softening, spec.friction, 1.0, spec.max_time_s, none, slabs, out);
+    for (double softening = spec.modulus_softening / 10.0; softening > 1.0; softening /= 10.0)
+      settleStage(spec, softening, spec.friction, 0.5, 0.5, none, slabs, out);
+    out.settled = settleStage(spec, 1.0, spec.material.friction, 0.5, 5.0, none, slabs, out);
+    out.clumps = std::move(slabs);
+    return out;
+  }
   // A face-centred cubic lattice below the lid (triangular rows, layers offset), cut to the
   // cylinder (or the box) and filled until `count` blocks: neighbours 2.02 R_max apart, so no two
   // blocks touch, and the lattice is as dense as that allows (0.74 of the spheres of radius
@@ -171,11 +266,12 @@ BuoyantPacking packUnderLid(const BuoyantPackingSpec& spec)
   // factors of about ten, so that the energy the shrinking overlaps release each time is small.
   // The soft stages slide with spec.friction (dense when low); the last one has the material's.
   // Packed means at rest at the real stiffness, in the final stage.
-  settleStage(spec, spec.modulus_softening, spec.friction, 1.0, spec.max_time_s, seeded, out);
+  std::vector<ClumpSpec> no_clumps;
+  settleStage(spec, spec.modulus_softening, spec.friction, 1.0, spec.max_time_s, seeded, no_clumps, out);
   // The intermediate stiffnesses are a ramp, not a settling: 0.5 s each.
   for (double softening = spec.modulus_softening / 10.0; softening > 1.0; softening /= 10.0)
-    settleStage(spec, softening, spec.friction, 0.5, 0.5, seeded, out);
-  out.settled = settleStage(spec, 1.0, spec.material.friction, 0.5, 5.0, seeded, out);
+    settleStage(spec, softening, spec.friction, 0.5, 0.5, seeded, no_clumps, out);
+  out.settled = settleStage(spec, 1.0, spec.material.friction, 0.5, 5.0, seeded, no_clumps, out);
   out.particles = seeded;
   return out;
 }

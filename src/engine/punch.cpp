@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "ice_ridge_dem/engine/packing.h"
@@ -11,10 +12,6 @@ namespace ice_ridge_dem
 {
 namespace
 {
-double meanBlockVolume(const PunchGeometry& g)
-{
-  return meanUniformSphereVolumeM3(g.block_radius_min_m, g.block_radius_max_m);
-}
 
 WallSpec ring(const std::string& name, double inner, double outer, double bottom, double top, const Material& m)
 {
@@ -36,7 +33,7 @@ World buildPunchWorld(const PunchSpec& spec, const Keel& keel, std::size_t& inde
   const PunchGeometry& g = spec.geometry;
   if (g.domain_box)
     throw std::invalid_argument("PunchRun: the punch runs in the cylinder domain, not in a box");
-  World world(keelWorldSettings(spec, keel.blocks));
+  World world(keelWorldSettings(spec, keel.blocks, keel.slabs));
   const double bottom = layerUndersideZM(spec), top = layerFreeboardM(spec);
   WallSpec domain = domainSideWalls(g.domain_radius_m, std::nullopt, spec.material).front();
   domain.bonded = spec.bond_to_wall;
@@ -49,12 +46,28 @@ World buildPunchWorld(const PunchSpec& spec, const Keel& keel, std::size_t& inde
   plug.bonded = spec.bond_to_indenter;
   plug.motion.initial_mps = Vec3(0.0, 0.0, -spec.indenter_velocity_mps);
   indenter = world.addWall(plug);
-  bonds_formed = addKeelAndBonds(world, spec, keel.blocks);
+  bonds_formed = addKeelAndBonds(world, spec, keel.blocks, keel.slabs);
   return world;
 }
 }  // namespace
 
-WorldSettings keelWorldSettings(const PunchSpec& spec, const std::vector<ParticleSpec>& blocks)
+double meanKeelBlockVolumeM3(const PunchSpec& spec)
+{
+  const PunchGeometry& g = spec.geometry;
+  return spec.slab_blocks ? meanSlabVolumeM3(*spec.slab_blocks)
+                          : meanUniformSphereVolumeM3(g.block_radius_min_m, g.block_radius_max_m);
+}
+
+std::size_t Keel::sphereCount() const
+{
+  std::size_t count = blocks.size();
+  for (const ClumpSpec& slab : slabs)
+    count += slab.members.size();
+  return count;
+}
+
+WorldSettings keelWorldSettings(const PunchSpec& spec, const std::vector<ParticleSpec>& blocks,
+                                const std::vector<ClumpSpec>& slabs)
 {
   WorldSettings settings;
   settings.particle_material = spec.material;
@@ -63,13 +76,21 @@ WorldSettings keelWorldSettings(const PunchSpec& spec, const std::vector<Particl
   settings.threads = spec.threads;
   settings.work_chunks = spec.work_chunks;
   settings.time_step_s = recommendedTimeStepS(blocks, spec.material, spec.time_step_fraction);
+  if (!slabs.empty())  // the Rayleigh step of the smallest member
+  {
+    const double members_s = spec.time_step_fraction * rayleighTimeStepS(smallestMemberRadiusM(slabs), spec.material);
+    settings.time_step_s = blocks.empty() ? members_s : std::min(settings.time_step_s, members_s);
+  }
   return settings;
 }
 
-std::size_t addKeelAndBonds(World& world, const PunchSpec& spec, const std::vector<ParticleSpec>& blocks)
+std::size_t addKeelAndBonds(World& world, const PunchSpec& spec, const std::vector<ParticleSpec>& blocks,
+                            const std::vector<ClumpSpec>& slabs)
 {
   for (const ParticleSpec& p : orderedInSlabs(blocks))
     world.addParticle(p);
+  for (const ClumpSpec& slab : slabs)
+    world.addClump(slab);  // the World orders the members in slabs with the rest
   if (!spec.form_bonds)
     return 0;
   const std::size_t formed = world.formBonds(spec.bond, spec.bond_gap_m);
@@ -99,7 +120,7 @@ int keelBlockCount(const PunchSpec& spec, double porosity)
 {
   const PunchGeometry& g = spec.geometry;
   const double volume = keelDomainAreaM2(g) * g.keel_thickness_m;
-  return std::max(1, static_cast<int>(std::lround((1.0 - porosity) * volume / meanBlockVolume(g))));
+  return std::max(1, static_cast<int>(std::lround((1.0 - porosity) * volume / meanKeelBlockVolumeM3(spec))));
 }
 
 int keelBlockCount(const PunchSpec& spec)
@@ -133,10 +154,30 @@ std::string checkKeelBlocks(const PunchSpec& spec, const std::vector<ParticleSpe
   return "";
 }
 
-Keel describeKeel(const PunchSpec& spec, std::vector<ParticleSpec> blocks)
+std::vector<Vec3> clumpMemberCentresM(const ClumpSpec& clump)
+{
+  Vec3 centre_of_mass = Vec3::Zero();
+  if (clump.mass)
+    centre_of_mass = clump.mass->centre_of_mass_m;
+  else
+  {
+    std::vector<ClumpMember> members;
+    for (const ClumpMemberSpec& m : clump.members)
+      members.push_back(ClumpMember{ m.offset_m, m.radius_m });
+    centre_of_mass = unionMassProperties(members, 1.0).centre_of_mass_m;
+  }
+  const Eigen::Matrix3d rotation = clump.orientation.normalized().toRotationMatrix();
+  std::vector<Vec3> centres;
+  for (const ClumpMemberSpec& m : clump.members)
+    centres.push_back(clump.position_m + rotation * (m.offset_m - centre_of_mass));
+  return centres;
+}
+
+Keel describeKeel(const PunchSpec& spec, std::vector<ParticleSpec> blocks, std::vector<ClumpSpec> slabs)
 {
   Keel keel;
   keel.blocks = std::move(blocks);
+  keel.slabs = std::move(slabs);
   const double underside = layerUndersideZM(spec);
   double solid = 0.0;
   std::vector<double> bottoms;
@@ -144,6 +185,23 @@ Keel describeKeel(const PunchSpec& spec, std::vector<ParticleSpec> blocks)
   {
     bottoms.push_back(p.position_m.z() - p.radius_m);
     solid += sphereVolumeM3(p.radius_m);
+  }
+  // A slab's bottom is its lowest member's; its volume the union's.
+  for (ClumpSpec& slab : keel.slabs)
+  {
+    if (!slab.mass)
+    {
+      std::vector<ClumpMember> members;
+      for (const ClumpMemberSpec& m : slab.members)
+        members.push_back(ClumpMember{ m.offset_m, m.radius_m });
+      slab.mass = unionMassProperties(members, spec.material.density_kgpm3);
+    }
+    const std::vector<Vec3> centres = clumpMemberCentresM(slab);
+    double bottom = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < centres.size(); ++k)
+      bottom = std::min(bottom, centres[k].z() - slab.members[k].radius_m);
+    bottoms.push_back(bottom);
+    solid += slab.mass->volume_m3;
   }
   // The deepest 2 % of the blocks are left out: a few stragglers do not make a keel deeper.
   double lowest = underside;
@@ -166,6 +224,7 @@ Keel packKeelOnce(const PunchSpec& spec, int count, const PackingProgress& progr
   packing.count = count;
   packing.radius_min_m = spec.geometry.block_radius_min_m;
   packing.radius_max_m = spec.geometry.block_radius_max_m;
+  packing.slabs = spec.slab_blocks;
   packing.seed = spec.seed;
   packing.domain_radius_m = spec.geometry.domain_radius_m;
   packing.box = spec.geometry.domain_box;
@@ -179,7 +238,7 @@ Keel packKeelOnce(const PunchSpec& spec, int count, const PackingProgress& progr
   packing.work_chunks = spec.work_chunks;
   packing.progress = progress;
   const BuoyantPacking packed = packUnderLid(packing);
-  Keel keel = describeKeel(spec, packed.particles);
+  Keel keel = describeKeel(spec, packed.particles, packed.clumps);
   keel.pack_sim_time_s = packed.sim_time_s;
   keel.settled = packed.settled;
   return keel;

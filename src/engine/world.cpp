@@ -87,7 +87,10 @@ std::size_t World::addClump(const ClumpSpec& spec)
   std::vector<ClumpMember> members;
   for (const ClumpMemberSpec& m : spec.members)
     members.push_back(ClumpMember{ m.offset_m, m.radius_m });
-  const UnionMassProperties mass = unionMassProperties(members, settings_.particle_material.density_kgpm3);
+  const double density = settings_.particle_material.density_kgpm3;
+  if (spec.mass && std::abs(spec.mass->mass_kg - density * spec.mass->volume_m3) > 1e-9 * spec.mass->mass_kg)
+    throw std::invalid_argument("World::addClump: the clump's given mass properties are of another density");
+  const UnionMassProperties mass = spec.mass ? *spec.mass : unionMassProperties(members, density);
   Clump clump;
   clump.id = spec.id;
   clump.mass_kg = mass.mass_kg;

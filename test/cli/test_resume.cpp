@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "ice_ridge_dem/engine/checkpoint_file.h"
 #include "test_support.h"
@@ -35,6 +36,13 @@ std::vector<std::string> quickPunchVtk(const std::string& out)
   std::vector<std::string> args = quickPunch(out);
   args.insert(args.end(), { "--set", "run.output_interval_s=0.5", "--vtk" });
   return args;
+}
+
+/// A small punch on slab blocks on one thread, 0.9 m: about 80 000 steps of 150 member spheres.
+std::vector<std::string> slabPunch(const std::string& out)
+{
+  return { "punch", testData("punch_slabs_tiny.yaml"), "--out", out, "--set", "run.threads=1",
+           "--set", "run.final_displacement_m=0.9" };
 }
 
 /// summary.json without its wall-clock figures.
@@ -142,6 +150,18 @@ TEST(Resume, APunchKilledAfterACheckpointAndResumedWritesTheUninterruptedRunsOut
 TEST(Resume, APunchWithItsVtkSeriesKilledAndResumedWritesTheUninterruptedRunsFiles)
 {
   checkKillAndResume("resume_vtk", quickPunchVtk, { "keel.csv", "snapshot_end_bonds.csv" });
+}
+
+TEST(Resume, APunchOnSlabBlocksKilledAndResumedWritesTheUninterruptedRunsOutputs)
+{
+  // The checkpoint holds the slabs (their poses and members); the resumed run rebuilds them to
+  // the same bits.
+  checkKillAndResume("resume_slabs", slabPunch, { "slabs.csv" });
+  const fs::path whole = fs::temp_directory_path() / ("ice_ridge_dem_tests_" + std::to_string(::getpid())) /
+                         "resume_slabs" / "whole";  // freshDirectory's
+  const nlohmann::json summary = nlohmann::json::parse(readText((whole / "summary.json").string()));
+  EXPECT_EQ(summary["particle_count"], summary["clump_count"]);
+  EXPECT_EQ(summary["sphere_count"].get<int>(), 6 * summary["clump_count"].get<int>());
 }
 
 TEST(Resume, AStructureRunKilledAfterACheckpointAndResumedWritesTheUninterruptedRunsOutputs)

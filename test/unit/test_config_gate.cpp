@@ -212,7 +212,7 @@ std::size_t tryEveryKey(const Loader& load, const std::string& file, const std::
 
 TEST(ConfigGate, EveryPunchKeyIsRefusedBadNamingIt)
 {
-  for (const char* config : { "punch_quick.yaml", "punch_paper.yaml" })
+  for (const char* config : { "punch_quick.yaml", "punch_paper.yaml", "punch_slabs.yaml" })
   {
     const std::size_t tried = tryEveryKey([](const std::string& f) { loadPunchFile(f); },
                                           std::string(RIDGE_CONFIG_DIR) + "/" + config, {});
@@ -235,5 +235,58 @@ TEST(ConfigGate, EverySceneKeyIsRefusedBadNamingIt)
   {
     const std::size_t tried = tryEveryKey([](const std::string& f) { loadSceneFile(f); }, testData(scene), {});
     EXPECT_GT(tried, 30u) << scene;
+  }
+}
+
+TEST(ConfigGate, SlabBlockKeysAreRefusedWhereTheyDoNotBelong)
+{
+  struct Bad
+  {
+    std::string config;
+    std::vector<std::string> overrides;
+    std::string key, what;
+  };
+  const std::string slabs = std::string(RIDGE_CONFIG_DIR) + "/punch_slabs.yaml";
+  const std::string spheres = std::string(RIDGE_CONFIG_DIR) + "/punch_paper.yaml";
+  const std::vector<Bad> cases = {
+    { slabs, { "geometry.keel.radius_min_m=0.3" }, "geometry.keel.radius_min_m", "packing.slab" },
+    { slabs, { "packing.file=keel.csv" }, "packing.file", "packed from run.seed" },
+    { slabs, { "packing.slab.length_ratio_max=3.5" }, "packing.slab.length_ratio_max", "range" },
+    { slabs, { "packing.slab.width_ratio_max=2.5" }, "packing.slab.width_ratio_max", "range" },
+    { slabs, { "packing.slab.members_along_width=4" }, "packing.slab.members_along_width", "range" },
+    { slabs, { "packing.slab.thickness_max_m=3.0" }, "packing.slab.thickness_max_m", "range" },
+    { slabs, { "packing.slab.members_along_length=16", "packing.slab.thickness_max_m=2.0", "packing.slab.length_ratio_max=16" },
+      "packing.slab.length_ratio_max",
+      "half the domain's width" },
+    { slabs, { "packing.block_shape=cube" }, "packing.block_shape", "sphere" },
+    { spheres, { "packing.slab={thickness_min_m: 0.3}" }, "packing.slab", "block_shape: slab" },
+  };
+  for (std::size_t k = 0; k < cases.size(); ++k)
+  {
+    SCOPED_TRACE("case " + std::to_string(k) + ": " + cases[k].overrides.back());
+    try
+    {
+      loadPunchFile(cases[k].config, cases[k].overrides);
+      ADD_FAILURE() << "accepted";
+    }
+    catch (const ConfigError& e)
+    {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(cases[k].key), std::string::npos) << what;
+      EXPECT_NE(what.find(cases[k].what), std::string::npos) << what;
+    }
+  }
+  // The structure's keel is of spheres so far: slab blocks there are refused, naming the key.
+  try
+  {
+    loadStructureFile(std::string(RIDGE_CONFIG_DIR) + "/structure_quick.yaml",
+                      { "packing.block_shape=slab", "packing.slab={thickness_min_m: 0.32, thickness_max_m: 0.5, "
+                        "length_ratio_min: 2, length_ratio_max: 3, width_ratio_min: 1.25, width_ratio_max: 2, "
+                        "members_along_length: 3, members_along_width: 2}" });
+    ADD_FAILURE() << "accepted";
+  }
+  catch (const ConfigError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("packing.block_shape"), std::string::npos) << e.what();
   }
 }

@@ -20,9 +20,13 @@ std::string yamlReal(double value);
 
 /// `material` and `water` (both finished), and that the ice floats.
 void readMaterialAndWater(const YamlMap& top, PunchSpec& spec);
+/// Whether the config asks for slab blocks (packing.block_shape: slab): read before the geometry,
+/// whose sphere radius keys a slab keel leaves out.
+bool slabBlocksRequested(const YamlMap& top);
 /// geometry.keel and geometry.consolidated_layer (both finished); the largest block radius is
-/// at most `max_block_radius_m` (a quarter of the domain's smallest half extent).
-void readKeelAndLayer(const YamlMap& geometry, PunchGeometry& g, double max_block_radius_m);
+/// at most `max_block_radius_m` (a quarter of the domain's smallest half extent); with slab
+/// blocks the radius keys must be absent.
+void readKeelAndLayer(const YamlMap& geometry, PunchGeometry& g, double max_block_radius_m, bool slab_blocks);
 /// `packing` (finished), and the keel's size against packing.max_blocks (the domain and the
 /// keel read already).
 void readPackingSection(const YamlMap& top, PunchSpec& spec, std::string& packing_file, long& max_blocks);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -36,6 +37,10 @@ struct ClumpSpec
   Vec3 velocity_mps = Vec3::Zero();             ///< of the centre of mass
   Vec3 angular_velocity_radps = Vec3::Zero();   ///< world frame
   std::vector<ClumpMemberSpec> members;         ///< at least one
+  /// The union's mass properties when known (unionMassProperties of the members at the World's
+  /// density, computed once for a clump added many times, as a keel's slabs in the packing's
+  /// stages); World::addClump integrates them (about 1 ms) when absent.
+  std::optional<UnionMassProperties> mass;
 };
 
 /// Clumps in array-of-structs form (few, each with a list of members).

@@ -9,6 +9,7 @@
 #include "ice_ridge_dem/engine/body_forces.h"
 #include "ice_ridge_dem/engine/material.h"
 #include "ice_ridge_dem/engine/particles.h"
+#include "ice_ridge_dem/engine/slab_blocks.h"
 #include "ice_ridge_dem/engine/walls.h"
 
 namespace ice_ridge_dem
@@ -40,11 +41,13 @@ std::vector<WallSpec> domainSideWalls(double radius_m, const std::optional<PlanB
 
 /// A buoyant packing: polydisperse ice blocks seeded on a loose lattice below a horizontal lid
 /// inside a vertical cylinder (or a box), then left to rise and pack against the lid under buoyancy.
+/// The blocks are spheres of radius_min_m to radius_max_m, or the slabs of `slabs` (rigid clumps).
 struct BuoyantPackingSpec
 {
   int count = 500;
   double radius_min_m = 0.2275;
   double radius_max_m = 0.4725;
+  std::optional<SlabShape> slabs;  ///< slab blocks instead of spheres
   std::uint64_t seed = 1;
   double domain_radius_m = 10.0;   ///< cylinder about the z axis
   std::optional<PlanBox> box;      ///< a box domain instead of the cylinder
@@ -66,7 +69,8 @@ struct BuoyantPackingSpec
 
 struct BuoyantPacking
 {
-  std::vector<ParticleSpec> particles;  ///< ids 0..count-1, at rest
+  std::vector<ParticleSpec> particles;  ///< ids 0..count-1, at rest (none when the blocks are slabs)
+  std::vector<ClumpSpec> clumps;        ///< the slabs, ids 0..count-1, at rest, with their mass properties
   double sim_time_s = 0.0;
   std::uint64_t steps = 0;
   bool settled = false;
@@ -76,9 +80,13 @@ struct BuoyantPacking
 /// Uniform radius in [lo, hi] from a 64-bit generator, independent of the standard library.
 double uniformFromBits(std::uint64_t bits, double lo, double hi);
 
+/// The smallest member radius of the clumps (infinity for none), m: their Rayleigh step.
+double smallestMemberRadiusM(const std::vector<ClumpSpec>& clumps);
+
 /// The lid (a plane facing down) and the domain's side walls of a packing, of `material`.
 std::vector<WallSpec> packingWalls(const BuoyantPackingSpec& spec, const Material& material);
 
-/// Seeds the blocks on a lattice (radii from `seed`), packs them, and returns them at rest.
+/// Seeds the blocks on a lattice (radii, or the slabs' sizes and tilts, from `seed`), packs them,
+/// and returns them at rest.
 BuoyantPacking packUnderLid(const BuoyantPackingSpec& spec);
 }  // namespace ice_ridge_dem

@@ -40,6 +40,8 @@ struct PunchSpec
   double packing_drag_coefficient = 1.0;
   double packing_friction = 0.0;        ///< friction while packing; 0 packs densely (field keels: 0.3-0.4)
   double packing_max_time_s = 60.0;
+  /// Slab blocks (rigid clumps, slab_blocks.h) instead of spheres of the keel's radius range.
+  std::optional<SlabShape> slab_blocks;
   bool form_bonds = true;
   double bond_gap_m = 0.005;
   BondParams bond;
@@ -71,7 +73,10 @@ int keelBlockCount(const PunchSpec& spec, double porosity);
 /// A packed keel: the blocks at rest under the layer, and what they achieved.
 struct Keel
 {
-  std::vector<ParticleSpec> blocks;
+  std::vector<ParticleSpec> blocks;   ///< sphere blocks (none in a keel of slabs)
+  std::vector<ClumpSpec> slabs;       ///< slab blocks, with their mass properties
+  std::size_t blockCount() const { return blocks.size() + slabs.size(); }
+  std::size_t sphereCount() const;    ///< the spheres, slab members included
   double thickness_m = 0.0;  ///< from the layer's underside to the block bottoms (the deepest 2 % left out)
   double porosity = 0.0;     ///< 1 - block volume / (pi R^2 thickness)
   double pack_sim_time_s = 0.0;
@@ -86,15 +91,22 @@ Keel packKeel(const PunchSpec& spec, const PackingProgress& progress = {});
 /// radius outside the keel's range, or a block outside the domain or above the layer's underside.
 std::string checkKeelBlocks(const PunchSpec& spec, const std::vector<ParticleSpec>& blocks);
 /// Thickness and porosity of given blocks (a loaded packing) in the spec's geometry.
-Keel describeKeel(const PunchSpec& spec, std::vector<ParticleSpec> blocks);
+Keel describeKeel(const PunchSpec& spec, std::vector<ParticleSpec> blocks, std::vector<ClumpSpec> slabs = {});
+/// The world centres of a clump's members (its members' offsets turned by its orientation about
+/// the union's centre of mass, which it needs), m.
+std::vector<Vec3> clumpMemberCentresM(const ClumpSpec& clump);
+/// The mean volume of the spec's blocks, spheres or slabs, m^3.
+double meanKeelBlockVolumeM3(const PunchSpec& spec);
 
 /// The settings of a World that runs a scenario on a keel: the spec's material, water, skin,
 /// threads and chunks, and time_step_fraction of the Rayleigh step of the smallest block.
-WorldSettings keelWorldSettings(const PunchSpec& spec, const std::vector<ParticleSpec>& blocks);
+WorldSettings keelWorldSettings(const PunchSpec& spec, const std::vector<ParticleSpec>& blocks,
+                                const std::vector<ClumpSpec>& slabs = {});
 /// Adds the blocks to `world` in slabs along x (orderedInSlabs: the step's chunks are slabs of the keel),
 /// forms the freeze bonds when spec.form_bonds (to the walls marked bonded too) and bounds the
 /// time step by them (time_step_bond_fraction); returns the number of bonds formed.
-std::size_t addKeelAndBonds(World& world, const PunchSpec& spec, const std::vector<ParticleSpec>& blocks);
+std::size_t addKeelAndBonds(World& world, const PunchSpec& spec, const std::vector<ParticleSpec>& blocks,
+                            const std::vector<ClumpSpec>& slabs = {});
 
 enum class FailureMode
 {
