@@ -269,7 +269,7 @@ int runBenchCommand(const std::vector<std::string>& args)
     return bad("--threads: " + problem);
   const int most_threads = thread_list.back();
   PunchConfig punch_config;
-  std::vector<ParticleSpec> punch_keel;
+  KeelFile punch_keel;
   if (!punch_file.empty())
   {
     try
@@ -379,7 +379,7 @@ int runBenchCommand(const std::vector<std::string>& args)
   {
     PunchSpec spec = punch_config.spec;
     std::fprintf(stderr, "ridge_dem bench: packing the keel of %s...\n", punch_file.c_str());
-    const Keel keel = punch_keel.empty() ? packKeel(spec) : describeKeel(spec, punch_keel);
+    const Keel keel = punch_keel.empty() ? packKeel(spec) : describeKeel(spec, punch_keel.blocks, punch_keel.slabs);
     for (int threads : thread_list)
     {
       spec.threads = threads;

@@ -21,9 +21,15 @@ void writeSlabsCsv(const std::string& path, const std::vector<ClumpSpec>& slabs)
   for (const ClumpSpec& slab : slabs)
   {
     const std::vector<Vec3> centres = clumpMemberCentresM(slab);
+    const Vec3& x = slab.position_m;
+    const Quat& q = slab.orientation;
     for (std::size_t k = 0; k < centres.size(); ++k)
-      std::fprintf(out.get(), "%d,%d,%.17g,%.17g,%.17g,%.17g\n", slab.id, slab.members[k].id, slab.members[k].radius_m,
-                   centres[k].x(), centres[k].y(), centres[k].z());
+    {
+      const ClumpMemberSpec& m = slab.members[k];
+      std::fprintf(out.get(), "%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+                   slab.id, m.id, m.radius_m, centres[k].x(), centres[k].y(), centres[k].z(), m.offset_m.x(),
+                   m.offset_m.y(), m.offset_m.z(), x.x(), x.y(), x.z(), q.w(), q.x(), q.y(), q.z());
+    }
   }
   out.close();
 }

@@ -13,9 +13,6 @@ namespace ice_ridge_dem
 /// keel_file.h).
 void writePackingCsv(const std::string& path, const std::vector<ParticleSpec>& particles);
 
-/// The header of slabs.csv, a keel of slab blocks at rest: one row per member sphere, its slab's
-/// id, its own id and radius and its centre in the world.
-constexpr const char* kSlabsCsvHeader = "slab_id,id,radius_m,x_m,y_m,z_m";
-/// Writes slabs.csv.
+/// Writes a slabs file: CSV kSlabsCsvHeader (keel_file.h), read by readSlabsCsv.
 void writeSlabsCsv(const std::string& path, const std::vector<ClumpSpec>& slabs);
 }  // namespace ice_ridge_dem

@@ -86,7 +86,7 @@ int runPunchCommand(const CommandLine& cmd)
   job.snapshots = cmd.snapshots;
   job.vtk = cmd.vtk;
   job.checkpoint_interval_s = cmd.checkpoint_interval_s;
-  std::vector<ParticleSpec> loaded;
+  KeelFile loaded;
   try
   {
     PunchConfig config = loadPunchFile(cmd.input, cmd.overrides);

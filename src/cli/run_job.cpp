@@ -102,7 +102,7 @@ void checkReplayable(const RunConfig& config, const std::string& input)
     throw ConfigError(input, "drive.command_file", config.commandFile() + " holds no commands");
 }
 
-void prepareKeel(RunJob& job, const std::vector<ParticleSpec>& loaded, const char* command)
+void prepareKeel(RunJob& job, const KeelFile& loaded, const char* command)
 {
   const PunchSpec& spec = job.config.keel();
   const auto pack_start = std::chrono::steady_clock::now();
@@ -115,7 +115,7 @@ void prepareKeel(RunJob& job, const std::vector<ParticleSpec>& loaded, const cha
   }
   else
   {
-    job.keel = describeKeel(spec, loaded);
+    job.keel = describeKeel(spec, loaded.blocks, loaded.slabs);
     job.keel.settled = true;
     job.keel_loaded = true;
   }

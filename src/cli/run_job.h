@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ice_ridge_dem/config/keel_file.h"
 #include "ice_ridge_dem/config/run_config.h"
 #include "ice_ridge_dem/engine/driven_run.h"
 #include "punch_snapshots.h"
@@ -58,7 +59,7 @@ void checkReplayable(const RunConfig& config, const std::string& input);
 
 /// The keel of a new run: packed from the config and seed, or its packing.file's blocks
 /// (`loaded`, read and checked already). Prints what it did on stderr as `command`.
-void prepareKeel(RunJob& job, const std::vector<ParticleSpec>& loaded, const char* command);
+void prepareKeel(RunJob& job, const KeelFile& loaded, const char* command);
 
 /// Runs `run` to its end, writing a checkpoint every job.checkpoint_interval_s (and at once when
 /// the run is new), then the outputs into `outputs` (the scenario's: writePunchOutputs or

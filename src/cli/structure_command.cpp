@@ -76,7 +76,7 @@ int runStructureCommand(const CommandLine& cmd)
   job.snapshots = true;  // the bond pictures are drawn from the peak's snapshot
   job.vtk = cmd.vtk;
   job.checkpoint_interval_s = cmd.checkpoint_interval_s;
-  std::vector<ParticleSpec> loaded;
+  KeelFile loaded;
   try
   {
     StructureConfig config = loadStructureFile(cmd.input, cmd.overrides);

@@ -57,9 +57,12 @@ std::string sharedKeel(const SweepPlan& plan, const SweepRun& run)
                static_cast<unsigned long long>(run.seed));
   const Keel packed = packKeel(config.spec);
   std::fprintf(stderr, "ridge_dem sweep: keel of seed %llu: %zu blocks, thickness %.2f m, porosity %.3f%s\n",
-               static_cast<unsigned long long>(run.seed), packed.blocks.size(), packed.thickness_m, packed.porosity,
+               static_cast<unsigned long long>(run.seed), packed.blockCount(), packed.thickness_m, packed.porosity,
                packed.settled ? "" : " (NOT settled)");
-  writePackingCsv(keel + ".partial", packed.blocks);
+  if (packed.slabs.empty())
+    writePackingCsv(keel + ".partial", packed.blocks);
+  else
+    writeSlabsCsv(keel + ".partial", packed.slabs);
   fs::rename(keel + ".partial", keel);  // a task killed while packing leaves no half keel
   return keel;
 }

@@ -159,9 +159,6 @@ void readPackingSection(const YamlMap& top, PunchSpec& s, std::string& packing_f
                                         shortestNumber(0.5 * domain_m) + " m");
     s.geometry.block_radius_min_m = 0.5 * s.slab_blocks->thickness_min_m;  // the members' radius range
     s.geometry.block_radius_max_m = 0.5 * s.slab_blocks->thickness_max_m;
-    if (!packing_file.empty())
-      packing.fail("file", "a keel file holds sphere blocks; a keel of slab blocks is packed from run.seed (leave "
-                           "packing.file empty)");
   }
   else if (packing.has("slab"))
     packing.fail("slab", "read only with packing.block_shape: slab");

@@ -20,31 +20,50 @@ Quat asQuaternion(const Eigen::Vector4d& v)
 }
 
 /// P_k a = a * (0, e_k) for k = 1, 2, 3: the permutations of Miller et al. (2002).
-Eigen::Vector4d permute(int k, const Eigen::Vector4d& a)
+template <int k>
+Eigen::Vector4d permute(const Eigen::Vector4d& a)
 {
-  switch (k)
-  {
-    case 1:
-      return Eigen::Vector4d(-a[1], a[0], a[3], -a[2]);
-    case 2:
-      return Eigen::Vector4d(-a[2], -a[3], a[0], a[1]);
-    default:
-      return Eigen::Vector4d(-a[3], a[2], -a[1], a[0]);
-  }
+  static_assert(k >= 1 && k <= 3);
+  if constexpr (k == 1)
+    return Eigen::Vector4d(-a[1], a[0], a[3], -a[2]);
+  else if constexpr (k == 2)
+    return Eigen::Vector4d(-a[2], -a[3], a[0], a[1]);
+  else
+    return Eigen::Vector4d(-a[3], a[2], -a[1], a[0]);
 }
 
 /// S(q) (0, v) = q * (0, v).
 Eigen::Vector4d leftProductOfPure(const Eigen::Vector4d& q, const Vec3& v)
 {
-  return permute(1, q) * v.x() + permute(2, q) * v.y() + permute(3, q) * v.z();
+  return permute<1>(q) * v.x() + permute<2>(q) * v.y() + permute<3>(q) * v.z();
 }
 
-/// The exact flow of the part ((P_k q) . p)^2 / (8 I_k) of the kinetic energy over t.
-void rotateAboutPrincipalAxis(int k, double moment_kgm2, double t_s, Eigen::Vector4d& q, Eigen::Vector4d& p)
+/// cos x and sin x. A DEM step turns a body by 1e-4 rad or so: below 1e-2 rad the Taylor
+/// polynomials to x^8 and x^7 are exact to rounding (the next terms are below 3e-22 of the
+/// value) and several times cheaper than the library's sincos.
+inline void cosAndSin(double x, double& c, double& s)
 {
-  const Eigen::Vector4d kq = permute(k, q), kp = permute(k, p);
-  const double zeta = p.dot(kq) / (4.0 * moment_kgm2);
-  const double c = std::cos(zeta * t_s), s = std::sin(zeta * t_s);
+  if (std::abs(x) < 1e-2)
+  {
+    // The coefficients' reciprocals as products: a division costs several multiplications.
+    const double x2 = x * x;
+    s = x * (1.0 - x2 * (1.0 / 6.0) * (1.0 - x2 * (1.0 / 20.0) * (1.0 - x2 * (1.0 / 42.0))));
+    c = 1.0 - x2 * 0.5 * (1.0 - x2 * (1.0 / 12.0) * (1.0 - x2 * (1.0 / 30.0) * (1.0 - x2 * (1.0 / 56.0))));
+    return;
+  }
+  c = std::cos(x);
+  s = std::sin(x);
+}
+
+/// The exact flow of the part ((P_k q) . p)^2 / (8 I_k) of the kinetic energy over t
+/// (`quarter_inverse_moment` = 1 / (4 I_k)).
+template <int k>
+void rotateAboutPrincipalAxis(double quarter_inverse_moment, double t_s, Eigen::Vector4d& q, Eigen::Vector4d& p)
+{
+  const Eigen::Vector4d kq = permute<k>(q), kp = permute<k>(p);
+  const double zeta = p.dot(kq) * quarter_inverse_moment;
+  double c = 0.0, s = 0.0;
+  cosAndSin(zeta * t_s, c, s);
   q = c * q + s * kq;
   p = c * p + s * kp;
 }
@@ -80,7 +99,7 @@ Vec3 bodyAngularMomentum(const RigidRotationState& state)
 {
   const Eigen::Vector4d q = asVector(state.q_body_to_world);
   const Eigen::Vector4d p = state.conjugate_momentum;
-  return 0.5 * Vec3(permute(1, q).dot(p), permute(2, q).dot(p), permute(3, q).dot(p));
+  return 0.5 * Vec3(permute<1>(q).dot(p), permute<2>(q).dot(p), permute<3>(q).dot(p));
 }
 
 Vec3 worldAngularMomentum(const RigidRotationState& state)
@@ -123,11 +142,12 @@ void freeRotate(RigidRotationState& state, const Eigen::Vector3d& principal_mome
   Eigen::Vector4d q = asVector(state.q_body_to_world);
   Eigen::Vector4d p = state.conjugate_momentum;
   const double half = 0.5 * dt_s;
-  rotateAboutPrincipalAxis(3, principal_moments_kgm2.z(), half, q, p);
-  rotateAboutPrincipalAxis(2, principal_moments_kgm2.y(), half, q, p);
-  rotateAboutPrincipalAxis(1, principal_moments_kgm2.x(), dt_s, q, p);
-  rotateAboutPrincipalAxis(2, principal_moments_kgm2.y(), half, q, p);
-  rotateAboutPrincipalAxis(3, principal_moments_kgm2.z(), half, q, p);
+  const Eigen::Vector3d quarter_inverse = (4.0 * principal_moments_kgm2).cwiseInverse();
+  rotateAboutPrincipalAxis<3>(quarter_inverse.z(), half, q, p);
+  rotateAboutPrincipalAxis<2>(quarter_inverse.y(), half, q, p);
+  rotateAboutPrincipalAxis<1>(quarter_inverse.x(), dt_s, q, p);
+  rotateAboutPrincipalAxis<2>(quarter_inverse.y(), half, q, p);
+  rotateAboutPrincipalAxis<3>(quarter_inverse.z(), half, q, p);
   state.q_body_to_world = asQuaternion(q);
   state.conjugate_momentum = p;
 }

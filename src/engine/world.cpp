@@ -69,6 +69,7 @@ void World::orderParticles()
       for (int& i : clump.member_index)
         i = new_index[static_cast<std::size_t>(i)];
   }
+  clump_walk_.clear();  // the members moved: walk the clumps in their new order
   // order[k] is the old index of the particle now at k; the added position follows it.
   std::vector<std::size_t> position(order.size());
   for (std::size_t k = 0; k < order.size(); ++k)

@@ -26,7 +26,7 @@ public:
 struct NodeStart
 {
   ice_ridge_dem::RunConfig config;
-  std::vector<ParticleSpec> keel_file;
+  ice_ridge_dem::KeelFile keel_file;
   std::unique_ptr<NodeCheckpoint> resume;
 };
 

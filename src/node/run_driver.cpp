@@ -32,7 +32,7 @@ std::optional<std::string> checkRealTimeFactor(double factor, const std::string&
   return name + ": " + shortestNumber(factor) + " is outside the allowed values 0 (as fast as possible) or [0.001, 1e+06]";
 }
 
-RunDriver::RunDriver(const DriverOptions& options, RunConfig config, std::vector<ParticleSpec> keel_file,
+RunDriver::RunDriver(const DriverOptions& options, RunConfig config, KeelFile keel_file,
                      std::unique_ptr<NodeCheckpoint> resume, RunListener& listener)
   : options_(options)
   , listener_(listener)
@@ -518,8 +518,8 @@ void RunDriver::prepareKeel()
   if (!keel_file_.empty())
   {
     listener_.onLog(false, "the keel of packing.file " + config.packingFile() + " (" +
-                               std::to_string(keel_file_.size()) + " blocks)");
-    keel_ = describeKeel(spec, keel_file_);  // as ridge_dem takes it: checked at start, at rest
+                               std::to_string(keel_file_.blockCount()) + " blocks)");
+    keel_ = describeKeel(spec, keel_file_.blocks, keel_file_.slabs);  // as ridge_dem takes it: checked at start, at rest
     keel_.settled = true;
   }
   else
@@ -543,7 +543,7 @@ void RunDriver::prepareKeel()
   packing_time_s_ = 0.0;
   makeRun();  // bonds formed: the ready keel as it will start
   std::ostringstream ready;
-  ready << "keel ready: " << keel_.blocks.size() << " blocks, thickness " << keel_.thickness_m << " m, porosity "
+  ready << "keel ready: " << keel_.blockCount() << " blocks, thickness " << keel_.thickness_m << " m, porosity "
         << keel_.porosity << ", " << run_->bondsFormed() << " bonds";
   listener_.onLog(false, ready.str());
   publishRunInfo();
@@ -561,7 +561,7 @@ void RunDriver::publishRunInfo()
 {
   std::ostringstream yaml;
   yaml << "seed: " << run_config_.keel().seed << "\nscenario: " << run_config_.name() << "\nkeel: {blocks: "
-       << keel_.blocks.size() << ", thickness_m: " << keel_.thickness_m << ", porosity: " << keel_.porosity
+       << keel_.blockCount() << ", thickness_m: " << keel_.thickness_m << ", porosity: " << keel_.porosity
        << "}\nconfig_file: " << options_.config_file << "\nconfig:\n";
   YAML::Emitter emitter;
   emitter << run_config_.toYaml();

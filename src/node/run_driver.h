@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "ice_ridge_dem/config/keel_file.h"
 #include "ice_ridge_dem/config/run_config.h"
 #include "ice_ridge_dem/engine/driven_run.h"
 #include "node_checkpoint.h"
@@ -148,7 +149,7 @@ class RunDriver
 public:
   /// `keel_file`: the blocks of the config's packing.file (empty: packed from the config and
   /// seed). `resume`: a run to go on with (from options.checkpoint_file) instead of packing.
-  RunDriver(const DriverOptions& options, RunConfig config, std::vector<ParticleSpec> keel_file,
+  RunDriver(const DriverOptions& options, RunConfig config, KeelFile keel_file,
             std::unique_ptr<NodeCheckpoint> resume, RunListener& listener);
   ~RunDriver();
   RunDriver(const RunDriver&) = delete;
@@ -240,7 +241,7 @@ private:
 
   const DriverOptions options_;
   RunListener& listener_;
-  const std::vector<ParticleSpec> keel_file_;
+  const KeelFile keel_file_;
 
   mutable std::mutex mutex_;  ///< guards the queue and the shared state below
   std::condition_variable wake_;

@@ -32,7 +32,7 @@ constexpr std::chrono::seconds kStepTimeout{ 3600 };
 }  // namespace
 
 SimNode::SimNode(ros::NodeHandle& nh, const NodeOptions& options, const RunConfig& config,
-                 std::vector<ParticleSpec> keel_file, std::unique_ptr<NodeCheckpoint> resume)
+                 KeelFile keel_file, std::unique_ptr<NodeCheckpoint> resume)
   : options_(options)
   , topics_(bodyTopics((resume ? resume->config : config).scenario()))
   , world_frame_(options.frame_prefix + names::kWorldFrame)

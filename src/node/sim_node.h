@@ -51,7 +51,7 @@ public:
   /// `keel_file`: the blocks of the config's packing.file (empty: packed from the config and
   /// seed). `resume`: a run read from options.checkpoint_file, to go on with instead of packing.
   SimNode(ros::NodeHandle& private_nh, const NodeOptions& options, const RunConfig& config,
-          std::vector<ParticleSpec> keel_file = {}, std::unique_ptr<NodeCheckpoint> resume = nullptr);
+          KeelFile keel_file = {}, std::unique_ptr<NodeCheckpoint> resume = nullptr);
   ~SimNode() override;
 
   /// Stops the engine (at the end of its step, or of the packing's current step) and closes the

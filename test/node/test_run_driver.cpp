@@ -90,7 +90,7 @@ protected:
   {
     overrides.push_back("run.final_displacement_m=0.2");
     config_ = RunConfig(loadPunchFile(RIDGE_TEST_DATA "/punch_tiny.yaml", overrides));
-    keel_ = ringOfBlocks(config_.keel(), 8, 0.9, 0.25, true);
+    keel_.blocks = ringOfBlocks(config_.keel(), 8, 0.9, 0.25, true);
   }
 
   std::unique_ptr<RunDriver> makeDriver(Recorder& recorder, const DriverOptions& options = {})
@@ -120,7 +120,7 @@ protected:
   }
 
   RunConfig config_;
-  std::vector<ParticleSpec> keel_;
+  KeelFile keel_;
 };
 
 class CommandDriverTest : public DriverTest

@@ -250,7 +250,6 @@ TEST(ConfigGate, SlabBlockKeysAreRefusedWhereTheyDoNotBelong)
   const std::string spheres = std::string(RIDGE_CONFIG_DIR) + "/punch_paper.yaml";
   const std::vector<Bad> cases = {
     { slabs, { "geometry.keel.radius_min_m=0.3" }, "geometry.keel.radius_min_m", "packing.slab" },
-    { slabs, { "packing.file=keel.csv" }, "packing.file", "packed from run.seed" },
     { slabs, { "packing.slab.length_ratio_max=3.5" }, "packing.slab.length_ratio_max", "range" },
     { slabs, { "packing.slab.width_ratio_max=2.5" }, "packing.slab.width_ratio_max", "range" },
     { slabs, { "packing.slab.members_along_width=4" }, "packing.slab.members_along_width", "range" },

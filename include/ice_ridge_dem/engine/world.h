@@ -248,8 +248,22 @@ private:
   std::vector<HertzMindlinParams> wall_params_;
   ParticleStore particles_;
   ClumpStore clumps_;
-  /// Scratch of the clumps' buoyancy (their members in the world frame).
+  /// Scratch of the clumps' buoyancy (their members in the world frame): for the ledger, and one
+  /// per thread for the clump passes.
   mutable std::vector<ClumpMember> clump_scratch_;
+  std::vector<std::vector<ClumpMember>> clump_thread_scratch_;
+  /// Per chunk of the clump passes: the largest squared member displacement since the build, the
+  /// drag's power, and the first clump whose state or load is not finite (-1: none).
+  struct alignas(64) ClumpPass
+  {
+    double max_sq_m2 = 0.0, drag_power_w = 0.0;
+    long unstable = -1;
+  };
+  std::vector<ClumpPass> clump_passes_;
+  /// The order the clump passes walk the clumps in: by their first member's index, so that they
+  /// read and write the particle columns front to back (formed again after a sort or an addClump).
+  std::vector<std::size_t> clump_walk_;
+  const std::vector<std::size_t>& clumpWalk();
   std::vector<std::size_t> added_order_, added_position_;
   bool order_pending_ = false;  ///< particles were added since the last orderParticles
   std::vector<WallSpec> walls_;
