@@ -65,8 +65,21 @@ Marker marker(const std_msgs::Header& header, const std::string& ns, int id, int
   return m;
 }
 
+/// The colour of clump `c`'s members: one of eight shades of ice around the blocks' colour, so
+/// that each slab stands out from its neighbours (the same clump, the same shade, every frame).
+std_msgs::ColorRGBA clumpColour(int c, float alpha)
+{
+  static const float shades[8][3] = { { 0.55f, 0.75f, 1.0f }, { 0.85f, 0.93f, 1.0f }, { 0.45f, 0.85f, 0.9f },
+                                      { 0.7f, 0.7f, 0.95f },  { 0.6f, 0.9f, 0.8f },   { 0.9f, 0.85f, 0.95f },
+                                      { 0.5f, 0.65f, 0.85f }, { 0.8f, 1.0f, 1.0f } };
+  // A multiplicative hash, so that neighbouring clumps (often consecutive indices) differ.
+  const unsigned k = (static_cast<unsigned>(c) * 2654435761u) >> 29;
+  return color(shades[k][0], shades[k][1], shades[k][2], alpha);
+}
+
 /// The blocks `keep` accepts as SPHERE_LISTs binned by radius (one marker per bin, always all
-/// bins, so that an emptied bin is cleared in rviz: deleted).
+/// bins, so that an emptied bin is cleared in rviz: deleted). With clumps, every point has its
+/// colour: a clump's members its shade (clumpColour), free spheres `colour`.
 template <typename Keep>
 void addBlocks(visualization_msgs::MarkerArray& out, const ParticleStore& p, const Keep& keep,
                const std_msgs::Header& header, const std::string& ns, const std_msgs::ColorRGBA& colour, int bins)
@@ -77,6 +90,7 @@ void addBlocks(visualization_msgs::MarkerArray& out, const ParticleStore& p, con
     r_min = std::min(r_min, r);
     r_max = std::max(r_max, r);
   }
+  const bool clumps = std::any_of(p.clump_index.begin(), p.clump_index.end(), [](int c) { return c >= 0; });
   const double width = bins > 0 && r_max > r_min ? (r_max - r_min) / bins : 1.0;
   for (int bin = 0; bin < bins; ++bin)
   {
@@ -86,8 +100,11 @@ void addBlocks(visualization_msgs::MarkerArray& out, const ParticleStore& p, con
     for (std::size_t i = 0; i < p.size(); ++i)
     {
       const int b = std::min(bins - 1, static_cast<int>((p.radius_m[i] - r_min) / width));
-      if (b == bin && p.x_m[i].allFinite() && keep(p.x_m[i]))
-        m.points.push_back(point(p.x_m[i]));
+      if (b != bin || !p.x_m[i].allFinite() || !keep(p.x_m[i]))
+        continue;
+      m.points.push_back(point(p.x_m[i]));
+      if (clumps)
+        m.colors.push_back(p.clump_index[i] >= 0 ? clumpColour(p.clump_index[i], colour.a) : colour);
     }
     deleteIfEmpty(m);
     out.markers.push_back(m);

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
+#include <set>
+#include <tuple>
 
 #include "conversions.h"
 #include "markers.h"
@@ -713,4 +716,62 @@ TEST(StructureConversions, TheLoadMessageCopiesTheRunsSample)
   EXPECT_STREQ(topics.wrench_topic, "structure/force");
   EXPECT_STREQ(topics.frame, "structure");
   EXPECT_STREQ(bodyTopics(Scenario::Punch).load_topic, "indenter/force");
+}
+
+// Issue 27: a clump's members are drawn each clump in one shade, free spheres in the blocks'
+// colour; a world of spheres alone sends no per-point colours (its messages stay as small).
+TEST(ClumpMarkers, EachClumpIsOneColourAndFreeSpheresTheBlocksColour)
+{
+  WorldSettings settings;
+  settings.time_step_s = 1e-4;
+  settings.threads = 1;
+  World world(settings);
+  const auto slab = [](int id, double x, int first_id) {
+    ClumpSpec c;
+    c.id = id;
+    c.position_m = Vec3(x, 0.0, 0.0);
+    for (int k = 0; k < 3; ++k)
+      c.members.push_back(ClumpMemberSpec{ first_id + k, Vec3(0.3 * k, 0.0, 0.0), 0.2 });
+    return c;
+  };
+  world.addClump(slab(0, -2.0, 0));
+  world.addClump(slab(1, 2.0, 3));
+  ParticleSpec free_sphere;
+  free_sphere.id = 6;
+  free_sphere.radius_m = 0.2;
+  free_sphere.position_m = Vec3(0.0, 3.0, 0.0);
+  world.addParticle(free_sphere);
+  world.evaluateForces();
+  const auto markers = worldMarkers(world, {}, ros::Time(1.0), "w");
+  EXPECT_EQ(pointsOf(markers, "particles"), 7u);
+  std::map<int, std::set<std::tuple<float, float, float>>> shades;  // by clump (-1: free)
+  for (const auto& m : markers.markers)
+  {
+    if (m.ns != "particles" || m.action != visualization_msgs::Marker::ADD)
+      continue;
+    ASSERT_EQ(m.colors.size(), m.points.size()) << "every point its colour";
+    for (std::size_t k = 0; k < m.points.size(); ++k)
+    {
+      // Which body the point is: the nearest particle.
+      const Vec3 at(m.points[k].x, m.points[k].y, m.points[k].z);
+      std::size_t nearest = 0;
+      for (std::size_t i = 0; i < world.particles().size(); ++i)
+        if ((world.particles().x_m[i] - at).norm() < (world.particles().x_m[nearest] - at).norm())
+          nearest = i;
+      const auto& c = m.colors[k];
+      shades[world.particles().clump_index[nearest]].insert({ c.r, c.g, c.b });
+      EXPECT_EQ(c.a, m.color.a);
+    }
+  }
+  ASSERT_EQ(shades.size(), 3u);
+  for (const auto& [clump, set] : shades)
+    EXPECT_EQ(set.size(), 1u) << "clump " << clump << " in one colour";
+  EXPECT_NE(*shades[0].begin(), *shades[1].begin()) << "neighbouring clumps differ";
+  const auto& block = markerOf(markers, "particles", 0).color;
+  EXPECT_EQ(*shades[-1].begin(), std::make_tuple(block.r, block.g, block.b)) << "a free sphere in the blocks' colour";
+
+  World spheres(settings);
+  spheres.addParticle(free_sphere);
+  for (const auto& m : worldMarkers(spheres, {}, ros::Time(1.0), "w").markers)
+    EXPECT_TRUE(m.colors.empty()) << m.ns;
 }
