@@ -38,11 +38,12 @@ std::vector<std::string> quickPunchVtk(const std::string& out)
   return args;
 }
 
-/// A small punch on slab blocks on one thread, 0.9 m: about 80 000 steps of 150 member spheres.
+/// A small punch on slab blocks on one thread, 0.9 m, with its snapshots: about 80 000 steps of
+/// 150 member spheres.
 std::vector<std::string> slabPunch(const std::string& out)
 {
   return { "punch", testData("punch_slabs_tiny.yaml"), "--out", out, "--set", "run.threads=1",
-           "--set", "run.final_displacement_m=0.9" };
+           "--set", "run.final_displacement_m=0.9", "--snapshots" };
 }
 
 /// summary.json without its wall-clock figures.
@@ -156,7 +157,8 @@ TEST(Resume, APunchOnSlabBlocksKilledAndResumedWritesTheUninterruptedRunsOutputs
 {
   // The checkpoint holds the slabs (their poses and members); the resumed run rebuilds them to
   // the same bits.
-  checkKillAndResume("resume_slabs", slabPunch, { "slabs.csv" });
+  checkKillAndResume("resume_slabs", slabPunch,
+                     { "slabs.csv", "snapshot_peak_bonds.csv", "snapshot_end_particles.csv", "particle_properties.csv" });
   const fs::path whole = fs::temp_directory_path() / ("ice_ridge_dem_tests_" + std::to_string(::getpid())) /
                          "resume_slabs" / "whole";  // freshDirectory's
   const nlohmann::json summary = nlohmann::json::parse(readText((whole / "summary.json").string()));
