@@ -255,7 +255,10 @@ std::string checkLoadedSlabKeel(const PunchSpec& spec, const std::vector<ClumpSp
         return path + ": slab " + std::to_string(slab.id) + " has a member radius outside packing.slab's "
                       "[thickness_min_m, thickness_max_m] / 2";
       const double slack = 0.1 * r;
-      const bool outside = std::hypot(x, y) + r > g.domain_radius_m + slack ||
+      const bool outside_plan = g.domain_box ? std::abs(x) + r > 0.5 * g.domain_box->length_m + slack ||
+                                                   std::abs(y) + r > 0.5 * g.domain_box->width_m + slack
+                                             : std::hypot(x, y) + r > g.domain_radius_m + slack;
+      const bool outside = outside_plan ||
                            centres[m].z() + r > layerUndersideZM(spec) + slack ||
                            centres[m].z() - r < layerUndersideZM(spec) - 2.0 * g.keel_thickness_m;
       if (outside)

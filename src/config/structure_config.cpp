@@ -60,9 +60,6 @@ StructureConfig readStructureConfig(const YAML::Node& root, const std::string& f
   structure.finish();
 
   readPackingSection(top, s, config.packing_file, config.max_blocks);
-  if (s.slab_blocks)
-    top.map("packing").fail("block_shape", "slab blocks run in the punch so far (ridge_dem punch); the structure's "
-                                           "keel is of spheres: sphere");
 
   const YamlMap bond = top.map("bond");
   readBondSection(bond, s);

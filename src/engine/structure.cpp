@@ -17,8 +17,9 @@ World buildStructureWorld(const StructureSpec& spec, const Keel& keel, std::size
   if (!k.geometry.domain_box)
     throw std::invalid_argument("StructureRun: the keel's geometry has no domain_box");
   const std::vector<ParticleSpec> blocks = blocksClearOfStructure(spec, keel.blocks);
-  blocks_removed = keel.blocks.size() - blocks.size();
-  World world(keelWorldSettings(k, blocks));
+  const std::vector<ClumpSpec> slabs = slabsClearOfStructure(spec, keel.slabs);
+  blocks_removed = keel.blockCount() - blocks.size() - slabs.size();
+  World world(keelWorldSettings(k, blocks, slabs));
 
   for (WallSpec side : domainSideWalls(k.geometry.domain_radius_m, k.geometry.domain_box, k.material))
   {
@@ -50,7 +51,7 @@ World buildStructureWorld(const StructureSpec& spec, const Keel& keel, std::size
   pile.material = k.material;
   pile.motion.initial_mps = Vec3(spec.velocity_mps, 0.0, 0.0);
   structure = world.addWall(pile);
-  bonds_formed = addKeelAndBonds(world, k, blocks);
+  bonds_formed = addKeelAndBonds(world, k, blocks, slabs);
   return world;
 }
 }  // namespace
@@ -68,6 +69,22 @@ std::vector<ParticleSpec> blocksClearOfStructure(const StructureSpec& spec, cons
   for (const ParticleSpec& p : blocks)
     if (std::hypot(p.position_m.x() - spec.start_x_m, p.position_m.y()) >= radius + p.radius_m)
       clear.push_back(p);
+  return clear;
+}
+
+std::vector<ClumpSpec> slabsClearOfStructure(const StructureSpec& spec, const std::vector<ClumpSpec>& slabs)
+{
+  std::vector<ClumpSpec> clear;
+  const double radius = 0.5 * spec.diameter_m;
+  for (const ClumpSpec& slab : slabs)
+  {
+    const std::vector<Vec3> centres = clumpMemberCentresM(slab);
+    bool overlaps = false;
+    for (std::size_t m = 0; m < centres.size() && !overlaps; ++m)
+      overlaps = std::hypot(centres[m].x() - spec.start_x_m, centres[m].y()) < radius + slab.members[m].radius_m;
+    if (!overlaps)
+      clear.push_back(slab);
+  }
   return clear;
 }
 

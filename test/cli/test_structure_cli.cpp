@@ -72,6 +72,26 @@ TEST(StructureQuick, ASavedKeelReproducesTheRun)
   EXPECT_EQ(readText(a.out_dir + "/force.csv"), readText(b.out_dir + "/force.csv"));
 }
 
+TEST(StructureQuick, RunsOnSlabBlocksAndItsSavedSlabsReproduceTheRun)
+{
+  // Issue 27: the structure's keel of slab blocks; the slabs it cuts away are counted as blocks.
+  const std::vector<std::string> shorter = { "structure.travel_m=0.05", "structure.steady_from_m=0.02" };
+  const CliRun a = runCli("structure", testData("structure_slabs_tiny.yaml"), shorter, "structure_slabs_a");
+  ASSERT_EQ(a.exit_code, 0) << a.stderr_text;
+  const nlohmann::json s = a.summary();
+  EXPECT_EQ(s["particle_count"], s["clump_count"]);
+  EXPECT_EQ(s["sphere_count"].get<int>(), 6 * s["clump_count"].get<int>());
+  EXPECT_GT(s["blocks_removed_for_structure"].get<int>(), 0);
+  EXPECT_GT(s["peak_horizontal_force_n"].get<double>(), 0.0);
+  EXPECT_TRUE(std::filesystem::exists(a.out_dir + "/slabs.csv"));
+  EXPECT_FALSE(std::filesystem::exists(a.out_dir + "/keel.csv"));
+  std::vector<std::string> reuse = shorter;
+  reuse.push_back("packing.file=" + a.out_dir + "/slabs.csv");
+  const CliRun b = runCli("structure", testData("structure_slabs_tiny.yaml"), reuse, "structure_slabs_b");
+  ASSERT_EQ(b.exit_code, 0) << b.stderr_text;
+  EXPECT_EQ(readText(a.out_dir + "/force.csv"), readText(b.out_dir + "/force.csv"));
+}
+
 /// Runs the quick config with `overrides`, expecting exit 2 and one line naming `key` with `text`.
 void expectRejected(const std::string& config, const std::vector<std::string>& overrides, const std::string& key,
                     const std::string& text, const std::string& name)

@@ -222,9 +222,12 @@ TEST(ConfigGate, EveryPunchKeyIsRefusedBadNamingIt)
 
 TEST(ConfigGate, EveryStructureKeyIsRefusedBadNamingIt)
 {
-  const std::size_t tried = tryEveryKey([](const std::string& f) { loadStructureFile(f); },
-                                        std::string(RIDGE_CONFIG_DIR) + "/structure_quick.yaml", {});
-  EXPECT_GT(tried, 300u);
+  for (const std::string& config :
+       { std::string(RIDGE_CONFIG_DIR) + "/structure_quick.yaml", testData("structure_slabs_tiny.yaml") })
+  {
+    const std::size_t tried = tryEveryKey([](const std::string& f) { loadStructureFile(f); }, config, {});
+    EXPECT_GT(tried, 300u) << config;
+  }
 }
 
 TEST(ConfigGate, EverySceneKeyIsRefusedBadNamingIt)
@@ -275,17 +278,17 @@ TEST(ConfigGate, SlabBlockKeysAreRefusedWhereTheyDoNotBelong)
       EXPECT_NE(what.find(cases[k].what), std::string::npos) << what;
     }
   }
-  // The structure's keel is of spheres so far: slab blocks there are refused, naming the key.
+  // A structure on slab blocks loads; its sphere radius keys are refused there too.
+  const StructureConfig structure = loadStructureFile(testData("structure_slabs_tiny.yaml"));
+  ASSERT_TRUE(structure.spec.keel.slab_blocks.has_value());
+  EXPECT_EQ(structure.spec.keel.slab_blocks->membersPerSlab(), 6);
   try
   {
-    loadStructureFile(std::string(RIDGE_CONFIG_DIR) + "/structure_quick.yaml",
-                      { "packing.block_shape=slab", "packing.slab={thickness_min_m: 0.32, thickness_max_m: 0.5, "
-                        "length_ratio_min: 2, length_ratio_max: 3, width_ratio_min: 1.25, width_ratio_max: 2, "
-                        "members_along_length: 3, members_along_width: 2}" });
+    loadStructureFile(testData("structure_slabs_tiny.yaml"), { "geometry.keel.radius_max_m=0.4" });
     ADD_FAILURE() << "accepted";
   }
   catch (const ConfigError& e)
   {
-    EXPECT_NE(std::string(e.what()).find("packing.block_shape"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("geometry.keel.radius_max_m"), std::string::npos) << e.what();
   }
 }

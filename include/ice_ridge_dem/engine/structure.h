@@ -35,6 +35,8 @@ double structureBottomZM(const StructureSpec& spec);
 /// structure's footprint there (centre closer to its axis than its radius plus their own) are
 /// removed, as if the structure had been set through the keel before the bonds froze.
 std::vector<ParticleSpec> blocksClearOfStructure(const StructureSpec& spec, const std::vector<ParticleSpec>& blocks);
+/// The same for slab blocks: a slab any of whose members overlaps the footprint is removed.
+std::vector<ClumpSpec> slabsClearOfStructure(const StructureSpec& spec, const std::vector<ClumpSpec>& slabs);
 
 /// The structure run: the world with the layer (a plane at its underside, fixed), the domain's
 /// four side planes and the structure (a solid vertical cylinder from below the keel to the
