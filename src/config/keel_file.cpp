@@ -116,6 +116,7 @@ std::vector<ClumpSpec> readSlabsCsv(const std::string& path, double density_kgpm
   };
   const std::vector<std::string> lines = keelFileLines(path, kSlabsCsvHeader);
   std::vector<ClumpSpec> slabs;
+  std::vector<Vec3> centres_given;  // row by row
   std::vector<bool> id_seen(lines.size() - 1, false);
   for (std::size_t k = 1; k < lines.size(); ++k)
   {
@@ -165,7 +166,7 @@ std::vector<ClumpSpec> readSlabsCsv(const std::string& path, double density_kgpm
     else if (position != slabs.back().position_m || orientation.coeffs() != slabs.back().orientation.coeffs())
       fail(line, "slab " + cells[0] + "'s pose (slab_x_m .. qz) differs from its first row's");
     slabs.back().members.push_back(ClumpMemberSpec{ id, offset, radius_m });
-    slabs.back().mass.reset();
+    centres_given.push_back(centre);
   }
   // Each member's centre where its slab's pose puts its offset (to 1 um): a file edited in one
   // place but not in the other is refused. The mass properties are integrated as the packing did.
@@ -178,12 +179,8 @@ std::vector<ClumpSpec> readSlabsCsv(const std::string& path, double density_kgpm
     slab.mass = unionMassProperties(members, density_kgpm3);
     const std::vector<Vec3> centres = clumpMemberCentresM(slab);
     for (std::size_t m = 0; m < centres.size(); ++m, ++row)
-    {
-      const std::vector<std::string> cells = cellsOf(lines[row - 1]);
-      const Vec3 given(std::stod(cells[3]), std::stod(cells[4]), std::stod(cells[5]));
-      if ((centres[m] - given).norm() > 1e-6)
+      if ((centres[m] - centres_given[row - 2]).norm() > 1e-6)
         fail(row, "the centre x_m,y_m,z_m is not where the slab's pose puts its offset");
-    }
   }
   return slabs;
 }
@@ -247,6 +244,20 @@ std::string checkLoadedSlabKeel(const PunchSpec& spec, const std::vector<ClumpSp
     if (static_cast<int>(slab.members.size()) != shape.membersPerSlab())
       return path + ": slab " + std::to_string(slab.id) + " has " + std::to_string(slab.members.size()) +
              " members, packing.slab's " + std::to_string(shape.membersPerSlab());
+    // A slab is one body of equal spheres: each member touching or overlapping another.
+    for (std::size_t m = 0; m < slab.members.size(); ++m)
+    {
+      const ClumpMemberSpec& a = slab.members[m];
+      if (a.radius_m != slab.members.front().radius_m)
+        return path + ": slab " + std::to_string(slab.id) + " has members of different radii; a slab's members are "
+                      "equal spheres";
+      bool touches = slab.members.size() == 1;
+      for (std::size_t n = 0; n < slab.members.size() && !touches; ++n)
+        touches = n != m && (a.offset_m - slab.members[n].offset_m).norm() <= a.radius_m + slab.members[n].radius_m;
+      if (!touches)
+        return path + ": slab " + std::to_string(slab.id) + "'s member " + std::to_string(a.id) +
+               " touches none of the others: a slab is one body";
+    }
     const std::vector<Vec3> centres = clumpMemberCentresM(slab);
     for (std::size_t m = 0; m < centres.size(); ++m)
     {

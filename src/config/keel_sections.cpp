@@ -26,19 +26,22 @@ double keelBlockEstimate(const PunchSpec& spec)
   return (1.0 - spec.porosity_guess) * keelDomainAreaM2(g) * g.keel_thickness_m / meanKeelBlockVolumeM3(spec);
 }
 
-/// Rejects a keel of more blocks than `max_blocks`, saying where the number comes from.
+/// Rejects a keel of more spheres than `max_blocks` (a slab keel counts its slabs' members: the
+/// cost, and the members' ids, grow with them), saying where the number comes from.
 void checkKeelSize(const YamlMap& top, const PunchSpec& spec, long max_blocks)
 {
-  const double blocks = keelBlockEstimate(spec);
-  if (blocks <= static_cast<double>(max_blocks))
+  const double members = spec.slab_blocks ? spec.slab_blocks->membersPerSlab() : 1.0;
+  const double blocks = keelBlockEstimate(spec), spheres = blocks * members;
+  if (spheres <= static_cast<double>(max_blocks))
     return;
   std::ostringstream what;
   what << "a keel of " << blocks << " blocks (the domain's plan area x keel.thickness_m x (1 - packing.porosity_guess) "
-       << "over the mean volume of a block, of keel.radius_min_m to radius_max_m or of packing.slab) is more than "
-       << "packing.max_blocks = "
-       << max_blocks << "; the paper's keel has about 4300 blocks, packed in about 30 s on two cores, and the "
-       << "time grows at least in proportion: raise packing.max_blocks (at most " << limits::kMaxKeelBlocks
-       << ") to pack it anyway";
+       << "over the mean volume of a block, of keel.radius_min_m to radius_max_m or of packing.slab)";
+  if (spec.slab_blocks)
+    what << " of " << members << " spheres each, " << spheres << " spheres,";
+  what << " is more than packing.max_blocks = " << max_blocks << "; the paper's keel has about 4300 blocks, packed in "
+       << "about 30 s on two cores, and the time grows at least in proportion: raise packing.max_blocks (at most "
+       << limits::kMaxKeelBlocks << ") to pack it anyway";
   top.fail("geometry.keel", what.str());
 }
 }  // namespace
@@ -147,8 +150,8 @@ void readPackingSection(const YamlMap& top, PunchSpec& s, std::string& packing_f
   s.slab_blocks.reset();
   if (packing.choice("block_shape", { "sphere", "slab" }, "sphere") == "slab")
   {
-    // A slab at most an eighth of the domain's width thick (as a sphere block's diameter) and
-    // half of it long.
+    // A slab at most an eighth of the domain's width thick (a sphere block's radius is at most as
+    // much) and half of it long.
     const PunchGeometry& g = s.geometry;
     const double domain_m = g.domain_box ? std::min(g.domain_box->length_m, g.domain_box->width_m) : 2.0 * g.domain_radius_m;
     const YamlMap slab = packing.map("slab");

@@ -4,8 +4,9 @@
 // motion, and addClumpLoadsAndKick, once the interaction stage has given every member its contact
 // and bond loads, sums them onto the clump with its own body loads and gives the closing half
 // kick. The members' own per-sphere body loads (formed by the body-load pass for every particle, drag left out)
-// are left out and cleared. Clumps are walked in their order and each clump's members in its
-// spec's order: the sums do not depend on the thread count.
+// are left out and cleared. Clumps are walked in fixed chunks of clumpWalk's order (by their
+// first member) and each clump's members in its spec's order: the sums do not depend on the thread
+// count.
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -148,7 +149,11 @@ void World::addClumpLoadsAndKick(bool kick)
         p.body_torque_nm[i].setZero();
       }
       force += clump.mass_kg * g;
-      if (settings_.water && clump.x_m.allFinite() && force.allFinite())
+      // Only a finite body has a submerged part (submergedUnion refuses non-finite centres, and
+      // nothing may throw here, on the step's threads).
+      const bool finite_body = clump.x_m.allFinite() && clump.rotation.q_body_to_world.coeffs().allFinite() &&
+                               clump.rotation.conjugate_momentum.allFinite();
+      if (settings_.water && finite_body && force.allFinite())
       {
         const Water& water = *settings_.water;
         const Submerged wet = submergedPart(clump, p, water.level_m, scratch);
@@ -172,8 +177,7 @@ void World::addClumpLoadsAndKick(bool kick)
       }
       clump.force_n = force;
       clump.torque_nm = torque;
-      if (!force.allFinite() || !torque.allFinite() || !clump.x_m.allFinite() || !clump.v_mps.allFinite() ||
-          !clump.rotation.conjugate_momentum.allFinite())
+      if (!force.allFinite() || !torque.allFinite() || !finite_body || !clump.v_mps.allFinite())
       {
         if (pass.unstable < 0)
           pass.unstable = static_cast<long>(c);

@@ -261,6 +261,8 @@ TEST(ConfigGate, SlabBlockKeysAreRefusedWhereTheyDoNotBelong)
       "packing.slab.length_ratio_max",
       "half the domain's width" },
     { slabs, { "packing.block_shape=cube" }, "packing.block_shape", "sphere" },
+    // The size guard counts a slab keel's spheres: 4258 slabs of 6 are 25 548 spheres.
+    { slabs, { "packing.max_blocks=10000" }, "geometry.keel", "of 6 spheres each" },
     { spheres, { "packing.slab={thickness_min_m: 0.3}" }, "packing.slab", "block_shape: slab" },
   };
   for (std::size_t k = 0; k < cases.size(); ++k)

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "ice_ridge_dem/config/keel_file.h"
 #include "ice_ridge_dem/engine/packing.h"
 #include "ice_ridge_dem/engine/punch.h"
 #include "ice_ridge_dem/engine/slab_blocks.h"
@@ -147,4 +148,31 @@ TEST(SlabKeel, APunchWorldOnASlabKeelHasOneClumpPerSlabAndTheMembersRayleighStep
   EXPECT_LE(world.timeStepS(), members_step) << "at most the smallest member's Rayleigh step";
   EXPECT_GT(world.timeStepS(), 0.5 * members_step);
   EXPECT_GT(run.bondsFormed(), keel.slabs.size()) << "the slabs freeze together and to the layer";
+}
+
+TEST(SlabKeel, ALoadedSlabKeelOfUnequalOrDisconnectedMembersIsRefused)
+{
+  PunchSpec spec;
+  spec.geometry.domain_radius_m = 3.0;
+  spec.geometry.keel_thickness_m = 0.8;
+  spec.geometry.indenter_diameter_m = 1.0;
+  spec.slab_blocks = SlabShape();
+  spec.threads = 1;
+  const Keel keel = packKeel(spec);
+  ASSERT_GT(keel.slabs.size(), 2u);
+  // (So small a domain packs its few slabs loosely and thicker than asked: the loaded keel is
+  // checked against the thickness it has.)
+  spec.geometry.keel_thickness_m = keel.thickness_m;
+  EXPECT_EQ(checkLoadedSlabKeel(spec, keel.slabs, "k.csv"), "") << "the packed keel itself passes";
+  std::vector<ClumpSpec> unequal = keel.slabs;
+  unequal[1].members[2].radius_m *= 0.9;
+  EXPECT_NE(checkLoadedSlabKeel(spec, unequal, "k.csv").find("slab 1 has members of different radii"), std::string::npos);
+  std::vector<ClumpSpec> apart = keel.slabs;
+  apart[2].members[5].offset_m.x() += 1.0;  // a member a metre off its slab
+  const std::string why = checkLoadedSlabKeel(spec, apart, "k.csv");
+  EXPECT_NE(why.find("slab 2's member " + std::to_string(apart[2].members[5].id) + " touches none"), std::string::npos)
+      << why;
+  std::vector<ClumpSpec> short_one = keel.slabs;
+  short_one[0].members.pop_back();
+  EXPECT_NE(checkLoadedSlabKeel(spec, short_one, "k.csv").find("has 5 members, packing.slab's 6"), std::string::npos);
 }

@@ -61,7 +61,7 @@ struct Clump
   Quat principal_to_input = Quat::Identity();
   Vec3 omega_radps = Vec3::Zero();          ///< world angular velocity (from rotation), rad/s
   /// Total loads of the last evaluation: the members' contact and bond loads (torques about the
-  /// centre of mass) plus gravity and buoyancy, N and N m; the next first half kick reads them.
+  /// centre of mass) plus gravity, buoyancy and drag, N and N m; the next first half kick reads them.
   Vec3 force_n = Vec3::Zero(), torque_nm = Vec3::Zero();
 };
 
