@@ -74,8 +74,9 @@ TEST(StructureQuick, ASavedKeelReproducesTheRun)
 
 TEST(StructureQuick, RunsOnSlabBlocksAndItsSavedSlabsReproduceTheRun)
 {
-  // Issue 27: the structure's keel of slab blocks; the slabs it cuts away are counted as blocks.
-  const std::vector<std::string> shorter = { "structure.travel_m=0.05", "structure.steady_from_m=0.02" };
+  // Issue 27: the structure's keel of slab blocks; the slabs it cuts away are counted as blocks,
+  // and it meets the keel across their gap (the peak came at 0.096 m; 0.05 m of travel met none).
+  const std::vector<std::string> shorter = { "structure.travel_m=0.15", "structure.steady_from_m=0.05" };
   const CliRun a = runCli("structure", testData("structure_slabs_tiny.yaml"), shorter, "structure_slabs_a");
   ASSERT_EQ(a.exit_code, 0) << a.stderr_text;
   const nlohmann::json s = a.summary();
