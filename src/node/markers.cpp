@@ -67,11 +67,12 @@ Marker marker(const std_msgs::Header& header, const std::string& ns, int id, int
 
 /// The colour of clump `c`'s members: one of eight shades of ice around the blocks' colour, so
 /// that each slab stands out from its neighbours (the same clump, the same shade, every frame).
+/// Blues, greys and lilacs only: none near the bonds' green, yellow or red.
 std_msgs::ColorRGBA clumpColour(int c, float alpha)
 {
-  static const float shades[8][3] = { { 0.55f, 0.75f, 1.0f }, { 0.85f, 0.93f, 1.0f }, { 0.45f, 0.85f, 0.9f },
-                                      { 0.7f, 0.7f, 0.95f },  { 0.6f, 0.9f, 0.8f },   { 0.9f, 0.85f, 0.95f },
-                                      { 0.5f, 0.65f, 0.85f }, { 0.8f, 1.0f, 1.0f } };
+  static const float shades[8][3] = { { 0.55f, 0.75f, 1.0f }, { 0.85f, 0.92f, 1.0f }, { 0.6f, 0.68f, 0.88f },
+                                      { 0.72f, 0.7f, 0.95f }, { 0.74f, 0.83f, 0.94f }, { 0.88f, 0.84f, 0.96f },
+                                      { 0.48f, 0.62f, 0.84f }, { 0.8f, 0.88f, 0.98f } };
   // A multiplicative hash, so that neighbouring clumps (often consecutive indices) differ.
   const unsigned k = (static_cast<unsigned>(c) * 2654435761u) >> 29;
   return color(shades[k][0], shades[k][1], shades[k][2], alpha);
