@@ -12,7 +12,6 @@
 #include "ice_ridge_dem/config/scene_config.h"
 #include "ice_ridge_dem/config/yaml_reader.h"
 #include "ice_ridge_dem/engine/file_read.h"
-#include "ice_ridge_dem/engine/neighbor_search.h"
 
 namespace ice_ridge_dem
 {
@@ -55,6 +54,25 @@ std::vector<std::string> keelFileLines(const std::string& path, const char* head
     throw std::runtime_error(path + ": line " + std::to_string(lines.size()) +
                              ": the file ends inside a line (truncated?): every row ends with a newline");
   return lines;
+}
+
+/// Why a loaded keel is not this spec's by its amount of ice ("" when it is): a thickness within
+/// 25 % of geometry.keel.thickness_m (a packed keel misses it by at most about 15 %) and at least a
+/// quarter of the ice that fills that thickness at packing.porosity_guess (the tiny test keel,
+/// the loosest, has about half).
+std::string checkKeelAmount(const PunchSpec& spec, const Keel& keel, const char* noun, const std::string& path)
+{
+  const double domain_area_m2 = keelDomainAreaM2(spec.geometry), target_m = spec.geometry.keel_thickness_m;
+  const double solid_m3 = (1.0 - keel.porosity) * domain_area_m2 * keel.thickness_m;
+  const double expected_solid_m3 = (1.0 - spec.porosity_guess) * domain_area_m2 * target_m;
+  if (std::abs(keel.thickness_m - target_m) <= 0.25 * target_m && solid_m3 >= 0.25 * expected_solid_m3)
+    return "";
+  std::ostringstream what;
+  what << path << ": its " << keel.blockCount() << " " << noun << " make a keel " << keel.thickness_m << " m thick of "
+       << solid_m3 << " m^3 of ice, where geometry.keel.thickness_m = " << target_m << " m at packing.porosity_guess"
+       << " needs " << expected_solid_m3 << " m^3 (a packed keel is within 25 % of the thickness and above a "
+       << "quarter of the volume): rows are missing, or the keel was packed for another geometry";
+  return what.str();
 }
 
 /// The comma-separated cells of a row (a trailing comma ends in an empty cell).
@@ -173,10 +191,7 @@ std::vector<ClumpSpec> readSlabsCsv(const std::string& path, double density_kgpm
   std::size_t row = 2;
   for (ClumpSpec& slab : slabs)
   {
-    std::vector<ClumpMember> members;
-    for (const ClumpMemberSpec& m : slab.members)
-      members.push_back(ClumpMember{ m.offset_m, m.radius_m });
-    slab.mass = unionMassProperties(members, density_kgpm3);
+    slab.mass = clumpMassProperties(slab, density_kgpm3);
     const std::vector<Vec3> centres = clumpMemberCentresM(slab);
     for (std::size_t m = 0; m < centres.size(); ++m, ++row)
       if ((centres[m] - centres_given[row - 2]).norm() > 1e-6)
@@ -212,19 +227,7 @@ std::string checkLoadedKeel(const PunchSpec& spec, const std::vector<ParticleSpe
            << " m lies more than twice geometry.keel.thickness_m (" << target_m << " m) below the layer";
       return what.str();
     }
-  const Keel keel = describeKeel(spec, blocks);
-  const double domain_area_m2 = keelDomainAreaM2(spec.geometry);
-  const double solid_m3 = (1.0 - keel.porosity) * domain_area_m2 * keel.thickness_m;
-  const double expected_solid_m3 = (1.0 - spec.porosity_guess) * domain_area_m2 * target_m;
-  if (std::abs(keel.thickness_m - target_m) > 0.25 * target_m || solid_m3 < 0.25 * expected_solid_m3)
-  {
-    what << path << ": its " << blocks.size() << " blocks make a keel " << keel.thickness_m << " m thick of "
-         << solid_m3 << " m^3 of ice, where geometry.keel.thickness_m = " << target_m << " m at packing.porosity_guess"
-         << " needs " << expected_solid_m3 << " m^3 (a packed keel is within 25 % of the thickness and above a "
-         << "quarter of the volume): rows are missing, or the keel was packed for another geometry";
-    return what.str();
-  }
-  return "";
+  return checkKeelAmount(spec, describeKeel(spec, blocks), "blocks", path);
 }
 
 // The slabs' checks: each slab of the config's member count and member radius range, inside the
@@ -282,39 +285,11 @@ std::string checkLoadedSlabKeel(const PunchSpec& spec, const std::vector<ClumpSp
       slab_of.push_back(slab.id);
     }
   }
-  ParticleStore store;
-  for (const ParticleSpec& p : spheres)
-    store.add(p, 1.0);
-  NeighborSearch search(0.0);
-  std::vector<ParticlePair> pairs;
-  search.proposePairs(store, pairs, true);
-  for (const ParticlePair& pair : pairs)
-  {
-    const ParticleSpec& a = spheres[pair.first];
-    const ParticleSpec& b = spheres[pair.second];
-    if (slab_of[pair.first] == slab_of[pair.second])
-      continue;  // a slab's own members overlap
-    const double overlap = a.radius_m + b.radius_m - (a.position_m - b.position_m).norm();
-    if (overlap > 0.1 * std::min(a.radius_m, b.radius_m))
-      return path + ": slab " + std::to_string(slab_of[pair.second]) + " overlaps slab " +
-             std::to_string(slab_of[pair.first]) + " by " + std::to_string(overlap) +
-             " m; blocks may overlap by at most 10 % of the smaller radius";
-  }
-  std::vector<ClumpSpec> copy = slabs;
-  const Keel keel = describeKeel(spec, {}, std::move(copy));
-  const double domain_area_m2 = keelDomainAreaM2(g), target_m = g.keel_thickness_m;
-  const double solid_m3 = (1.0 - keel.porosity) * domain_area_m2 * keel.thickness_m;
-  const double expected_solid_m3 = (1.0 - spec.porosity_guess) * domain_area_m2 * target_m;
-  if (std::abs(keel.thickness_m - target_m) > 0.25 * target_m || solid_m3 < 0.25 * expected_solid_m3)
-  {
-    std::ostringstream what;
-    what << path << ": its " << slabs.size() << " slabs make a keel " << keel.thickness_m << " m thick of " << solid_m3
-         << " m^3 of ice, where geometry.keel.thickness_m = " << target_m << " m at packing.porosity_guess needs "
-         << expected_solid_m3 << " m^3 (a packed keel is within 25 % of the thickness and above a quarter of the "
-         << "volume): rows are missing, or the keel was packed for another geometry";
-    return what.str();
-  }
-  return "";
+  if (const std::optional<ParticleOverlap> deep = findDeepOverlap(spheres, &slab_of))  // a slab's own members overlap
+    return path + ": slab " + std::to_string(slab_of[deep->second]) + " overlaps slab " +
+           std::to_string(slab_of[deep->first]) + " by " + std::to_string(deep->overlap_m) +
+           " m; blocks may overlap by at most 10 % of the smaller radius";
+  return checkKeelAmount(spec, describeKeel(spec, {}, slabs), "slabs", path);
 }
 
 KeelFile readConfiguredKeel(const PunchConfig& config, const std::string& input)

@@ -97,13 +97,8 @@ RunConfig loadRunSetup(StateReader& in, const std::string& kind, const std::stri
   if (!keel.slabs.empty())
   {
     const double density = config.keel().material.density_kgpm3;
-    for (std::size_t k = 0; k < keel.slabs.size(); ++k)
-    {
-      std::vector<ClumpMember> members;
-      for (const ClumpMemberSpec& m : keel.slabs[k].members)
-        members.push_back(ClumpMember{ m.offset_m, m.radius_m });
-      keel.slabs[k].mass = unionMassProperties(members, density);
-    }
+    for (ClumpSpec& slab : keel.slabs)
+      slab.mass = clumpMassProperties(slab, density);
   }
   return config;
 }

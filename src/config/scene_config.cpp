@@ -115,20 +115,6 @@ ParticleSpec readParticle(const YamlMap& p, double max_speed_mps)
   return spec;
 }
 
-/// The centres of a clump's members in the world: its union's centre of mass at position_m, the
-/// offsets turned by the orientation (as World::addClump places them, to rounding).
-std::vector<Vec3> clumpMemberCentresM(const ClumpSpec& clump)
-{
-  std::vector<ClumpMember> members;
-  for (const ClumpMemberSpec& m : clump.members)
-    members.push_back(ClumpMember{ m.offset_m, m.radius_m });
-  const UnionMassProperties mass = unionMassProperties(members, 1.0);
-  std::vector<Vec3> centres;
-  for (const ClumpMemberSpec& m : clump.members)
-    centres.push_back(clump.position_m + clump.orientation * (m.offset_m - mass.centre_of_mass_m));
-  return centres;
-}
-
 ClumpSpec readClump(const YamlMap& c, double max_speed_mps)
 {
   ClumpSpec clump;
@@ -361,7 +347,7 @@ void checkParticlesAgainstWalls(const SceneConfig& scene)
 }
 }  // namespace
 
-std::optional<ParticleOverlap> findDeepOverlap(const std::vector<ParticleSpec>& particles)
+std::optional<ParticleOverlap> findDeepOverlap(const std::vector<ParticleSpec>& particles, const std::vector<int>* body)
 {
   ParticleStore store;
   for (const ParticleSpec& p : particles)
@@ -371,6 +357,8 @@ std::optional<ParticleOverlap> findDeepOverlap(const std::vector<ParticleSpec>& 
   search.proposePairs(store, pairs, true);
   for (const ParticlePair& pair : pairs)
   {
+    if (body && (*body)[pair.first] == (*body)[pair.second])
+      continue;
     const ParticleSpec& a = particles[pair.first];
     const ParticleSpec& b = particles[pair.second];
     const double overlap = a.radius_m + b.radius_m - (a.position_m - b.position_m).norm();

@@ -198,12 +198,7 @@ std::vector<ClumpSpec> seedSlabs(const BuoyantPackingSpec& spec, std::mt19937_64
   const double density = spec.material.density_kgpm3;
 #pragma omp parallel for schedule(dynamic, 16) num_threads(spec.threads)
   for (std::size_t k = 0; k < seeded.size(); ++k)
-  {
-    std::vector<ClumpMember> members;
-    for (const ClumpMemberSpec& m : seeded[k].members)
-      members.push_back(ClumpMember{ m.offset_m, m.radius_m });
-    seeded[k].mass = unionMassProperties(members, density);
-  }
+    seeded[k].mass = clumpMassProperties(seeded[k], density);
   return seeded;
 }
 }  // namespace

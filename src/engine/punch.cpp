@@ -154,25 +154,6 @@ std::string checkKeelBlocks(const PunchSpec& spec, const std::vector<ParticleSpe
   return "";
 }
 
-std::vector<Vec3> clumpMemberCentresM(const ClumpSpec& clump)
-{
-  Vec3 centre_of_mass = Vec3::Zero();
-  if (clump.mass)
-    centre_of_mass = clump.mass->centre_of_mass_m;
-  else
-  {
-    std::vector<ClumpMember> members;
-    for (const ClumpMemberSpec& m : clump.members)
-      members.push_back(ClumpMember{ m.offset_m, m.radius_m });
-    centre_of_mass = unionMassProperties(members, 1.0).centre_of_mass_m;
-  }
-  const Eigen::Matrix3d rotation = clump.orientation.normalized().toRotationMatrix();
-  std::vector<Vec3> centres;
-  for (const ClumpMemberSpec& m : clump.members)
-    centres.push_back(clump.position_m + rotation * (m.offset_m - centre_of_mass));
-  return centres;
-}
-
 Keel describeKeel(const PunchSpec& spec, std::vector<ParticleSpec> blocks, std::vector<ClumpSpec> slabs)
 {
   Keel keel;
@@ -190,12 +171,7 @@ Keel describeKeel(const PunchSpec& spec, std::vector<ParticleSpec> blocks, std::
   for (ClumpSpec& slab : keel.slabs)
   {
     if (!slab.mass)
-    {
-      std::vector<ClumpMember> members;
-      for (const ClumpMemberSpec& m : slab.members)
-        members.push_back(ClumpMember{ m.offset_m, m.radius_m });
-      slab.mass = unionMassProperties(members, spec.material.density_kgpm3);
-    }
+      slab.mass = clumpMassProperties(slab, spec.material.density_kgpm3);
     const std::vector<Vec3> centres = clumpMemberCentresM(slab);
     double bottom = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < centres.size(); ++k)

@@ -40,10 +40,9 @@ constexpr int kVolumeColumns = 120;
 
 double unionVolumeM3(const std::vector<ClumpMemberSpec>& spec_members)
 {
-  std::vector<ClumpMember> members;
-  for (const ClumpMemberSpec& m : spec_members)
-    members.push_back(ClumpMember{ m.offset_m, m.radius_m });
-  return unionMassProperties(members, 1.0, kVolumeColumns).volume_m3;
+  ClumpSpec slab;
+  slab.members = spec_members;
+  return unionMassProperties(clumpMembersOf(slab), 1.0, kVolumeColumns).volume_m3;
 }
 }  // namespace
 

@@ -85,13 +85,10 @@ std::size_t World::addClump(const ClumpSpec& spec)
 {
   if (spec.members.empty())
     throw std::invalid_argument("World::addClump: a clump needs at least one member");
-  std::vector<ClumpMember> members;
-  for (const ClumpMemberSpec& m : spec.members)
-    members.push_back(ClumpMember{ m.offset_m, m.radius_m });
   const double density = settings_.particle_material.density_kgpm3;
   if (spec.mass && std::abs(spec.mass->mass_kg - density * spec.mass->volume_m3) > 1e-9 * spec.mass->mass_kg)
     throw std::invalid_argument("World::addClump: the clump's given mass properties are of another density");
-  const UnionMassProperties mass = spec.mass ? *spec.mass : unionMassProperties(members, density);
+  const UnionMassProperties mass = spec.mass ? *spec.mass : clumpMassProperties(spec, density);
   Clump clump;
   clump.id = spec.id;
   clump.mass_kg = mass.mass_kg;
@@ -107,7 +104,7 @@ std::size_t World::addClump(const ClumpSpec& spec)
   clump.v_mps = spec.velocity_mps;
   const Eigen::Matrix3d rotation = clump.rotation.q_body_to_world.toRotationMatrix();
   const int index = static_cast<int>(clumps_.size());
-  const double member_inertia_kgm2 = clump.principal_moments_kgm2[0] / static_cast<double>(members.size());
+  const double member_inertia_kgm2 = clump.principal_moments_kgm2[0] / static_cast<double>(spec.members.size());
   for (const ClumpMemberSpec& m : spec.members)
   {
     const Vec3 body_offset = to_members.transpose() * (m.offset_m - mass.centre_of_mass_m);

@@ -43,7 +43,9 @@ struct ParticleOverlap
 };
 /// The first pair that overlaps by more than 10 % of the smaller radius (two kinematic bodies: at
 /// all), or nothing. Such an overlap launches the particles at the first step.
-std::optional<ParticleOverlap> findDeepOverlap(const std::vector<ParticleSpec>& particles);
+/// `body` (optional, one entry a particle): pairs of one body (a clump's members) are left out.
+std::optional<ParticleOverlap> findDeepOverlap(const std::vector<ParticleSpec>& particles,
+                                               const std::vector<int>* body = nullptr);
 
 /// Rejects a run of more than limits::kMaxRunSteps steps: `run_time_s` / `time_step_s`, named by
 /// `key` (the run's length), with where the step came from in `time_step_origin`.

@@ -78,6 +78,15 @@ inline Quat inputOrientation(const Clump& clump)
   return clump.rotation.q_body_to_world * clump.principal_to_input.conjugate();
 }
 
+/// The spec's members as the union's integrations take them.
+std::vector<ClumpMember> clumpMembersOf(const ClumpSpec& spec);
+/// The union's mass properties of the spec's members at `density_kgpm3` (unionMassProperties).
+UnionMassProperties clumpMassProperties(const ClumpSpec& spec, double density_kgpm3);
+/// The world centres of a clump's members: its offsets turned by its (normalised) orientation about
+/// the union's centre of mass, placed at position_m, as World::addClump places them (to rounding).
+/// Uses spec.mass when given, else integrates the centre of mass.
+std::vector<Vec3> clumpMemberCentresM(const ClumpSpec& spec);
+
 /// Translational plus rotational kinetic energy of a clump, J.
 double clumpKineticEnergyJ(const Clump& clump);
 }  // namespace ice_ridge_dem

@@ -92,9 +92,6 @@ Keel packKeel(const PunchSpec& spec, const PackingProgress& progress = {});
 std::string checkKeelBlocks(const PunchSpec& spec, const std::vector<ParticleSpec>& blocks);
 /// Thickness and porosity of given blocks (a loaded packing) in the spec's geometry.
 Keel describeKeel(const PunchSpec& spec, std::vector<ParticleSpec> blocks, std::vector<ClumpSpec> slabs = {});
-/// The world centres of a clump's members (its members' offsets turned by its orientation about
-/// the union's centre of mass, which it needs), m.
-std::vector<Vec3> clumpMemberCentresM(const ClumpSpec& clump);
 /// The mean volume of the spec's blocks, spheres or slabs, m^3.
 double meanKeelBlockVolumeM3(const PunchSpec& spec);
 
