@@ -252,24 +252,20 @@ void checkClumps(const SceneConfig& scene)
     if (spheres[k].clump >= 0 && !(spheres[k].spec.position_m.cwiseAbs().maxCoeff() <= limits::kMaxCoordinateM))
       throw ConfigError(scene.file, spheres[k].key + ".offset_m", "the member lies beyond the coordinate limit");
   }
-  ParticleStore store;
-  for (const PlacedSphere& s : spheres)
-    store.add(s.spec, 1.0);
-  NeighborSearch search(0.0);
-  std::vector<ParticlePair> pairs;
-  search.proposePairs(store, pairs, true);
-  for (const ParticlePair& pair : pairs)
+  // Members against everything but their own clump (free particles against each other were
+  // checkParticles', each its own body here).
+  std::vector<ParticleSpec> placed;
+  std::vector<int> body;
+  for (std::size_t k = 0; k < spheres.size(); ++k)
   {
-    const PlacedSphere &a = spheres[pair.first], &b = spheres[pair.second];
-    if (a.clump < 0 && b.clump < 0)
-      continue;  // checkParticles' pairs
-    if (a.clump >= 0 && a.clump == b.clump)
-      continue;
-    const double overlap = a.spec.radius_m + b.spec.radius_m - (a.spec.position_m - b.spec.position_m).norm();
-    if (overlap <= 0.1 * std::min(a.spec.radius_m, b.spec.radius_m))
-      continue;
+    placed.push_back(spheres[k].spec);
+    body.push_back(spheres[k].clump >= 0 ? spheres[k].clump : -1 - static_cast<int>(k));
+  }
+  if (const std::optional<ParticleOverlap> deep = findDeepOverlap(placed, &body))
+  {
+    const PlacedSphere &a = spheres[deep->first], &b = spheres[deep->second];
     std::ostringstream what;
-    what << "overlaps " << a.key << " (id " << a.spec.id << ") by " << overlap
+    what << "overlaps " << a.key << " (id " << a.spec.id << ") by " << deep->overlap_m
          << " m; initial overlaps may be at most 10 % of the smaller radius";
     throw ConfigError(scene.file, b.key, what.str());
   }
