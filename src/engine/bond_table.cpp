@@ -1,8 +1,11 @@
 #include "ice_ridge_dem/engine/bond_table.h"
 
 #include <algorithm>
+#include <utility>
 
 #include <omp.h>
+
+#include "ice_ridge_dem/engine/table_rows.h"
 
 namespace ice_ridge_dem
 {
@@ -84,6 +87,26 @@ std::size_t BondTable::removeBroken(int threads)
     });
   }
   return before - size();
+}
+
+void BondTable::renumber(const std::vector<int>& new_index, bool pairs)
+{
+  for (std::size_t k = 0; k < size(); ++k)
+  {
+    i[k] = new_index[static_cast<std::size_t>(i[k])];
+    if (!pairs)
+      continue;
+    j[k] = new_index[static_cast<std::size_t>(j[k])];
+    if (i[k] < j[k])
+      continue;
+    std::swap(i[k], j[k]);
+    for (std::vector<double>* column : { &shear_force_x_n, &shear_force_y_n, &shear_force_z_n, &bending_moment_x_nm,
+                                         &bending_moment_y_nm, &bending_moment_z_nm, &normal_x, &normal_y, &normal_z,
+                                         &history_x_m, &history_y_m, &history_z_m })
+      (*column)[k] = -(*column)[k];
+  }
+  gatherRows([this](auto f) { forEachColumn(f); },
+             rowsSortedBy(size(), [this](std::size_t k) { return std::make_pair(i[k], j[k]); }));
 }
 
 BondSection BondTable::section(std::size_t k) const { return bondSection(radius_m[k]); }

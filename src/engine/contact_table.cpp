@@ -104,6 +104,28 @@ void ContactTable::linkBonds(BondTable& pair_bonds, BondTable& wall_bonds)
   linkTable(wall_bonds, walls.particle, walls.wall, walls.bonded);
 }
 
+void ContactTable::renumber(const std::vector<int>& new_index)
+{
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+  {
+    int& a = pairs.i[k];
+    int& b = pairs.j[k];
+    a = new_index[static_cast<std::size_t>(a)];
+    b = new_index[static_cast<std::size_t>(b)];
+    if (a > b)
+    {
+      std::swap(a, b);
+      pairs.tangential_history_m[k] = -pairs.tangential_history_m[k];
+    }
+  }
+  gatherRows([&](auto f) { forEachPairContactColumn(pairs, f); },
+             rowsSortedBy(pairs.size(), [&](std::size_t k) { return ParticlePair(pairs.i[k], pairs.j[k]); }));
+  for (int& p : walls.particle)
+    p = new_index[static_cast<std::size_t>(p)];
+  gatherRows([&](auto f) { forEachWallContactColumn(walls, f); },
+             rowsSortedBy(walls.size(), [&](std::size_t k) { return ParticlePair(walls.particle[k], walls.wall[k]); }));
+}
+
 std::size_t ContactTable::unbondedTouchingCount() const
 {
   std::size_t count = 0;

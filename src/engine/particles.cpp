@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include "ice_ridge_dem/engine/sphere.h"
+#include "ice_ridge_dem/engine/table_rows.h"
 
 namespace ice_ridge_dem
 {
@@ -95,13 +96,7 @@ std::vector<ParticleSpec> orderedInSlabs(std::vector<ParticleSpec> specs)
 
 void ParticleStore::reorder(const std::vector<std::size_t>& order)
 {
-  forEachParticleColumn(*this, [&order](auto& column) {
-    std::remove_reference_t<decltype(column)> moved;
-    moved.reserve(column.size());
-    for (std::size_t k : order)
-      moved.push_back(column[k]);
-    column.swap(moved);
-  });
+  gatherRows([this](auto f) { forEachParticleColumn(*this, f); }, order);
 }
 
 std::size_t ParticleStore::add(const ParticleSpec& spec, double density_kgpm3)

@@ -17,6 +17,7 @@ void World::updateNeighbors()
   drift_current_ = false;
   if (!rebuild)
     return;
+  resortIfDegraded();
   neighbors_.proposePairs(particles_, proposed_, false, settings_.threads);
   if (!clumps_.empty())
     removeSameClumpPairs(proposed_);
@@ -44,7 +45,10 @@ void World::updateNeighbors()
 // of an untouched candidate pair, about 1 ns): a touching contact 6, a pair bond with its contact
 // (SIMD kernel) 32, a geometry bond 45 (the kernel plus the wall's proximity). The reach of a
 // particle is its farthest partner, candidate or bonded. Both depend only on the state, so the
-// cuts are deterministic.
+// cuts are deterministic. The same walk measures the order: the mean index gap j - i of the
+// candidate pairs and pair bonds, against its value at the first build after the last sort; once
+// it has grown past settings_.resort_gap_factor times that, the next rebuild sorts the particles
+// again (resortIfDegraded).
 void World::balanceChunks()
 {
   const std::size_t n = particles_.size();
@@ -56,10 +60,12 @@ void World::balanceChunks()
   reach.resize(n);
   for (std::size_t i = 0; i < n; ++i)
     reach[i] = i;
+  double gap_sum = 0.0;
   for (std::size_t k = 0; k < pairs.size(); ++k)
   {
     cost[pairs.i[k]] += pairs.bonded[k] ? 0.0 : pairs.touching[k] ? 6.0 : 1.0;
     reach[pairs.i[k]] = std::max(reach[pairs.i[k]], static_cast<std::size_t>(pairs.j[k]));
+    gap_sum += static_cast<double>(pairs.j[k] - pairs.i[k]);
   }
   for (std::size_t k = 0; k < wall_contacts.size(); ++k)
     cost[wall_contacts.particle[k]] += wall_contacts.bonded[k] ? 0.0 : wall_contacts.touching[k] ? 6.0 : 1.5;
@@ -67,9 +73,16 @@ void World::balanceChunks()
   {
     cost[pair_bonds_.i[k]] += 32.0;
     reach[pair_bonds_.i[k]] = std::max(reach[pair_bonds_.i[k]], static_cast<std::size_t>(pair_bonds_.j[k]));
+    gap_sum += static_cast<double>(pair_bonds_.j[k] - pair_bonds_.i[k]);
   }
   for (int i : wall_bonds_.i)
     cost[i] += 45.0;
   chunk_cuts_ = colouredChunkCuts(cost, reach, settings_.work_chunks);
+  const std::size_t gaps = pairs.size() + pair_bonds_.size();
+  order_gap_ = gaps > 0 ? gap_sum / static_cast<double>(gaps) : 0.0;
+  if (order_gap_at_sort_ == 0.0)
+    order_gap_at_sort_ = order_gap_;
+  else if (settings_.resort_gap_factor > 0.0 && order_gap_ > settings_.resort_gap_factor * order_gap_at_sort_)
+    resort_due_ = true;
 }
 }  // namespace ice_ridge_dem

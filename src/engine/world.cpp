@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <string>
 
 #include "ice_ridge_dem/engine/parallel.h"
@@ -30,6 +31,14 @@ World::World(const WorldSettings& settings)
     throw std::invalid_argument("World: threads must be in [1, " + std::to_string(kMaxThreads) + "]");
   if (settings_.work_chunks < 1 || settings_.work_chunks > kMaxWorkChunks)
     throw std::invalid_argument("World: work_chunks must be in [1, " + std::to_string(kMaxWorkChunks) + "]");
+  const double f = settings_.resort_gap_factor;
+  if (!(f == 0.0 || (f >= kMinResortGapFactor && f <= kMaxResortGapFactor)))
+  {
+    std::ostringstream message;
+    message << "World: resort_gap_factor must be 0 (never) or in [" << kMinResortGapFactor << ", "
+            << kMaxResortGapFactor << "], not " << f;
+    throw std::invalid_argument(message.str());
+  }
   for (int t = 0; t < settings_.threads; ++t)
     scratch_.push_back(std::make_unique<KernelScratch>());
 }
@@ -52,33 +61,65 @@ void World::orderParticles()
   const bool indexed = step_count_ > 0 || contacts_.pairs.size() > 0 || contacts_.walls.size() > 0 ||
                        pair_bonds_.size() > 0 || wall_bonds_.size() > 0;
   if (indexed)
-    return;  // the tables refer to the indices as they are: keep them
+    return;  // sorted in when the order has degraded (resortIfDegraded)
   const std::vector<std::size_t> order = orderInSlabs(particles_.x_m, particles_.radius_m, particles_.id);
   bool identity = true;
   for (std::size_t k = 0; k < order.size() && identity; ++k)
     identity = order[k] == k;
-  if (identity)
-    return;
-  particles_.reorder(order);
-  if (!clumps_.empty())
+  if (!identity)
+    reorderParticles(order);
+}
+
+void World::reorderParticles(const std::vector<std::size_t>& order)
+{
+  const std::size_t n = particles_.size();
+  if (order.size() != n)
+    throw std::invalid_argument("World::reorderParticles: the order has " + std::to_string(order.size()) +
+                                " entries for " + std::to_string(n) + " particles");
+  std::vector<int> new_index(n, -1);
+  for (std::size_t k = 0; k < n; ++k)
   {
-    std::vector<int> new_index(order.size());
-    for (std::size_t k = 0; k < order.size(); ++k)
-      new_index[order[k]] = static_cast<int>(k);
-    for (Clump& clump : clumps_.clumps)
-      for (int& i : clump.member_index)
-        i = new_index[static_cast<std::size_t>(i)];
+    if (order[k] >= n || new_index[order[k]] != -1)
+      throw std::invalid_argument("World::reorderParticles: the order is not a permutation of the particles");
+    new_index[order[k]] = static_cast<int>(k);
   }
+  particles_.reorder(order);
+  for (Clump& clump : clumps_.clumps)
+    for (int& i : clump.member_index)
+      i = new_index[static_cast<std::size_t>(i)];
   clump_walk_.clear();  // the members moved: walk the clumps in their new order
   // order[k] is the old index of the particle now at k; the added position follows it.
-  std::vector<std::size_t> position(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k)
+  std::vector<std::size_t> position(n);
+  for (std::size_t k = 0; k < n; ++k)
     position[k] = added_position_[order[k]];
   added_position_ = position;
-  for (std::size_t k = 0; k < position.size(); ++k)
+  for (std::size_t k = 0; k < n; ++k)
     added_order_[position[k]] = k;
   spin_stop_nms_.clear();
-  neighbors_.restoreBuild({}, neighbors_.buildCount());  // the positions at the build were by the old indices
+  if (const Vec3* at_build = neighbors_.positionsAtBuildFor(n))
+  {
+    std::vector<Vec3> moved(n);
+    for (std::size_t k = 0; k < n; ++k)
+      moved[k] = at_build[order[k]];
+    neighbors_.restoreBuild(std::move(moved), neighbors_.buildCount());
+  }
+  contacts_.renumber(new_index);
+  pair_bonds_.renumber(new_index, true);
+  wall_bonds_.renumber(new_index, false);
+  contacts_.linkBonds(pair_bonds_, wall_bonds_);
+  drift_current_ = false;  // the drift pass's chunks were of the old indices
+  order_gap_at_sort_ = 0.0;
+  resort_due_ = false;
+  if (!chunk_cuts_.empty())
+    balanceChunks();
+}
+
+void World::resortIfDegraded()
+{
+  if (!resort_due_)
+    return;
+  reorderParticles(orderInSlabs(particles_.x_m, particles_.radius_m, particles_.id));
+  ++resort_count_;
 }
 
 std::size_t World::addClump(const ClumpSpec& spec)

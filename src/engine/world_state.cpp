@@ -12,29 +12,8 @@ namespace ice_ridge_dem
 namespace
 {
 // The lists. Store is the table or its const, F is called on every column in order (the
-// particles' own, forEachParticleColumn, is in particles.h: reordering walks it too).
-
-template <typename Store, typename F>
-void forEachPairContactColumn(Store& c, F&& f)
-{
-  f(c.i);
-  f(c.j);
-  f(c.radius_eff_m);
-  f(c.mass_eff_kg);
-  f(c.tangential_history_m);
-  f(c.touching);
-  f(c.bonded);
-}
-
-template <typename Store, typename F>
-void forEachWallContactColumn(Store& c, F&& f)
-{
-  f(c.particle);
-  f(c.wall);
-  f(c.tangential_history_m);
-  f(c.touching);
-  f(c.bonded);
-}
+// particles' own, forEachParticleColumn, is in particles.h, the contacts' in contact_table.h:
+// reordering walks them too).
 
 template <typename Report, typename F>
 void forEachEnergyTerm(Report& e, F&& f)
@@ -208,6 +187,13 @@ void World::saveState(StateWriter& out) const
   out.columns(wallContactColumnCount());
   forEachWallContactColumn(contacts_.walls, [&](const auto& column) { out.column(column); });
   out.column(chunk_cuts_);
+  // The order: where each index's particle was added (a sort may have moved them since the
+  // build), and the measure that decides the next sort.
+  out.column(added_position_);
+  out.f64(order_gap_);
+  out.f64(order_gap_at_sort_);
+  out.u8(resort_due_ ? 1 : 0);
+  out.u64(resort_count_);
 
   forEachBondParam(bond_params_, [&](double v) { out.f64(v); });
   out.u8(bond_params_.compression_counts ? 1 : 0);
@@ -261,6 +247,11 @@ void World::loadState(StateReader& in)
   forces_current_ = in.u8("the clock") != 0;
 
   const std::size_t particle_count = particles_.size();
+  // The clumps' members by id, as this run built them: the saved run may have sorted them since.
+  std::vector<std::vector<int>> member_ids(clumps_.size());
+  for (std::size_t c = 0; c < clumps_.size(); ++c)
+    for (int i : clumps_.clumps[c].member_index)
+      member_ids[c].push_back(particles_.id[static_cast<std::size_t>(i)]);
   in.columns("particle", particleColumnCount());
   forEachParticleColumn(particles_, [&](auto& column) { in.column(column, "particle"); });
   if (particles_.size() != particle_count)
@@ -314,6 +305,24 @@ void World::loadState(StateReader& in)
   for (std::size_t cut : chunk_cuts_)
     if (cut > particle_count)
       throw StateError("its chunk cuts lie beyond the particles");
+  in.column(added_position_, "order");
+  std::vector<std::uint8_t> seen(particle_count, 0);
+  if (added_position_.size() != particle_count)
+    throw StateError("its order has " + std::to_string(added_position_.size()) + " entries for " +
+                     std::to_string(particle_count) + " particles");
+  for (std::size_t k = 0; k < particle_count; ++k)
+  {
+    const std::size_t position = added_position_[k];
+    if (position >= particle_count || seen[position])
+      throw StateError("its order is not a permutation of the particles");
+    seen[position] = 1;
+    added_order_[position] = k;
+  }
+  order_gap_ = in.f64("the order");
+  order_gap_at_sort_ = in.f64("the order");
+  resort_due_ = in.u8("the order") != 0;
+  resort_count_ = in.u64("the order");
+  order_pending_ = false;
 
   forEachBondParam(bond_params_, [&](double& v) { v = in.f64("the bond parameters"); });
   bond_params_.compression_counts = in.u8("the bond parameters") != 0;
@@ -350,9 +359,15 @@ void World::loadState(StateReader& in)
     const int id = static_cast<int>(static_cast<std::int64_t>(in.u64("the clumps")));
     std::vector<int> members;
     in.column(members, "clump");
-    if (id != clump.id || members != clump.member_index)
+    checkIndices(members, particle_count, "clumps");
+    std::vector<int> ids;
+    for (int i : members)
+      ids.push_back(particles_.id[static_cast<std::size_t>(i)]);
+    const std::size_t c = static_cast<std::size_t>(&clump - clumps_.clumps.data());
+    if (id != clump.id || ids != member_ids[c])
       throw StateError("its clump " + std::to_string(id) + " is not this run's clump " + std::to_string(clump.id) +
                        " with the same members");
+    clump.member_index = members;
     clump.x_m = in.vec3("the clumps");
     clump.v_mps = in.vec3("the clumps");
     double q[4];

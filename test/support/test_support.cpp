@@ -1,5 +1,10 @@
 #include "test_support.h"
 
+#include <gtest/gtest.h>
+
+#include "ice_ridge_dem/engine/state_io.h"
+#include "ice_ridge_dem/engine/world.h"
+
 #include <unistd.h>
 
 #include <cstdlib>
@@ -208,5 +213,18 @@ std::string readText(const std::string& path)
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+std::string savedState(const World& world)
+{
+  StateWriter out;
+  world.saveState(out);
+  return out.bytes();
+}
+
+void loadSavedState(World& world, const std::string& bytes)
+{
+  StateReader in(bytes.data(), bytes.size());
+  world.loadState(in);
+  EXPECT_TRUE(in.atEnd());
 }
 }  // namespace ice_ridge_dem::test

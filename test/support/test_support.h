@@ -6,8 +6,18 @@
 
 #include <nlohmann/json.hpp>
 
+namespace ice_ridge_dem
+{
+class World;
+}
+
 namespace ice_ridge_dem::test
 {
+/// The world's whole state as World::saveState writes it (a checkpoint's engine part).
+std::string savedState(const World& world);
+/// Loads a savedState into `world` and expects every byte read.
+void loadSavedState(World& world, const std::string& bytes);
+
 /// A CSV file read as columns of numbers (non-numeric cells read as NaN).
 struct CsvTable
 {

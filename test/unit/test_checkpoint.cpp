@@ -72,19 +72,8 @@ std::unique_ptr<World> bondedWorld()
   return world;
 }
 
-std::string saved(const World& world)
-{
-  StateWriter out;
-  world.saveState(out);
-  return out.bytes();
-}
-
-void load(World& world, const std::string& bytes)
-{
-  StateReader in(bytes.data(), bytes.size());
-  world.loadState(in);
-  EXPECT_TRUE(in.atEnd());
-}
+using test::loadSavedState;
+using test::savedState;
 
 /// Steps `a` and `b` side by side and expects them bitwise equal in every saved value and in
 /// what a run reports, after every step.
@@ -101,7 +90,7 @@ void expectSameSteps(World& a, World& b, int steps)
     ASSERT_EQ(a.energy().balanceJ(), b.energy().balanceJ()) << "step " << a.stepCount();
     ASSERT_EQ(a.brokenBonds().size(), b.brokenBonds().size()) << "step " << a.stepCount();
   }
-  EXPECT_EQ(saved(a), saved(b)) << "the whole state after " << steps << " steps";
+  EXPECT_EQ(savedState(a), savedState(b)) << "the whole state after " << steps << " steps";
   EXPECT_EQ(a.neighborSearch().buildCount(), b.neighborSearch().buildCount());
   EXPECT_EQ(a.chunkCuts(), b.chunkCuts());
   EXPECT_EQ(a.timeS(), b.timeS());
@@ -114,12 +103,12 @@ TEST(Checkpoint, AWorldLoadedMidRunStepsOnBitwiseAsTheOriginal)
     a->step();
   const std::size_t broken_before = a->brokenBonds().size();
   EXPECT_GT(a->bondCounts().softening, 0u) << "softening bonds at the checkpoint: their damage is part of the state";
-  const std::string state = saved(*a);
+  const std::string state = savedState(*a);
 
   std::unique_ptr<World> b = bondedWorld();  // built as the run was, then loaded
   b->step();                                 // a World that has moved on is overwritten whole
-  load(*b, state);
-  EXPECT_EQ(saved(*b), state) << "a loaded state saves again to the same bytes";
+  loadSavedState(*b, state);
+  EXPECT_EQ(savedState(*b), state) << "a loaded state saves again to the same bytes";
   EXPECT_EQ(b->stepCount(), 400u);
   expectSameSteps(*a, *b, 300);
   EXPECT_GT(a->brokenBonds().size(), broken_before) << "bonds must fail after the checkpoint, or the test proves "
@@ -130,9 +119,9 @@ TEST(Checkpoint, AWorldLoadedMidRunStepsOnBitwiseAsTheOriginal)
 TEST(Checkpoint, AWorldSavedBeforeItsFirstStepStepsOnBitwise)
 {
   std::unique_ptr<World> a = bondedWorld();
-  const std::string state = saved(*a);
+  const std::string state = savedState(*a);
   std::unique_ptr<World> b = bondedWorld();
-  load(*b, state);
+  loadSavedState(*b, state);
   expectSameSteps(*a, *b, 100);
 }
 
@@ -141,7 +130,7 @@ TEST(Checkpoint, ALoadedWorldStepsOnBitwiseOnAnyThreadCount)
   std::unique_ptr<World> a = bondedWorld();
   for (int k = 0; k < 200; ++k)
     a->step();
-  const std::string state = saved(*a);
+  const std::string state = savedState(*a);
   WorldSettings s = a->settings();
   s.threads = 2;
   World b(s);
@@ -153,7 +142,7 @@ TEST(Checkpoint, ALoadedWorldStepsOnBitwiseOnAnyThreadCount)
     p.id = a->particles().id[i];
     b.addParticle(p);
   }
-  load(b, state);
+  loadSavedState(b, state);
   expectSameSteps(*a, b, 100);
 }
 
@@ -184,7 +173,7 @@ TEST(Checkpoint, AStateIsRefusedByAWorldItDoesNotFit)
 {
   std::unique_ptr<World> a = bondedWorld();
   a->step();
-  const std::string state = saved(*a);
+  const std::string state = savedState(*a);
 
   WorldSettings s = a->settings();
   World no_walls(s);

@@ -13,6 +13,7 @@
 #include "ice_ridge_dem/engine/clump_mass.h"
 #include "ice_ridge_dem/engine/state_io.h"
 #include "ice_ridge_dem/engine/world.h"
+#include "test_support.h"
 
 using namespace ice_ridge_dem;
 
@@ -319,12 +320,7 @@ std::unique_ptr<World> mixedWorld(int threads)
   return world;
 }
 
-std::string saved(const World& world)
-{
-  StateWriter out;
-  world.saveState(out);
-  return out.bytes();
-}
+using test::savedState;
 }  // namespace
 
 TEST(ClumpWorld, ResultsAreBitwiseTheSameOnOneTwoAndFourThreads)
@@ -346,7 +342,7 @@ TEST(ClumpWorld, ResultsAreBitwiseTheSameOnOneTwoAndFourThreads)
   {
     EXPECT_EQ(worlds[t]->particles().x_m, worlds[0]->particles().x_m);
     EXPECT_EQ(worlds[t]->particles().v_mps, worlds[0]->particles().v_mps);
-    EXPECT_EQ(saved(*worlds[t]), saved(*worlds[0]));
+    EXPECT_EQ(savedState(*worlds[t]), savedState(*worlds[0]));
     EXPECT_EQ(worlds[t]->energy().balanceJ(), worlds[0]->energy().balanceJ());
   }
 }
@@ -356,13 +352,11 @@ TEST(ClumpWorld, AWorldWithClumpsLoadedMidRunStepsOnBitwise)
   std::unique_ptr<World> a = mixedWorld(2);
   for (int k = 0; k < 2000; ++k)
     a->step();
-  const std::string state = saved(*a);
+  const std::string state = savedState(*a);
   std::unique_ptr<World> b = mixedWorld(2);
   b->step();
-  StateReader in(state.data(), state.size());
-  b->loadState(in);
-  EXPECT_TRUE(in.atEnd());
-  EXPECT_EQ(saved(*b), state);
+  test::loadSavedState(*b, state);
+  EXPECT_EQ(savedState(*b), state);
   std::size_t touching = 0;
   for (int k = 0; k < 2000; ++k)
   {
@@ -372,7 +366,7 @@ TEST(ClumpWorld, AWorldWithClumpsLoadedMidRunStepsOnBitwise)
   }
   EXPECT_GT(touching, 4u);
   EXPECT_EQ(a->particles().x_m, b->particles().x_m);
-  EXPECT_EQ(saved(*a), saved(*b));
+  EXPECT_EQ(savedState(*a), savedState(*b));
   // A world with other clumps refuses the state.
   WorldSettings s = settings(1e-4);
   s.threads = 2;
@@ -629,7 +623,7 @@ TEST(ClumpWorld, BondedClumpsAreBitwiseTheSameOnOneAndTwoThreads)
   EXPECT_GT(counts.intact, 0u);
   EXPECT_EQ(worlds[1]->particles().x_m, worlds[0]->particles().x_m);
   EXPECT_EQ(worlds[1]->particles().v_mps, worlds[0]->particles().v_mps);
-  EXPECT_EQ(saved(*worlds[1]), saved(*worlds[0]));
+  EXPECT_EQ(savedState(*worlds[1]), savedState(*worlds[0]));
   EXPECT_EQ(worlds[1]->energy().balanceJ(), worlds[0]->energy().balanceJ());
   EXPECT_EQ(worlds[1]->bondCounts().broken, counts.broken);
 }

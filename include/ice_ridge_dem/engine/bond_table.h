@@ -55,6 +55,14 @@ struct BondTable
   /// `threads` OpenMP threads move the columns (each a share of them; the result is the same).
   std::size_t removeBroken(int threads = 1);
 
+  /// Follows a renumbering of the particles (World::reorderParticles): particle p is now
+  /// new_index[p], for i and (`pairs`: a pair table) j. A pair whose order turns (new i > new j)
+  /// is swapped and its state taken as seen from the other particle: the frame normal, the shear
+  /// force, the bending moment and the contact history reversed (the loads on j are those on i
+  /// reversed), the normal force and twist, scalars along the normal, kept. The rows are sorted
+  /// by (i, j) again.
+  void renumber(const std::vector<int>& new_index, bool pairs);
+
   BondSection section(std::size_t k) const;
   BondTrial trial(std::size_t k) const;
   void setTrial(std::size_t k, const BondTrial& trial);

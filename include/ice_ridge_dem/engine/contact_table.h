@@ -7,6 +7,7 @@
 #include "ice_ridge_dem/engine/contact_law.h"
 #include "ice_ridge_dem/engine/neighbor_search.h"
 #include "ice_ridge_dem/engine/particles.h"
+#include "ice_ridge_dem/engine/table_rows.h"
 
 namespace ice_ridge_dem
 {
@@ -37,6 +38,31 @@ struct WallContacts
   std::size_t size() const { return particle.size(); }
 };
 
+/// Calls f on every column of a pair contact table (PairContacts or its const), in one order:
+/// the one list, which checkpoints (world_state.cpp) and reordering (ContactTable::renumber) walk.
+template <typename Store, typename F>
+void forEachPairContactColumn(Store& c, F&& f)
+{
+  f(c.i);
+  f(c.j);
+  f(c.radius_eff_m);
+  f(c.mass_eff_kg);
+  f(c.tangential_history_m);
+  f(c.touching);
+  f(c.bonded);
+}
+
+/// The same list for a wall contact table.
+template <typename Store, typename F>
+void forEachWallContactColumn(Store& c, F&& f)
+{
+  f(c.particle);
+  f(c.wall);
+  f(c.tangential_history_m);
+  f(c.touching);
+  f(c.bonded);
+}
+
 /// Owns every contact's state across neighbour rebuilds.
 class ContactTable
 {
@@ -55,6 +81,11 @@ public:
   /// Number of unbonded pairs and wall contacts touching now (World::touchingContactCount adds
   /// the bonded ones).
   std::size_t unbondedTouchingCount() const;
+  /// Follows a renumbering of the particles (World::reorderParticles): particle p is now
+  /// new_index[p]. A pair whose order turns (new i > new j) is swapped with its history reversed
+  /// (the history is i's displacement relative to j); both tables are sorted again. The bonds
+  /// must be linked again afterwards (linkBonds).
+  void renumber(const std::vector<int>& new_index);
 
 private:
   PairContacts next_pairs_;

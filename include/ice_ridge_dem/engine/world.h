@@ -41,7 +41,15 @@ struct WorldSettings
   /// Chunks the interactions are split into (work_split.h), [1, kMaxWorkChunks]: part of the
   /// run like the order of the particles (the order of the sums follows it), not of the machine.
   int work_chunks = 16;
+  /// The particles are sorted again (World's order, addParticle) at the neighbour rebuild after
+  /// the one where the mean index gap j - i of the candidate pairs and bonds has grown past this
+  /// factor of its value after the last sort (blocks that travelled far from their neighbours in
+  /// memory); 0: never. 0 or in [kMinResortGapFactor, kMaxResortGapFactor].
+  double resort_gap_factor = 2.0;
 };
+
+constexpr double kMinResortGapFactor = 1.1;
+constexpr double kMaxResortGapFactor = 1000.0;
 
 /// Thrown when a run becomes unstable: a non-finite state, a runaway speed, or energy created
 /// beyond every legitimate flow of the ledger (see World::checkEnergyGrowth).
@@ -74,6 +82,19 @@ public:
   /// results, to the bit). Indices refer to that order; addedOrder() maps back. Returns the index
   /// it has until that sort.
   std::size_t addParticle(const ParticleSpec& spec);
+  /// Puts the particle now at index order[k] at index k (order a permutation of the indices):
+  /// every column, clump, contact and bond follows (a pair whose indices turn is stored as seen
+  /// from its other particle, see BondTable::renumber), and addedOrder() still maps the user's
+  /// order. The results of the steps after it differ from those without it only in the order of
+  /// the sums. The World's own sorts use it (at the build, and when the order has degraded:
+  /// WorldSettings::resort_gap_factor). Throws std::invalid_argument for a non-permutation.
+  void reorderParticles(const std::vector<std::size_t>& order);
+  /// How many times the particles were sorted again because the order had degraded.
+  std::uint64_t resortCount() const { return resort_count_; }
+  /// The mean index gap j - i of the candidate pairs and pair bonds at the last neighbour
+  /// rebuild, and at the first rebuild after the last sort (the measure of the order).
+  double orderGap() const { return order_gap_; }
+  double orderGapAtSort() const { return order_gap_at_sort_; }
   /// The particles in the order they were added: addedOrder()[k] is the index of the k-th one
   /// (outputs keyed by the user walk this, so that they keep the user's order).
   const std::vector<std::size_t>& addedOrder() const { return added_order_; }
@@ -234,6 +255,9 @@ private:
   /// Sorts the particles added since the last sort into the World's order (addParticle), while
   /// nothing refers to their indices yet (no contacts, bonds or steps); otherwise keeps them.
   void orderParticles();
+  /// At a neighbour rebuild: sorts the particles again when the last rebuild found the order
+  /// degraded (balanceChunks).
+  void resortIfDegraded();
   // The interaction loops of one chunk, over [begin, end) of their (particle-sorted) table;
   // a bond loop also evaluates the contact of its bonded pair.
   void addPairContacts(std::size_t begin, std::size_t end, ChunkLoads& out, double increment_dt);  // step_contacts.cpp
@@ -266,6 +290,9 @@ private:
   const std::vector<std::size_t>& clumpWalk();
   std::vector<std::size_t> added_order_, added_position_;
   bool order_pending_ = false;  ///< particles were added since the last orderParticles
+  double order_gap_ = 0.0, order_gap_at_sort_ = 0.0;  ///< see orderGap(); 0 at sort: not measured yet
+  bool resort_due_ = false;
+  std::uint64_t resort_count_ = 0;
   std::vector<WallSpec> walls_;
   std::vector<Vec3> wall_offset_m_, wall_velocity_mps_, wall_force_n_, wall_torque_nm_;
   double wall_travel_since_build_m_ = 0.0;
