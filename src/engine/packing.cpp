@@ -90,8 +90,7 @@ bool settleStage(const BuoyantPackingSpec& spec, double softening, double fricti
   World world(settings);
   for (const WallSpec& wall : packingWalls(spec, settings.particle_material))
     world.addWall(wall);
-  // In slabs along x, so that the step's chunks are slabs (work_split.h); world index k is
-  // particles[order[k]].
+  // In slabs along x, so that the step's chunks are slabs (work_split.h).
   const std::vector<std::size_t> order = orderInSlabs(particles);
   for (std::size_t k : order)
     world.addParticle(particles[k]);
@@ -119,10 +118,12 @@ bool settleStage(const BuoyantPackingSpec& spec, double softening, double fricti
     settled = world.timeS() >= min_time_s && rms_speed < (softening > 1.0 ? 3.0 : 1.0) * spec.settle_speed_mps;
     out.final_rms_speed_mps = rms_speed;
   }
+  // The k-th block added is particles[order[k]]; the World may have sorted it since
+  // (World::addedOrder).
   for (std::size_t k = 0; k < order.size(); ++k)
   {
     ParticleSpec& p = particles[order[k]];
-    p.position_m = world.particles().x_m[k];
+    p.position_m = world.particles().x_m[world.addedOrder()[k]];
     p.velocity_mps = Vec3::Zero();
     p.angular_velocity_radps = Vec3::Zero();
   }
