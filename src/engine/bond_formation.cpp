@@ -75,6 +75,7 @@ std::size_t World::formBonds(const BondParams& params, double gap_m)
   search.proposePairs(p, pairs, true);
   if (!clumps_.empty())
     removeSameClumpPairs(pairs);  // a clump's members are one rigid body
+  pair_bonds_.reserve(pairs.size());  // exactly: the table is most of a bonded world's memory
   for (const ParticlePair& pair : pairs)
   {
     const Vec3 d = p.x_m[pair.first] - p.x_m[pair.second];

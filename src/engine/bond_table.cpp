@@ -30,6 +30,11 @@ void BondTable::visitColumns(ColumnVisitor& visitor)
   forEachColumn([&](auto& column) { visitor.column(column); });
 }
 
+void BondTable::reserve(std::size_t n)
+{
+  forEachColumn([n](auto& column) { column.reserve(n); });
+}
+
 void BondTable::add(int a, int b, const BondSection& bond_section, double strength, const Vec3& frame_normal,
                     bool pair_has_contact, double radius_eff_m, double mass_eff_kg)
 {

@@ -24,58 +24,74 @@ void mergeSorted(std::size_t old_size, OldKey old_key, std::size_t new_size, New
 }
 }  // namespace
 
+namespace
+{
+/// The rows of the old table that the new one carries: carried[k] is the old row of new row k's
+/// key, or -1 for a new candidate.
+template <typename OldKey>
+std::vector<int> carriedRows(std::size_t old_size, OldKey old_key, const std::vector<ParticlePair>& proposed)
+{
+  std::vector<int> carried(proposed.size(), -1);
+  mergeSorted(
+      old_size, old_key, proposed.size(), [&](std::size_t k) { return proposed[k]; },
+      [&](std::size_t from, std::size_t to) { carried[to] = static_cast<int>(from); });
+  return carried;
+}
+
+/// Column `column` anew: row k holds old row carried[k], or `fresh` for a new candidate. Each
+/// column is formed and swapped in alone, so that a rebuild holds one column twice at most, not a
+/// second table.
+template <typename T>
+void carryColumn(std::vector<T>& column, const std::vector<int>& carried, const T& fresh)
+{
+  std::vector<T> next(carried.size());
+  for (std::size_t k = 0; k < carried.size(); ++k)
+    next[k] = carried[k] >= 0 ? column[static_cast<std::size_t>(carried[k])] : fresh;
+  column.swap(next);
+}
+
+/// The first or second members of the proposed pairs as a column.
+std::vector<int> pairMembers(const std::vector<ParticlePair>& proposed, bool first)
+{
+  std::vector<int> members(proposed.size());
+  for (std::size_t k = 0; k < proposed.size(); ++k)
+    members[k] = first ? proposed[k].first : proposed[k].second;
+  return members;
+}
+}  // namespace
+
 void ContactTable::replacePairs(const std::vector<ParticlePair>& proposed, const ParticleStore& particles)
 {
-  PairContacts& next = next_pairs_;
+  const std::vector<int> carried =
+      carriedRows(pairs.size(), [&](std::size_t k) { return ParticlePair(pairs.i[k], pairs.j[k]); }, proposed);
+  carryColumn(pairs.tangential_history_m, carried, Vec3(Vec3::Zero()));
+  carryColumn(pairs.touching, carried, std::uint8_t{ 0 });
+  std::vector<std::uint8_t>(proposed.size(), 0).swap(pairs.bonded);
+  std::vector<int>().swap(pairs.i);  // the old keys are no longer needed: free them first
+  std::vector<int>().swap(pairs.j);
+  pairs.i = pairMembers(proposed, true);
+  pairs.j = pairMembers(proposed, false);
   const std::size_t n = proposed.size();
-  next.i.resize(n);
-  next.j.resize(n);
-  next.radius_eff_m.resize(n);
-  next.mass_eff_kg.resize(n);
-  next.tangential_history_m.assign(n, Vec3::Zero());
-  next.touching.assign(n, 0);
-  next.bonded.assign(n, 0);
+  std::vector<double> radius_eff(n), mass_eff(n);
   for (std::size_t k = 0; k < n; ++k)
   {
     const int a = proposed[k].first, b = proposed[k].second;
-    next.i[k] = a;
-    next.j[k] = b;
-    const double ra = particles.radius_m[a], rb = particles.radius_m[b];
-    next.radius_eff_m[k] = effectiveRadiusM(ra, rb);
-    next.mass_eff_kg[k] = pairMassEffKg(particles.inv_mass_per_kg[a], particles.inv_mass_per_kg[b]);
+    radius_eff[k] = effectiveRadiusM(particles.radius_m[a], particles.radius_m[b]);
+    mass_eff[k] = pairMassEffKg(particles.inv_mass_per_kg[a], particles.inv_mass_per_kg[b]);
   }
-  mergeSorted(
-      pairs.size(), [&](std::size_t k) { return ParticlePair(pairs.i[k], pairs.j[k]); }, n,
-      [&](std::size_t k) { return proposed[k]; },
-      [&](std::size_t from, std::size_t to) {
-        next.tangential_history_m[to] = pairs.tangential_history_m[from];
-        next.touching[to] = pairs.touching[from];
-      });
-  std::swap(pairs, next);
+  pairs.radius_eff_m.swap(radius_eff);
+  pairs.mass_eff_kg.swap(mass_eff);
 }
 
 void ContactTable::replaceWallCandidates(const std::vector<ParticlePair>& proposed)
 {
-  WallContacts& next = next_walls_;
-  const std::size_t n = proposed.size();
-  next.particle.resize(n);
-  next.wall.resize(n);
-  next.tangential_history_m.assign(n, Vec3::Zero());
-  next.touching.assign(n, 0);
-  next.bonded.assign(n, 0);
-  for (std::size_t k = 0; k < n; ++k)
-  {
-    next.particle[k] = proposed[k].first;
-    next.wall[k] = proposed[k].second;
-  }
-  mergeSorted(
-      walls.size(), [&](std::size_t k) { return ParticlePair(walls.particle[k], walls.wall[k]); }, n,
-      [&](std::size_t k) { return proposed[k]; },
-      [&](std::size_t from, std::size_t to) {
-        next.tangential_history_m[to] = walls.tangential_history_m[from];
-        next.touching[to] = walls.touching[from];
-      });
-  std::swap(walls, next);
+  const std::vector<int> carried = carriedRows(
+      walls.size(), [&](std::size_t k) { return ParticlePair(walls.particle[k], walls.wall[k]); }, proposed);
+  carryColumn(walls.tangential_history_m, carried, Vec3(Vec3::Zero()));
+  carryColumn(walls.touching, carried, std::uint8_t{ 0 });
+  std::vector<std::uint8_t>(proposed.size(), 0).swap(walls.bonded);
+  walls.particle = pairMembers(proposed, true);
+  walls.wall = pairMembers(proposed, false);
 }
 
 namespace

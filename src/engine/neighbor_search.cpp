@@ -135,7 +135,14 @@ void NeighborSearch::proposePairs(const ParticleStore& particles, std::vector<Pa
         found.emplace_back(static_cast<int>(i), j);
     }
   }
+  std::size_t found = 0;
   for (const QueryScratch& scratch : query_scratch_)
+    found += scratch.pairs.size();
+  pairs.reserve(pairs.size() + found);
+  for (QueryScratch& scratch : query_scratch_)
+  {
     pairs.insert(pairs.end(), scratch.pairs.begin(), scratch.pairs.end());
+    std::vector<ParticlePair>().swap(scratch.pairs);  // not kept between builds: memory the size of the list
+  }
 }
 }  // namespace ice_ridge_dem

@@ -22,7 +22,7 @@ void World::updateNeighbors()
   if (!clumps_.empty())
     removeSameClumpPairs(proposed_);
   contacts_.replacePairs(proposed_, particles_);
-  proposed_.clear();
+  std::vector<ParticlePair>().swap(proposed_);  // not kept between builds: memory the size of the table's keys
   const double reach_extra = settings_.skin_m;
   for (std::size_t i = 0; i < particles_.size(); ++i)
   {

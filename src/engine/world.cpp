@@ -62,12 +62,9 @@ void World::orderParticles()
                        pair_bonds_.size() > 0 || wall_bonds_.size() > 0;
   if (indexed)
     return;  // sorted in when the order has degraded (resortIfDegraded)
-  const std::vector<std::size_t> order = orderInSlabs(particles_.x_m, particles_.radius_m, particles_.id);
-  bool identity = true;
-  for (std::size_t k = 0; k < order.size() && identity; ++k)
-    identity = order[k] == k;
-  if (!identity)
-    reorderParticles(order);
+  // Also when they came in that order: the columns are then copied once at their exact size
+  // (appending left them up to twice as large).
+  reorderParticles(orderInSlabs(particles_.x_m, particles_.radius_m, particles_.id));
 }
 
 void World::reorderParticles(const std::vector<std::size_t>& order)

@@ -55,7 +55,9 @@ std::unique_ptr<World> pressedBed(bool bonded)
   for (const ParticleSpec& p : packing.particles)
     world->addParticle(p);
   if (bonded)
+  {
     EXPECT_GT(world->formBonds(BondParams(), 0.01), 100u);
+  }
   return world;
 }
 
@@ -149,7 +151,9 @@ TEST(Reorder, APermutationMidRunChangesOnlyTheOrderOfTheSums)
       speed_scale_mps = std::max(speed_scale_mps, ra.v.at(id).norm());
     }
     if (bonded)
+    {
       EXPECT_GT(shear_scale_n, 1.0) << "the bonds must carry shear, or their reversal is not tested";
+    }
     EXPECT_GT(speed_scale_mps, 1e-3);
     EXPECT_LT(dx, 1e-10) << "largest position difference, m";
     EXPECT_LT(dv, 1e-9) << "largest velocity difference, m/s";

@@ -49,6 +49,8 @@ struct BondTable
   std::vector<int> contact;
 
   std::size_t size() const { return i.size(); }
+  /// Room for `n` bonds in every column (add then allocates nothing up to n).
+  void reserve(std::size_t n);
   void add(int a, int b, const BondSection& bond_section, double strength, const Vec3& frame_normal,
            bool has_contact, double contact_radius_eff_m, double contact_mass_eff_kg);
   /// Removes the bonds in state Broken, keeping the others in order; returns how many went.

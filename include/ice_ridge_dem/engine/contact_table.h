@@ -86,9 +86,5 @@ public:
   /// (the history is i's displacement relative to j); both tables are sorted again. The bonds
   /// must be linked again afterwards (linkBonds).
   void renumber(const std::vector<int>& new_index);
-
-private:
-  PairContacts next_pairs_;
-  WallContacts next_walls_;
 };
 }  // namespace ice_ridge_dem
