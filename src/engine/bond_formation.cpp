@@ -101,7 +101,7 @@ std::size_t World::formBonds(const BondParams& params, double gap_m)
   contacts_.linkBonds(pair_bonds_, wall_bonds_);
   takeOverContacts(pair_bonds_, contacts_.pairs.touching, contacts_.pairs.tangential_history_m);
   takeOverContacts(wall_bonds_, contacts_.walls.touching, contacts_.walls.tangential_history_m);
-  balanceChunks();  // bonds add work, and may reach partners beyond the skin
+  balanceChunks(false);  // bonds add work, and may reach partners beyond the skin
   forces_current_ = false;
   return pair_bonds_.size() + wall_bonds_.size();
 }

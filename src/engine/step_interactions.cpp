@@ -40,7 +40,7 @@ void chunkStarts(const std::vector<int>& sorted_particle, const std::vector<std:
 void World::addLoadsAndKick(double increment_dt, bool closing_kick)
 {
   if (chunk_cuts_.empty() || chunk_cuts_.back() != particles_.size())
-    balanceChunks();
+    balanceChunks(false);
   const int chunks = static_cast<int>(chunk_cuts_.size()) - 1;
   std::array<std::vector<std::size_t>, 4>& at = chunk_table_starts_;
   chunkStarts(contacts_.pairs.i, chunk_cuts_, at[0]);

@@ -36,20 +36,21 @@ void World::updateNeighbors()
     }
   }
   contacts_.replaceWallCandidates(proposed_);
+  std::vector<ParticlePair>().swap(proposed_);
   contacts_.linkBonds(pair_bonds_, wall_bonds_);
   wall_travel_since_build_m_ = 0.0;
-  balanceChunks();
+  balanceChunks(true);
 }
 
 // The chunks take equal shares of the expected work, in costs measured on the paper keel (units
 // of an untouched candidate pair, about 1 ns): a touching contact 6, a pair bond with its contact
 // (SIMD kernel) 32, a geometry bond 45 (the kernel plus the wall's proximity). The reach of a
 // particle is its farthest partner, candidate or bonded. Both depend only on the state, so the
-// cuts are deterministic. The same walk measures the order: the mean index gap j - i of the
-// candidate pairs and pair bonds, against its value at the first build after the last sort; once
-// it has grown past settings_.resort_gap_factor times that, the next rebuild sorts the particles
-// again (resortIfDegraded).
-void World::balanceChunks()
+// cuts are deterministic. At a neighbour rebuild (measure_order) the same walk measures the order:
+// the mean index gap j - i of the candidate pairs and pair bonds, against its value at the first
+// rebuild after the last sort that found any; once it has grown past settings_.resort_gap_factor
+// times that, the next rebuild sorts the particles again (resortIfDegraded).
+void World::balanceChunks(bool measure_order)
 {
   const std::size_t n = particles_.size();
   const PairContacts& pairs = contacts_.pairs;
@@ -78,6 +79,8 @@ void World::balanceChunks()
   for (int i : wall_bonds_.i)
     cost[i] += 45.0;
   chunk_cuts_ = colouredChunkCuts(cost, reach, settings_.work_chunks);
+  if (!measure_order)
+    return;
   const std::size_t gaps = pairs.size() + pair_bonds_.size();
   order_gap_ = gaps > 0 ? gap_sum / static_cast<double>(gaps) : 0.0;
   if (order_gap_at_sort_ == 0.0)

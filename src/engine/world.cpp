@@ -108,7 +108,7 @@ void World::reorderParticles(const std::vector<std::size_t>& order)
   order_gap_at_sort_ = 0.0;
   resort_due_ = false;
   if (!chunk_cuts_.empty())
-    balanceChunks();
+    balanceChunks(false);  // valid cuts for the new indices; the order is measured at the next rebuild
 }
 
 void World::resortIfDegraded()

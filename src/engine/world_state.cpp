@@ -190,6 +190,7 @@ void World::saveState(StateWriter& out) const
   // The order: where each index's particle was added (a sort may have moved them since the
   // build), and the measure that decides the next sort.
   out.column(added_position_);
+  out.u8(order_pending_ ? 1 : 0);
   out.f64(order_gap_);
   out.f64(order_gap_at_sort_);
   out.u8(resort_due_ ? 1 : 0);
@@ -247,7 +248,11 @@ void World::loadState(StateReader& in)
   forces_current_ = in.u8("the clock") != 0;
 
   const std::size_t particle_count = particles_.size();
-  // The clumps' members by id, as this run built them: the saved run may have sorted them since.
+  // The particles' ids by the place they were added in, and the clumps' members by id, as this
+  // run built them: the saved run may have sorted them since.
+  std::vector<int> id_added(particle_count);
+  for (std::size_t k = 0; k < particle_count; ++k)
+    id_added[k] = particles_.id[added_order_[k]];
   std::vector<std::vector<int>> member_ids(clumps_.size());
   for (std::size_t c = 0; c < clumps_.size(); ++c)
     for (int i : clumps_.clumps[c].member_index)
@@ -318,11 +323,15 @@ void World::loadState(StateReader& in)
     seen[position] = 1;
     added_order_[position] = k;
   }
+  for (std::size_t k = 0; k < particle_count; ++k)
+    if (particles_.id[added_order_[k]] != id_added[k])
+      throw StateError("its particle added at place " + std::to_string(k) + " has id " +
+                       std::to_string(particles_.id[added_order_[k]]) + ", this run's " + std::to_string(id_added[k]));
+  order_pending_ = in.u8("the order") != 0;
   order_gap_ = in.f64("the order");
   order_gap_at_sort_ = in.f64("the order");
   resort_due_ = in.u8("the order") != 0;
   resort_count_ = in.u64("the order");
-  order_pending_ = false;
 
   forEachBondParam(bond_params_, [&](double& v) { v = in.f64("the bond parameters"); });
   bond_params_.compression_counts = in.u8("the bond parameters") != 0;
@@ -387,6 +396,7 @@ void World::loadState(StateReader& in)
   // Scratch the step forms again from the state above.
   spin_stop_nms_.clear();
   spin_stop_time_step_s_ = 0.0;
+  clump_walk_.clear();
   drift_current_ = false;
   proposed_.clear();
 }

@@ -136,7 +136,7 @@ TEST(Checkpoint, ALoadedWorldStepsOnBitwiseOnAnyThreadCount)
   World b(s);
   for (const WallSpec& wall : a->walls())
     b.addWall(wall);
-  for (std::size_t i = 0; i < a->particles().size(); ++i)
+  for (const std::size_t i : a->addedOrder())  // in the order the run added them: its ids and order
   {
     ParticleSpec p;
     p.id = a->particles().id[i];
@@ -188,6 +188,27 @@ TEST(Checkpoint, AStateIsRefusedByAWorldItDoesNotFit)
   catch (const StateError& e)
   {
     EXPECT_NE(std::string(e.what()).find("walls"), std::string::npos) << e.what();
+  }
+
+  // The same particles added in another order: another run (its outputs' order would differ).
+  World other_order(s);
+  for (const WallSpec& wall : a->walls())
+    other_order.addWall(wall);
+  for (auto i = a->addedOrder().rbegin(); i != a->addedOrder().rend(); ++i)
+  {
+    ParticleSpec p;
+    p.id = a->particles().id[*i];
+    other_order.addParticle(p);
+  }
+  StateReader in_order(state.data(), state.size());
+  try
+  {
+    other_order.loadState(in_order);
+    FAIL() << "loaded into a world that added its particles in another order";
+  }
+  catch (const StateError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("its particle added at place 0 has id"), std::string::npos) << e.what();
   }
 
   s.work_chunks = 8;

@@ -44,12 +44,13 @@ std::unique_ptr<World> pressedBed(bool bonded)
   s.water = Water();
   s.time_step_s = 1.2e-4;
   s.threads = 2;
+  s.skin_m = 0.002;  // rebuilds every millimetre: the permuted tables are merged into new candidates
   auto world = std::make_unique<World>(s);
   for (WallSpec wall : packingWalls(bedSpec(), s.particle_material))
   {
     wall.bonded = bonded;
     if (wall.name == "lid")
-      wall.motion.initial_mps = Vec3(0.0, 0.0, -0.05);
+      wall.motion.initial_mps = Vec3(0.0, 0.0, -0.2);
     world->addWall(wall);
   }
   for (const ParticleSpec& p : packing.particles)
@@ -80,18 +81,26 @@ ById byId(const World& world)
   return out;
 }
 
-/// The pair bonds' normal force and shear force on the particle of the smaller id, by that pair
-/// of ids (the frame of a turned pair is reversed, its loads on the other particle).
-std::map<std::pair<int, int>, std::pair<double, Vec3>> bondLoadsById(const World& world)
+/// A pair bond's loads on the particle of the smaller id (a turned pair's frame is reversed, its
+/// vector loads those on the other particle): normal force and twist, shear force and bending.
+struct BondLoadsOnFirst
 {
-  std::map<std::pair<int, int>, std::pair<double, Vec3>> out;
+  Vec3 scalars = Vec3::Zero();  ///< normal force, twist, 0
+  Vec3 shear_n = Vec3::Zero(), bending_nm = Vec3::Zero();
+};
+
+std::map<std::pair<int, int>, BondLoadsOnFirst> bondLoadsById(const World& world)
+{
+  std::map<std::pair<int, int>, BondLoadsOnFirst> out;
   const BondTable& b = world.pairBonds();
   const std::vector<int>& id = world.particles().id;
   for (std::size_t k = 0; k < b.size(); ++k)
   {
     const int a = id[static_cast<std::size_t>(b.i[k])], c = id[static_cast<std::size_t>(b.j[k])];
-    const Vec3 shear = b.trial(k).shear_force_n;
-    out[{ std::min(a, c), std::max(a, c) }] = { b.normal_force_n[k], a < c ? shear : Vec3(-shear) };
+    const BondTrial t = b.trial(k);
+    const double sign = a < c ? 1.0 : -1.0;
+    out[{ std::min(a, c), std::max(a, c) }] = { Vec3(t.normal_force_n, t.twist_moment_nm, 0.0),
+                                                sign * t.shear_force_n, sign * t.bending_moment_nm };
   }
   return out;
 }
@@ -134,36 +143,50 @@ TEST(Reorder, APermutationMidRunChangesOnlyTheOrderOfTheSums)
     const std::vector<std::size_t> cuts = b->chunkCuts();
     ASSERT_EQ(cuts.size(), a->chunkCuts().size());
 
-    double shear_scale_n = 0.0, speed_scale_mps = 0.0;
+    double shear_scale_n = 0.0, bending_scale_nm = 0.0, twist_scale_nm = 0.0;
     for (const auto& [pair, loads] : bondLoadsById(*a))
-      shear_scale_n = std::max(shear_scale_n, loads.second.norm());
+    {
+      shear_scale_n = std::max(shear_scale_n, loads.shear_n.norm());
+      bending_scale_nm = std::max(bending_scale_nm, loads.bending_nm.norm());
+      twist_scale_nm = std::max(twist_scale_nm, std::abs(loads.scalars.y()));
+    }
+    const std::uint64_t builds = b->neighborSearch().buildCount();
     for (int k = 0; k < 300; ++k)
     {
       a->step();
       b->step();
     }
+    EXPECT_GE(b->neighborSearch().buildCount(), builds + 2) << "rebuilds after the permutation";
     const ById ra = byId(*a), rb = byId(*b);
-    double dx = 0.0, dv = 0.0;
+    double dx = 0.0, dv = 0.0, dw = 0.0, speed_scale_mps = 0.0, spin_scale_radps = 0.0;
     for (const auto& [id, x] : ra.x)
     {
       dx = std::max(dx, (rb.x.at(id) - x).norm());
       dv = std::max(dv, (rb.v.at(id) - ra.v.at(id)).norm());
+      dw = std::max(dw, (rb.omega.at(id) - ra.omega.at(id)).norm());
       speed_scale_mps = std::max(speed_scale_mps, ra.v.at(id).norm());
+      spin_scale_radps = std::max(spin_scale_radps, ra.omega.at(id).norm());
     }
     if (bonded)
     {
       EXPECT_GT(shear_scale_n, 1.0) << "the bonds must carry shear, or their reversal is not tested";
+      EXPECT_GT(bending_scale_nm, 1.0);
+      EXPECT_GT(twist_scale_nm, 0.1);
     }
     EXPECT_GT(speed_scale_mps, 1e-3);
+    EXPECT_GT(spin_scale_radps, 1e-3);
     EXPECT_LT(dx, 1e-10) << "largest position difference, m";
     EXPECT_LT(dv, 1e-9) << "largest velocity difference, m/s";
+    EXPECT_LT(dw, 1e-8) << "largest angular velocity difference, rad/s";
     const auto la = bondLoadsById(*a), lb = bondLoadsById(*b);
     ASSERT_EQ(la.size(), lb.size());
     for (const auto& [pair, loads] : la)
     {
       ASSERT_EQ(lb.count(pair), 1u);
-      EXPECT_NEAR(lb.at(pair).first, loads.first, 1e-6 * (1.0 + std::abs(loads.first)));
-      EXPECT_LT((lb.at(pair).second - loads.second).norm(), 1e-6 * (1.0 + loads.second.norm()));
+      const BondLoadsOnFirst& other = lb.at(pair);
+      EXPECT_LT((other.scalars - loads.scalars).norm(), 1e-6 * (1.0 + loads.scalars.norm()));
+      EXPECT_LT((other.shear_n - loads.shear_n).norm(), 1e-6 * (1.0 + loads.shear_n.norm()));
+      EXPECT_LT((other.bending_nm - loads.bending_nm).norm(), 1e-6 * (1.0 + loads.bending_nm.norm()));
     }
     EXPECT_NEAR(b->wallForceN(0).z(), a->wallForceN(0).z(), 1e-6 * (1.0 + std::abs(a->wallForceN(0).z())));
     EXPECT_EQ(b->brokenBonds().size(), a->brokenBonds().size());
@@ -279,13 +302,44 @@ TEST(Reorder, ADegradedOrderIsSortedAgainTheSameOnAnyThreadCount)
   }
 }
 
+TEST(Reorder, ASortAtARebuildChangesOnlyTheOrderOfTheSums)
+{
+  // The gas with and without the sort, side by side: right after the first sort (inside a
+  // neighbour rebuild) and 200 steps on, the blocks agree by id to rounding.
+  std::unique_ptr<World> sorted = gas(2, 2.0), unsorted = gas(2, 0.0);
+  while (sorted->resortCount() == 0 && sorted->timeS() < kGasTimeS)
+  {
+    sorted->step();
+    unsorted->step();
+  }
+  ASSERT_EQ(sorted->resortCount(), 1u);
+  std::size_t contact_steps = sorted->touchingContactCount();
+  for (int k = 0; k < 200; ++k)
+  {
+    sorted->step();
+    unsorted->step();
+    contact_steps += sorted->touchingContactCount();
+  }
+  const ById a = byId(*unsorted), b = byId(*sorted);
+  double dx = 0.0, dv = 0.0;
+  for (const auto& [id, x] : a.x)
+  {
+    dx = std::max(dx, (b.x.at(id) - x).norm());
+    dv = std::max(dv, (b.v.at(id) - a.v.at(id)).norm());
+  }
+  EXPECT_LT(dx, 1e-10) << "largest position difference, m";
+  EXPECT_LT(dv, 1e-8) << "largest velocity difference, m/s";
+  EXPECT_GT(contact_steps, 1000u) << "collisions across the sort";
+}
+
 TEST(Reorder, AStateSavedAfterASortLoadsAndStepsOnBitwise)
 {
   // A World built from the input again has the build's order; the state holds the order the
   // run had reached, which the loaded World takes (its outputs keep the user's order).
   std::unique_ptr<World> a = gas(2, 2.0);
-  while (a->resortCount() == 0)
+  while (a->resortCount() == 0 && a->timeS() < kGasTimeS)
     a->step();
+  ASSERT_EQ(a->resortCount(), 1u);
   for (int k = 0; k < 50; ++k)
     a->step();
   const std::string state = test::savedState(*a);

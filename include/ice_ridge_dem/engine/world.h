@@ -92,7 +92,8 @@ public:
   /// How many times the particles were sorted again because the order had degraded.
   std::uint64_t resortCount() const { return resort_count_; }
   /// The mean index gap j - i of the candidate pairs and pair bonds at the last neighbour
-  /// rebuild, and at the first rebuild after the last sort (the measure of the order).
+  /// rebuild, and at the first rebuild after the last sort that found any (the measure of the
+  /// order; 0 before).
   double orderGap() const { return order_gap_; }
   double orderGapAtSort() const { return order_gap_at_sort_; }
   /// The particles in the order they were added: addedOrder()[k] is the index of the k-th one
@@ -227,7 +228,7 @@ private:
   // The stages of a step, in the order World::step calls them, each in a file of its own.
   void kickAndDrift();                               // step_integration.cpp
   void updateNeighbors();                            // step_neighbors.cpp
-  void balanceChunks();                              // step_neighbors.cpp
+  void balanceChunks(bool measure_order);            // step_neighbors.cpp
   /// Contact, bond and body forces, and (`closing_kick`) the closing half kick: the interactions
   /// chunk by chunk in two colours, and each chunk's particles given their body loads and kick
   /// as soon as their last interaction chunk is done (work_split.h, chunksCompletedBy), while
