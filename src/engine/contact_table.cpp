@@ -22,10 +22,7 @@ void mergeSorted(std::size_t old_size, OldKey old_key, std::size_t new_size, New
       carry(a, b);
   }
 }
-}  // namespace
 
-namespace
-{
 /// The rows of the old table that the new one carries: carried[k] is the old row of new row k's
 /// key, or -1 for a new candidate.
 template <typename OldKey>

@@ -64,6 +64,11 @@ void World::orderParticles()
     return;  // sorted in when the order has degraded (resortIfDegraded)
   // Also when they came in that order: the columns are then copied once at their exact size
   // (appending left them up to twice as large).
+  sortParticles();
+}
+
+void World::sortParticles()
+{
   reorderParticles(orderInSlabs(particles_.x_m, particles_.radius_m, particles_.id));
 }
 
@@ -115,7 +120,7 @@ void World::resortIfDegraded()
 {
   if (!resort_due_)
     return;
-  reorderParticles(orderInSlabs(particles_.x_m, particles_.radius_m, particles_.id));
+  sortParticles();
   ++resort_count_;
 }
 

@@ -256,6 +256,8 @@ private:
   /// Sorts the particles added since the last sort into the World's order (addParticle), while
   /// nothing refers to their indices yet (no contacts, bonds or steps); otherwise keeps them.
   void orderParticles();
+  /// Puts the particles in the World's order (orderInSlabs of their current positions).
+  void sortParticles();
   /// At a neighbour rebuild: sorts the particles again when the last rebuild found the order
   /// degraded (balanceChunks).
   void resortIfDegraded();
