@@ -10,16 +10,6 @@ namespace ice_ridge_dem
 {
 namespace
 {
-/// A new bond takes over the contact state of its pair's candidate (if any): a touching pair
-/// keeps its Mindlin history across the formation.
-void takeOverContacts(BondTable& bonds, const std::vector<std::uint8_t>& touching,
-                      const std::vector<Vec3>& tangential_history_m)
-{
-  for (std::size_t k = 0; k < bonds.size(); ++k)
-    if (const int c = bonds.contact[k]; c >= 0)
-      bonds.setContactState(k, touching[c] != 0, tangential_history_m[c]);
-}
-
 /// omega_max^2 of docs/model.md section 2 over the bodies the bonds join: each bond's stiffness
 /// k_n + 3.5 k_t goes to the body of each of its (pair) ends, a body being a free sphere or a
 /// whole clump (the bonds of all its members load the one rigid body, and a member's
@@ -60,8 +50,8 @@ std::size_t World::formBonds(const BondParams& params, double gap_m)
 {
   orderParticles();
   bond_params_ = params;
-  // Bonds formed before hand their pairs' contacts back first (those bonded again take them over
-  // again below).
+  // Bonds formed before hand their pairs' candidates back first (those bonded again are marked
+  // bonded again below; a candidate's contact state stays in its row throughout).
   for (std::size_t k = 0; k < pair_bonds_.size(); ++k)
     step::handContactBack(pair_bonds_, k, contacts_.pairs);
   for (std::size_t k = 0; k < wall_bonds_.size(); ++k)
@@ -80,10 +70,7 @@ std::size_t World::formBonds(const BondParams& params, double gap_m)
   {
     const Vec3 d = p.x_m[pair.first] - p.x_m[pair.second];
     const double r_min = std::min(p.radius_m[pair.first], p.radius_m[pair.second]);
-    pair_bonds_.add(pair.first, pair.second, bondSection(params.disk_scale * r_min), params.strength_pa, d.normalized(),
-                    !(p.kinematic[pair.first] && p.kinematic[pair.second]),
-                    effectiveRadiusM(p.radius_m[pair.first], p.radius_m[pair.second]),
-                    pairMassEffKg(p.inv_mass_per_kg[pair.first], p.inv_mass_per_kg[pair.second]));
+    pair_bonds_.add(pair.first, pair.second, bondSection(params.disk_scale * r_min), params.strength_pa, d.normalized());
   }
   for (std::size_t i = 0; i < p.size(); ++i)
   {
@@ -94,13 +81,10 @@ std::size_t World::formBonds(const BondParams& params, double gap_m)
       const WallProximity prox = wallProximity(walls_[w], wall_offset_m_[w], p.x_m[i]);
       if (prox.distance_m - p.radius_m[i] <= gap_m + tolerance_m)
         wall_bonds_.add(static_cast<int>(i), static_cast<int>(w), bondSection(params.disk_scale * p.radius_m[i]),
-                        params.geometry_strength_factor * params.strength_pa, prox.normal, !p.kinematic[i],
-                        p.radius_m[i], p.mass_kg[i]);
+                        params.geometry_strength_factor * params.strength_pa, prox.normal);
     }
   }
   contacts_.linkBonds(pair_bonds_, wall_bonds_);
-  takeOverContacts(pair_bonds_, contacts_.pairs.touching, contacts_.pairs.tangential_history_m);
-  takeOverContacts(wall_bonds_, contacts_.walls.touching, contacts_.walls.tangential_history_m);
   balanceChunks(false);  // bonds add work, and may reach partners beyond the skin
   forces_current_ = false;
   return pair_bonds_.size() + wall_bonds_.size();

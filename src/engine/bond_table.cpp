@@ -1,6 +1,7 @@
 #include "ice_ridge_dem/engine/bond_table.h"
 
 #include <algorithm>
+#include <type_traits>
 #include <utility>
 
 #include <omp.h>
@@ -18,8 +19,7 @@ void BondTable::forEachColumn(F&& f)
   for (std::vector<double>* column :
        { &normal_force_n, &twist_moment_nm, &shear_force_x_n, &shear_force_y_n, &shear_force_z_n,
          &bending_moment_x_nm, &bending_moment_y_nm, &bending_moment_z_nm, &normal_x, &normal_y, &normal_z,
-         &radius_m, &inverse_area_per_m2, &inverse_area_radius_per_m3, &max_separation_m, &damage, &has_contact, &contact_radius_eff_m,
-         &contact_mass_eff_kg, &history_x_m, &history_y_m, &history_z_m, &touching })
+         &radius_m, &inverse_area_per_m2, &inverse_area_radius_per_m3, &max_separation_m, &damage })
     f(*column);
   f(state);
   f(contact);
@@ -35,8 +35,7 @@ void BondTable::reserve(std::size_t n)
   forEachColumn([n](auto& column) { column.reserve(n); });
 }
 
-void BondTable::add(int a, int b, const BondSection& bond_section, double strength, const Vec3& frame_normal,
-                    bool pair_has_contact, double radius_eff_m, double mass_eff_kg)
+void BondTable::add(int a, int b, const BondSection& bond_section, double strength, const Vec3& frame_normal)
 {
   forEachColumn([](auto& column) { column.emplace_back(); });
   const std::size_t k = size() - 1;
@@ -49,48 +48,38 @@ void BondTable::add(int a, int b, const BondSection& bond_section, double streng
   setTrial(k, BondTrial());
   setFrameNormal(k, frame_normal);
   setDamageState(k, BondDamage());
-  has_contact[k] = pair_has_contact ? 1.0 : 0.0;
-  contact_radius_eff_m[k] = radius_eff_m;
-  contact_mass_eff_kg[k] = mass_eff_kg;
-  setContactState(k, false, Vec3::Zero());
   contact[k] = -1;
-}
-
-void BondTable::setContactState(std::size_t k, bool is_touching, const Vec3& history_m)
-{
-  touching[k] = is_touching ? 1.0 : 0.0;
-  history_x_m[k] = history_m.x();
-  history_y_m[k] = history_m.y();
-  history_z_m[k] = history_m.z();
 }
 
 std::size_t BondTable::removeBroken(int threads)
 {
-  // Column by column from the first failure on: a tight loop per column instead of one
-  // dispatch per bond and column; the bonds before the first failure do not move.
+  // Column by column from the first failure on, in place: a tight loop per column instead of one
+  // dispatch per bond and column; the bonds before the first failure do not move. Every column
+  // reads the state column to know its survivors, so that one moves last.
   const std::size_t before = size();
   const auto first_broken = std::find(state.begin(), state.end(), BondStatus::Broken);
   if (first_broken == state.end())
     return 0;
   const std::size_t from = static_cast<std::size_t>(first_broken - state.begin());
-  std::vector<std::size_t>& kept = kept_scratch_;
-  kept.clear();
-  for (std::size_t k = from; k < before; ++k)
-    if (state[k] != BondStatus::Broken)
-      kept.push_back(k);
+  const auto keep = [&](auto& column) {
+    std::size_t kept = from;
+    for (std::size_t k = from; k < before; ++k)
+      if (state[k] != BondStatus::Broken)
+        column[kept++] = column[k];
+    column.resize(kept);
+  };
   // The columns are independent: the threads take every team-th one.
 #pragma omp parallel num_threads(threads)
   {
     const int thread = omp_get_thread_num(), team = omp_get_num_threads();
     int index = 0;
     forEachColumn([&](auto& column) {
-      if (index++ % team != thread)
-        return;
-      for (std::size_t m = 0; m < kept.size(); ++m)
-        column[from + m] = column[kept[m]];
-      column.resize(from + kept.size());
+      if constexpr (!std::is_same_v<std::decay_t<decltype(column)>, std::vector<BondStatus>>)
+        if (index++ % team == thread)
+          keep(column);
     });
   }
+  keep(state);
   return before - size();
 }
 
@@ -106,8 +95,7 @@ void BondTable::renumber(const std::vector<int>& new_index, bool pairs)
       continue;
     std::swap(i[k], j[k]);
     for (std::vector<double>* column : { &shear_force_x_n, &shear_force_y_n, &shear_force_z_n, &bending_moment_x_nm,
-                                         &bending_moment_y_nm, &bending_moment_z_nm, &normal_x, &normal_y, &normal_z,
-                                         &history_x_m, &history_y_m, &history_z_m })
+                                         &bending_moment_y_nm, &bending_moment_z_nm, &normal_x, &normal_y, &normal_z })
       (*column)[k] = -(*column)[k];
   }
   gatherRows([this](auto f) { forEachColumn(f); },

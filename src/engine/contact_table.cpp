@@ -139,13 +139,12 @@ void ContactTable::renumber(const std::vector<int>& new_index)
              rowsSortedBy(walls.size(), [&](std::size_t k) { return ParticlePair(walls.particle[k], walls.wall[k]); }));
 }
 
-std::size_t ContactTable::unbondedTouchingCount() const
+std::size_t ContactTable::touchingCount() const
 {
   std::size_t count = 0;
-  for (std::size_t k = 0; k < pairs.size(); ++k)
-    count += pairs.touching[k] && !pairs.bonded[k] ? 1 : 0;
-  for (std::size_t k = 0; k < walls.size(); ++k)
-    count += walls.touching[k] && !walls.bonded[k] ? 1 : 0;
+  for (const std::vector<std::uint8_t>* touching : { &pairs.touching, &walls.touching })
+    for (std::uint8_t t : *touching)
+      count += t != 0 ? 1 : 0;
   return count;
 }
 }  // namespace ice_ridge_dem

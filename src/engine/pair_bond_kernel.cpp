@@ -133,13 +133,6 @@ RIDGE_KERNEL_CLONES void pairBondKernel(const PairBondKernelParams& params, Pair
   const double inv_beta_sq = params.inverse_shear_factor_sq;
   const double dt = params.increment_dt_s;
   const double bound_margin = params.bound_margin;
-  const double* __restrict has_contact = bonds.has_contact;
-  const double* __restrict radius_eff = bonds.radius_eff;
-  const double* __restrict mass_eff = bonds.mass_eff;
-  double* __restrict hist_x = bonds.history_x;
-  double* __restrict hist_y = bonds.history_y;
-  double* __restrict hist_z = bonds.history_z;
-  double* __restrict touching = bonds.touching;
 
 #pragma omp simd
   for (std::size_t k = 0; k < count; ++k)
@@ -155,12 +148,12 @@ RIDGE_KERNEL_CLONES void pairBondKernel(const PairBondKernelParams& params, Pair
     // both bodies are kinematic (no contact at all, as in the contact loops).
     const double r_sum = b.radius_i[k] + b.radius_j[k];
     // (& rather than &&: no branch, so that the loop still vectorises)
-    const bool touch = (has_contact[k] != 0.0) & (kin.dist_sq < r_sum * r_sum);
+    const bool touch = (b.has_contact[k] != 0.0) & (kin.dist_sq < r_sum * r_sum);
     const HertzMindlinResult<double, bool> con =
         hertzMindlinLaw(contact, touch, kin.overlap, Vec3Of<double>{ kin.nx, kin.ny, kin.nz }, kin.vn,
-                        Vec3Of<double>{ kin.vtx, kin.vty, kin.vtz }, radius_eff[k], mass_eff[k],
-                        Vec3Of<double>{ hist_x[k], hist_y[k], hist_z[k] }, dt);
-    touching[k] = touch ? 1.0 : 0.0;
+                        Vec3Of<double>{ kin.vtx, kin.vty, kin.vtz }, b.radius_eff[k], b.mass_eff[k],
+                        Vec3Of<double>{ b.hx[k], b.hy[k], b.hz[k] }, dt);
+    b.touching[k] = touch ? 1.0 : 0.0;
     b.contact_normal_force[k] = con.normal_force_n;
     b.ftx[k] = con.tangential_force_n.x;
     b.fty[k] = con.tangential_force_n.y;
@@ -169,9 +162,9 @@ RIDGE_KERNEL_CLONES void pairBondKernel(const PairBondKernelParams& params, Pair
     b.elastic_energy[k] = con.elastic_energy_j;
     b.damping_power[k] = con.damping_power_w;
     b.friction_power[k] = con.friction_power_w;
-    hist_x[k] = con.history_m.x;
-    hist_y[k] = con.history_m.y;
-    hist_z[k] = con.history_m.z;
+    b.hx[k] = con.history_m.x;
+    b.hy[k] = con.history_m.y;
+    b.hz[k] = con.history_m.z;
 
     bondLane(b, bonds, k, kin, s_n, s_t, inv_beta_sq, compression_sign, bound_margin, dt);
     combine(b, k, kin.nx, kin.ny, kin.nz);

@@ -89,11 +89,36 @@ PairBondColumns bondColumns(BondTable& b, std::size_t start)
   c.inverse_area_radius = b.inverse_area_radius_per_m3.data() + start;
   c.max_separation = b.max_separation_m.data() + start, c.damage = b.damage.data() + start;
   c.strength = b.strength_pa.data() + start;
-  c.has_contact = b.has_contact.data() + start, c.radius_eff = b.contact_radius_eff_m.data() + start;
-  c.mass_eff = b.contact_mass_eff_kg.data() + start;
-  c.history_x = b.history_x_m.data() + start, c.history_y = b.history_y_m.data() + start;
-  c.history_z = b.history_z_m.data() + start, c.touching = b.touching.data() + start;
   return c;
+}
+
+/// Lane q's contact state from its pair's candidate row: its history and touching flag (the
+/// history only matters where it touches), R* and m*.
+inline void gatherContact(PairBondBlock& block, std::size_t q, const Vec3& history_m, double radius_eff_m,
+                          double mass_eff_kg)
+{
+  block.has_contact[q] = 1.0;
+  block.radius_eff[q] = radius_eff_m, block.mass_eff[q] = mass_eff_kg;
+  block.hx[q] = history_m.x(), block.hy[q] = history_m.y(), block.hz[q] = history_m.z();
+}
+
+/// Lane q of a bond without a candidate: no contact this step (R* and m* any positive number, the
+/// kernel's law gives zero where it does not touch).
+inline void gatherNoContact(PairBondBlock& block, std::size_t q)
+{
+  block.has_contact[q] = 0.0;
+  block.radius_eff[q] = block.mass_eff[q] = 1.0;
+  block.hx[q] = block.hy[q] = block.hz[q] = 0.0;
+}
+
+/// Lane q's contact state back to its candidate row (none for -1).
+template <typename Contacts>
+inline void scatterContact(const PairBondBlock& block, std::size_t q, int row, Contacts& contacts)
+{
+  if (row < 0)
+    return;
+  contacts.touching[row] = block.touching[q] != 0.0 ? 1 : 0;
+  contacts.tangential_history_m[row] = Vec3(block.hx[q], block.hy[q], block.hz[q]);
 }
 
 bool sameContactLaw(const HertzMindlinParams& a, const HertzMindlinParams& b)
@@ -126,6 +151,7 @@ void World::addPairBonds(std::size_t begin, std::size_t end, ChunkLoads& out, do
 {
   const ParticleStore& p = particles_;
   BondTable& b = pair_bonds_;
+  PairContacts& candidates = contacts_.pairs;
   const BondConstants constants(bond_params_);
   const PairBondKernelParams kernel = step::kernelParams(pair_params_, constants, increment_dt);
   PairBondBlock& block = out.scratch.bond_block;
@@ -143,11 +169,17 @@ void World::addPairBonds(std::size_t begin, std::size_t end, ChunkLoads& out, do
       const int i = b.i[k], j = b.j[k];
       const Vec3 d = p.x_m[i] - p.x_m[j], dv = p.v_mps[i] - p.v_mps[j];
       setLane(block, q, d, p.radius_m[i], p.radius_m[j], dv, p.omega_radps[i], p.omega_radps[j]);
+      if (const int c = b.contact[k]; c >= 0)
+        gatherContact(block, q, candidates.tangential_history_m[c], candidates.radius_eff_m[c],
+                      candidates.mass_eff_kg[c]);
+      else
+        gatherNoContact(block, q);
     }
     pairBondKernel(kernel, block, bondColumns(b, start), count);
     for (std::size_t q = 0; q < count; ++q)
     {
       const std::size_t k = start + q;
+      scatterContact(block, q, b.contact[k], candidates);
       if (block.needs_exact[q] != 0.0)
         finishLaneExactly(block, q, b, k, constants, dissipated_j, broken);
       addLaneEnergy(block, q, sums);
@@ -171,6 +203,7 @@ void World::addWallBonds(std::size_t begin, std::size_t end, ChunkLoads& out, do
 {
   const ParticleStore& p = particles_;
   BondTable& b = wall_bonds_;
+  WallContacts& candidates = contacts_.walls;
   const BondConstants constants(bond_params_);
   PairBondBlock& block = out.scratch.bond_block;
   // Chunk sums in locals, written once at the end.
@@ -193,6 +226,10 @@ void World::addWallBonds(std::size_t begin, std::size_t end, ChunkLoads& out, do
         break;  // the centre at or inside the surface: the normal is not |d|'s to give
       const Vec3 d = prox.distance_m * prox.normal, dv = p.v_mps[i] - wall_velocity_mps_[w];
       setLane(block, count, d, p.radius_m[i], 0.0, dv, p.omega_radps[i], Vec3::Zero());
+      if (const int c = b.contact[k]; c >= 0)  // R* = R_i and m* = m_i, as the wall contact loop has them
+        gatherContact(block, count, candidates.tangential_history_m[c], p.radius_m[i], p.mass_kg[i]);
+      else
+        gatherNoContact(block, count);
     }
     if (count == 0)
     {
@@ -205,6 +242,7 @@ void World::addWallBonds(std::size_t begin, std::size_t end, ChunkLoads& out, do
     {
       const std::size_t k = start + q;
       const int i = b.i[k], w = b.j[k];
+      scatterContact(block, q, b.contact[k], candidates);
       if (block.needs_exact[q] != 0.0)
         finishLaneExactly(block, q, b, k, constants, dissipated_j, broken);
       addLaneEnergy(block, q, sums);
@@ -233,17 +271,21 @@ void World::addWallBondScalar(std::size_t k, ChunkLoads& out, double increment_d
   const double arm = p.radius_m[i] - 0.5 * overlap;
   const Vec3 v_rel = p.v_mps[i] - wall_velocity_mps_[w] - arm * p.omega_radps[i].cross(prox.normal);
   const Vec3 lever = p.x_m[i] - arm * prox.normal - (walls_[w].point_m + wall_offset_m_[w]);
-  // The bond holds its pair's contact state (a geometry bond with no wall candidate is beyond
-  // the skin and does not touch, unless its particle is kinematic: no contact at all).
-  Vec3 history = Vec3::Zero();
-  const bool touching = overlap > 0.0 && b.has_contact[k] != 0.0;
-  if (touching)
+  // The pair's contact state is its wall candidate's (a geometry bond with no candidate is beyond
+  // the skin and does not touch, or its particle is kinematic: no contact at all).
+  if (const int c = b.contact[k]; c >= 0)
   {
-    history = b.history(k);
-    const ContactInput in{ prox.normal, overlap, v_rel, b.contact_radius_eff_m[k], b.contact_mass_eff_kg[k] };
-    step::addWallContact(out, a, w, wall_params_[w], in, arm, lever, history, increment_dt, out.sums.contact);
+    WallContacts& candidates = contacts_.walls;
+    Vec3& history = candidates.tangential_history_m[static_cast<std::size_t>(c)];
+    candidates.touching[c] = overlap > 0.0 ? 1 : 0;
+    if (overlap > 0.0)
+    {
+      const ContactInput in{ prox.normal, overlap, v_rel, p.radius_m[i], p.mass_kg[i] };
+      step::addWallContact(out, a, w, wall_params_[w], in, arm, lever, history, increment_dt, out.sums.contact);
+    }
+    else
+      history = Vec3::Zero();
   }
-  b.setContactState(k, touching, history);
   const BondLoads loads = updateBond(b, k, constants, prox.normal, v_rel, p.omega_radps[i], increment_dt);
   out.sums.bond_dissipated_j += loads.dissipated_j;
   if (loads.broken)
@@ -265,7 +307,7 @@ void World::removeBrokenBonds()
     failed += sums.bonds_broken;
   if (failed == 0)
     return;  // the bond loops count failures, so a step without one scans nothing
-  // Each failed bond is recorded and hands its contact back to the contact loops.
+  // Each failed bond is recorded and hands its pair's candidate back to the contact loops.
   const auto record = [&](const BondTable& table, bool pairs) {
     for (std::size_t k = 0; k < table.size(); ++k)
     {

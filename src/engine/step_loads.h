@@ -146,17 +146,13 @@ inline PairBondKernelParams kernelParams(const HertzMindlinParams& contact, cons
                                increment_dt, kBondBoundMargin };
 }
 
-/// A bond's contact state goes back to its pair's candidate (without one, the pair is beyond the
-/// skin and its state is empty), and the candidate back to the contact loop.
+/// A bond's pair candidate (without one, the pair is beyond the skin) goes back to the contact
+/// loop, with the contact state the bond loop kept in it.
 template <typename Contacts>
 void handContactBack(const BondTable& bonds, std::size_t k, Contacts& contacts)
 {
   if (const int c = bonds.contact[k]; c >= 0)
-  {
     contacts.bonded[c] = 0;
-    contacts.touching[c] = bonds.touching[k] != 0.0 ? 1 : 0;
-    contacts.tangential_history_m[c] = bonds.history(k);
-  }
 }
 }  // namespace step
 }  // namespace ice_ridge_dem

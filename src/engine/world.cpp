@@ -245,11 +245,7 @@ void World::setTimeStepS(double time_step_s)
 
 std::size_t World::touchingContactCount() const
 {
-  std::size_t count = contacts_.unbondedTouchingCount();
-  for (const BondTable* table : { &pair_bonds_, &wall_bonds_ })
-    for (double t : table->touching)
-      count += t != 0.0 ? 1 : 0;
-  return count;
+  return contacts_.touchingCount();
 }
 
 BondCounts World::bondCounts() const

@@ -33,7 +33,8 @@ struct Counts
   int apart = 0, touching = 0, sliding = 0, clamped = 0, exact = 0;
 };
 
-/// A block of random bonded pairs and their bond columns, the kernel's whole input.
+/// A block of random bonded pairs (with their contacts' state) and their bond columns, the
+/// kernel's whole input.
 struct RandomBonds
 {
   HertzMindlinParams hm;
@@ -42,7 +43,6 @@ struct RandomBonds
   PairBondBlock block;
   std::vector<double> nf, tw, sx, sy, sz, bx, by, bz, ox, oy, oz;
   std::vector<double> bond_radius, inverse_area, inverse_area_radius, max_sep, damage, strength;
-  std::vector<double> has_contact, radius_eff, mass_eff, hx, hy, hz, touching;  // the pair's contact
   std::vector<BondTrial> trial0;
   std::vector<Vec3> frame0, history0;
   PairBondColumns columns(std::size_t from)
@@ -56,10 +56,6 @@ struct RandomBonds
     c.bond_radius = bond_radius.data() + from;
     c.inverse_area = inverse_area.data() + from, c.inverse_area_radius = inverse_area_radius.data() + from;
     c.max_separation = max_sep.data() + from, c.damage = damage.data() + from, c.strength = strength.data() + from;
-    c.has_contact = has_contact.data() + from, c.radius_eff = radius_eff.data() + from;
-    c.mass_eff = mass_eff.data() + from;
-    c.history_x = hx.data() + from, c.history_y = hy.data() + from, c.history_z = hz.data() + from;
-    c.touching = touching.data() + from;
     return c;
   }
 };
@@ -85,7 +81,7 @@ RandomBonds makeRandomBonds(bool clamp, bool compression_counts, unsigned seed)
   PairBondBlock& block = r.block;
   for (std::vector<double>* column : { &r.nf, &r.tw, &r.sx, &r.sy, &r.sz, &r.bx, &r.by, &r.bz, &r.ox, &r.oy, &r.oz,
                                        &r.bond_radius, &r.inverse_area, &r.inverse_area_radius, &r.max_sep, &r.damage,
-                                       &r.strength, &r.has_contact, &r.radius_eff, &r.mass_eff, &r.hx, &r.hy, &r.hz, &r.touching })
+                                       &r.strength })
     column->assign(n, 0.0);
   r.trial0.resize(n);
   r.frame0.resize(n);
@@ -110,9 +106,9 @@ RandomBonds makeRandomBonds(bool clamp, bool compression_counts, unsigned seed)
     block.dvx[k] = dv.x(), block.dvy[k] = dv.y(), block.dvz[k] = dv.z();
     block.wix[k] = wi.x(), block.wiy[k] = wi.y(), block.wiz[k] = wi.z();
     block.wjx[k] = wj.x(), block.wjy[k] = wj.y(), block.wjz[k] = wj.z();
-    r.has_contact[k] = k % 7 == 0 ? 0.0 : 1.0;  // some lanes two kinematic bodies: no contact
-    r.radius_eff[k] = effectiveRadiusM(ri, rj);
-    r.mass_eff[k] = pairMassEffKg(1.0 / (920.0 * 4.18879 * ri * ri * ri), 1.0 / (920.0 * 4.18879 * rj * rj * rj));
+    block.has_contact[k] = k % 7 == 0 ? 0.0 : 1.0;  // some lanes two kinematic bodies: no contact
+    block.radius_eff[k] = effectiveRadiusM(ri, rj);
+    block.mass_eff[k] = pairMassEffKg(1.0 / (920.0 * 4.18879 * ri * ri * ri), 1.0 / (920.0 * 4.18879 * rj * rj * rj));
     // Histories tangent to the stored frame (a step old), so that the rotation into the new
     // tangent plane matters; some large enough to slide, some zero (a fresh touch). (History
     // along the new normal would be a quarter turn in one step; its rescaled round-off has no
@@ -120,10 +116,10 @@ RandomBonds makeRandomBonds(bool clamp, bool compression_counts, unsigned seed)
     frame0[k] = k % 6 == 0 ? dir : Vec3(dir + vec(3e-2)).normalized();  // some frames unchanged
     const Vec3 h = vec(k % 4 == 0 ? 1e-2 : 1e-5);
     history0[k] = k % 11 == 3 ? Vec3::Zero() : Vec3(h - h.dot(frame0[k]) * frame0[k]);
-    if (gap > 0.0 || r.has_contact[k] == 0.0)
+    if (gap > 0.0 || block.has_contact[k] == 0.0)
       history0[k].setZero();  // apart, or no contact: no history
-    r.hx[k] = history0[k].x(), r.hy[k] = history0[k].y(), r.hz[k] = history0[k].z();
-    r.touching[k] = gap > 0.0 || r.has_contact[k] == 0.0 ? 0.0 : 1.0;
+    block.hx[k] = history0[k].x(), block.hy[k] = history0[k].y(), block.hz[k] = history0[k].z();
+    block.touching[k] = gap > 0.0 || block.has_contact[k] == 0.0 ? 0.0 : 1.0;
     bond_radius[k] = 0.5 * std::min(ri, rj);
     r.inverse_area[k] = bondSection(bond_radius[k]).inverse_area_per_m2;  // as BondTable::add keeps them
     r.inverse_area_radius[k] = bondSection(bond_radius[k]).inverse_area_radius_per_m3;
@@ -172,18 +168,18 @@ Counts compareOnRandomBlock(bool clamp, bool compression_counts, unsigned seed)
     const Vec3 wi(block.wix[k], block.wiy[k], block.wiz[k]), wj(block.wjx[k], block.wjy[k], block.wjz[k]);
     const Vec3 v_rel = Vec3(block.dvx[k], block.dvy[k], block.dvz[k]) - (ai * wi + aj * wj).cross(normal);
     expectClose(block.arm_i[k], ai, "arm_i", k);
-    const bool touch = r.has_contact[k] != 0.0 && overlap > 0.0;
-    EXPECT_EQ(r.touching[k] != 0.0, touch) << k;
+    const bool touch = block.has_contact[k] != 0.0 && overlap > 0.0;
+    EXPECT_EQ(block.touching[k] != 0.0, touch) << k;
     if (touch)
     {
-      ContactInput in{ normal, overlap, v_rel, r.radius_eff[k], r.mass_eff[k] };
+      ContactInput in{ normal, overlap, v_rel, block.radius_eff[k], block.mass_eff[k] };
       Vec3 history = history0[k];
       const ContactOutput out = hertzMindlinContact(hm, in, history, dt);
       const double force_scale = 1.0 + std::abs(out.normal_force_n);
       EXPECT_NEAR(block.contact_normal_force[k], out.normal_force_n, 1e-11 * force_scale) << k;
       const Vec3 ft(block.ftx[k], block.fty[k], block.ftz[k]);
       EXPECT_LT((ft - out.tangential_force_n).norm(), 1e-11 * force_scale) << k;
-      EXPECT_LT((Vec3(r.hx[k], r.hy[k], r.hz[k]) - history).norm(), 1e-11 * (1.0 + history.norm())) << k;
+      EXPECT_LT((Vec3(block.hx[k], block.hy[k], block.hz[k]) - history).norm(), 1e-11 * (1.0 + history.norm())) << k;
       expectClose(block.rolling[k] * ai, rollingResistanceNm(hm.rolling_friction, out.elastic_normal_force_n, ai),
                   "rolling", k);
       EXPECT_NEAR(block.elastic_energy[k], out.elastic_energy_j, 1e-10 * (1.0 + out.elastic_energy_j)) << k;
@@ -196,7 +192,7 @@ Counts compareOnRandomBlock(bool clamp, bool compression_counts, unsigned seed)
     else
     {
       EXPECT_EQ(block.contact_normal_force[k], 0.0);
-      EXPECT_EQ(r.hx[k], 0.0);
+      EXPECT_EQ(block.hx[k], 0.0);
       ++counts.apart;
     }
     BondTrial t = trial0[k];
@@ -261,7 +257,9 @@ using Column = double (PairBondBlock::*)[kBondBlock];
 const Column kBlockInputs[] = { &PairBondBlock::dx, &PairBondBlock::dy, &PairBondBlock::dz, &PairBondBlock::radius_i,
                                 &PairBondBlock::radius_j, &PairBondBlock::dvx, &PairBondBlock::dvy, &PairBondBlock::dvz,
                                 &PairBondBlock::wix, &PairBondBlock::wiy, &PairBondBlock::wiz, &PairBondBlock::wjx,
-                                &PairBondBlock::wjy, &PairBondBlock::wjz };
+                                &PairBondBlock::wjy, &PairBondBlock::wjz, &PairBondBlock::has_contact,
+                                &PairBondBlock::radius_eff, &PairBondBlock::mass_eff, &PairBondBlock::hx,
+                                &PairBondBlock::hy, &PairBondBlock::hz };
 const Column kBlockOutputs[] = { &PairBondBlock::contact_normal_force, &PairBondBlock::ftx,
                                  &PairBondBlock::fty, &PairBondBlock::ftz, &PairBondBlock::rolling,
                                  &PairBondBlock::elastic_energy, &PairBondBlock::damping_power,
@@ -270,7 +268,8 @@ const Column kBlockOutputs[] = { &PairBondBlock::contact_normal_force, &PairBond
                                  &PairBondBlock::my, &PairBondBlock::mz, &PairBondBlock::needs_exact,
                                  &PairBondBlock::fx, &PairBondBlock::fy, &PairBondBlock::fz, &PairBondBlock::tix,
                                  &PairBondBlock::tiy, &PairBondBlock::tiz, &PairBondBlock::tjx, &PairBondBlock::tjy,
-                                 &PairBondBlock::tjz, &PairBondBlock::rolling_i, &PairBondBlock::rolling_j };
+                                 &PairBondBlock::tjz, &PairBondBlock::rolling_i, &PairBondBlock::rolling_j,
+                                 &PairBondBlock::hx, &PairBondBlock::hy, &PairBondBlock::hz, &PairBondBlock::touching };
 
 TEST(PairBondKernel, ALaneGivesTheSameBitsWhereverItSits)
 {
@@ -298,9 +297,6 @@ TEST(PairBondKernel, ALaneGivesTheSameBitsWhereverItSits)
       EXPECT_EQ(shifted.bz[k], full.bz[k]);
       EXPECT_EQ(shifted.tw[k], full.tw[k]);
       EXPECT_EQ(shifted.oy[k], full.oy[k]);
-      EXPECT_EQ(shifted.hx[k], full.hx[k]);
-      EXPECT_EQ(shifted.hz[k], full.hz[k]);
-      EXPECT_EQ(shifted.touching[k], full.touching[k]);
     }
     EXPECT_EQ(shifted.nf[offset + count], part.nf[offset + count]);  // nothing past the count
   }
@@ -333,7 +329,7 @@ TEST(PairBondKernel, CombiningALaneAgainGivesTheKernelsBits)
     const Vec3 contact_force = kernel.contact_normal_force[q] * n + ft;
     EXPECT_EQ(Vec3(r.block.fx[q], r.block.fy[q], r.block.fz[q]), contact_force) << "lane " << q;
     EXPECT_EQ(Vec3(r.block.tix[q], r.block.tiy[q], r.block.tiz[q]), kernel.arm_i[q] * ft.cross(n)) << "lane " << q;
-    touching += r.touching[q] != 0.0 ? 1 : 0;
+    touching += r.block.touching[q] != 0.0 ? 1 : 0;
   }
   EXPECT_GT(touching, 10);  // the contact-only case was really exercised
 }

@@ -445,8 +445,9 @@ TEST(BondTable, RemovingBrokenBondsOnSeveralThreadsKeepsEveryColumnAsOneThreadDo
   for (int k = 0; k < 500; ++k)
   {
     one.add(k, k + 1 + static_cast<int>(10 * u(rng)), bondSection(0.1 + 0.1 * u(rng)), 1e5 * (1.0 + u(rng)),
-            Vec3(u(rng), u(rng), 1.0).normalized(), u(rng) < 0.5, 0.3 * u(rng), 100.0 * u(rng));
-    one.normal_force_n[k] = u(rng), one.history_y_m[k] = u(rng), one.damage[k] = u(rng);
+            Vec3(u(rng), u(rng), 1.0).normalized());
+    one.normal_force_n[k] = u(rng), one.shear_force_y_n[k] = u(rng), one.damage[k] = u(rng);
+    one.contact[k] = u(rng) < 0.5 ? -1 : k;
     if (u(rng) < 0.2)
       one.state[k] = BondStatus::Broken;
   }
@@ -649,12 +650,14 @@ World slidingPair(const WorldSettings& s)
   return world;
 }
 
-TEST(BondedContact, TheBondHoldsItsPairsContactStateAndHandsItBack)
+TEST(BondedContact, TheBondLoopCarriesItsPairsContactOnAndHandsItBack)
 {
   // A pair in contact slides tangentially at a steady rate (a kinematic block drags a free block a
-  // thousand times heavier, which barely moves): its Mindlin history grows by v_t dt a step. A bond formed mid-run takes that history over, carries it on
-  // while it holds, and on failure hands it back to the contact loop: after N steps the history
-  // is N v_t dt whoever held it (to a tenth of a step: the bond tugs the heavy block a little).
+  // thousand times heavier, which barely moves): its Mindlin history grows by v_t dt a step. A
+  // bond formed mid-run evaluates that contact from then on, carries its history on while it
+  // holds (through rebuilds), and on failure hands it back to the contact loop: after N steps the
+  // history is N v_t dt whichever loop evaluated it (to a tenth of a step: the bond tugs the heavy
+  // block a little).
   // A restart at the formation or at the failure would lose ten steps or more.
   const WorldSettings s = slidingPairSettings();
   World world = slidingPair(s);
@@ -676,20 +679,21 @@ TEST(BondedContact, TheBondHoldsItsPairsContactStateAndHandsItBack)
   bond.strength_pa = 200.0;                // S_t A v_t dt = 20 Pa of shear a step: fails in about ten steps
   bond.dissipation_distance_m = 1e-12;     // brittle: broken at the onset
   ASSERT_EQ(world.formBonds(bond, 0.0), 1u);
-  EXPECT_EQ(world.pairBonds().touching[0], 1.0);
-  EXPECT_EQ(world.pairBonds().history(0), world.contacts().pairs.tangential_history_m[0]);
+  ASSERT_EQ(world.pairBonds().contact[0], 0);  // the bond is linked to the pair's candidate
+  EXPECT_EQ(world.contacts().pairs.bonded[0], 1);  // which the contact loop now leaves to it
   world.step();
   ++steps;
   EXPECT_EQ(world.touchingContactCount(), 1u);
-  EXPECT_EQ(world.contacts().unbondedTouchingCount(), 0u);  // the bond holds the contact
-  EXPECT_NEAR(world.pairBonds().history(0).norm(), steps * per_step, 0.1 * per_step);
+  EXPECT_EQ(world.contacts().pairs.touching[0], 1);
+  EXPECT_NEAR(world.contacts().pairs.tangential_history_m[0].norm(), steps * per_step, 0.1 * per_step);
 
   for (; world.brokenBonds().empty() && steps < 200; ++steps)
     world.step();
   ASSERT_EQ(world.brokenBonds().size(), 1u);
   EXPECT_GT(steps, 13);  // it held for a few steps
   EXPECT_GT(world.neighborSearch().buildCount(), builds_before_bond + 2);  // and through rebuilds
-  EXPECT_EQ(world.contacts().unbondedTouchingCount(), 1u);
+  EXPECT_EQ(world.contacts().pairs.bonded[0], 0);  // back to the contact loop
+  EXPECT_EQ(world.touchingContactCount(), 1u);
   EXPECT_NEAR(world.contacts().pairs.tangential_history_m[0].norm(), steps * per_step, 0.1 * per_step);
   world.step();
   ++steps;
@@ -718,7 +722,8 @@ TEST(BondedContact, FormingBondsAgainHandsTheLiveContactBack)
   for (int k = 0; k < 10; ++k)
     world.step();
   ASSERT_EQ(world.formBonds(strong, -1.0), 0u);
-  EXPECT_EQ(world.contacts().unbondedTouchingCount(), 1u);
+  EXPECT_EQ(world.contacts().pairs.bonded[0], 0);
+  EXPECT_EQ(world.touchingContactCount(), 1u);
   EXPECT_NEAR(world.contacts().pairs.tangential_history_m[0].norm(), 20 * per_step, 0.1 * per_step);
   world.step();
   EXPECT_NEAR(world.contacts().pairs.tangential_history_m[0].norm(), 21 * per_step, 0.1 * per_step);

@@ -38,21 +38,18 @@ struct BondTable
   /// Cohesive state (BondDamage, by column).
   std::vector<double> max_separation_m, damage;
   std::vector<BondStatus> state;
-  /// The bonded pair's Hertz-Mindlin contact, which the bond loops evaluate with the bond and
-  /// whose state the bond holds while it lasts: whether there is one (1, or 0 for two kinematic
-  /// bodies, which the contact loops leave out too), R* and m* (for a geometry bond R_i and m_i),
-  /// the tangential history, and whether it touches (1 or 0).
-  std::vector<double> has_contact, contact_radius_eff_m, contact_mass_eff_kg;
-  std::vector<double> history_x_m, history_y_m, history_z_m, touching;
   /// Index of the bonded pair in the contact candidates (-1: not a candidate, so not touching),
-  /// kept by ContactTable::linkBonds: where a failed bond hands its contact state back.
+  /// kept by ContactTable::linkBonds. The bonded pair's Hertz-Mindlin contact, which the bond
+  /// loops evaluate with the bond, keeps its state (touching, history, and a pair's R* and m*) in that
+  /// candidate's row, the one place a contact's state is held: a failed bond only hands the row back to the
+  /// contact loops. A bond without a candidate has no contact this step (beyond the skin, or
+  /// between two kinematic bodies, which are never candidates).
   std::vector<int> contact;
 
   std::size_t size() const { return i.size(); }
   /// Room for `n` bonds in every column (add then allocates nothing up to n).
   void reserve(std::size_t n);
-  void add(int a, int b, const BondSection& bond_section, double strength, const Vec3& frame_normal,
-           bool has_contact, double contact_radius_eff_m, double contact_mass_eff_kg);
+  void add(int a, int b, const BondSection& bond_section, double strength, const Vec3& frame_normal);
   /// Removes the bonds in state Broken, keeping the others in order; returns how many went.
   /// `threads` OpenMP threads move the columns (each a share of them; the result is the same).
   std::size_t removeBroken(int threads = 1);
@@ -60,9 +57,8 @@ struct BondTable
   /// Follows a renumbering of the particles (World::reorderParticles): particle p is now
   /// new_index[p], for i and (`pairs`: a pair table) j. A pair whose order turns (new i > new j)
   /// is swapped and its state taken as seen from the other particle: the frame normal, the shear
-  /// force, the bending moment and the contact history reversed (the loads on j are those on i
-  /// reversed), the normal force and twist, scalars along the normal, kept. The rows are sorted
-  /// by (i, j) again.
+  /// force and the bending moment reversed (the loads on j are those on i reversed), the normal
+  /// force and twist, scalars along the normal, kept. The rows are sorted by (i, j) again.
   void renumber(const std::vector<int>& new_index, bool pairs);
 
   BondSection section(std::size_t k) const;
@@ -72,9 +68,6 @@ struct BondTable
   void setFrameNormal(std::size_t k, const Vec3& n);
   BondDamage damageState(std::size_t k) const;
   void setDamageState(std::size_t k, const BondDamage& d);
-  Vec3 history(std::size_t k) const { return Vec3(history_x_m[k], history_y_m[k], history_z_m[k]); }
-  /// Takes over (at formation) or sets the pair's contact state.
-  void setContactState(std::size_t k, bool is_touching, const Vec3& history_m);
 
   /// Sees every column, in forEachColumn's order (the one list of columns, which add and
   /// removeBroken use too): how a checkpoint saves and loads the table (world_state.cpp), so
@@ -92,7 +85,6 @@ struct BondTable
   void visitColumns(ColumnVisitor& visitor);
 
 private:
-  std::vector<std::size_t> kept_scratch_;  ///< removeBroken's list of survivors
   /// Calls f on every column, so that add and removeBroken cannot miss one.
   template <typename F>
   void forEachColumn(F&& f);

@@ -11,9 +11,9 @@
 
 namespace ice_ridge_dem
 {
-/// Candidate particle pairs with their per-pair constants and tangential history. A bonded
-/// candidate's contact state is held by its bond (BondTable) until the bond fails: its own
-/// touching flag and history are stale meanwhile (ContactTable::unbondedTouchingCount skips it). A pair's
+/// Candidate particle pairs with their per-pair constants and tangential history: every contact's
+/// state, bonded or not. A bonded candidate's contact is evaluated by its bond's loop (BondTable::
+/// contact links them), which reads and writes its row here, until the bond fails. A pair's
 /// history exists while it touches: created on first touch and erased when it separates.
 struct PairContacts
 {
@@ -78,9 +78,8 @@ public:
   /// those candidates bonded; after every change of the candidates or the bonds. Both tables
   /// must be sorted by (i, j).
   void linkBonds(BondTable& pair_bonds, BondTable& wall_bonds);
-  /// Number of unbonded pairs and wall contacts touching now (World::touchingContactCount adds
-  /// the bonded ones).
-  std::size_t unbondedTouchingCount() const;
+  /// Number of pairs and wall contacts touching now, bonded or not.
+  std::size_t touchingCount() const;
   /// Follows a renumbering of the particles (World::reorderParticles): particle p is now
   /// new_index[p]. A pair whose order turns (new i > new j) is swapped with its history reversed
   /// (the history is i's displacement relative to j); both tables are sorted again. The bonds

@@ -25,6 +25,11 @@ struct alignas(64) PairBondBlock
   double dvx[kBondBlock], dvy[kBondBlock], dvz[kBondBlock];
   double wix[kBondBlock], wiy[kBondBlock], wiz[kBondBlock];
   double wjx[kBondBlock], wjy[kBondBlock], wjz[kBondBlock];
+  // The pair's contact state, gathered from its candidate (ContactTable) and scattered back: whether
+  // it has one this step (1, or 0 without a candidate), R*, m*, the tangential history (in and
+  // out) and whether it touches (out, 1 or 0).
+  double has_contact[kBondBlock], radius_eff[kBondBlock], mass_eff[kBondBlock];
+  double hx[kBondBlock], hy[kBondBlock], hz[kBondBlock], touching[kBondBlock];
   // Outputs of the contact (zero when not touching).
   double contact_normal_force[kBondBlock];  ///< F_N along n
   double ftx[kBondBlock], fty[kBondBlock], ftz[kBondBlock];
@@ -54,15 +59,12 @@ struct PairBondKernelParams
 };
 
 /// The bond table's columns from the block's first bond on (see BondTable); updated in place.
-/// The contact's history and touching flag are the bonded pair's contact state (in and out).
 struct PairBondColumns
 {
   double *normal_force, *twist, *shear_x, *shear_y, *shear_z, *bend_x, *bend_y, *bend_z;
   double *frame_x, *frame_y, *frame_z;
   const double *bond_radius, *inverse_area, *inverse_area_radius;
   const double *max_separation, *damage, *strength;
-  const double *has_contact, *radius_eff, *mass_eff;
-  double *history_x, *history_y, *history_z, *touching;
 };
 
 /// A block of touching unbonded pairs for pairContactKernel: the same inputs as PairBondBlock and

@@ -164,8 +164,7 @@ public:
   BondCounts bondCounts() const;
   /// Cut points of the interaction chunks since the last neighbour rebuild (work_split.h).
   const std::vector<std::size_t>& chunkCuts() const { return chunk_cuts_; }
-  /// Number of contacts touching now: unbonded candidates and bonded pairs (whose bond holds the
-  /// contact state).
+  /// Number of contacts touching now, bonded pairs' included.
   std::size_t touchingContactCount() const;
 
   /// Saves the whole state the step reads, for a checkpoint (world_state.cpp): the particles,
