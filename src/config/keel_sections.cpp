@@ -10,6 +10,7 @@
 #include "ice_ridge_dem/config/limits.h"
 #include "ice_ridge_dem/config/material_config.h"
 #include "ice_ridge_dem/config/scene_config.h"
+#include "ice_ridge_dem/config/solver_config.h"
 #include "ice_ridge_dem/engine/bond_law.h"
 #include "ice_ridge_dem/engine/parallel.h"
 #include "ice_ridge_dem/engine/sphere.h"
@@ -188,6 +189,7 @@ void readRunSection(const YamlMap& run, PunchSpec& s)
   s.threads = static_cast<int>(run.integer("threads", 1, kMaxThreads, s.threads));
   s.work_chunks = static_cast<int>(run.integer("work_chunks", 1, kMaxWorkChunks, s.work_chunks));
   s.skin_m = run.number("skin_m", Range{ 0.0, 1.0, true, false, false }, s.skin_m);
+  s.resort_gap_factor = readResortGapFactor(run, s.resort_gap_factor);
 }
 
 // The step is known only once the keel is packed and bonded; it is at most run.time_step_fraction
@@ -378,5 +380,6 @@ void keelSectionsToYaml(YAML::Node& n, const PunchSpec& s, const std::string& pa
   n["run"]["threads"] = s.threads;
   n["run"]["work_chunks"] = s.work_chunks;
   n["run"]["skin_m"] = yamlReal(s.skin_m);
+  n["run"]["resort_gap_factor"] = yamlReal(s.resort_gap_factor);
 }
 }  // namespace ice_ridge_dem

@@ -7,6 +7,7 @@
 
 #include "ice_ridge_dem/config/limits.h"
 #include "ice_ridge_dem/config/material_config.h"
+#include "ice_ridge_dem/config/solver_config.h"
 #include "ice_ridge_dem/engine/parallel.h"
 #include "ice_ridge_dem/config/yaml_reader.h"
 
@@ -420,6 +421,7 @@ SceneConfig loadSceneFile(const std::string& file, const std::vector<std::string
                                         world.max_speed_mps);
     world.threads = static_cast<int>(solver.integer("threads", 1, kMaxThreads, world.threads));
     world.work_chunks = static_cast<int>(solver.integer("work_chunks", 1, kMaxWorkChunks, world.work_chunks));
+    world.resort_gap_factor = readResortGapFactor(solver, world.resort_gap_factor);
     solver.finish();
   }
   top.accept("solver");

@@ -73,6 +73,7 @@ WorldSettings keelWorldSettings(const PunchSpec& spec, const std::vector<Particl
   settings.particle_material = spec.material;
   settings.water = spec.water;
   settings.skin_m = spec.skin_m;
+  settings.resort_gap_factor = spec.resort_gap_factor;
   settings.threads = spec.threads;
   settings.work_chunks = spec.work_chunks;
   settings.time_step_s = recommendedTimeStepS(blocks, spec.material, spec.time_step_fraction);

@@ -106,6 +106,8 @@ TEST(PunchConfig, BadKeysAndValuesAreRejected)
     { "packing.file=/nonexistent/keel.csv", "cannot read" },
     { "run.threads=0", "[1, 64]" },
     { "run.work_chunks=0", "[1, 256]" },
+    { "run.resort_gap_factor=0.5", "neither 0 (never sort again) nor in [1.1, 1000]" },
+    { "run.resort_gap_factor=1001", "[0, 1000]" },
     { "run.threads=100000", "[1, 64]" },
     { "packing.max_blocks=0", "[1, 100000000]" },
     { "packing.max_blocks=1e12", "expected an integer" },

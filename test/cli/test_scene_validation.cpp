@@ -92,6 +92,9 @@ TEST(SceneValidation, BadValuesAreRejectedWithTheirKeyAndRange)
     { { "solver.threads=0" }, "solver.threads", "[1, 64]" },
     { { "solver.threads=65" }, "solver.threads", "[1, 64]" },
     { { "solver.work_chunks=257" }, "solver.work_chunks", "[1, 256]" },
+    { { "solver.resort_gap_factor=1.05" }, "solver.resort_gap_factor", "neither 0 (never sort again) nor in [1.1, 1000]" },
+    { { "solver.resort_gap_factor=-1" }, "solver.resort_gap_factor", "[0, 1000]" },
+    { { "solver.resort_gap_factor=.nan" }, "solver.resort_gap_factor", "NaN" },
     { { "particles=[]" }, "particles", "at least one particle" },
     { { "gravity_mps2=down" }, "gravity_mps2", "three numbers" },
   };

@@ -19,6 +19,8 @@
 #include "ice_ridge_dem/config/scene_config.h"
 #include "ice_ridge_dem/config/structure_config.h"
 #include "ice_ridge_dem/config/yaml_reader.h"
+#include "ice_ridge_dem/engine/punch.h"
+#include "ice_ridge_dem/engine/world.h"
 #include "test_support.h"
 
 using namespace ice_ridge_dem;
@@ -292,5 +294,26 @@ TEST(ConfigGate, SlabBlockKeysAreRefusedWhereTheyDoNotBelong)
   catch (const ConfigError& e)
   {
     EXPECT_NE(std::string(e.what()).find("geometry.keel.radius_max_m"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ConfigGate, TheSortKeyReachesTheWorld)
+{
+  // When the World sorts its particles again (WorldSettings::resort_gap_factor) is a key of a
+  // scene's solver section and of a run section; 0 turns the sorts off, absent it is the World's 2.
+  EXPECT_EQ(loadSceneFile(testData("pair_collision.yaml")).world.resort_gap_factor, WorldSettings().resort_gap_factor);
+  const std::string punch = std::string(RIDGE_CONFIG_DIR) + "/punch_quick.yaml";
+  EXPECT_EQ(loadPunchFile(punch).spec.resort_gap_factor, WorldSettings().resort_gap_factor);
+  for (double factor : { 0.0, 1.1, 5.0, 1000.0 })
+  {
+    const std::string value = shortestNumber(factor);
+    EXPECT_EQ(loadSceneFile(testData("pair_collision.yaml"), { "solver.resort_gap_factor=" + value })
+                  .world.resort_gap_factor,
+              factor);
+    const PunchSpec spec = loadPunchFile(punch, { "run.resort_gap_factor=" + value }).spec;
+    EXPECT_EQ(spec.resort_gap_factor, factor);
+    EXPECT_EQ(keelWorldSettings(spec, { ParticleSpec() }, {}).resort_gap_factor, factor);  // what its World gets
+    const std::string structure = std::string(RIDGE_CONFIG_DIR) + "/structure_quick.yaml";
+    EXPECT_EQ(loadStructureFile(structure, { "run.resort_gap_factor=" + value }).spec.keel.resort_gap_factor, factor);
   }
 }
