@@ -6,11 +6,11 @@ namespace ice_ridge_dem
 {
 double readResortGapFactor(const YamlMap& map, double fallback)
 {
+  // Read within [0, kMaxResortGapFactor] (NaN and infinities are refused there), then the World's
+  // one rule checked, which also leaves out (0, kMinResortGapFactor).
   const double factor = map.number("resort_gap_factor", Range::closed(0.0, kMaxResortGapFactor), fallback);
-  if (factor != 0.0 && factor < kMinResortGapFactor)
-    map.fail("resort_gap_factor", shortestNumber(factor) + " is neither 0 (never sort again) nor in [" +
-                                      shortestNumber(kMinResortGapFactor) + ", " +
-                                      shortestNumber(kMaxResortGapFactor) + "]");
+  if (!isResortGapFactor(factor))
+    map.fail("resort_gap_factor", shortestNumber(factor) + " is not " + resortGapFactorRule());
   return factor;
 }
 }  // namespace ice_ridge_dem

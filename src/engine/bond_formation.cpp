@@ -4,7 +4,6 @@
 #include <limits>
 
 #include "ice_ridge_dem/engine/world.h"
-#include "step_loads.h"
 
 namespace ice_ridge_dem
 {
@@ -50,12 +49,8 @@ std::size_t World::formBonds(const BondParams& params, double gap_m)
 {
   orderParticles();
   bond_params_ = params;
-  // Bonds formed before hand their pairs' candidates back first (those bonded again are marked
-  // bonded again below; a candidate's contact state stays in its row throughout).
-  for (std::size_t k = 0; k < pair_bonds_.size(); ++k)
-    step::handContactBack(pair_bonds_, k, contacts_.pairs);
-  for (std::size_t k = 0; k < wall_bonds_.size(); ++k)
-    step::handContactBack(wall_bonds_, k, contacts_.walls);
+  // Bonds formed before go; linkBonds below marks the candidates of the new ones bonded and every
+  // other one not (a candidate's contact state stays in its row throughout).
   pair_bonds_ = BondTable();
   wall_bonds_ = BondTable();
   const double tolerance_m = 1e-9;  // pairs placed exactly touching still bond despite round-off

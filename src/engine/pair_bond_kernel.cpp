@@ -144,8 +144,8 @@ RIDGE_KERNEL_CLONES void pairBondKernel(const PairBondKernelParams& params, Pair
     b.arm_j[k] = kin.aj;
     // The pair contact loop's test, so that a contact handed back by a failed bond agrees with it
     // (for a wall, r - distance > 0 there: the same up to the last bit of |d|). A bonded pair
-    // that is not a contact candidate is farther apart than the skin and fails it too, unless
-    // both bodies are kinematic (no contact at all, as in the contact loops).
+    // that is not a contact candidate (farther apart than the skin, or two kinematic bodies: no
+    // contact at all, as in the contact loops) comes with has_contact 0.
     const double r_sum = b.radius_i[k] + b.radius_j[k];
     // (& rather than &&: no branch, so that the loop still vectorises)
     const bool touch = (b.has_contact[k] != 0.0) & (kin.dist_sq < r_sum * r_sum);

@@ -111,14 +111,22 @@ inline void gatherNoContact(PairBondBlock& block, std::size_t q)
   block.hx[q] = block.hy[q] = block.hz[q] = 0.0;
 }
 
-/// Lane q's contact state back to its candidate row (none for -1).
+/// The block's contact states back to their candidate rows (`row`[q], none for -1), in a loop of
+/// their own: a byte store may alias anything, and among the loads' scatter it would make every
+/// column's address be read again. The chunks of the bonds and of the candidates are cut at the
+/// same particles (step_interactions.cpp), so a bond and its row are in one chunk and one thread
+/// writes both; the contact loops leave bonded rows alone.
 template <typename Contacts>
-inline void scatterContact(const PairBondBlock& block, std::size_t q, int row, Contacts& contacts)
+void scatterContacts(const PairBondBlock& block, const int* row, std::size_t count, Contacts& contacts)
 {
-  if (row < 0)
-    return;
-  contacts.touching[row] = block.touching[q] != 0.0 ? 1 : 0;
-  contacts.tangential_history_m[row] = Vec3(block.hx[q], block.hy[q], block.hz[q]);
+  std::uint8_t* const touching = contacts.touching.data();
+  Vec3* const history = contacts.tangential_history_m.data();
+  for (std::size_t q = 0; q < count; ++q)
+    if (const int r = row[q]; r >= 0)
+    {
+      touching[r] = block.touching[q] != 0.0 ? 1 : 0;
+      history[r] = Vec3(block.hx[q], block.hy[q], block.hz[q]);
+    }
 }
 
 bool sameContactLaw(const HertzMindlinParams& a, const HertzMindlinParams& b)
@@ -176,10 +184,10 @@ void World::addPairBonds(std::size_t begin, std::size_t end, ChunkLoads& out, do
         gatherNoContact(block, q);
     }
     pairBondKernel(kernel, block, bondColumns(b, start), count);
+    scatterContacts(block, b.contact.data() + start, count, candidates);
     for (std::size_t q = 0; q < count; ++q)
     {
       const std::size_t k = start + q;
-      scatterContact(block, q, b.contact[k], candidates);
       if (block.needs_exact[q] != 0.0)
         finishLaneExactly(block, q, b, k, constants, dissipated_j, broken);
       addLaneEnergy(block, q, sums);
@@ -238,11 +246,11 @@ void World::addWallBonds(std::size_t begin, std::size_t end, ChunkLoads& out, do
       continue;
     }
     pairBondKernel(step::kernelParams(law, constants, increment_dt), block, bondColumns(b, start), count);
+    scatterContacts(block, b.contact.data() + start, count, candidates);
     for (std::size_t q = 0; q < count; ++q)
     {
       const std::size_t k = start + q;
       const int i = b.i[k], w = b.j[k];
-      scatterContact(block, q, b.contact[k], candidates);
       if (block.needs_exact[q] != 0.0)
         finishLaneExactly(block, q, b, k, constants, dissipated_j, broken);
       addLaneEnergy(block, q, sums);
@@ -276,15 +284,16 @@ void World::addWallBondScalar(std::size_t k, ChunkLoads& out, double increment_d
   if (const int c = b.contact[k]; c >= 0)
   {
     WallContacts& candidates = contacts_.walls;
-    Vec3& history = candidates.tangential_history_m[static_cast<std::size_t>(c)];
-    candidates.touching[c] = overlap > 0.0 ? 1 : 0;
+    const std::size_t row = static_cast<std::size_t>(c);
     if (overlap > 0.0)
     {
+      candidates.touching[row] = 1;
       const ContactInput in{ prox.normal, overlap, v_rel, p.radius_m[i], p.mass_kg[i] };
-      step::addWallContact(out, a, w, wall_params_[w], in, arm, lever, history, increment_dt, out.sums.contact);
+      step::addWallContact(out, a, w, wall_params_[w], in, arm, lever, candidates.tangential_history_m[row],
+                           increment_dt, out.sums.contact);
     }
     else
-      history = Vec3::Zero();
+      step::separate(candidates.touching, candidates.tangential_history_m, row);
   }
   const BondLoads loads = updateBond(b, k, constants, prox.normal, v_rel, p.omega_radps[i], increment_dt);
   out.sums.bond_dissipated_j += loads.dissipated_j;

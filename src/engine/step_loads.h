@@ -146,8 +146,8 @@ inline PairBondKernelParams kernelParams(const HertzMindlinParams& contact, cons
                                increment_dt, kBondBoundMargin };
 }
 
-/// A bond's pair candidate (without one, the pair is beyond the skin) goes back to the contact
-/// loop, with the contact state the bond loop kept in it.
+/// A bond's pair candidate (without one, the pair is beyond the skin or has no contact at all) goes
+/// back to the contact loop, with the contact state the bond loop kept in it.
 template <typename Contacts>
 void handContactBack(const BondTable& bonds, std::size_t k, Contacts& contacts)
 {

@@ -19,6 +19,18 @@ double recommendedTimeStepS(const std::vector<ParticleSpec>& particles, const Ma
   return fraction * rayleighTimeStepS(smallest->radius_m, material);
 }
 
+bool isResortGapFactor(double factor)
+{
+  return factor == 0.0 || (factor >= kMinResortGapFactor && factor <= kMaxResortGapFactor);
+}
+
+std::string resortGapFactorRule()
+{
+  std::ostringstream rule;
+  rule << "0 (never sort again) or in [" << kMinResortGapFactor << ", " << kMaxResortGapFactor << "]";
+  return rule.str();
+}
+
 World::World(const WorldSettings& settings)
   : settings_(settings)
   , pair_params_(makeHertzMindlinParams(settings.particle_material, settings.particle_material,
@@ -31,12 +43,10 @@ World::World(const WorldSettings& settings)
     throw std::invalid_argument("World: threads must be in [1, " + std::to_string(kMaxThreads) + "]");
   if (settings_.work_chunks < 1 || settings_.work_chunks > kMaxWorkChunks)
     throw std::invalid_argument("World: work_chunks must be in [1, " + std::to_string(kMaxWorkChunks) + "]");
-  const double f = settings_.resort_gap_factor;
-  if (!(f == 0.0 || (f >= kMinResortGapFactor && f <= kMaxResortGapFactor)))
+  if (!isResortGapFactor(settings_.resort_gap_factor))
   {
     std::ostringstream message;
-    message << "World: resort_gap_factor must be 0 (never) or in [" << kMinResortGapFactor << ", "
-            << kMaxResortGapFactor << "], not " << f;
+    message << "World: resort_gap_factor must be " << resortGapFactorRule() << ", not " << settings_.resort_gap_factor;
     throw std::invalid_argument(message.str());
   }
   for (int t = 0; t < settings_.threads; ++t)

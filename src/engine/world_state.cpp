@@ -341,6 +341,13 @@ void World::loadState(StateReader& in)
   checkIndices(pair_bonds_.j, particle_count, "pair bonds");
   checkIndices(wall_bonds_.i, particle_count, "wall bonds");
   checkIndices(wall_bonds_.j, walls_.size(), "wall bonds");
+  // The links between the bonds and their pairs' contact candidates, whose rows the bond loops
+  // read and write every step, follow from the pairs: formed again here, not taken from the file.
+  for (const BondTable* table : { &pair_bonds_, &wall_bonds_ })
+    for (std::size_t k = 1; k < table->size(); ++k)
+      if (!(std::make_pair(table->i[k - 1], table->j[k - 1]) < std::make_pair(table->i[k], table->j[k])))
+        throw StateError("its bonds are not sorted by pair");
+  contacts_.linkBonds(pair_bonds_, wall_bonds_);
   broken_bonds_.resize(in.u64("the broken bonds"));
   for (BrokenBond& b : broken_bonds_)
   {

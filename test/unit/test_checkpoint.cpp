@@ -163,7 +163,7 @@ TEST(Checkpoint, EveryMemberOfEveryTableIsSaved)
       << "PairContacts has a member that forEachPairContactColumn (world_state.cpp) does not save";
   EXPECT_EQ(sizeof(WallContacts), counts.wall_contacts * column)
       << "WallContacts has a member that forEachWallContactColumn (world_state.cpp) does not save";
-  EXPECT_EQ(sizeof(BondTable), (counts.bonds + 1) * column)  // + kept_scratch_, removeBroken's scratch
+  EXPECT_EQ(sizeof(BondTable), counts.bonds * column)
       << "BondTable has a member that its forEachColumn (bond_table.cpp) does not list";
   EXPECT_EQ(sizeof(EnergyReport), counts.energy_terms * sizeof(double))
       << "EnergyReport has a term that forEachEnergyTerm (world_state.cpp) does not save";

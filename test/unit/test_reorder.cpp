@@ -105,6 +105,34 @@ std::map<std::pair<int, int>, BondLoadsOnFirst> bondLoadsById(const World& world
   return out;
 }
 
+/// Each pair bond is linked to the candidate row of its own pair, which is marked bonded, or to
+/// none when its pair is not a candidate; no other row is marked: the bond loops read and write
+/// the pair's contact state in that row, so a stale link after a rebuild or a sort would mix up
+/// pairs. Returns how many linked rows touch.
+std::size_t expectBondsLinkedToTheirCandidates(const World& world)
+{
+  const BondTable& b = world.pairBonds();
+  const PairContacts& c = world.contacts().pairs;
+  std::size_t linked = 0, touching = 0;
+  for (std::size_t k = 0; k < b.size(); ++k)
+  {
+    const int row = b.contact[k];
+    const auto key = std::make_pair(b.i[k], b.j[k]);
+    if (row < 0)
+    {
+      for (std::size_t r = 0; r < c.size(); ++r)
+        EXPECT_NE(std::make_pair(c.i[r], c.j[r]), key) << "bond " << k << " has a candidate but no link";
+      continue;
+    }
+    EXPECT_EQ(std::make_pair(c.i[row], c.j[row]), key) << "bond " << k;
+    EXPECT_EQ(c.bonded[row], 1) << "bond " << k;
+    ++linked;
+    touching += c.touching[row] ? 1 : 0;
+  }
+  EXPECT_EQ(static_cast<std::size_t>(std::count(c.bonded.begin(), c.bonded.end(), std::uint8_t{ 1 })), linked);
+  return touching;
+}
+
 TEST(Reorder, APermutationMidRunChangesOnlyTheOrderOfTheSums)
 {
   // Two identical runs; one of them has its particles put in reverse order (every pair turns)
@@ -140,6 +168,11 @@ TEST(Reorder, APermutationMidRunChangesOnlyTheOrderOfTheSums)
     const BondTable& bonds = b->pairBonds();
     for (std::size_t k = 0; k < bonds.size(); ++k)
       ASSERT_LT(bonds.i[k], bonds.j[k]);
+    const std::size_t bonded_touching = expectBondsLinkedToTheirCandidates(*b);
+    if (bonded)
+    {
+      EXPECT_GT(bonded_touching, 50u) << "bonded pairs in contact, whose history the bond loop keeps";
+    }
     const std::vector<std::size_t> cuts = b->chunkCuts();
     ASSERT_EQ(cuts.size(), a->chunkCuts().size());
 
@@ -157,6 +190,8 @@ TEST(Reorder, APermutationMidRunChangesOnlyTheOrderOfTheSums)
       b->step();
     }
     EXPECT_GE(b->neighborSearch().buildCount(), builds + 2) << "rebuilds after the permutation";
+    expectBondsLinkedToTheirCandidates(*a);
+    expectBondsLinkedToTheirCandidates(*b);
     const ById ra = byId(*a), rb = byId(*b);
     double dx = 0.0, dv = 0.0, dw = 0.0, speed_scale_mps = 0.0, spin_scale_radps = 0.0;
     for (const auto& [id, x] : ra.x)

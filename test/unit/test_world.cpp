@@ -460,6 +460,12 @@ TEST(BondTable, RemovingBrokenBondsOnSeveralThreadsKeepsEveryColumnAsOneThreadDo
     EXPECT_EQ(reference.removeBroken(1), broken);
     EXPECT_EQ(several.removeBroken(threads), broken);
     EXPECT_EQ(columnBytes(several), columnBytes(reference)) << threads << " threads";
+    std::vector<int> kept_i, kept_contact;  // the survivors in order, filtered here independently
+    for (std::size_t k = 0; k < one.size(); ++k)
+      if (one.state[k] != BondStatus::Broken)
+        kept_i.push_back(one.i[k]), kept_contact.push_back(one.contact[k]);
+    EXPECT_EQ(several.i, kept_i);
+    EXPECT_EQ(several.contact, kept_contact);
     EXPECT_EQ(several.size(), 500u - broken);
     EXPECT_EQ(std::count(several.state.begin(), several.state.end(), BondStatus::Broken), 0);
   }
@@ -661,7 +667,7 @@ TEST(BondedContact, TheBondLoopCarriesItsPairsContactOnAndHandsItBack)
   // A restart at the formation or at the failure would lose ten steps or more.
   const WorldSettings s = slidingPairSettings();
   World world = slidingPair(s);
-  ParticleSpec fast;  // far away and fast: neighbour rebuilds while the bond holds the contact
+  ParticleSpec fast;  // far away and fast: neighbour rebuilds while the bond loop has the contact
   fast.id = 2;
   fast.radius_m = 0.3;
   fast.position_m = Vec3(-20.0, 0.0, 0.0);

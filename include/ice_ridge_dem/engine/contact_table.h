@@ -75,8 +75,10 @@ public:
   /// Replaces the wall candidates with `proposed` (sorted by particle, then wall), keeping history.
   void replaceWallCandidates(const std::vector<ParticlePair>& proposed);
   /// Links each bond to the contact candidate of the same pair (BondTable::contact) and marks
-  /// those candidates bonded; after every change of the candidates or the bonds. Both tables
-  /// must be sorted by (i, j).
+  /// those candidates bonded (every other candidate unbonded); after every change of the
+  /// candidates, a formation of bonds and a checkpoint's load. Removing broken bonds needs none
+  /// (the candidates stay, each failed bond's candidate is unmarked). Both tables must be sorted
+  /// by (i, j).
   void linkBonds(BondTable& pair_bonds, BondTable& wall_bonds);
   /// Number of pairs and wall contacts touching now, bonded or not.
   std::size_t touchingCount() const;

@@ -58,7 +58,7 @@ struct PunchSpec
   int threads = 2;
   int work_chunks = 16;  ///< chunks of the step (WorldSettings::work_chunks): part of the run, not of the machine
   double skin_m = 0.05;
-  double resort_gap_factor = 2.0;  ///< WorldSettings::resort_gap_factor: when the step sorts its particles again
+  double resort_gap_factor = kDefaultResortGapFactor;  ///< WorldSettings::resort_gap_factor: when the step sorts its particles again
 };
 
 /// Freeboard of a floating slab: t (1 - rho_i / rho_w), m.

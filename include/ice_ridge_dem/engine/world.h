@@ -26,6 +26,11 @@ namespace ice_ridge_dem
 class StateWriter;
 class StateReader;
 
+/// WorldSettings::resort_gap_factor's default and bounds (0 turns the sorts off).
+constexpr double kDefaultResortGapFactor = 2.0;
+constexpr double kMinResortGapFactor = 1.1;
+constexpr double kMaxResortGapFactor = 1000.0;
+
 /// Everything a World needs that is not a particle or a wall.
 struct WorldSettings
 {
@@ -44,12 +49,14 @@ struct WorldSettings
   /// The particles are sorted again (World's order, addParticle) at the neighbour rebuild after
   /// the one where the mean index gap j - i of the candidate pairs and bonds has grown past this
   /// factor of its value after the last sort (blocks that travelled far from their neighbours in
-  /// memory); 0: never. 0 or in [kMinResortGapFactor, kMaxResortGapFactor].
-  double resort_gap_factor = 2.0;
+  /// memory); 0: never. 0 or in [kMinResortGapFactor, kMaxResortGapFactor] (resortGapFactorRule).
+  double resort_gap_factor = kDefaultResortGapFactor;
 };
 
-constexpr double kMinResortGapFactor = 1.1;
-constexpr double kMaxResortGapFactor = 1000.0;
+/// Whether `factor` is a WorldSettings::resort_gap_factor the World takes, and the rule as the
+/// errors of the World and of the configs give it: "0 (never sort again) or in [1.1, 1000]".
+bool isResortGapFactor(double factor);
+std::string resortGapFactorRule();
 
 /// Thrown when a run becomes unstable: a non-finite state, a runaway speed, or energy created
 /// beyond every legitimate flow of the ledger (see World::checkEnergyGrowth).
