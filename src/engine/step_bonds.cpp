@@ -92,8 +92,8 @@ PairBondColumns bondColumns(BondTable& b, std::size_t start)
   return c;
 }
 
-/// Lane q's contact state from its pair's candidate row: its history and touching flag (the
-/// history only matters where it touches), R* and m*.
+/// Lane q's contact state from its pair's candidate row: the tangential history (zero where the
+/// pair does not touch), R* and m*; the kernel gives the touching flag.
 inline void gatherContact(PairBondBlock& block, std::size_t q, const Vec3& history_m, double radius_eff_m,
                           double mass_eff_kg)
 {
