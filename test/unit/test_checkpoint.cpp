@@ -169,6 +169,21 @@ TEST(Checkpoint, EveryMemberOfEveryTableIsSaved)
       << "EnergyReport has a term that forEachEnergyTerm (world_state.cpp) does not save";
 }
 
+/// What loading `state` into `world` is refused with, "" if it loads.
+std::string loadRefusal(World& world, const std::string& state)
+{
+  StateReader in(state.data(), state.size());
+  try
+  {
+    world.loadState(in);
+  }
+  catch (const StateError& e)
+  {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(Checkpoint, AStateIsRefusedByAWorldItDoesNotFit)
 {
   std::unique_ptr<World> a = bondedWorld();
@@ -179,16 +194,9 @@ TEST(Checkpoint, AStateIsRefusedByAWorldItDoesNotFit)
   World no_walls(s);
   for (std::size_t i = 0; i < a->particles().size(); ++i)
     no_walls.addParticle(ParticleSpec());
-  StateReader in(state.data(), state.size());
-  try
-  {
-    no_walls.loadState(in);
-    FAIL() << "loaded into a world without walls";
-  }
-  catch (const StateError& e)
-  {
-    EXPECT_NE(std::string(e.what()).find("walls"), std::string::npos) << e.what();
-  }
+  const std::string no_walls_refusal = loadRefusal(no_walls, state);
+  ASSERT_FALSE(no_walls_refusal.empty()) << "loaded into a world without walls";
+  EXPECT_NE(no_walls_refusal.find("walls"), std::string::npos) << no_walls_refusal;
 
   // The same particles added in another order: another run (its outputs' order would differ).
   World other_order(s);
@@ -200,16 +208,9 @@ TEST(Checkpoint, AStateIsRefusedByAWorldItDoesNotFit)
     p.id = a->particles().id[*i];
     other_order.addParticle(p);
   }
-  StateReader in_order(state.data(), state.size());
-  try
-  {
-    other_order.loadState(in_order);
-    FAIL() << "loaded into a world that added its particles in another order";
-  }
-  catch (const StateError& e)
-  {
-    EXPECT_NE(std::string(e.what()).find("its particle added at place 0 has id"), std::string::npos) << e.what();
-  }
+  const std::string order_refusal = loadRefusal(other_order, state);
+  ASSERT_FALSE(order_refusal.empty()) << "loaded into a world that added its particles in another order";
+  EXPECT_NE(order_refusal.find("its particle added at place 0 has id"), std::string::npos) << order_refusal;
 
   s.work_chunks = 8;
   World other_chunks(s);
