@@ -19,7 +19,7 @@ void BondTable::forEachColumn(F&& f)
   for (std::vector<double>* column :
        { &normal_force_n, &twist_moment_nm, &shear_force_x_n, &shear_force_y_n, &shear_force_z_n,
          &bending_moment_x_nm, &bending_moment_y_nm, &bending_moment_z_nm, &normal_x, &normal_y, &normal_z,
-         &radius_m, &inverse_area_per_m2, &inverse_area_radius_per_m3, &max_separation_m, &damage })
+         &radius_m, &max_separation_m, &damage })
     f(*column);
   f(state);
   f(contact);
@@ -42,8 +42,6 @@ void BondTable::add(int a, int b, const BondSection& bond_section, double streng
   i[k] = a;
   j[k] = b;
   radius_m[k] = bond_section.radius_m;
-  inverse_area_per_m2[k] = bond_section.inverse_area_per_m2;
-  inverse_area_radius_per_m3[k] = bond_section.inverse_area_radius_per_m3;
   strength_pa[k] = strength;
   setTrial(k, BondTrial());
   setFrameNormal(k, frame_normal);

@@ -85,8 +85,6 @@ PairBondColumns bondColumns(BondTable& b, std::size_t start)
   c.bend_z = b.bending_moment_z_nm.data() + start;
   c.frame_x = b.normal_x.data() + start, c.frame_y = b.normal_y.data() + start, c.frame_z = b.normal_z.data() + start;
   c.bond_radius = b.radius_m.data() + start;
-  c.inverse_area = b.inverse_area_per_m2.data() + start;
-  c.inverse_area_radius = b.inverse_area_radius_per_m3.data() + start;
   c.max_separation = b.max_separation_m.data() + start, c.damage = b.damage.data() + start;
   c.strength = b.strength_pa.data() + start;
   return c;

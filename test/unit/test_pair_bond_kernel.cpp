@@ -42,7 +42,7 @@ struct RandomBonds
   PairBondKernelParams params;
   PairBondBlock block;
   std::vector<double> nf, tw, sx, sy, sz, bx, by, bz, ox, oy, oz;
-  std::vector<double> bond_radius, inverse_area, inverse_area_radius, max_sep, damage, strength;
+  std::vector<double> bond_radius, max_sep, damage, strength;
   std::vector<BondTrial> trial0;
   std::vector<Vec3> frame0, history0;
   PairBondColumns columns(std::size_t from)
@@ -54,7 +54,6 @@ struct RandomBonds
     c.bend_x = bx.data() + from, c.bend_y = by.data() + from, c.bend_z = bz.data() + from;
     c.frame_x = ox.data() + from, c.frame_y = oy.data() + from, c.frame_z = oz.data() + from;
     c.bond_radius = bond_radius.data() + from;
-    c.inverse_area = inverse_area.data() + from, c.inverse_area_radius = inverse_area_radius.data() + from;
     c.max_separation = max_sep.data() + from, c.damage = damage.data() + from, c.strength = strength.data() + from;
     return c;
   }
@@ -80,8 +79,7 @@ RandomBonds makeRandomBonds(bool clamp, bool compression_counts, unsigned seed)
   constexpr std::size_t n = kBondBlock;
   PairBondBlock& block = r.block;
   for (std::vector<double>* column : { &r.nf, &r.tw, &r.sx, &r.sy, &r.sz, &r.bx, &r.by, &r.bz, &r.ox, &r.oy, &r.oz,
-                                       &r.bond_radius, &r.inverse_area, &r.inverse_area_radius, &r.max_sep, &r.damage,
-                                       &r.strength })
+                                       &r.bond_radius, &r.max_sep, &r.damage, &r.strength })
     column->assign(n, 0.0);
   r.trial0.resize(n);
   r.frame0.resize(n);
@@ -121,8 +119,6 @@ RandomBonds makeRandomBonds(bool clamp, bool compression_counts, unsigned seed)
     block.hx[k] = history0[k].x(), block.hy[k] = history0[k].y(), block.hz[k] = history0[k].z();
     block.touching[k] = gap > 0.0 || block.has_contact[k] == 0.0 ? 0.0 : 1.0;
     bond_radius[k] = 0.5 * std::min(ri, rj);
-    r.inverse_area[k] = bondSection(bond_radius[k]).inverse_area_per_m2;  // as BondTable::add keeps them
-    r.inverse_area_radius[k] = bondSection(bond_radius[k]).inverse_area_radius_per_m3;
     BondTrial t;
     t.normal_force_n = 3e3 * u(rng);
     t.shear_force_n = vec(2e3);

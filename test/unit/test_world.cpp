@@ -471,6 +471,20 @@ TEST(BondTable, RemovingBrokenBondsOnSeveralThreadsKeepsEveryColumnAsOneThreadDo
   }
 }
 
+// The memory aim of issue 28 is at most 1 KiB per block of a stepping bonded world. An unbonded
+// block holds about 550 bytes (its columns and its candidate pairs) and a bonded bed has about 3.3
+// bonds per block, which leaves (1024 - 560) / 3.3 = 140 bytes for a bond's columns.
+TEST(BondTable, ABondsColumnsFitTheMemoryBudgetOfABondedBlock)
+{
+  BondTable table;
+  table.add(0, 1, bondSection(0.1), 1e5, Vec3(0.0, 0.0, 1.0));
+  std::size_t bytes = 0;
+  for (const std::vector<unsigned char>& column : columnBytes(table))
+    bytes += column.size();
+  EXPECT_LE(bytes, 140u);
+  EXPECT_GT(bytes, 0u);
+}
+
 TEST(Determinism, OneToFourThreadsAndAnyInputOrderGiveBitwiseIdenticalStates)
 {
   // Bonds to the lid and the wall too, weak enough that some fail while the packing shifts:

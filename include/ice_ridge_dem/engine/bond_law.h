@@ -29,12 +29,13 @@ struct BondSection
   double area_m2 = 0.0;               ///< A_B = pi r_B^2
   double bending_inertia_m4 = 0.0;    ///< J_tt = pi r_B^4 / 4
   double polar_inertia_m4 = 0.0;      ///< J_nn = pi r_B^4 / 2
-  double inverse_area_per_m2 = 0.0;   ///< 1 / A_B, kept for the step's stress evaluation
+  double inverse_area_per_m2 = 0.0;   ///< 1 / A_B, for the stress evaluation
   double inverse_area_radius_per_m3 = 0.0;  ///< 1 / (A_B r_B)
 };
 
-/// The section of a disk of radius r_B (the one formula: the bond table keeps r_B and this
-/// section's two inverses, which the SIMD kernel reads; it forms the rest per lane from r_B).
+/// The section of a disk of radius r_B (the one formula: the bond table keeps r_B only, and the
+/// SIMD kernel forms the section per lane; its two divisions cost less than streaming two more
+/// columns per bond).
 [[gnu::always_inline]] inline BondSection bondSection(double bond_radius_m)
 {
   BondSection s;

@@ -31,10 +31,9 @@ struct BondTable
   std::vector<double> bending_moment_x_nm, bending_moment_y_nm, bending_moment_z_nm;
   /// Contact normal (from j to i) of the stored frame.
   std::vector<double> normal_x, normal_y, normal_z;
-  /// The bond disk's radius r_B; section(k) forms its BondSection (bond_law.h). Its inverse area
-  /// and inverse area times radius are kept too, as bondSection forms them: the pair kernel reads
-  /// them instead of dividing twice per bond and step.
-  std::vector<double> radius_m, inverse_area_per_m2, inverse_area_radius_per_m3;
+  /// The bond disk's radius r_B; section(k) forms its BondSection (bond_law.h), and the pair
+  /// kernel forms it per lane.
+  std::vector<double> radius_m;
   /// Cohesive state (BondDamage, by column).
   std::vector<double> max_separation_m, damage;
   std::vector<BondStatus> state;

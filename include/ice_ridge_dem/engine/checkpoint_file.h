@@ -8,7 +8,7 @@ namespace ice_ridge_dem
 /// Format version of checkpoint files. Raise it whenever what a checkpoint holds changes (a
 /// column of a table changes its meaning, a value is added to a state); a column added to a
 /// table's list is refused by the column counts even without it.
-constexpr std::uint32_t kCheckpointFormatVersion = 7;
+constexpr std::uint32_t kCheckpointFormatVersion = 8;
 
 /// 64-bit FNV-1a hash of `size` bytes: the checkpoint's check against corruption (not against
 /// tampering) and the fingerprint of its config.

@@ -63,7 +63,7 @@ struct PairBondColumns
 {
   double *normal_force, *twist, *shear_x, *shear_y, *shear_z, *bend_x, *bend_y, *bend_z;
   double *frame_x, *frame_y, *frame_z;
-  const double *bond_radius, *inverse_area, *inverse_area_radius;
+  const double* bond_radius;
   const double *max_separation, *damage, *strength;
 };
 
