@@ -39,11 +39,6 @@ double effectiveShearModulusPa(const Material& a, const Material& b)
   return 1.0 / (shearCompliance(a) + shearCompliance(b));
 }
 
-double effectiveRadiusM(double radius_i_m, double radius_j_m)
-{
-  return radius_i_m * radius_j_m / (radius_i_m + radius_j_m);
-}
-
 double dampingRatio(double restitution)
 {
   const double log_e = std::log(restitution);

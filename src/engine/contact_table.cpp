@@ -57,7 +57,7 @@ std::vector<int> pairMembers(const std::vector<ParticlePair>& proposed, bool fir
 }
 }  // namespace
 
-void ContactTable::replacePairs(const std::vector<ParticlePair>& proposed, const ParticleStore& particles)
+void ContactTable::replacePairs(const std::vector<ParticlePair>& proposed)
 {
   const std::vector<int> carried =
       carriedRows(pairs.size(), [&](std::size_t k) { return ParticlePair(pairs.i[k], pairs.j[k]); }, proposed);
@@ -68,16 +68,6 @@ void ContactTable::replacePairs(const std::vector<ParticlePair>& proposed, const
   std::vector<int>().swap(pairs.j);
   pairs.i = pairMembers(proposed, true);
   pairs.j = pairMembers(proposed, false);
-  const std::size_t n = proposed.size();
-  std::vector<double> radius_eff(n), mass_eff(n);
-  for (std::size_t k = 0; k < n; ++k)
-  {
-    const int a = proposed[k].first, b = proposed[k].second;
-    radius_eff[k] = effectiveRadiusM(particles.radius_m[a], particles.radius_m[b]);
-    mass_eff[k] = pairMassEffKg(particles.inv_mass_per_kg[a], particles.inv_mass_per_kg[b]);
-  }
-  pairs.radius_eff_m.swap(radius_eff);
-  pairs.mass_eff_kg.swap(mass_eff);
 }
 
 void ContactTable::replaceWallCandidates(const std::vector<ParticlePair>& proposed)

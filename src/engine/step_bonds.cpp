@@ -90,21 +90,20 @@ PairBondColumns bondColumns(BondTable& b, std::size_t start)
   return c;
 }
 
-/// Lane q's contact state from its pair's candidate row: the tangential history (zero where the
-/// pair does not touch), R* and m*; the kernel gives the touching flag.
-inline void gatherContact(PairBondBlock& block, std::size_t q, const Vec3& history_m, double radius_eff_m,
-                          double mass_eff_kg)
+/// Lane q's contact state from its candidate row: the tangential history (zero where the pair
+/// does not touch); the kernel gives the touching flag.
+inline void gatherContact(PairBondBlock& block, std::size_t q, const Vec3& history_m)
 {
   block.has_contact[q] = 1.0;
-  block.radius_eff[q] = radius_eff_m, block.mass_eff[q] = mass_eff_kg;
   block.hx[q] = history_m.x(), block.hy[q] = history_m.y(), block.hz[q] = history_m.z();
 }
 
-/// Lane q of a bond without a candidate: no contact this step (R* and m* any positive number, the
-/// kernel's law gives zero where it does not touch).
+/// Lane q of a bond without a candidate: no contact this step (m* and, for a wall, R* any
+/// positive number: the kernel's law gives zero where it does not touch).
 inline void gatherNoContact(PairBondBlock& block, std::size_t q)
 {
   block.has_contact[q] = 0.0;
+  block.inv_mass_i[q] = block.inv_mass_j[q] = 0.5;
   block.radius_eff[q] = block.mass_eff[q] = 1.0;
   block.hx[q] = block.hy[q] = block.hz[q] = 0.0;
 }
@@ -176,11 +175,14 @@ void World::addPairBonds(std::size_t begin, std::size_t end, ChunkLoads& out, do
       const Vec3 d = p.x_m[i] - p.x_m[j], dv = p.v_mps[i] - p.v_mps[j];
       setLane(block, q, d, p.radius_m[i], p.radius_m[j], dv, p.omega_radps[i], p.omega_radps[j]);
       if (const int c = b.contact[k]; c >= 0)
-        gatherContact(block, q, candidates.tangential_history_m[c], candidates.radius_eff_m[c],
-                      candidates.mass_eff_kg[c]);
+      {
+        gatherContact(block, q, candidates.tangential_history_m[c]);
+        block.inv_mass_i[q] = p.inv_mass_per_kg[i], block.inv_mass_j[q] = p.inv_mass_per_kg[j];
+      }
       else
         gatherNoContact(block, q);
     }
+    formPairConstants(block, count);
     pairBondKernel(kernel, block, bondColumns(b, start), count);
     scatterContacts(block, b.contact.data() + start, count, candidates);
     for (std::size_t q = 0; q < count; ++q)
@@ -232,8 +234,12 @@ void World::addWallBonds(std::size_t begin, std::size_t end, ChunkLoads& out, do
         break;  // the centre at or inside the surface: the normal is not |d|'s to give
       const Vec3 d = prox.distance_m * prox.normal, dv = p.v_mps[i] - wall_velocity_mps_[w];
       setLane(block, count, d, p.radius_m[i], 0.0, dv, p.omega_radps[i], Vec3::Zero());
-      if (const int c = b.contact[k]; c >= 0)  // R* = R_i and m* = m_i, as the wall contact loop has them
-        gatherContact(block, count, candidates.tangential_history_m[c], p.radius_m[i], p.mass_kg[i]);
+      if (const int c = b.contact[k]; c >= 0)
+      {
+        gatherContact(block, count, candidates.tangential_history_m[c]);
+        // R* = R_i and m* = m_i, as the wall contact loop has them
+        block.radius_eff[count] = p.radius_m[i], block.mass_eff[count] = p.mass_kg[i];
+      }
       else
         gatherNoContact(block, count);
     }

@@ -25,6 +25,7 @@ void World::addPairContacts(std::size_t begin, std::size_t end, ChunkLoads& out,
   std::size_t count = 0;
   ContactSums sums;
   const auto flush = [&]() {
+    formPairConstants(block, count);
     pairContactKernel(kernel, block, count);
     for (std::size_t q = 0; q < count; ++q)
     {
@@ -51,8 +52,7 @@ void World::addPairContacts(std::size_t begin, std::size_t end, ChunkLoads& out,
     c.touching[k] = 1;
     setLane(block, count, d, p.radius_m[i], p.radius_m[j], p.v_mps[i] - p.v_mps[j], p.omega_radps[i],
             p.omega_radps[j]);
-    block.radius_eff[count] = c.radius_eff_m[k];
-    block.mass_eff[count] = c.mass_eff_kg[k];
+    block.inv_mass_i[count] = p.inv_mass_per_kg[i], block.inv_mass_j[count] = p.inv_mass_per_kg[j];
     const Vec3& h = c.tangential_history_m[k];
     block.hx[count] = h.x(), block.hy[count] = h.y(), block.hz[count] = h.z();
     candidate[count++] = k;

@@ -21,7 +21,7 @@ void World::updateNeighbors()
   neighbors_.proposePairs(particles_, proposed_, false, settings_.threads);
   if (!clumps_.empty())
     removeSameClumpPairs(proposed_);
-  contacts_.replacePairs(proposed_, particles_);
+  contacts_.replacePairs(proposed_);
   std::vector<ParticlePair>().swap(proposed_);  // not kept between builds: memory the size of the table's keys
   const double reach_extra = settings_.skin_m;
   for (std::size_t i = 0; i < particles_.size(); ++i)

@@ -457,6 +457,26 @@ int occurrences(const std::string& text, const std::string& word)
   return n;
 }
 
+// R* and m* formed on the lanes are the closed forms: R* = R_i R_j / (R_i + R_j) and
+// m* = m_i m_j / (m_i + m_j), and a kinematic partner (inverse mass 0) leaves m* = m_i.
+TEST(PairBondKernel, FormsREffAndMEffOfEachLaneInClosedForm)
+{
+  auto block = std::make_unique<PairContactBlock>();
+  const double r_i = 0.35, r_j = 0.2275, m_i = 920.0, m_j = 410.0;
+  block->radius_i[0] = r_i, block->radius_j[0] = r_j;
+  block->inv_mass_i[0] = 1.0 / m_i, block->inv_mass_j[0] = 1.0 / m_j;
+  block->radius_i[1] = r_i, block->radius_j[1] = r_i;
+  block->inv_mass_i[1] = 1.0 / m_i, block->inv_mass_j[1] = 0.0;  // j kinematic
+  block->radius_eff[2] = block->mass_eff[2] = -7.0;                  // beyond count: untouched
+  formPairConstants(*block, 2);
+  EXPECT_NEAR(block->radius_eff[0], r_i * r_j / (r_i + r_j), 1e-15);
+  EXPECT_NEAR(block->mass_eff[0], m_i * m_j / (m_i + m_j), 1e-12);
+  EXPECT_NEAR(block->radius_eff[1], 0.175, 1e-15);
+  EXPECT_NEAR(block->mass_eff[1], m_i, 1e-12);
+  EXPECT_EQ(block->radius_eff[2], -7.0);
+  EXPECT_EQ(block->mass_eff[2], -7.0);
+}
+
 TEST(PairBondKernel, BothKernelLoopsAreVectorised)
 {
 #if !defined(__x86_64__)

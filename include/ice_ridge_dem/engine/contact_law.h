@@ -32,9 +32,14 @@ double effectiveYoungsModulusPa(const Material& a, const Material& b);
 /// G*: 1/G* = 2 (2 - nu_a)(1 + nu_a)/E_a + 2 (2 - nu_b)(1 + nu_b)/E_b (LIGGGHTS global_properties).
 double effectiveShearModulusPa(const Material& a, const Material& b);
 /// R* = (1/R_i + 1/R_j)^-1.
-double effectiveRadiusM(double radius_i_m, double radius_j_m);
+template <typename Real>
+inline Real effectiveRadiusM(Real radius_i_m, Real radius_j_m)
+{
+  return radius_i_m * radius_j_m / (radius_i_m + radius_j_m);
+}
 /// m* = (1/m_i + 1/m_j)^-1 from the inverse masses (a kinematic body's is 0: infinitely heavy).
-inline double pairMassEffKg(double inv_mass_i_per_kg, double inv_mass_j_per_kg)
+template <typename Real>
+inline Real pairMassEffKg(Real inv_mass_i_per_kg, Real inv_mass_j_per_kg)
 {
   return 1.0 / (inv_mass_i_per_kg + inv_mass_j_per_kg);
 }

@@ -11,15 +11,13 @@
 
 namespace ice_ridge_dem
 {
-/// Candidate particle pairs with their per-pair constants and tangential history: every contact's
-/// state, bonded or not. A bonded candidate's contact is evaluated by its bond's loop (BondTable::
+/// Candidate particle pairs with their tangential history: every contact's state, bonded or not
+/// (R* and m* are formed per step from the particles, formPairConstants). A bonded candidate's contact is evaluated by its bond's loop (BondTable::
 /// contact links them), which reads and writes its row here, until the bond fails. A pair's
 /// history exists while it touches: created on first touch and erased when it separates.
 struct PairContacts
 {
   std::vector<int> i, j;                   ///< particle indices, i < j, sorted
-  std::vector<double> radius_eff_m;        ///< R*
-  std::vector<double> mass_eff_kg;         ///< m* (a kinematic partner counts as infinitely heavy)
   std::vector<Vec3> tangential_history_m;  ///< Mindlin spring xi
   std::vector<std::uint8_t> touching;
   std::vector<std::uint8_t> bonded;        ///< 1: a bond loop evaluates this contact
@@ -45,8 +43,6 @@ void forEachPairContactColumn(Store& c, F&& f)
 {
   f(c.i);
   f(c.j);
-  f(c.radius_eff_m);
-  f(c.mass_eff_kg);
   f(c.tangential_history_m);
   f(c.touching);
   f(c.bonded);
@@ -71,7 +67,7 @@ public:
   WallContacts walls;
 
   /// Replaces the candidate pairs with `proposed` (sorted), keeping the history of pairs in both.
-  void replacePairs(const std::vector<ParticlePair>& proposed, const ParticleStore& particles);
+  void replacePairs(const std::vector<ParticlePair>& proposed);
   /// Replaces the wall candidates with `proposed` (sorted by particle, then wall), keeping history.
   void replaceWallCandidates(const std::vector<ParticlePair>& proposed);
   /// Links each bond to the contact candidate of the same pair (BondTable::contact) and marks

@@ -26,9 +26,11 @@ struct alignas(64) PairBondBlock
   double wix[kBondBlock], wiy[kBondBlock], wiz[kBondBlock];
   double wjx[kBondBlock], wjy[kBondBlock], wjz[kBondBlock];
   // The pair's contact state, gathered from its candidate (ContactTable) and scattered back: whether
-  // it has one this step (1, or 0 without a candidate), R*, m*, the tangential history (in and
-  // out) and whether it touches (out, 1 or 0).
-  double has_contact[kBondBlock], radius_eff[kBondBlock], mass_eff[kBondBlock];
+  // it has one this step (1, or 0 without a candidate), R* and m* (formed from the radii and the
+  // inverse masses, formPairConstants; a wall's given), the tangential history (in and out) and
+  // whether it touches (out, 1 or 0).
+  double has_contact[kBondBlock], inv_mass_i[kBondBlock], inv_mass_j[kBondBlock];
+  double radius_eff[kBondBlock], mass_eff[kBondBlock];
   double hx[kBondBlock], hy[kBondBlock], hz[kBondBlock], touching[kBondBlock];
   // Outputs of the contact (zero when not touching).
   double contact_normal_force[kBondBlock];  ///< F_N along n
@@ -68,7 +70,8 @@ struct PairBondColumns
 };
 
 /// A block of touching unbonded pairs for pairContactKernel: the same inputs as PairBondBlock and
-/// the contact's R*, m* and tangential history (in and out); out, the pair's loads and energy terms.
+/// the contact's inverse masses, R* and m* (formPairConstants) and tangential history (in and
+/// out); out, the pair's loads and energy terms.
 struct alignas(64) PairContactBlock
 {
   double dx[kBondBlock], dy[kBondBlock], dz[kBondBlock];
@@ -76,7 +79,7 @@ struct alignas(64) PairContactBlock
   double dvx[kBondBlock], dvy[kBondBlock], dvz[kBondBlock];
   double wix[kBondBlock], wiy[kBondBlock], wiz[kBondBlock];
   double wjx[kBondBlock], wjy[kBondBlock], wjz[kBondBlock];
-  double radius_eff[kBondBlock], mass_eff[kBondBlock];
+  double inv_mass_i[kBondBlock], inv_mass_j[kBondBlock], radius_eff[kBondBlock], mass_eff[kBondBlock];
   double hx[kBondBlock], hy[kBondBlock], hz[kBondBlock];
   double fx[kBondBlock], fy[kBondBlock], fz[kBondBlock];
   double tix[kBondBlock], tiy[kBondBlock], tiz[kBondBlock];
@@ -84,6 +87,19 @@ struct alignas(64) PairContactBlock
   double rolling_i[kBondBlock], rolling_j[kBondBlock];
   double elastic_energy[kBondBlock], damping_power[kBondBlock], friction_power[kBondBlock];
 };
+
+/// R* and m* of lanes [0, count) of a block of particle pairs, from their radii and inverse masses
+/// (contact_law.h's laws, on the lanes): the contact table keeps neither.
+template <typename Block>
+inline void formPairConstants(Block& block, std::size_t count)
+{
+#pragma omp simd
+  for (std::size_t q = 0; q < count; ++q)
+  {
+    block.radius_eff[q] = effectiveRadiusM(block.radius_i[q], block.radius_j[q]);
+    block.mass_eff[q] = pairMassEffKg(block.inv_mass_i[q], block.inv_mass_j[q]);
+  }
+}
 
 /// Lane q's pair loads (fx ... rolling_j) from its contact and bond loads and the frame normal n, as
 /// the kernel forms them: for a lane whose bond loads changed after the kernel (the exact damage path).
