@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "ice_ridge_dem/engine/contact_law.h"
 
 namespace ice_ridge_dem
 {

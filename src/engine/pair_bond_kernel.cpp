@@ -103,8 +103,8 @@ struct LaneKinematics
   bonds.bend_y[k] = loads.bending_moment_nm.y;
   bonds.bend_z[k] = loads.bending_moment_nm.z;
   const double threshold = bondDamageThresholdPa(bonds.max_separation[k], s_n, bonds.strength[k]);
-  const double bound_sq =
-      bondStressBoundSqPa2(loads, section.inverse_area_per_m2, section.inverse_area_radius_per_m3, inv_beta_sq, compression_sign);
+  const double bound_sq = bondStressBoundSqPa2(loads, section.inverse_area_per_m2, section.inverse_area_radius_per_m3,
+                                               inv_beta_sq, compression_sign);
   b.needs_exact[k] = bound_sq <= bound_margin * threshold * threshold ? 0.0 : 1.0;
   const TransmittedBondLoads<double> transmitted = transmittedBondLoads(loads, n, bonds.damage[k]);
   b.fbx[k] = transmitted.force_n.x;

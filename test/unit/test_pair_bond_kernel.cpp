@@ -457,24 +457,50 @@ int occurrences(const std::string& text, const std::string& word)
   return n;
 }
 
-// R* and m* formed on the lanes are the closed forms: R* = R_i R_j / (R_i + R_j) and
-// m* = m_i m_j / (m_i + m_j), and a kinematic partner (inverse mass 0) leaves m* = m_i.
+// R* and m* formed on the lanes are the closed forms, R* = R_i R_j / (R_i + R_j) and
+// m* = m_i m_j / (m_i + m_j) (a kinematic partner, inverse mass 0, leaves m* = m_i), and to the bit
+// what the scalar laws give, in both kinds of block and at any count; lanes beyond the count are
+// left alone.
+template <typename Block>
+void expectLanesFormTheirConstants(std::size_t count)
+{
+  auto block = std::make_unique<Block>();
+  std::mt19937 rng(static_cast<unsigned>(count));
+  std::uniform_real_distribution<double> radius(0.2275, 0.4725), mass(100.0, 500.0);
+  std::vector<double> m_i(kBondBlock), m_j(kBondBlock);
+  for (std::size_t q = 0; q < kBondBlock; ++q)
+  {
+    block->radius_i[q] = radius(rng), block->radius_j[q] = radius(rng);
+    m_i[q] = mass(rng), m_j[q] = mass(rng);
+    block->inv_mass_i[q] = 1.0 / m_i[q];
+    block->inv_mass_j[q] = q % 5 == 2 ? 0.0 : 1.0 / m_j[q];  // every fifth partner kinematic
+    block->radius_eff[q] = block->mass_eff[q] = -7.0;
+  }
+  formPairConstants(*block, count);
+  for (std::size_t q = 0; q < kBondBlock; ++q)
+  {
+    if (q >= count)
+    {
+      EXPECT_EQ(block->radius_eff[q], -7.0) << "lane " << q << " beyond " << count;
+      EXPECT_EQ(block->mass_eff[q], -7.0) << "lane " << q << " beyond " << count;
+      continue;
+    }
+    const double r_i = block->radius_i[q], r_j = block->radius_j[q];
+    EXPECT_EQ(block->radius_eff[q], effectiveRadiusM(r_i, r_j)) << "lane " << q;
+    EXPECT_EQ(block->mass_eff[q], pairMassEffKg(block->inv_mass_i[q], block->inv_mass_j[q])) << "lane " << q;
+    EXPECT_NEAR(block->radius_eff[q], r_i * r_j / (r_i + r_j), 1e-15) << "lane " << q;
+    const double m_star = block->inv_mass_j[q] == 0.0 ? m_i[q] : m_i[q] * m_j[q] / (m_i[q] + m_j[q]);
+    EXPECT_NEAR(block->mass_eff[q], m_star, 1e-12 * m_star) << "lane " << q;
+  }
+}
+
 TEST(PairBondKernel, FormsREffAndMEffOfEachLaneInClosedForm)
 {
-  auto block = std::make_unique<PairContactBlock>();
-  const double r_i = 0.35, r_j = 0.2275, m_i = 920.0, m_j = 410.0;
-  block->radius_i[0] = r_i, block->radius_j[0] = r_j;
-  block->inv_mass_i[0] = 1.0 / m_i, block->inv_mass_j[0] = 1.0 / m_j;
-  block->radius_i[1] = r_i, block->radius_j[1] = r_i;
-  block->inv_mass_i[1] = 1.0 / m_i, block->inv_mass_j[1] = 0.0;  // j kinematic
-  block->radius_eff[2] = block->mass_eff[2] = -7.0;                  // beyond count: untouched
-  formPairConstants(*block, 2);
-  EXPECT_NEAR(block->radius_eff[0], r_i * r_j / (r_i + r_j), 1e-15);
-  EXPECT_NEAR(block->mass_eff[0], m_i * m_j / (m_i + m_j), 1e-12);
-  EXPECT_NEAR(block->radius_eff[1], 0.175, 1e-15);
-  EXPECT_NEAR(block->mass_eff[1], m_i, 1e-12);
-  EXPECT_EQ(block->radius_eff[2], -7.0);
-  EXPECT_EQ(block->mass_eff[2], -7.0);
+  for (std::size_t count : { std::size_t{ 2 }, std::size_t{ 37 }, kBondBlock })
+  {
+    expectLanesFormTheirConstants<PairContactBlock>(count);
+    expectLanesFormTheirConstants<PairBondBlock>(count);
+  }
 }
 
 TEST(PairBondKernel, BothKernelLoopsAreVectorised)

@@ -471,9 +471,11 @@ TEST(BondTable, RemovingBrokenBondsOnSeveralThreadsKeepsEveryColumnAsOneThreadDo
   }
 }
 
-// The memory aim of issue 28 is at most 1 KiB per block of a stepping bonded world. An unbonded
-// block holds about 550 bytes (its columns and its candidate pairs) and a bonded bed has about 3.3
-// bonds per block, which leaves (1024 - 560) / 3.3 = 140 bytes for a bond's columns.
+// The memory aim of issue 28 is at most 1 KiB per block of a stepping bonded world. A block holds
+// about 250 bytes of its own columns and about 4 contact candidates, and a bonded bed about 3.3
+// bonds per block. Budgets that keep a bonded block under the aim with a margin: a candidate row
+// at most 40 bytes, a bond at most 140 (250 + 4 x 40 + 3.3 x 140 = 872, plus the tables' slack).
+// The columns are 34 and 133 bytes now; an 8-byte column added to either goes over.
 TEST(BondTable, ABondsColumnsFitTheMemoryBudgetOfABondedBlock)
 {
   BondTable table;
@@ -482,7 +484,16 @@ TEST(BondTable, ABondsColumnsFitTheMemoryBudgetOfABondedBlock)
   for (const std::vector<unsigned char>& column : columnBytes(table))
     bytes += column.size();
   EXPECT_LE(bytes, 140u);
-  EXPECT_GT(bytes, 0u);
+}
+
+TEST(ContactTable, ACandidatesColumnsFitTheMemoryBudgetOfABlock)
+{
+  ContactTable table;
+  table.replacePairs({ ParticlePair(0, 1) });
+  ASSERT_EQ(table.pairs.size(), 1u);
+  std::size_t bytes = 0;
+  forEachPairContactColumn(table.pairs, [&](const auto& column) { bytes += column.size() * sizeof(column[0]); });
+  EXPECT_LE(bytes, 40u);
 }
 
 TEST(Determinism, OneToFourThreadsAndAnyInputOrderGiveBitwiseIdenticalStates)

@@ -39,7 +39,7 @@ struct BondTable
   std::vector<BondStatus> state;
   /// Index of the bonded pair in the contact candidates (-1: not a candidate, so not touching),
   /// kept by ContactTable::linkBonds. The bonded pair's Hertz-Mindlin contact, which the bond
-  /// loops evaluate with the bond, keeps its state (touching, history, and a pair's R* and m*) in that
+  /// loops evaluate with the bond, keeps its state (touching and the tangential history) in that
   /// candidate's row, the one place a contact's state is held: a failed bond only hands the row back to the
   /// contact loops. A bond without a candidate has no contact this step (beyond the skin, or
   /// between two kinematic bodies, which are never candidates).

@@ -6,15 +6,15 @@
 #include "ice_ridge_dem/engine/bond_table.h"
 #include "ice_ridge_dem/engine/contact_law.h"
 #include "ice_ridge_dem/engine/neighbor_search.h"
-#include "ice_ridge_dem/engine/particles.h"
 #include "ice_ridge_dem/engine/table_rows.h"
 
 namespace ice_ridge_dem
 {
 /// Candidate particle pairs with their tangential history: every contact's state, bonded or not
-/// (R* and m* are formed per step from the particles, formPairConstants). A bonded candidate's contact is evaluated by its bond's loop (BondTable::
-/// contact links them), which reads and writes its row here, until the bond fails. A pair's
-/// history exists while it touches: created on first touch and erased when it separates.
+/// (R* and m* are formed per step from the particles, formPairConstants). A bonded candidate's
+/// contact is evaluated by its bond's loop (BondTable::contact links them), which reads and
+/// writes its row here, until the bond fails. A pair's history exists while it touches: created
+/// on first touch and erased when it separates.
 struct PairContacts
 {
   std::vector<int> i, j;                   ///< particle indices, i < j, sorted
