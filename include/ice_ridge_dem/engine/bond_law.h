@@ -34,8 +34,8 @@ struct BondSection
 };
 
 /// The section of a disk of radius r_B (the one formula: the bond table keeps r_B only, and the
-/// SIMD kernel forms the section per lane; its two divisions cost less than streaming two more
-/// columns per bond).
+/// SIMD kernel forms the section per lane; its two divisions cost no more than streaming two
+/// more columns per bond did).
 [[gnu::always_inline]] inline BondSection bondSection(double bond_radius_m)
 {
   BondSection s;
