@@ -1,22 +1,11 @@
 #include "ice_ridge_dem/engine/body_forces.h"
 
 #include <algorithm>
-#include <cmath>
 
 #include "ice_ridge_dem/engine/sphere.h"
 
 namespace ice_ridge_dem
 {
-namespace
-{
-
-double submergedFraction(const Water& water, double centre_z_m, double radius_m)
-{
-  const double depth = submergedDepthM(water.level_m, centre_z_m, radius_m);
-  return sphericalCapVolumeM3(radius_m, depth) / (4.0 / 3.0 * kPi * radius_m * radius_m * radius_m);
-}
-}  // namespace
-
 double buoyancyPotentialJ(const Water& water, double gravity_mps2, double centre_z_m, double radius_m)
 {
   // Integral of V_s(h) dh = pi (R h^3 / 3 - h^4 / 12) up to h = 2R; beyond it V_s = V.
@@ -26,19 +15,6 @@ double buoyancyPotentialJ(const Water& water, double gravity_mps2, double centre
   if (unclamped > 2.0 * radius_m)
     integral += 4.0 / 3.0 * kPi * radius_m * radius_m * radius_m * (unclamped - 2.0 * radius_m);
   return water.density_kgpm3 * gravity_mps2 * integral;
-}
-
-Vec3 quadraticDragN(const Water& water, double radius_m, double wet_fraction, const Vec3& velocity_mps)
-{
-  const double area = kPi * radius_m * radius_m * wet_fraction;
-  return (-0.5 * water.density_kgpm3 * water.drag_coefficient * area * velocity_mps.norm()) * velocity_mps;
-}
-
-Vec3 rotationalDragNm(const Water& water, double radius_m, double wet_fraction, const Vec3& angular_velocity_radps)
-{
-  const double r5 = std::pow(radius_m, 5);
-  return (-0.5 * water.density_kgpm3 * water.drag_coefficient * wet_fraction * r5 * angular_velocity_radps.norm()) *
-         angular_velocity_radps;
 }
 
 Vec3 dragForceN(const Water& water, double centre_z_m, double radius_m, const Vec3& velocity_mps)

@@ -21,7 +21,9 @@ struct BodyLoads
   double drag_power_w = 0.0;
 };
 
-[[gnu::always_inline]] inline BodyLoads bodyLoads(const WorldSettings& settings, const ParticleStore& p, std::size_t i)
+/// `radius_pow5_m5`: R^5 per particle, read only while the water has drag.
+[[gnu::always_inline]] inline BodyLoads bodyLoads(const WorldSettings& settings, const ParticleStore& p, std::size_t i,
+                                                  const double* radius_pow5_m5)
 {
   const Vec3& g = settings.gravity_mps2;
   BodyLoads out;
@@ -33,10 +35,10 @@ struct BodyLoads
     out.force_n.z() += buoyancyForceN(water, -g.z(), z, r);
     if (water.drag_coefficient > 0.0 && p.clump_index[i] < 0)  // a clump's drag is its own (step_clumps.cpp)
     {
-      const Vec3 drag = dragForceN(water, z, r, p.v_mps[i]);
-      out.torque_nm = dragTorqueNm(water, z, r, p.omega_radps[i]);
-      out.force_n += drag;
-      out.drag_power_w = -(drag.dot(p.v_mps[i]) + out.torque_nm.dot(p.omega_radps[i]));
+      const SphereDrag drag = sphereDrag(water, z, r, radius_pow5_m5[i], p.v_mps[i], p.omega_radps[i]);
+      out.torque_nm = drag.torque_nm;
+      out.force_n += drag.force_n;
+      out.drag_power_w = -(drag.force_n.dot(p.v_mps[i]) + out.torque_nm.dot(p.omega_radps[i]));
     }
   }
   return out;
@@ -102,17 +104,26 @@ void World::kickAndDrift()
   time_s_ += dt;
 }
 
-// Before the body loads of a step: I / dt per particle for the rolling friction's guard.
+// Before the body loads of a step: I / dt per particle for the rolling friction's guard, and R^5
+// while the water has drag.
 void World::prepareBodyLoads()
 {
   const ParticleStore& p = particles_;
+  BodyLoadConstants& c = body_constants_;
   const double dt = settings_.time_step_s;
-  if (spin_stop_nms_.size() != p.size() || spin_stop_time_step_s_ != dt)
+  if (c.spin_stop_nms.size() != p.size() || c.time_step_s != dt)
   {
-    spin_stop_nms_.resize(p.size());
+    c.spin_stop_nms.resize(p.size());
     for (std::size_t i = 0; i < p.size(); ++i)
-      spin_stop_nms_[i] = p.inertia_kgm2[i] / dt;
-    spin_stop_time_step_s_ = dt;
+      c.spin_stop_nms[i] = p.inertia_kgm2[i] / dt;
+    c.time_step_s = dt;
+  }
+  const bool drag = settings_.water && settings_.water->drag_coefficient > 0.0;
+  if (drag && c.radius_pow5_m5.size() != p.size())
+  {
+    c.radius_pow5_m5.resize(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i)
+      c.radius_pow5_m5[i] = std::pow(p.radius_m[i], 5);  // as rotationalDragNm forms it
   }
 }
 
@@ -133,7 +144,8 @@ World::PassResult World::addBodyLoadsAndKick(std::size_t begin, std::size_t end,
   const Vec3* const x = p.x_m.data();
   const Vec3* const force = p.force_n.data();
   const double* const rolling = p.rolling_resistance_nm.data();
-  const double* const spin_stop = spin_stop_nms_.data();
+  const double* const spin_stop = body_constants_.spin_stop_nms.data();
+  const double* const radius_pow5 = body_constants_.radius_pow5_m5.data();
   const double* const inv_mass = p.inv_mass_per_kg.data();
   const double* const inv_inertia = p.inv_inertia_per_kgm2.data();
   const std::uint8_t* const kinematic = p.kinematic.data();
@@ -146,7 +158,7 @@ World::PassResult World::addBodyLoadsAndKick(std::size_t begin, std::size_t end,
       torque[i] += tau;
       result.rolling_power_w -= tau.dot(omega[i]);
     }
-    const BodyLoads body = bodyLoads(settings_, p, i);
+    const BodyLoads body = bodyLoads(settings_, p, i, radius_pow5);
     body_force[i] = body.force_n;
     body_torque[i] = body.torque_nm;
     if (kinematic[i])

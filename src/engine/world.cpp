@@ -107,7 +107,7 @@ void World::reorderParticles(const std::vector<std::size_t>& order)
   added_position_ = position;
   for (std::size_t k = 0; k < n; ++k)
     added_order_[position[k]] = k;
-  spin_stop_nms_.clear();
+  body_constants_.clear();
   if (const Vec3* at_build = neighbors_.positionsAtBuildFor(n))
   {
     std::vector<Vec3> moved(n);
@@ -180,7 +180,7 @@ std::size_t World::addClump(const ClumpSpec& spec)
     clump.member_radius_m.push_back(m.radius_m);
   }
   clumps_.clumps.push_back(std::move(clump));
-  spin_stop_nms_.clear();
+  body_constants_.clear();
   return static_cast<std::size_t>(index);
 }
 

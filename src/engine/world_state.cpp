@@ -401,8 +401,7 @@ void World::loadState(StateReader& in)
       throw StateError("its particles refer to a clump out of range");
 
   // Scratch the step forms again from the state above.
-  spin_stop_nms_.clear();
-  spin_stop_time_step_s_ = 0.0;
+  body_constants_.clear();
   clump_walk_.clear();
   drift_current_ = false;
   proposed_.clear();

@@ -63,5 +63,35 @@ TEST(Drag, QuadraticOnTheSubmergedFraction)
   water.drag_coefficient = 0.0;
   EXPECT_EQ(dragForceN(water, -3.0, r, v), Vec3::Zero());
 }
+
+TEST(Drag, RotationalOnTheSubmergedFraction)
+{
+  Water water;
+  water.drag_coefficient = 0.8;
+  const double r = 0.4;
+  const Vec3 omega(0.0, 0.6, 0.8);  // |omega| = 1
+  const Vec3 t = dragTorqueNm(water, -3.0, r, omega);
+  EXPECT_NEAR(t.z(), -0.5 * 1028.0 * 0.8 * std::pow(r, 5) * 0.8, 1e-12);
+  EXPECT_NEAR(dragTorqueNm(water, 0.0, r, omega).z(), 0.5 * t.z(), 1e-12);  // half submerged
+  EXPECT_EQ(dragTorqueNm(water, 3.0, r, omega), Vec3::Zero());
+  // R^5 given is the same law, to the bit.
+  EXPECT_EQ(rotationalDragOfFifthPowerNm(water, std::pow(r, 5), 0.5, omega), rotationalDragNm(water, r, 0.5, omega));
+}
+
+TEST(Drag, TheStepsSphereDragIsBothLawsAtOneWetFraction)
+{
+  // What the step's body loads call (sphereDrag, with the R^5 it keeps) against the two laws on
+  // their own, to the bit, from dry to wholly under water.
+  Water water;
+  water.drag_coefficient = 1.0;
+  const Vec3 v(0.1, -0.2, 0.3), omega(-0.5, 0.25, 2.0);
+  for (double r : { 0.23, 0.4, 0.47 })
+    for (double z : { 1.0, 0.3, 0.0, -0.2, -1.0 })
+    {
+      const SphereDrag drag = sphereDrag(water, z, r, std::pow(r, 5), v, omega);
+      EXPECT_EQ(drag.force_n, dragForceN(water, z, r, v)) << "r " << r << " z " << z;
+      EXPECT_EQ(drag.torque_nm, dragTorqueNm(water, z, r, omega)) << "r " << r << " z " << z;
+    }
+}
 }  // namespace
 }  // namespace ice_ridge_dem

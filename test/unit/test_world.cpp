@@ -232,6 +232,41 @@ TEST(NeighborSearch, TheListIsTheSameOnAnyThreadCount)
   }
 }
 
+TEST(Drag, EachSphereSpinsDownByItsOwnRadiusAfterTheWorldReordersIt)
+{
+  // Two spheres wholly under water, spinning about z, apart and without gravity: only the
+  // rotational drag acts. I d(omega)/dt = -k omega^2 with k = 1/2 rho_w C_d R^5 and
+  // I = 2/5 m R^2 gives omega(t) = omega_0 / (1 + k omega_0 t / I), the same for both radii
+  // (k / I does not depend on R). The step keeps R^5 per particle: the World sorts the two at its
+  // first step and again, swapped, half way, and a sphere given the other's R^5 would spin down
+  // 32 times faster or slower.
+  WorldSettings s = noGravity();
+  s.water = Water{ 100.0, 1028.0, 1.0 };
+  World world(s);
+  const double omega0 = 2.0;
+  ParticleSpec big = sphere(0, 0.5, Vec3(3.0, 0.0, 0.0)), small = sphere(1, 0.25, Vec3(-3.0, 0.0, 0.0));
+  big.angular_velocity_radps = small.angular_velocity_radps = Vec3(0.0, 0.0, omega0);
+  world.addParticle(big);  // first, though the World's order puts it last (larger x)
+  world.addParticle(small);
+  const int steps = 50000;  // 1 s
+  for (int k = 0; k < steps; ++k)
+  {
+    if (k == steps / 2)
+      world.reorderParticles({ 1, 0 });
+    world.step();
+  }
+  const double rho_i = s.particle_material.density_kgpm3;
+  const double k_over_i = (0.5 * 1028.0 * 1.0) / (0.4 * rho_i * 4.0 / 3.0 * kPi);  // R^5 cancels
+  const double expected = omega0 / (1.0 + k_over_i * omega0 * world.timeS());
+  ASSERT_LT(expected, 0.7 * omega0) << "the drag must matter over the run";
+  const ParticleStore& p = world.particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+  {
+    EXPECT_NEAR(p.omega_radps[i].z() / expected, 1.0, 1e-4) << "sphere " << p.id[i] << " of radius " << p.radius_m[i];
+    EXPECT_NEAR(p.omega_radps[i].head<2>().norm(), 0.0, 1e-12);
+  }
+}
+
 TEST(Stability, ATooLargeStepIsDetectedAndNamed)
 {
   WorldSettings s = noGravity();

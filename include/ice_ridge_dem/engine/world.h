@@ -319,10 +319,22 @@ private:
   std::vector<std::unique_ptr<KernelScratch>> scratch_;  ///< one per thread
   std::vector<PassResult> passes_;  ///< one per chunk of the body-load pass (the interaction chunks)
   std::vector<Drift> drift_;        ///< one per chunk of the drift pass
-  /// I / dt per particle for the rolling friction's guard, formed again when dt or the particle
-  /// count changes (particles are only ever appended; a way to remove them must clear it too).
-  std::vector<double> spin_stop_nms_;
-  double spin_stop_time_step_s_ = 0.0;
+  /// Per particle, for the body loads: I / dt for the rolling friction's guard and, while the
+  /// water has drag, R^5 for its rotational drag. Formed again when dt or the particle count
+  /// changes (particles are only ever appended; a reorder clears them, as a way to remove
+  /// particles must).
+  struct BodyLoadConstants
+  {
+    std::vector<double> spin_stop_nms, radius_pow5_m5;
+    double time_step_s = 0.0;
+    void clear()
+    {
+      spin_stop_nms.clear();
+      radius_pow5_m5.clear();
+      time_step_s = 0.0;
+    }
+  };
+  BodyLoadConstants body_constants_;
   bool drift_current_ = false;  ///< set by kickAndDrift, used once by updateNeighbors
   std::vector<ParticlePair> proposed_;
   bool forces_current_ = false;
