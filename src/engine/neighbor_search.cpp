@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include <omp.h>
@@ -94,6 +95,12 @@ void NeighborSearch::proposePairs(const ParticleStore& particles, std::vector<Pa
   scratch_.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i)
     cell_members_[scratch_[cell_of_particle_[i]]++] = static_cast<int>(i);
+  cell_member_data_.resize(n);
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    const auto j = static_cast<std::size_t>(cell_members_[k]);
+    cell_member_data_[k] = { particles.x_m[j], particles.radius_m[j] };
+  }
 
   // The queries, particle by particle: each thread takes a contiguous range of i and collects
   // its pairs apart; the ranges joined in order give the same list on any thread count.
@@ -108,25 +115,38 @@ void NeighborSearch::proposePairs(const ParticleStore& particles, std::vector<Pa
     std::vector<int>& near = query_scratch_[static_cast<std::size_t>(t)].near;
     const std::size_t first = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(team);
     const std::size_t last = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(team);
+    // The arrays as local pointers and i's values as locals: the stores into `near` then force
+    // no reload of them for every member.
+    const int* const cell_start = cell_start_.data();
+    const int* const members = cell_members_.data();
+    const CellMember* const member_data = cell_member_data_.data();
+    const std::uint8_t* const kinematic = particles.kinematic.data();
+    const double skin = skin_m_;
     for (std::size_t i = first; i < last; ++i)
     {
-      const Vec3& xi = particles.x_m[i];
+      const Vec3 xi = particles.x_m[i];
+      const double radius_i = particles.radius_m[i];
+      const bool skip_kinematic = !include_kinematic_pairs && kinematic[i];
       const int cx = coord(xi, 0), cy = coord(xi, 1), cz = coord(xi, 2);
       near.clear();
       for (int z = std::max(0, cz - 1); z <= std::min(dims[2] - 1, cz + 1); ++z)
         for (int y = std::max(0, cy - 1); y <= std::min(dims[1] - 1, cy + 1); ++y)
           for (int x = std::max(0, cx - 1); x <= std::min(dims[0] - 1, cx + 1); ++x)
           {
+            // A cell's members ascend, so its partners j > i are its last ones: walked from the
+            // end, the scan stops at the first j <= i (one branch per cell that can go either way,
+            // not one per member; `near` is sorted below).
             const int c = (z * dims[1] + y) * dims[0] + x;
-            for (int k = cell_start_[c]; k < cell_start_[c + 1]; ++k)
+            for (int k = cell_start[c + 1] - 1; k >= cell_start[c]; --k)
             {
-              const int j = cell_members_[k];
+              const int j = members[k];
               if (j <= static_cast<int>(i))
+                break;
+              if (skip_kinematic && kinematic[j])
                 continue;
-              if (!include_kinematic_pairs && particles.kinematic[i] && particles.kinematic[j])
-                continue;
-              const double reach = particles.radius_m[i] + particles.radius_m[j] + skin_m_;
-              if ((particles.x_m[j] - xi).squaredNorm() < reach * reach)
+              const CellMember& member = member_data[k];
+              const double reach = radius_i + member.radius_m + skin;
+              if ((member.x_m - xi).squaredNorm() < reach * reach)
                 near.push_back(j);
             }
           }
@@ -135,6 +155,7 @@ void NeighborSearch::proposePairs(const ParticleStore& particles, std::vector<Pa
         found.emplace_back(static_cast<int>(i), j);
     }
   }
+  std::vector<CellMember>().swap(cell_member_data_);
   std::size_t found = 0;
   for (const QueryScratch& scratch : query_scratch_)
     found += scratch.pairs.size();

@@ -61,6 +61,15 @@ private:
   std::vector<Vec3> x_at_build_m_;
   std::vector<int> cell_of_particle_, cell_start_, cell_members_;
   std::vector<int> scratch_;
+  /// Each cell member's position and radius in cell_members_' order, so that a query reads a
+  /// cell's members front to back instead of gathering them from the particle columns. Formed
+  /// at each build and not kept between builds.
+  struct CellMember
+  {
+    Vec3 x_m;
+    double radius_m;
+  };
+  std::vector<CellMember> cell_member_data_;
   /// One query thread's pairs (joined in thread order) and the partners of its current particle.
   struct alignas(64) QueryScratch
   {
