@@ -53,14 +53,19 @@ void NeighborSearch::proposePairs(const ParticleStore& particles, std::vector<Pa
   if (n == 0)
     return;
 
-  Vec3 lo = particles.x_m[0], hi = particles.x_m[0];
-  double r_max = 0.0;
+  // The passes over the particles run on a team of the threads (minima and maxima, and
+  // writes of one particle's own entries: the same on any team).
+  const int team_size = std::max(1, std::min(threads, static_cast<int>(n / kParticlesPerQueryThread)));
+  const Vec3* const x_m = particles.x_m.data();
+  double lo_x = x_m[0].x(), lo_y = x_m[0].y(), lo_z = x_m[0].z(), hi_x = lo_x, hi_y = lo_y, hi_z = lo_z, r_max = 0.0;
+#pragma omp parallel for num_threads(team_size) reduction(min : lo_x, lo_y, lo_z) reduction(max : hi_x, hi_y, hi_z, r_max)
   for (std::size_t i = 0; i < n; ++i)
   {
-    lo = lo.cwiseMin(particles.x_m[i]);
-    hi = hi.cwiseMax(particles.x_m[i]);
+    lo_x = std::min(lo_x, x_m[i].x()), lo_y = std::min(lo_y, x_m[i].y()), lo_z = std::min(lo_z, x_m[i].z());
+    hi_x = std::max(hi_x, x_m[i].x()), hi_y = std::max(hi_y, x_m[i].y()), hi_z = std::max(hi_z, x_m[i].z());
     r_max = std::max(r_max, particles.radius_m[i]);
   }
+  const Vec3 lo(lo_x, lo_y, lo_z), hi(hi_x, hi_y, hi_z);
   // A cell is at least one interaction range wide, so neighbours lie in the 27 surrounding cells.
   // Enlarge cells when the particles are sparse in a big box, to bound the grid's memory.
   double cell = 2.0 * r_max + skin_m_;
@@ -81,14 +86,13 @@ void NeighborSearch::proposePairs(const ParticleStore& particles, std::vector<Pa
 
   // Counting sort of particles into cells (members of a cell in ascending index order).
   cell_of_particle_.resize(n);
+  int* const cell_of = cell_of_particle_.data();
+#pragma omp parallel for num_threads(team_size)
+  for (std::size_t i = 0; i < n; ++i)
+    cell_of[i] = (coord(x_m[i], 2) * dims[1] + coord(x_m[i], 1)) * dims[0] + coord(x_m[i], 0);
   cell_start_.assign(cell_count + 1, 0);
   for (std::size_t i = 0; i < n; ++i)
-  {
-    const Vec3& x = particles.x_m[i];
-    const int c = (coord(x, 2) * dims[1] + coord(x, 1)) * dims[0] + coord(x, 0);
-    cell_of_particle_[i] = c;
-    ++cell_start_[c + 1];
-  }
+    ++cell_start_[cell_of[i] + 1];
   for (int c = 0; c < cell_count; ++c)
     cell_start_[c + 1] += cell_start_[c];
   cell_members_.resize(n);
@@ -96,6 +100,7 @@ void NeighborSearch::proposePairs(const ParticleStore& particles, std::vector<Pa
   for (std::size_t i = 0; i < n; ++i)
     cell_members_[scratch_[cell_of_particle_[i]]++] = static_cast<int>(i);
   cell_member_data_.resize(n);
+#pragma omp parallel for num_threads(team_size)
   for (std::size_t k = 0; k < n; ++k)
   {
     const auto j = static_cast<std::size_t>(cell_members_[k]);
@@ -104,7 +109,6 @@ void NeighborSearch::proposePairs(const ParticleStore& particles, std::vector<Pa
 
   // The queries, particle by particle: each thread takes a contiguous range of i and collects
   // its pairs apart; the ranges joined in order give the same list on any thread count.
-  const int team_size = std::max(1, std::min(threads, static_cast<int>(n / kParticlesPerQueryThread)));
   query_scratch_.resize(static_cast<std::size_t>(team_size));
   for (QueryScratch& scratch : query_scratch_)
     scratch.pairs.clear();  // a team smaller than asked for leaves the rest empty
