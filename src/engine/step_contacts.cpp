@@ -12,8 +12,20 @@ using step::addLaneLoadsOnJ;
 using step::separate;
 using step::setLane;
 
+namespace
+{
+/// Beds from this many particles on (about 23 MB of particle columns and candidates unbonded,
+/// 45 MB bonded: beyond this machine's 32 MB L3) have the contact loop prefetch its partners.
+constexpr std::size_t kPrefetchPartnersFromParticles = 50000;
+/// How many candidates ahead: about six particles' rows.
+constexpr std::size_t kPrefetchDistance = 24;
+}  // namespace
+
 // Touching pairs go to the SIMD contact kernel (pair_bond_kernel.h) in blocks, and their loads
-// are added in candidate order.
+// are added in candidate order. The partner j > i of a candidate leads the walk by up to two slabs
+// of particles (orderInSlabs), so in a bed beyond the caches it is first read from memory: there
+// the loop prefetches the partner's position and load a few candidates ahead (a prefetch changes
+// no result). In a bed the caches hold it only costs: 5000 blocks stepped about 5 % slower with it.
 void World::addPairContacts(std::size_t begin, std::size_t end, ChunkLoads& out, double increment_dt)
 {
   const ParticleStore& p = particles_;
@@ -37,8 +49,16 @@ void World::addPairContacts(std::size_t begin, std::size_t end, ChunkLoads& out,
     }
     count = 0;
   };
+  const bool prefetch = p.size() >= kPrefetchPartnersFromParticles;
+  const int* const partner = c.j.data();
   for (std::size_t k = begin; k < end; ++k)
   {
+    if (prefetch && k + kPrefetchDistance < end)
+    {
+      const int ahead = partner[k + kPrefetchDistance];
+      __builtin_prefetch(p.x_m.data() + ahead);
+      __builtin_prefetch(out.force_n + ahead, 1);
+    }
     if (c.bonded[k])
       continue;  // evaluated by the bond loop
     const int i = c.i[k], j = c.j[k];
