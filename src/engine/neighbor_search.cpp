@@ -99,7 +99,7 @@ void NeighborSearch::proposePairs(const ParticleStore& particles, std::vector<Pa
   scratch_.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i)
     cell_members_[scratch_[cell_of_particle_[i]]++] = static_cast<int>(i);
-  cell_member_data_.resize(n);
+  cell_member_data_.reset(new CellMember[n]);  // every entry written below
 #pragma omp parallel for num_threads(team_size)
   for (std::size_t k = 0; k < n; ++k)
   {
@@ -123,7 +123,7 @@ void NeighborSearch::proposePairs(const ParticleStore& particles, std::vector<Pa
     // no reload of them for every member.
     const int* const cell_start = cell_start_.data();
     const int* const members = cell_members_.data();
-    const CellMember* const member_data = cell_member_data_.data();
+    const CellMember* const member_data = cell_member_data_.get();
     const std::uint8_t* const kinematic = particles.kinematic.data();
     const double skin = skin_m_;
     for (std::size_t i = first; i < last; ++i)
@@ -159,7 +159,7 @@ void NeighborSearch::proposePairs(const ParticleStore& particles, std::vector<Pa
         found.emplace_back(static_cast<int>(i), j);
     }
   }
-  std::vector<CellMember>().swap(cell_member_data_);
+  cell_member_data_.reset();
   std::size_t found = 0;
   for (const QueryScratch& scratch : query_scratch_)
     found += scratch.pairs.size();

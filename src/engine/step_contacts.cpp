@@ -14,8 +14,8 @@ using step::setLane;
 
 namespace
 {
-/// Beds from this many particles on (about 23 MB of particle columns and candidates unbonded,
-/// 45 MB bonded: beyond this machine's 32 MB L3) have the contact loop prefetch its partners.
+/// Beds from this many particles on have the contact loop prefetch its partners: measured, 80 000
+/// blocks (38 MB unbonded) stepped faster with it, 5000 (2.4 MB) slower; between them untested.
 constexpr std::size_t kPrefetchPartnersFromParticles = 50000;
 /// How many candidates ahead: about six particles' rows.
 constexpr std::size_t kPrefetchDistance = 24;
@@ -23,9 +23,9 @@ constexpr std::size_t kPrefetchDistance = 24;
 
 // Touching pairs go to the SIMD contact kernel (pair_bond_kernel.h) in blocks, and their loads
 // are added in candidate order. The partner j > i of a candidate leads the walk by up to two slabs
-// of particles (orderInSlabs), so in a bed beyond the caches it is first read from memory: there
-// the loop prefetches the partner's position and load a few candidates ahead (a prefetch changes
-// no result). In a bed the caches hold it only costs: 5000 blocks stepped about 5 % slower with it.
+// of particles (orderInSlabs), so in a bed beyond the caches it is first read from memory: in a
+// large bed the loop prefetches the partner's position and load a few candidates ahead (a prefetch
+// changes no result). In a bed the caches hold it only costs: 5000 blocks stepped about 5 % slower.
 void World::addPairContacts(std::size_t begin, std::size_t end, ChunkLoads& out, double increment_dt)
 {
   const ParticleStore& p = particles_;

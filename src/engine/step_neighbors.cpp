@@ -27,22 +27,25 @@ void World::updateNeighbors()
   // The wall candidates on the step's threads, a fixed range of particles per chunk, joined in
   // chunk order: the list a single loop over the particles gives.
   const double reach_extra = settings_.skin_m;
-  std::vector<std::vector<ParticlePair>> near_walls(static_cast<std::size_t>(settings_.work_chunks));
-  forEachChunk(particles_.size(), settings_.work_chunks, settings_.threads,
-               [&](int chunk, std::size_t begin, std::size_t end) {
-                 std::vector<ParticlePair>& found = near_walls[static_cast<std::size_t>(chunk)];
-                 for (std::size_t i = begin; i < end; ++i)
-                 {
-                   if (particles_.kinematic[i])
-                     continue;
-                   for (std::size_t k = 0; k < walls_.size(); ++k)
+  std::vector<std::vector<ParticlePair>> near_walls(walls_.empty() ? 0 : static_cast<std::size_t>(settings_.work_chunks));
+  if (!walls_.empty())
+  {
+    forEachChunk(particles_.size(), settings_.work_chunks, settings_.threads,
+                 [&](int chunk, std::size_t begin, std::size_t end) {
+                   std::vector<ParticlePair>& found = near_walls[static_cast<std::size_t>(chunk)];
+                   for (std::size_t i = begin; i < end; ++i)
                    {
-                     const WallProximity w = wallProximity(walls_[k], wall_offset_m_[k], particles_.x_m[i]);
-                     if (w.distance_m < particles_.radius_m[i] + reach_extra)
-                       found.emplace_back(static_cast<int>(i), static_cast<int>(k));
+                     if (particles_.kinematic[i])
+                       continue;
+                     for (std::size_t k = 0; k < walls_.size(); ++k)
+                     {
+                       const WallProximity w = wallProximity(walls_[k], wall_offset_m_[k], particles_.x_m[i]);
+                       if (w.distance_m < particles_.radius_m[i] + reach_extra)
+                         found.emplace_back(static_cast<int>(i), static_cast<int>(k));
+                     }
                    }
-                 }
-               });
+                 });
+  }
   for (const std::vector<ParticlePair>& found : near_walls)
     proposed_.insert(proposed_.end(), found.begin(), found.end());
   contacts_.replaceWallCandidates(proposed_);

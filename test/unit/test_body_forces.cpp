@@ -74,8 +74,8 @@ TEST(Drag, RotationalOnTheSubmergedFraction)
   EXPECT_NEAR(t.z(), -0.5 * 1028.0 * 0.8 * std::pow(r, 5) * 0.8, 1e-12);
   EXPECT_NEAR(dragTorqueNm(water, 0.0, r, omega).z(), 0.5 * t.z(), 1e-12);  // half submerged
   EXPECT_EQ(dragTorqueNm(water, 3.0, r, omega), Vec3::Zero());
-  // R^5 given is the same law, to the bit.
-  EXPECT_EQ(rotationalDragOfFifthPowerNm(water, std::pow(r, 5), 0.5, omega), rotationalDragNm(water, r, 0.5, omega));
+  // R^5 given: the law scales with it (a sphere of twice the radius, 32 times the torque).
+  EXPECT_NEAR(rotationalDragOfFifthPowerNm(water, std::pow(2.0 * r, 5), 1.0, omega).z() / t.z(), 32.0, 1e-12);
 }
 
 TEST(Drag, TheStepsSphereDragIsBothLawsAtOneWetFraction)

@@ -16,7 +16,7 @@ struct Water
   double drag_coefficient = 0.0;  ///< C_d; 0 disables drag (the paper names only buoyancy)
 };
 
-// The first three run for every particle in every step: inline.
+// The laws the step runs for every particle are inline.
 /// Submerged depth h = clamp(z_w - (z_c - R), 0, 2R) of a sphere, m.
 inline double submergedDepthM(double water_level_m, double centre_z_m, double radius_m)
 {

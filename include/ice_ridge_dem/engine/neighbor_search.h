@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -62,14 +63,14 @@ private:
   std::vector<int> cell_of_particle_, cell_start_, cell_members_;
   std::vector<int> scratch_;
   /// Each cell member's position and radius in cell_members_' order, so that a query reads a
-  /// cell's members front to back instead of gathering them from the particle columns. Formed
-  /// at each build and not kept between builds.
+  /// cell's members contiguously (from its end, proposePairs) instead of gathering them from the
+  /// particle columns. Formed at each build (left uninitialised until then) and freed after it.
   struct CellMember
   {
     Vec3 x_m;
     double radius_m;
   };
-  std::vector<CellMember> cell_member_data_;
+  std::unique_ptr<CellMember[]> cell_member_data_;
   /// One query thread's pairs (joined in thread order) and the partners of its current particle.
   struct alignas(64) QueryScratch
   {

@@ -319,10 +319,10 @@ private:
   std::vector<std::unique_ptr<KernelScratch>> scratch_;  ///< one per thread
   std::vector<PassResult> passes_;  ///< one per chunk of the body-load pass (the interaction chunks)
   std::vector<Drift> drift_;        ///< one per chunk of the drift pass
-  /// Per particle, for the body loads: I / dt for the rolling friction's guard and, while the
-  /// water has drag, R^5 for its rotational drag. Formed again when dt or the particle count
-  /// changes (particles are only ever appended; a reorder clears them, as a way to remove
-  /// particles must).
+  /// Per particle, for the body loads: I / dt for the rolling friction's guard (formed again when
+  /// dt or the particle count changes) and, while the water has drag, R^5 for its rotational drag
+  /// (when the count changes). Particles are only ever appended; reorderParticles, addClump and
+  /// loadState clear both, as a way to remove particles must.
   struct BodyLoadConstants
   {
     std::vector<double> spin_stop_nms, radius_pow5_m5;
