@@ -61,7 +61,7 @@ void World::addPairContacts(std::size_t begin, std::size_t end, ChunkLoads& out,
     }
     if (c.bonded[k])
       continue;  // evaluated by the bond loop
-    const int i = c.i[k], j = c.j[k];
+    const int i = c.i[k], j = partner[k];
     const Vec3 d = p.x_m[i] - p.x_m[j];
     const double r_sum = p.radius_m[i] + p.radius_m[j];
     if (d.squaredNorm() >= r_sum * r_sum)

@@ -27,7 +27,7 @@ void World::updateNeighbors()
   // The wall candidates on the step's threads, a fixed range of particles per chunk, joined in
   // chunk order: the list a single loop over the particles gives.
   const double reach_extra = settings_.skin_m;
-  std::vector<std::vector<ParticlePair>> near_walls(walls_.empty() ? 0 : static_cast<std::size_t>(settings_.work_chunks));
+  std::vector<std::vector<ParticlePair>> near_walls(static_cast<std::size_t>(settings_.work_chunks));
   if (!walls_.empty())
   {
     forEachChunk(particles_.size(), settings_.work_chunks, settings_.threads,
