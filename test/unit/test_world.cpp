@@ -1,5 +1,6 @@
 // The engine through its C++ API: contact bookkeeping, neighbour search, stability guard.
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <random>
 #include <algorithm>
@@ -285,6 +286,41 @@ TEST(Stability, ATooLargeStepIsDetectedAndNamed)
     EXPECT_NE(std::string(e.what()).find("unstable"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("time step"), std::string::npos);
   }
+}
+
+TEST(Stability, ANonFiniteStateStopsTheRunWithinAStepNamingTheParticle)
+{
+  // A NaN or an infinite load on one sphere of three, with the speed bound and the energy guard
+  // off: only the step's finiteness test can stop the run, and it must do so in the first step,
+  // with the particle's id. (The infinite position also makes the neighbour list due for a
+  // rebuild, which must wait rather than put the sphere in a cell.)
+  for (const double load : { std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity() })
+    for (int bad = 0; bad < 3; ++bad)
+    {
+      WorldSettings s = noGravity();
+      s.time_step_s = 1e-4;
+      s.max_speed_mps = std::numeric_limits<double>::infinity();
+      s.energy_check_interval = 0;
+      World world(s);
+      for (int k = 0; k < 3; ++k)
+      {
+        ParticleSpec p = sphere(10 + k, 0.3, Vec3(2.0 * k, 0.0, 0.0));
+        if (k == bad)
+          p.external_force_n = Vec3(0.0, 0.0, load);
+        world.addParticle(p);
+      }
+      try
+      {
+        for (int step = 0; step < 3; ++step)
+          world.step();
+        FAIL() << "the run should have been stopped, load " << load << " on sphere " << bad;
+      }
+      catch (const InstabilityError& e)
+      {
+        const std::string expected = "(step 0): particle " + std::to_string(10 + bad) + " has a non-finite position";
+        EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+      }
+    }
 }
 
 TEST(Packing, BuoyantBlocksPackAgainstTheLidDeterministically)
