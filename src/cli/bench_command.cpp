@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 #include <malloc.h>
@@ -173,6 +174,17 @@ double nsPerBondStep(double bonded_s, double unbonded_s, std::size_t bonds, doub
   return bonds > 0 ? 1e9 * (bonded_s - unbonded_s) / (static_cast<double>(bonds) * steps) : -1.0;
 }
 
+/// The median of a case's timings (the mean of the middle two for an even count); values not empty.
+double medianOf(std::vector<double> values)
+{
+  const std::size_t mid = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + mid, values.end());
+  const double upper = values[mid];
+  if (values.size() % 2 == 1)
+    return upper;
+  return 0.5 * (*std::max_element(values.begin(), values.begin() + mid) + upper);
+}
+
 double timeSteps(World& world, long steps)
 {
   const auto start = std::chrono::steady_clock::now();
@@ -181,10 +193,11 @@ double timeSteps(World& world, long steps)
   return secondsSince(start);
 }
 
-/// One thread count's figures on the bed.
+/// One thread count's figures on the bed, of the median timings.
 struct ThreadRow
 {
   int threads = 1;
+  std::vector<double> unbonded_s, bonded_s;  ///< each round's timing
   double unbonded_ns = 0.0, bonded_ns = 0.0;  ///< per particle-step
   double bonded_ns_per_bond = 0.0;           ///< extra over unbonded, per bond-step; < 0: no bonds
   double us_per_step = 0.0, real_time_factor = 0.0;
@@ -205,7 +218,9 @@ struct PunchRow
 {
   int threads = 1;
   std::size_t steps = 0;
-  double wall_s = 0.0, sim_time_s = 0.0, peak_force_n = 0.0;
+  std::vector<double> round_wall_s;  ///< each round's timing
+  double wall_s = 0.0;               ///< the median of round_wall_s
+  double sim_time_s = 0.0, peak_force_n = 0.0;
 };
 
 nlohmann::json orNull(double value, bool valid) { return valid ? nlohmann::json(value) : nlohmann::json(nullptr); }
@@ -213,7 +228,7 @@ nlohmann::json orNull(double value, bool valid) { return valid ? nlohmann::json(
 
 int runBenchCommand(const std::vector<std::string>& args)
 {
-  long particles = 5000, steps = 2000, seed = 1, scaling_max = 80000;
+  long particles = 5000, steps = 2000, seed = 1, scaling_max = 80000, repeats = 1;
   std::vector<int> thread_list;
   std::string packing_file, json_file, punch_file;
   bool scaling = false;
@@ -223,6 +238,7 @@ int runBenchCommand(const std::vector<std::string>& args)
     { "--steps", &steps, 1, limits::kMaxBenchSteps, "a billion steps of the default 5000 blocks take days" },
     { "--seed", &seed, 0, 2147483647L, "as run.seed" },
     { "--scaling-max", &scaling_max, 5000, limits::kMaxBenchParticles, "the largest bed of the scaling row" },
+    { "--repeats", &repeats, 1, limits::kMaxBenchRepeats, "a hundred rounds of the default bench take about six minutes" },
   };
   const auto bad = [](const std::string& what) {
     std::fprintf(stderr, "ridge_dem bench: %s\n", what.c_str());
@@ -230,7 +246,7 @@ int runBenchCommand(const std::vector<std::string>& args)
   };
   const std::string allowed =
       "allowed: --particles N, --steps N, --seed N, --threads LIST, --packing FILE, --scaling, --scaling-max N, "
-      "--punch CONFIG, --punch-displacement-m D, --json FILE";
+      "--punch CONFIG, --punch-displacement-m D, --repeats N, --json FILE";
   std::string threads_text = "1,2,all";
   for (std::size_t k = 0; k < args.size(); ++k)
   {
@@ -307,35 +323,41 @@ int runBenchCommand(const std::vector<std::string>& args)
   const double n = static_cast<double>(bed.packing.particles.size());
   const double step_count = static_cast<double>(steps);
 
-  // The thread rows: unbonded and bonded, each thread count in turn.
-  std::vector<ThreadRow> rows;
+  // The thread rows: unbonded and bonded, each thread count in turn, in `repeats` rounds, so that
+  // a machine whose speed drifts slows every thread count alike; each world is made anew, so that
+  // every round times the same steps.
+  std::vector<ThreadRow> rows(thread_list.size());
   std::size_t bond_count = 0, candidate_pairs = 0;
   double contacts_per_particle = 0.0, touching_pairs = 0.0;
   std::uint64_t rebuilds = 0;
-  for (int threads : thread_list)
+  for (long round = 0; round < repeats; ++round)
+    for (std::size_t t = 0; t < thread_list.size(); ++t)
+    {
+      ThreadRow& row = rows[t];
+      row.threads = thread_list[t];
+      World world = bed.world(row.threads, false);
+      const std::uint64_t builds_before = world.neighborSearch().buildCount();
+      row.unbonded_s.push_back(timeSteps(world, steps));
+      World bonded = bed.world(row.threads, true);
+      row.bonded_s.push_back(timeSteps(bonded, steps));
+      bond_count = bonded.pairBonds().size();
+      const ContactTable& contacts = world.contacts();
+      const auto touching = [](const std::vector<std::uint8_t>& flags) {
+        return static_cast<double>(std::count(flags.begin(), flags.end(), 1));
+      };
+      touching_pairs = touching(contacts.pairs.touching);
+      contacts_per_particle = (2.0 * touching_pairs + touching(contacts.walls.touching)) / n;
+      candidate_pairs = contacts.pairs.size();
+      rebuilds = world.neighborSearch().buildCount() - builds_before;
+    }
+  for (ThreadRow& row : rows)
   {
-    ThreadRow row;
-    row.threads = threads;
-    World world = bed.world(threads, false);
-    const std::uint64_t builds_before = world.neighborSearch().buildCount();
-    const double unbonded_s = timeSteps(world, steps);
-    World bonded = bed.world(threads, true);
-    const double bonded_s = timeSteps(bonded, steps);
-    bond_count = bonded.pairBonds().size();
+    const double unbonded_s = medianOf(row.unbonded_s), bonded_s = medianOf(row.bonded_s);
     row.unbonded_ns = 1e9 * unbonded_s / (n * step_count);
     row.bonded_ns = 1e9 * bonded_s / (n * step_count);
     row.bonded_ns_per_bond = nsPerBondStep(bonded_s, unbonded_s, bond_count, step_count);
     row.us_per_step = 1e6 * unbonded_s / step_count;
     row.real_time_factor = step_count * bed.settings.time_step_s / unbonded_s;
-    rows.push_back(row);
-    const ContactTable& contacts = world.contacts();
-    const auto touching = [](const std::vector<std::uint8_t>& flags) {
-      return static_cast<double>(std::count(flags.begin(), flags.end(), 1));
-    };
-    touching_pairs = touching(contacts.pairs.touching);
-    contacts_per_particle = (2.0 * touching_pairs + touching(contacts.walls.touching)) / n;
-    candidate_pairs = contacts.pairs.size();
-    rebuilds = world.neighborSearch().buildCount() - builds_before;
   }
 
   // The scaling row: beds of 5000, 20 000, 80 000, 320 000 and 1 000 000 blocks up to
@@ -380,23 +402,26 @@ int runBenchCommand(const std::vector<std::string>& args)
     PunchSpec spec = punch_config.spec;
     std::fprintf(stderr, "ridge_dem bench: packing the keel of %s...\n", punch_file.c_str());
     const Keel keel = punch_keel.empty() ? packKeel(spec) : describeKeel(spec, punch_keel.blocks, punch_keel.slabs);
-    for (int threads : thread_list)
-    {
-      spec.threads = threads;
-      DrivenRun run = makePunchRun(spec, keel);
-      const std::uint64_t steps_before = run.world().stepCount();
-      const double t0 = run.world().timeS();
-      const auto start = std::chrono::steady_clock::now();
-      while (!run.finished())
-        run.step();
-      PunchRow row;
-      row.threads = threads;
-      row.wall_s = secondsSince(start);
-      row.sim_time_s = run.world().timeS() - t0;
-      row.steps = static_cast<std::size_t>(run.world().stepCount() - steps_before);
-      row.peak_force_n = run.peakForceN();
-      punch_rows.push_back(row);
-    }
+    punch_rows.resize(thread_list.size());
+    for (long round = 0; round < repeats; ++round)
+      for (std::size_t t = 0; t < thread_list.size(); ++t)
+      {
+        spec.threads = thread_list[t];
+        DrivenRun run = makePunchRun(spec, keel);
+        const std::uint64_t steps_before = run.world().stepCount();
+        const double t0 = run.world().timeS();
+        const auto start = std::chrono::steady_clock::now();
+        while (!run.finished())
+          run.step();
+        PunchRow& row = punch_rows[t];
+        row.threads = spec.threads;
+        row.round_wall_s.push_back(secondsSince(start));
+        row.sim_time_s = run.world().timeS() - t0;
+        row.steps = static_cast<std::size_t>(run.world().stepCount() - steps_before);
+        row.peak_force_n = run.peakForceN();
+      }
+    for (PunchRow& row : punch_rows)
+      row.wall_s = medianOf(row.round_wall_s);
   }
 
   std::printf("particles               %.0f\n", n);
@@ -404,6 +429,8 @@ int runBenchCommand(const std::vector<std::string>& args)
               bed.packing.settled ? "settled" : "NOT settled (time limit)");
   std::printf("time step               %.4g s (0.2 Rayleigh)\n", bed.settings.time_step_s);
   std::printf("steps timed             %ld per case\n", steps);
+  if (repeats > 1)
+    std::printf("repeats                 %ld rounds over the thread counts; each figure is a median\n", repeats);
   std::printf("neighbour rebuilds      %llu\n", static_cast<unsigned long long>(rebuilds));
   std::printf("contacts per particle   %.2f (a pair contact counts for both, a wall contact once)\n",
               contacts_per_particle);
@@ -448,6 +475,7 @@ int runBenchCommand(const std::vector<std::string>& args)
   nlohmann::json out;
   out["particles"] = bed.packing.particles.size();
   out["steps"] = steps;
+  out["repeats"] = repeats;
   out["work_chunks"] = bed.settings.work_chunks;
   out["time_step_s"] = bed.settings.time_step_s;
   out["contacts_per_particle"] = contacts_per_particle;
@@ -460,7 +488,9 @@ int runBenchCommand(const std::vector<std::string>& args)
                                { "bonded_ns_per_particle_step", r.bonded_ns },
                                { "bonded_ns_per_bond_step", orNull(r.bonded_ns_per_bond, r.bonded_ns_per_bond >= 0.0) },
                                { "us_per_step", r.us_per_step },
-                               { "real_time_factor", r.real_time_factor } });
+                               { "real_time_factor", r.real_time_factor },
+                               { "unbonded_round_s", r.unbonded_s },
+                               { "bonded_round_s", r.bonded_s } });
   for (const ScalingRow& r : scaling_rows)
     out["scaling"].push_back({ { "particles", r.particles },
                                { "domain_radius_m", benchDomainRadiusM(r.particles) },
@@ -478,6 +508,7 @@ int runBenchCommand(const std::vector<std::string>& args)
                              { "displacement_m", punch_displacement_m },
                              { "steps", r.steps },
                              { "wall_s", r.wall_s },
+                             { "round_wall_s", r.round_wall_s },
                              { "real_time_factor", r.sim_time_s / r.wall_s },
                              { "peak_force_n", r.peak_force_n } });
   try

@@ -2,6 +2,7 @@
 // (--threads 100000 was a SIGSEGV, --particles 1e9 packed one block, --particles abc was exit 1
 // "stol"), and a packing without bonds prints no inf per bond-step; issue 11, item 6: the thread
 // rows and the punch in the JSON.
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -31,6 +32,9 @@ TEST(BenchArguments, BadCountsAreBadInputWithTheAllowedRange)
     { { "--threads", "1,two" }, "--threads: 'two' is not a whole number" },
     { { "--threads", "" }, "--threads: '' names no thread count" },
     { { "--threads" }, "unknown or incomplete argument '--threads'" },
+    { { "--repeats", "0" }, "--repeats: 0 is outside the allowed range [1, 100]" },
+    { { "--repeats", "101" }, "--repeats: 101 is outside the allowed range [1, 100] (a hundred rounds" },
+    { { "--repeats", "2.5" }, "--repeats: '2.5' is not a whole number" },
     { { "--punch-displacement-m", "0" }, "--punch-displacement-m: '0' is not a number in (0, 1] m" },
     { { "--punch-displacement-m", "nan" }, "--punch-displacement-m: 'nan' is not a number in (0, 1] m" },
     { { "--punch", "no_such_config.yaml" }, "--punch: " },
@@ -93,6 +97,47 @@ TEST(BenchArguments, JsonHoldsTheFiguresItPrintsForEveryThreadCountAndThePunch)
   EXPECT_EQ(j["punch"][0]["peak_force_n"], j["punch"][1]["peak_force_n"]);
   EXPECT_GT(j["punch"][0]["real_time_factor"].get<double>(), 0.0);
   EXPECT_FALSE(j.contains("scaling")) << "the scaling row runs on --scaling only";
+}
+
+/// The median of `rounds`, formed here for the test: the middle value, or the mean of the middle two.
+double medianOfRounds(const nlohmann::json& rounds)
+{
+  std::vector<double> v = rounds.get<std::vector<double>>();
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 == 1 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+TEST(BenchArguments, RepeatsTimeEveryCaseInRoundsAndReportTheMedians)
+{
+  // Four rounds: an even count, so a median is the mean of the middle two timings.
+  const std::string json_path = freshDirectory("bench_repeats") + "/bench.json";
+  const long particles = 60, steps = 20;
+  const CliRun run = runRidgeDem({ "bench", "--particles", std::to_string(particles), "--steps", std::to_string(steps),
+                                   "--threads", "1,2", "--repeats", "4", "--punch", testData("punch_tiny.yaml"),
+                                   "--punch-displacement-m", "0.01", "--json", json_path },
+                                 "bench_repeats_run");
+  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+  EXPECT_NE(run.stdout_text.find("repeats                 4 rounds"), std::string::npos) << run.stdout_text;
+  const nlohmann::json j = nlohmann::json::parse(readText(json_path));
+  EXPECT_EQ(j["repeats"], 4);
+  ASSERT_EQ(j["threads"].size(), 2u);
+  const double particle_steps = static_cast<double>(particles * steps);
+  for (const nlohmann::json& row : j["threads"])
+  {
+    ASSERT_EQ(row["unbonded_round_s"].size(), 4u);
+    ASSERT_EQ(row["bonded_round_s"].size(), 4u);
+    EXPECT_DOUBLE_EQ(row["ns_per_particle_step"].get<double>(),
+                     1e9 * medianOfRounds(row["unbonded_round_s"]) / particle_steps);
+    EXPECT_DOUBLE_EQ(row["bonded_ns_per_particle_step"].get<double>(),
+                     1e9 * medianOfRounds(row["bonded_round_s"]) / particle_steps);
+  }
+  ASSERT_EQ(j["punch"].size(), 2u);
+  for (const nlohmann::json& row : j["punch"])
+  {
+    ASSERT_EQ(row["round_wall_s"].size(), 4u);
+    EXPECT_DOUBLE_EQ(row["wall_s"].get<double>(), medianOfRounds(row["round_wall_s"]));
+  }
 }
 }  // namespace
 }  // namespace ice_ridge_dem::test

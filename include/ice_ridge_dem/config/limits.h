@@ -49,4 +49,6 @@ constexpr double kMaxIndenterVelocityMps = 1.0;
 constexpr double kMinTimeStepFraction = 1e-4;
 /// Timed steps of `ridge_dem bench`.
 constexpr long kMaxBenchSteps = 1000000000;
+/// Rounds of `ridge_dem bench --repeats`.
+constexpr long kMaxBenchRepeats = 100;
 }  // namespace ice_ridge_dem::limits
