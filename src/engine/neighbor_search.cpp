@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include <omp.h>
 
@@ -43,11 +45,21 @@ double NeighborSearch::maxDisplacementSqM2(const ParticleStore& particles, std::
   return max_sq;
 }
 
+std::size_t NeighborSearch::firstNonFinitePosition(const ParticleStore& particles)
+{
+  return static_cast<std::size_t>(
+      std::find_if(particles.x_m.begin(), particles.x_m.end(), [](const Vec3& x) { return !x.allFinite(); }) -
+      particles.x_m.begin());
+}
+
 void NeighborSearch::proposePairs(const ParticleStore& particles, std::vector<ParticlePair>& pairs,
                                   bool include_kinematic_pairs, int threads)
 {
-  pairs.clear();
   const std::size_t n = particles.size();
+  if (const std::size_t bad = firstNonFinitePosition(particles); bad < n)
+    throw std::invalid_argument("NeighborSearch::proposePairs: particle " + std::to_string(particles.id[bad]) +
+                                " has a non-finite position, which has no cell");
+  pairs.clear();
   x_at_build_m_ = particles.x_m;
   ++build_count_;
   if (n == 0)

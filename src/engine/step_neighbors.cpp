@@ -20,7 +20,7 @@ void World::updateNeighbors()
     return;
   // A position that is not finite (the drift of a run gone unstable) has no cell: the rebuild
   // waits, and this step's stability check stops the run naming the particle.
-  if (!std::all_of(particles_.x_m.begin(), particles_.x_m.end(), [](const Vec3& x) { return x.allFinite(); }))
+  if (NeighborSearch::firstNonFinitePosition(particles_) < particles_.size())
     return;
   resortIfDegraded();
   neighbors_.proposePairs(particles_, proposed_, false, settings_.threads);

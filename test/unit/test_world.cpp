@@ -5,6 +5,8 @@
 #include <random>
 #include <algorithm>
 #include <set>
+#include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -213,6 +215,33 @@ TEST(NeighborSearch, ProposesEveryPairWithinTheSkin)
   EXPECT_FALSE(search.needsRebuild(store, 0.0));
   store.x_m[5].x() += 0.3 * skin;
   EXPECT_TRUE(search.needsRebuild(store, 0.0));
+}
+
+TEST(NeighborSearch, ANonFinitePositionIsRefusedNamingTheParticleAndChangingNothing)
+{
+  for (const double bad : { std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity() })
+  {
+    ParticleStore store = randomSpheres(50, 5, 2.0, 1.0);
+    NeighborSearch search(0.07);
+    std::vector<ParticlePair> pairs;
+    search.proposePairs(store, pairs);
+    const std::vector<ParticlePair> before = pairs;
+    store.x_m[17].y() = bad;
+    EXPECT_EQ(NeighborSearch::firstNonFinitePosition(store), 17u);
+    try
+    {
+      search.proposePairs(store, pairs);
+      FAIL() << "a non-finite position must be refused";
+    }
+    catch (const std::invalid_argument& e)
+    {
+      EXPECT_NE(std::string(e.what()).find("particle " + std::to_string(store.id[17]) + " has a non-finite position"),
+                std::string::npos)
+          << e.what();
+    }
+    EXPECT_EQ(pairs, before);
+    EXPECT_EQ(search.buildCount(), 1u);
+  }
 }
 
 TEST(NeighborSearch, TheListIsTheSameOnAnyThreadCount)

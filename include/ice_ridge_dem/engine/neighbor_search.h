@@ -41,9 +41,12 @@ public:
   {
     return x_at_build_m_.size() == particle_count ? x_at_build_m_.data() : nullptr;
   }
+  /// The first particle whose position is not finite (particles.size() if none): it has no cell.
+  static std::size_t firstNonFinitePosition(const ParticleStore& particles);
   /// Proposes all candidate pairs, sorted by (i, j), and records positions at the build. Pairs of
   /// two kinematic particles never touch dynamically and are left out unless asked for. The
   /// queries run on up to `threads` OpenMP threads; the list does not depend on their number.
+  /// Throws std::invalid_argument, changing nothing, when a position is not finite.
   void proposePairs(const ParticleStore& particles, std::vector<ParticlePair>& pairs,
                     bool include_kinematic_pairs = false, int threads = 1);
   std::uint64_t buildCount() const { return build_count_; }
