@@ -297,6 +297,83 @@ TEST(Drag, EachSphereSpinsDownByItsOwnRadiusAfterTheWorldReordersIt)
   }
 }
 
+TEST(BodyLoads, TheLanesGiveEachParticleTheScalarLawsBitForBit)
+{
+  // 150 spheres apart (no contacts, so only body loads act), over more than two of the pass's
+  // blocks: above the water, cut by its surface and wholly under it, moving and spinning (some
+  // not), with an external force on some and three kinematic. The pass runs the laws on SIMD
+  // lanes; each particle's body loads at t = 0, and its velocity and spin after one step, must be
+  // those the scalar laws and half kicks give it (Eigen, one particle at a time), to the bit.
+  WorldSettings s;
+  s.time_step_s = 1e-3;
+  s.water = Water{ 0.0, 1028.0, 1.0 };
+  World world(s);
+  std::mt19937_64 rng(7);
+  for (int k = 0; k < 150; ++k)
+  {
+    ParticleSpec spec = sphere(k, uniformFromBits(rng(), 0.2, 0.5),
+                               Vec3(1.2 * (k % 10), 1.2 * (k / 10), uniformFromBits(rng(), -1.2, 1.2)),
+                               Vec3(uniformFromBits(rng(), -1, 1), uniformFromBits(rng(), -1, 1), uniformFromBits(rng(), -1, 1)));
+    if (k % 4 != 0)
+      spec.angular_velocity_radps = Vec3(uniformFromBits(rng(), -2, 2), uniformFromBits(rng(), -2, 2), uniformFromBits(rng(), -2, 2));
+    if (k % 5 == 0)
+      spec.external_force_n = Vec3(uniformFromBits(rng(), -500, 500), 0.0, uniformFromBits(rng(), -500, 500));
+    spec.kinematic = k % 50 == 7;
+    world.addParticle(spec);
+  }
+  const Water& water = *s.water;
+  const double gravity = -s.gravity_mps2.z();
+  const auto bodyLoads = [&](const ParticleStore& p, std::size_t i) {
+    Vec3 force = p.mass_kg[i] * s.gravity_mps2 + p.external_force_n[i];
+    force.z() += buoyancyForceN(water, gravity, p.x_m[i].z(), p.radius_m[i]);
+    const SphereDrag drag =
+        sphereDrag(water, p.x_m[i].z(), p.radius_m[i], std::pow(p.radius_m[i], 5), p.v_mps[i], p.omega_radps[i]);
+    return std::make_pair(Vec3(force + drag.force_n), drag.torque_nm);
+  };
+  world.evaluateForces();
+  const ParticleStore before = world.particles();
+  int submerged = 0, cut = 0;
+  for (std::size_t i = 0; i < before.size(); ++i)
+  {
+    const auto [force, torque] = bodyLoads(before, i);
+    for (int c = 0; c < 3; ++c)
+    {
+      EXPECT_EQ(before.body_force_n[i][c], force[c]) << "particle " << before.id[i] << ", component " << c;
+      EXPECT_EQ(before.body_torque_nm[i][c], torque[c]) << "particle " << before.id[i] << ", component " << c;
+    }
+    const double depth = submergedDepthM(water.level_m, before.x_m[i].z(), before.radius_m[i]);
+    submerged += depth == 2.0 * before.radius_m[i] ? 1 : 0;
+    cut += depth > 0.0 && depth < 2.0 * before.radius_m[i] ? 1 : 0;
+  }
+  ASSERT_GT(submerged, 10);
+  ASSERT_GT(cut, 10);
+  ASSERT_EQ(before.force_n, std::vector<Vec3>(before.size(), Vec3::Zero())) << "the spheres must not touch";
+
+  world.step();
+  const ParticleStore& after = world.particles();
+  ASSERT_EQ(after.id, before.id);
+  const double h = 0.5 * s.time_step_s;
+  for (std::size_t i = 0; i < after.size(); ++i)
+  {
+    if (before.kinematic[i])
+      continue;
+    // The first half kick and the drift with the loads at t = 0, then the closing half kick with
+    // the body loads at the new state.
+    ParticleStore mid = before;
+    mid.v_mps[i] += (h * before.inv_mass_per_kg[i]) * (before.force_n[i] + before.body_force_n[i]);
+    mid.omega_radps[i] += (h * before.inv_inertia_per_kgm2[i]) * (before.torque_nm[i] + before.body_torque_nm[i]);
+    mid.x_m[i] += s.time_step_s * mid.v_mps[i];
+    const auto [force, torque] = bodyLoads(mid, i);
+    const Vec3 v = mid.v_mps[i] + (h * before.inv_mass_per_kg[i]) * (Vec3::Zero() + force);
+    const Vec3 omega = mid.omega_radps[i] + (h * before.inv_inertia_per_kgm2[i]) * (Vec3::Zero() + torque);
+    for (int c = 0; c < 3; ++c)
+    {
+      EXPECT_EQ(after.v_mps[i][c], v[c]) << "particle " << after.id[i] << ", component " << c;
+      EXPECT_EQ(after.omega_radps[i][c], omega[c]) << "particle " << after.id[i] << ", component " << c;
+    }
+  }
+}
+
 TEST(Stability, ATooLargeStepIsDetectedAndNamed)
 {
   WorldSettings s = noGravity();

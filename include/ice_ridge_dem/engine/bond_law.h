@@ -158,11 +158,6 @@ inline BondTrial bondTrialOf(const BondLoadsOf<double>& l)
   return t;
 }
 
-inline Vec3Of<double> componentsOf(const Vec3& v)
-{
-  return { v.x(), v.y(), v.z() };
-}
-
 /// The rigid rotation of rotateBondTrial. Rodrigues for unit vectors a -> b without a square root:
 /// with w = a x b and c = a.b, v' = c v + w x v + w (w.v) / (1 + c); unchanged when a = b (and
 /// for antiparallel normals, which cannot occur between two steps).

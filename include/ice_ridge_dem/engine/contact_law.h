@@ -106,15 +106,24 @@ inline double rollingResistanceNm(double rolling_friction, double elastic_normal
 }
 /// ... and this gives the particle's torque from the sum: -M omega/|omega|, limited so that it
 /// cannot reverse omega within one step (anti-chatter guard: |tau| dt / I <= |omega|).
-inline Vec3 rollingFrictionTorqueNm(double resistance_nm, const Vec3& angular_velocity_radps,
-                                    double spin_stop_nms)
+template <typename Real>
+inline Vec3Of<Real> rollingFrictionTorqueNm(Real resistance_nm, Vec3Of<Real> angular_velocity_radps, Real spin_stop_nms)
 {
-  const double omega_sq = angular_velocity_radps.squaredNorm();
-  if (omega_sq == 0.0 || resistance_nm <= 0.0)
-    return Vec3::Zero();
-  // min(M, I |omega| / dt) / |omega| with one square root and one division on the chain.
-  const double inverse_omega = 1.0 / std::sqrt(omega_sq);
-  return -std::min(resistance_nm * inverse_omega, spin_stop_nms) * angular_velocity_radps;
+  using std::sqrt;
+  const Real omega_sq = dot(angular_velocity_radps, angular_velocity_radps);
+  // (| rather than ||: no branch, so that the body-load pass vectorises)
+  const auto none = (omega_sq == 0.0) | (resistance_nm <= 0.0);
+  // min(M, I |omega| / dt) / |omega| with one square root and one division on the chain (std::min's
+  // comparison, as a select).
+  const Real inverse_omega = 1.0 / sqrt(select(none, Real(1.0), omega_sq));
+  const Real limited = resistance_nm * inverse_omega;
+  const Real k = -select(spin_stop_nms < limited, spin_stop_nms, limited);
+  return { select(none, Real(0.0), k * angular_velocity_radps.x), select(none, Real(0.0), k * angular_velocity_radps.y),
+           select(none, Real(0.0), k * angular_velocity_radps.z) };
+}
+inline Vec3 rollingFrictionTorqueNm(double resistance_nm, const Vec3& angular_velocity_radps, double spin_stop_nms)
+{
+  return vec3Of(rollingFrictionTorqueNm(resistance_nm, componentsOf(angular_velocity_radps), spin_stop_nms));
 }
 /// The same with I / dt (the torque per rad/s that stops a spin within one step, `spin_stop_nms`
 /// above, which the step keeps per particle) formed here.
