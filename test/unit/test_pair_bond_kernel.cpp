@@ -432,7 +432,8 @@ std::string disassembly(const std::string& function)
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
   if (!pipe)
     return "";
-  const std::string head = "<ice_ridge_dem::" + function + "(";
+  // "<ice_ridge_dem::f(" or, for a template, "<void ice_ridge_dem::f<...>("
+  const std::string head = "ice_ridge_dem::" + function + "(";
   std::string body, line;
   bool inside = false;
   char buffer[4096];
@@ -440,7 +441,8 @@ std::string disassembly(const std::string& function)
   {
     line = buffer;
     if (!inside)  // the function's own label, not its PLT stub ("...)@plt>:")
-      inside = line.find(head) != std::string::npos && line.find(")>:") != std::string::npos;
+      inside = line.find('<') != std::string::npos && line.find(head) != std::string::npos &&
+               line.find(")>:") != std::string::npos;
     else if (line == "\n")
       break;
     else
@@ -503,7 +505,7 @@ TEST(PairBondKernel, FormsREffAndMEffOfEachLaneInClosedForm)
   }
 }
 
-TEST(PairBondKernel, BothKernelLoopsAreVectorised)
+TEST(PairBondKernel, EveryLaneLoopIsVectorised)
 {
 #if !defined(__x86_64__)
   GTEST_SKIP() << "the instruction names checked are x86-64's";
@@ -514,8 +516,11 @@ TEST(PairBondKernel, BothKernelLoopsAreVectorised)
   // A branch in a lane (&& instead of &) once stopped the bond kernel vectorising: the same bits,
   // twice the time, and nothing but the instructions to show it. A vectorised loop does its
   // multiplies on packed doubles (mulpd at any width; its scalar remainder adds as many mulsd),
-  // an unvectorised one on scalars only.
-  for (const char* function : { "pairBondKernel", "pairContactKernel" })
+  // an unvectorised one on scalars only. The body-load pass's lanes (step_integration.cpp) as the
+  // packing and the punch run them: with water and drag, with water only; both with the kick.
+  for (const char* function : { "pairBondKernel", "pairContactKernel",
+                                "(anonymous namespace)::bodyLoadLanes<true, true, true>",
+                                "(anonymous namespace)::bodyLoadLanes<true, false, true>" })
   {
     const std::string code = disassembly(function);
     ASSERT_GT(code.size(), 1000u) << function << " not found in " << RIDGE_ENGINE_LIBRARY << " by objdump";
