@@ -299,15 +299,23 @@ TEST(Drag, EachSphereSpinsDownByItsOwnRadiusAfterTheWorldReordersIt)
 
 TEST(BodyLoads, TheLanesGiveEachParticleTheScalarLawsBitForBit)
 {
-  // 150 spheres apart (no contacts, so only body loads act), over more than two of the pass's
-  // blocks: above the water, cut by its surface and wholly under it, moving and spinning (some
-  // not), with an external force on some and three kinematic. The pass runs the laws on SIMD
-  // lanes; each particle's body loads at t = 0, and its velocity and spin after one step, must be
-  // those the scalar laws and half kicks give it (Eigen, one particle at a time), to the bit.
+  // 150 spheres apart (no contacts: only body loads act), above the water, cut by its surface and
+  // wholly under it, moving and spinning (some not), with an external force on some and three
+  // kinematic; and six more resting on a floor under water, spinning about its normal, so that
+  // their rolling friction acts (their contact itself gives no torque: no tangential velocity).
+  // All in one chunk, over three of the pass's blocks. The pass runs the laws on SIMD lanes; each
+  // particle's body loads at t = 0, and its velocity and spin after one step, must be those the
+  // scalar laws and half kicks give it (Eigen, one particle at a time), to the bit.
   WorldSettings s;
   s.time_step_s = 1e-3;
   s.water = Water{ 0.0, 1028.0, 1.0 };
+  s.work_chunks = 1;
   World world(s);
+  WallSpec floor;
+  floor.type = WallType::Plane;
+  floor.point_m = Vec3(0.0, 0.0, -3.0);
+  floor.material = s.particle_material;
+  world.addWall(floor);
   std::mt19937_64 rng(7);
   for (int k = 0; k < 150; ++k)
   {
@@ -320,6 +328,12 @@ TEST(BodyLoads, TheLanesGiveEachParticleTheScalarLawsBitForBit)
       spec.external_force_n = Vec3(uniformFromBits(rng(), -500, 500), 0.0, uniformFromBits(rng(), -500, 500));
     spec.kinematic = k % 50 == 7;
     world.addParticle(spec);
+  }
+  for (int k = 0; k < 6; ++k)
+  {
+    ParticleSpec resting = sphere(200 + k, 0.3, Vec3(20.0 + 1.2 * k, 0.0, -3.0 + 0.3 - 1e-4));
+    resting.angular_velocity_radps = Vec3(0.0, 0.0, 0.5 + k);
+    world.addParticle(resting);
   }
   const Water& water = *s.water;
   const double gravity = -s.gravity_mps2.z();
@@ -344,34 +358,45 @@ TEST(BodyLoads, TheLanesGiveEachParticleTheScalarLawsBitForBit)
     const double depth = submergedDepthM(water.level_m, before.x_m[i].z(), before.radius_m[i]);
     submerged += depth == 2.0 * before.radius_m[i] ? 1 : 0;
     cut += depth > 0.0 && depth < 2.0 * before.radius_m[i] ? 1 : 0;
+    EXPECT_EQ(before.rolling_resistance_nm[i] > 0.0, before.id[i] >= 200) << "particle " << before.id[i];
   }
   ASSERT_GT(submerged, 10);
   ASSERT_GT(cut, 10);
-  ASSERT_EQ(before.force_n, std::vector<Vec3>(before.size(), Vec3::Zero())) << "the spheres must not touch";
 
   world.step();
   const ParticleStore& after = world.particles();
   ASSERT_EQ(after.id, before.id);
   const double h = 0.5 * s.time_step_s;
+  int rolling = 0;
   for (std::size_t i = 0; i < after.size(); ++i)
   {
     if (before.kinematic[i])
       continue;
     // The first half kick and the drift with the loads at t = 0, then the closing half kick with
-    // the body loads at the new state.
+    // the contact loads (and rolling friction's torque) and the body loads at the new state.
     ParticleStore mid = before;
     mid.v_mps[i] += (h * before.inv_mass_per_kg[i]) * (before.force_n[i] + before.body_force_n[i]);
     mid.omega_radps[i] += (h * before.inv_inertia_per_kgm2[i]) * (before.torque_nm[i] + before.body_torque_nm[i]);
     mid.x_m[i] += s.time_step_s * mid.v_mps[i];
+    if (after.rolling_resistance_nm[i] > 0.0)
+    {
+      // The pass adds the rolling friction's torque to the contact torque, which is zero here.
+      const Vec3 tau = rollingFrictionTorqueNm(after.rolling_resistance_nm[i], mid.omega_radps[i],
+                                               before.inertia_kgm2[i] / s.time_step_s);
+      for (int c = 0; c < 3; ++c)
+        EXPECT_EQ(after.torque_nm[i][c], tau[c]) << "particle " << after.id[i] << ", component " << c;
+      ++rolling;
+    }
     const auto [force, torque] = bodyLoads(mid, i);
-    const Vec3 v = mid.v_mps[i] + (h * before.inv_mass_per_kg[i]) * (Vec3::Zero() + force);
-    const Vec3 omega = mid.omega_radps[i] + (h * before.inv_inertia_per_kgm2[i]) * (Vec3::Zero() + torque);
+    const Vec3 v = mid.v_mps[i] + (h * before.inv_mass_per_kg[i]) * (after.force_n[i] + force);
+    const Vec3 omega = mid.omega_radps[i] + (h * before.inv_inertia_per_kgm2[i]) * (after.torque_nm[i] + torque);
     for (int c = 0; c < 3; ++c)
     {
       EXPECT_EQ(after.v_mps[i][c], v[c]) << "particle " << after.id[i] << ", component " << c;
       EXPECT_EQ(after.omega_radps[i][c], omega[c]) << "particle " << after.id[i] << ", component " << c;
     }
   }
+  EXPECT_EQ(rolling, 6);
 }
 
 TEST(Stability, ATooLargeStepIsDetectedAndNamed)

@@ -4,10 +4,11 @@
 
 namespace ice_ridge_dem
 {
-/// The number type the laws are written in (contact_law.h, bond_law.h). Each law is one template
-/// over `Real`: the scalar path (walls, tests, the closed-form checks) instantiates it with a
-/// double, and so do the SIMD kernels (pair_bond_kernel.cpp), whose `omp simd` loops run it on
-/// lanes of doubles. Branches are written as select(mask, a, b), so that the loops vectorise; a
+/// The number type the laws are written in (contact_law.h, bond_law.h, body_forces.h). Each law is
+/// one template over `Real`: the scalar path (walls, clumps, tests, the closed-form checks)
+/// instantiates it with a double, and so do the SIMD loops (the pair kernels of
+/// pair_bond_kernel.cpp, the body-load pass of step_integration.cpp), whose `omp simd` loops run
+/// it on lanes of doubles. Branches are written as select(mask, a, b), so that the loops vectorise; a
 /// lane type with select, sqrt and abs of its own (e.g. std::experimental::simd) fits the same
 /// templates.
 inline double select(bool mask, double if_true, double if_false)
