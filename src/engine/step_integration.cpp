@@ -143,12 +143,15 @@ BodyLanesFn bodyLanesWith(bool kick)
   return kick ? &bodyLoadLanes<kWater, kDrag, true> : &bodyLoadLanes<kWater, kDrag, false>;
 }
 
-/// v += h F / m and omega += h T / I for a dynamic particle.
+/// v += h F / m and omega += h T / I for a dynamic particle (kicked, the lanes' half kick), with
+/// F and T each the interaction loads plus the body loads.
 [[gnu::always_inline]] inline void halfKick(Vec3& v, Vec3& omega, double h, double inv_mass_per_kg,
-                                            double inv_inertia_per_kgm2, const Vec3& force_n, const Vec3& torque_nm)
+                                            double inv_inertia_per_kgm2, const Vec3& force_n, const Vec3& body_force_n,
+                                            const Vec3& torque_nm, const Vec3& body_torque_nm)
 {
-  v += (h * inv_mass_per_kg) * force_n;
-  omega += (h * inv_inertia_per_kgm2) * torque_nm;
+  v = vec3Of(kicked(componentsOf(v), h * inv_mass_per_kg, componentsOf(force_n), componentsOf(body_force_n)));
+  omega = vec3Of(
+      kicked(componentsOf(omega), h * inv_inertia_per_kgm2, componentsOf(torque_nm), componentsOf(body_torque_nm)));
 }
 }  // namespace
 
@@ -181,7 +184,7 @@ void World::kickAndDrift()
       if (kinematic[i])
         v[i] = p.schedules[p.schedule_index[i]].velocityAt(t_mid);
       else
-        halfKick(v[i], omega[i], h, inv_mass[i], inv_inertia[i], force[i] + body_force[i], torque[i] + body_torque[i]);
+        halfKick(v[i], omega[i], h, inv_mass[i], inv_inertia[i], force[i], body_force[i], torque[i], body_torque[i]);
       x[i] += dt * v[i];
       if (at_build)
         max_sq_m2 = std::max(max_sq_m2, NeighborSearch::displacementSqM2(x[i], at_build[i]));
