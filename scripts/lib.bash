@@ -12,6 +12,13 @@ DEVEL_SETUP="${WORKSPACE}/devel/setup.bash"
 # spinning thread no longer holds a core while its partner waits to be scheduled
 # (docs/benchmarks.md, "Threads on a shared machine"). A value already set is kept.
 export GOMP_SPINCOUNT="${GOMP_SPINCOUNT:-10000}"
+# malloc asks the kernel for transparent huge pages (2 MiB) for what it maps (glibc 2.35 on):
+# fewer TLB misses in the step's columns, the paper punch 1-2 % and a million-block bed 5-10 %
+# faster (docs/benchmarks.md, "Huge pages"). A hugetlb tunable already set is kept.
+case "${GLIBC_TUNABLES:-}" in
+  *glibc.malloc.hugetlb=*) ;;
+  *) export GLIBC_TUNABLES="${GLIBC_TUNABLES:+${GLIBC_TUNABLES}:}glibc.malloc.hugetlb=1" ;;
+esac
 
 # Every command the README, the scripts and the tests call comes from one of these (checked in a
 # fresh debootstrap chroot, docs/contributing.md): rosbash gives rosrun,
