@@ -90,6 +90,9 @@ PairBondColumns bondColumns(BondTable& b, std::size_t start)
   return c;
 }
 
+/// How many bonds ahead the bond loop prefetches (about five particles' bonds).
+constexpr std::size_t kBondPrefetchDistance = 16;
+
 /// Lane q's contact state from its candidate row: the tangential history (zero where the pair
 /// does not touch); the kernel gives the touching flag.
 inline void gatherContact(PairBondBlock& block, std::size_t q, const Vec3& history_m)
@@ -151,7 +154,9 @@ inline void finishLaneExactly(PairBondBlock& block, std::size_t q, BondTable& b,
 }  // namespace
 
 // Particle pairs hold most bonds, so their loop runs the SIMD kernel (pair_bond_kernel.h) in
-// blocks: gather the pairs' state, the kernel, then each bond finished and scattered in order.
+// blocks: gather the pairs' state, the kernel, then each bond finished and scattered in order. In
+// a bed beyond the caches the gather prefetches the partner's state and loads a few bonds ahead,
+// as the contact loop does, so that the scatter after the kernel finds them too.
 void World::addPairBonds(std::size_t begin, std::size_t end, ChunkLoads& out, double increment_dt)
 {
   const ParticleStore& p = particles_;
@@ -165,12 +170,22 @@ void World::addPairBonds(std::size_t begin, std::size_t end, ChunkLoads& out, do
   std::size_t broken = 0;
   ContactSums sums;
   step::RunningLoads on_i;
+  const bool prefetch = p.size() >= step::kPrefetchPartnersFromParticles;
   for (std::size_t start = begin; start < end; start += kBondBlock)
   {
     const std::size_t count = std::min(kBondBlock, end - start);
     for (std::size_t q = 0; q < count; ++q)
     {
       const std::size_t k = start + q;
+      if (prefetch && k + kBondPrefetchDistance < end)
+      {
+        const int ahead = b.j[k + kBondPrefetchDistance];
+        __builtin_prefetch(p.x_m.data() + ahead);
+        __builtin_prefetch(p.v_mps.data() + ahead);
+        __builtin_prefetch(p.omega_radps.data() + ahead);
+        __builtin_prefetch(out.force_n + ahead, 1);
+        __builtin_prefetch(out.torque_nm + ahead, 1);
+      }
       const int i = b.i[k], j = b.j[k];
       const Vec3 d = p.x_m[i] - p.x_m[j], dv = p.v_mps[i] - p.v_mps[j];
       setLane(block, q, d, p.radius_m[i], p.radius_m[j], dv, p.omega_radps[i], p.omega_radps[j]);

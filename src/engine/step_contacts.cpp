@@ -14,10 +14,7 @@ using step::setLane;
 
 namespace
 {
-/// Beds from this many particles on have the contact loop prefetch its partners: measured, 80 000
-/// blocks (38 MB unbonded) stepped faster with it, 5000 (2.4 MB) slower; between them untested.
-constexpr std::size_t kPrefetchPartnersFromParticles = 50000;
-/// How many candidates ahead: about six particles' rows.
+/// How many candidates ahead the contact loop prefetches: about six particles' rows.
 constexpr std::size_t kPrefetchDistance = 24;
 }  // namespace
 
@@ -49,7 +46,7 @@ void World::addPairContacts(std::size_t begin, std::size_t end, ChunkLoads& out,
     }
     count = 0;
   };
-  const bool prefetch = p.size() >= kPrefetchPartnersFromParticles;
+  const bool prefetch = p.size() >= step::kPrefetchPartnersFromParticles;
   const int* const partner = c.j.data();
   for (std::size_t k = begin; k < end; ++k)
   {
