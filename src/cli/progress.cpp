@@ -13,14 +13,18 @@ Progress::Progress(std::string label)
 {
 }
 
-void Progress::update(double done_fraction, const std::string& detail)
+bool Progress::due()
 {
   const auto now = std::chrono::steady_clock::now();
-  const double since_last = std::chrono::duration<double>(now - last_).count();
-  if (since_last < (terminal_ ? 0.2 : 5.0))
-    return;
+  if (std::chrono::duration<double>(now - last_).count() < (terminal_ ? 0.2 : 5.0))
+    return false;
   last_ = now;
-  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  return true;
+}
+
+void Progress::print(double done_fraction, const std::string& detail)
+{
+  const double elapsed = std::chrono::duration<double>(last_ - start_).count();
   const double eta = done_fraction > 0.0 ? elapsed * (1.0 - done_fraction) / done_fraction : 0.0;
   std::fprintf(stderr, "%s%s %5.1f%%  %s  elapsed %.0f s, eta %.0f s%s", terminal_ ? "\r" : "", label_.c_str(),
                100.0 * done_fraction, detail.c_str(), elapsed, eta, terminal_ ? "\033[K" : "\n");

@@ -179,7 +179,6 @@ int finishRun(RunJob& job, DrivenRun& run, PunchSnapshots& snapshots, OutputSet&
       vtk->write(vtk_written, run.world());
   };
   writeVtk();
-  char detail[160];
   const double travel_m = run.drive().travelM();
   try
   {
@@ -189,10 +188,13 @@ int finishRun(RunJob& job, DrivenRun& run, PunchSnapshots& snapshots, OutputSet&
       writeVtk();
       if (job.snapshots)
         snapshots.afterStep(run);
-      std::snprintf(detail, sizeof detail, "d = %.3f m, F = %.1f kN, peak %.1f kN, bonds broken %zu",
-                    run.displacementM(), run.forceN() / 1e3, run.peakForceN() / 1e3,
-                    run.world().brokenBonds().size());
-      progress.update(run.drive().travelledM() / travel_m, detail);
+      progress.update(run.drive().travelledM() / travel_m, [&] {
+        char detail[160];
+        std::snprintf(detail, sizeof detail, "d = %.3f m, F = %.1f kN, peak %.1f kN, bonds broken %zu",
+                      run.displacementM(), run.forceN() / 1e3, run.peakForceN() / 1e3,
+                      run.world().brokenBonds().size());
+        return std::string(detail);
+      });
       if (job.checkpoint_interval_s > 0.0 && !run.finished() &&
           std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count() >=
               job.checkpoint_interval_s)

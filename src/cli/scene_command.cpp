@@ -106,7 +106,7 @@ int runSceneCommand(const CommandLine& cmd)
       if (world.stepCount() % output_every == 0)
         write_outputs();
       progress.update(static_cast<double>(s) / total_steps,
-                      "t = " + std::to_string(world.timeS()) + " s");
+                      [&] { return "t = " + std::to_string(world.timeS()) + " s"; });
     }
     if (world.stepCount() % output_every != 0)
       write_outputs();  // the final state is always in the outputs
