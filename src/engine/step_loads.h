@@ -24,8 +24,9 @@ struct World::ChunkLoads
 namespace step
 {
 /// Beds from this many particles on have the contact and bond loops prefetch the partners a few
-/// rows ahead (a prefetch changes no result): measured, 80 000 blocks (38 MB unbonded, 70 MB
-/// bonded) and a million stepped faster with it, 5000 (2.4 MB) slower; between them untested.
+/// rows ahead (a prefetch changes no result). Measured: with the contact loop's, 80 000 blocks
+/// (38 MB unbonded) stepped faster and 5000 (2.4 MB) slower; with the bond loop's, 80 000 (70 MB
+/// bonded) and a million stepped faster (not tried below the threshold); between them untested.
 constexpr std::size_t kPrefetchPartnersFromParticles = 50000;
 /// The loads on particle i summed in registers while consecutive bonds share it (the tables are
 /// sorted by i), written once: no chain of read-modify-writes through one memory slot.
