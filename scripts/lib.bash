@@ -12,9 +12,10 @@ DEVEL_SETUP="${WORKSPACE}/devel/setup.bash"
 # spinning thread no longer holds a core while its partner waits to be scheduled
 # (docs/benchmarks.md, "Threads on a shared machine"). A value already set is kept.
 export GOMP_SPINCOUNT="${GOMP_SPINCOUNT:-10000}"
-# malloc asks the kernel for transparent huge pages (2 MiB) for what it maps (glibc 2.35 on):
-# fewer TLB misses in the step's columns, the paper punch 1-2 % and a million-block bed 5-10 %
-# faster (docs/benchmarks.md, "Huge pages"). A hugetlb tunable already set is kept.
+# malloc advises the kernel to back what it maps with transparent huge pages (2 MiB; glibc 2.35
+# on): fewer TLB misses in the step's columns, the paper punch about 2 % and a million-block bed
+# 3-5 % faster (docs/benchmarks.md, "Huge pages"). A hugetlb tunable already set is kept
+# (glibc.malloc.hugetlb=0 turns it off).
 case "${GLIBC_TUNABLES:-}" in
   *glibc.malloc.hugetlb=*) ;;
   *) export GLIBC_TUNABLES="${GLIBC_TUNABLES:+${GLIBC_TUNABLES}:}glibc.malloc.hugetlb=1" ;;

@@ -155,8 +155,9 @@ inline void finishLaneExactly(PairBondBlock& block, std::size_t q, BondTable& b,
 
 // Particle pairs hold most bonds, so their loop runs the SIMD kernel (pair_bond_kernel.h) in
 // blocks: gather the pairs' state, the kernel, then each bond finished and scattered in order. In
-// a bed beyond the caches the gather prefetches the partner's state and loads a few bonds ahead,
-// as the contact loop does, so that the scatter after the kernel finds them too.
+// a bed beyond the caches the gather prefetches the partner's position, velocity, spin, force and
+// torque a few bonds ahead, as the contact loop does, so that the scatter after the kernel finds
+// the loads too.
 void World::addPairBonds(std::size_t begin, std::size_t end, ChunkLoads& out, double increment_dt)
 {
   const ParticleStore& p = particles_;
