@@ -304,8 +304,9 @@ TEST(BodyLoads, TheLanesGiveEachParticleTheScalarLawsBitForBit)
   // kinematic; and six more resting on a floor under water, spinning about its normal, so that
   // their rolling friction acts (their contact itself gives no torque: no tangential velocity).
   // All in one chunk, over three of the pass's blocks. The pass runs the laws on SIMD lanes; each
-  // particle's body loads at t = 0, and its velocity and spin after one step, must be those the
-  // scalar laws and half kicks give it (Eigen, one particle at a time), to the bit.
+  // particle's body loads at t = 0, and its position, velocity and spin after one step, must be
+  // those the scalar laws, half kicks and drift give it (Eigen, one particle at a time), to the
+  // bit; a kinematic one's those of its schedule.
   WorldSettings s;
   s.time_step_s = 1e-3;
   s.water = Water{ 0.0, 1028.0, 1.0 };
@@ -327,6 +328,8 @@ TEST(BodyLoads, TheLanesGiveEachParticleTheScalarLawsBitForBit)
     if (k % 5 == 0)
       spec.external_force_n = Vec3(uniformFromBits(rng(), -500, 500), 0.0, uniformFromBits(rng(), -500, 500));
     spec.kinematic = k % 50 == 7;
+    if (k == 7)
+      spec.angular_velocity_radps.y() = -0.0;  // a kick by zero loads would make it +0
     world.addParticle(spec);
   }
   for (int k = 0; k < 6; ++k)
@@ -367,11 +370,27 @@ TEST(BodyLoads, TheLanesGiveEachParticleTheScalarLawsBitForBit)
   const ParticleStore& after = world.particles();
   ASSERT_EQ(after.id, before.id);
   const double h = 0.5 * s.time_step_s;
-  int rolling = 0;
+  int rolling = 0, kinematic = 0;
   for (std::size_t i = 0; i < after.size(); ++i)
   {
     if (before.kinematic[i])
+    {
+      // A kinematic body moves with its schedule's velocity and keeps its spin (to the sign of a
+      // zero); neither half kick changes them.
+      const Vec3 v = before.schedules[before.schedule_index[i]].velocityAt(h);
+      const Vec3 x = before.x_m[i] + s.time_step_s * v;
+      ASSERT_NE(before.omega_radps[i], Vec3::Zero()) << "particle " << before.id[i];
+      for (int c = 0; c < 3; ++c)
+      {
+        EXPECT_EQ(after.v_mps[i][c], v[c]) << "particle " << after.id[i] << ", component " << c;
+        EXPECT_EQ(after.omega_radps[i][c], before.omega_radps[i][c]) << "particle " << after.id[i];
+        EXPECT_EQ(std::signbit(after.omega_radps[i][c]), std::signbit(before.omega_radps[i][c]))
+            << "particle " << after.id[i] << ", component " << c;
+        EXPECT_EQ(after.x_m[i][c], x[c]) << "particle " << after.id[i] << ", component " << c;
+      }
+      ++kinematic;
       continue;
+    }
     // The first half kick and the drift with the loads at t = 0, then the closing half kick with
     // the contact loads (and rolling friction's torque) and the body loads at the new state.
     ParticleStore mid = before;
@@ -387,6 +406,8 @@ TEST(BodyLoads, TheLanesGiveEachParticleTheScalarLawsBitForBit)
         EXPECT_EQ(after.torque_nm[i][c], tau[c]) << "particle " << after.id[i] << ", component " << c;
       ++rolling;
     }
+    for (int c = 0; c < 3; ++c)
+      EXPECT_EQ(after.x_m[i][c], mid.x_m[i][c]) << "particle " << after.id[i] << ", component " << c;
     const auto [force, torque] = bodyLoads(mid, i);
     const Vec3 v = mid.v_mps[i] + (h * before.inv_mass_per_kg[i]) * (after.force_n[i] + force);
     const Vec3 omega = mid.omega_radps[i] + (h * before.inv_inertia_per_kgm2[i]) * (after.torque_nm[i] + torque);
@@ -397,6 +418,7 @@ TEST(BodyLoads, TheLanesGiveEachParticleTheScalarLawsBitForBit)
     }
   }
   EXPECT_EQ(rolling, 6);
+  EXPECT_EQ(kinematic, 3);
 }
 
 TEST(Stability, ATooLargeStepIsDetectedAndNamed)
