@@ -271,9 +271,9 @@ World::PassResult World::addBodyLoadsAndKick(std::size_t begin, std::size_t end,
     for (std::size_t q = 0; q < count; ++q)
     {
       const std::size_t i = start + q;
-      p.torque_nm[i] = Vec3(b.tx[q], b.ty[q], b.tz[q]);
-      p.body_force_n[i] = Vec3(b.bfx[q], b.bfy[q], b.bfz[q]);
-      p.body_torque_nm[i] = Vec3(b.btx[q], b.bty[q], b.btz[q]);
+      p.torque_nm[i] = vec3Of(laneVec(b.tx, b.ty, b.tz, q));
+      p.body_force_n[i] = vec3Of(laneVec(b.bfx, b.bfy, b.bfz, q));
+      p.body_torque_nm[i] = vec3Of(laneVec(b.btx, b.bty, b.btz, q));
       if (b.rolls[q] != 0.0)
         result.rolling_power_w -= b.rolling_power_w[q];
       if (b.dynamic[q] == 0.0)
@@ -283,8 +283,8 @@ World::PassResult World::addBodyLoadsAndKick(std::size_t begin, std::size_t end,
       }
       if (kick)
       {
-        p.v_mps[i] = Vec3(b.vx[q], b.vy[q], b.vz[q]);
-        p.omega_radps[i] = Vec3(b.wx[q], b.wy[q], b.wz[q]);
+        p.v_mps[i] = vec3Of(laneVec(b.vx, b.vy, b.vz, q));
+        p.omega_radps[i] = vec3Of(laneVec(b.wx, b.wy, b.wz, q));
       }
       result.drag_power_w += b.drag_power_w[q];
       result.finite = result.finite && b.finite[q] != 0.0;
