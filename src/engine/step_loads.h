@@ -27,6 +27,8 @@ namespace step
 /// rows ahead (a prefetch changes no result). Measured: with the contact loop's, 80 000 blocks
 /// (38 MB unbonded) stepped faster and 5000 (2.4 MB) slower; with the bond loop's, 80 000 (70 MB
 /// bonded) and a million stepped faster (not tried below the threshold); between them untested.
+/// test_world's ABedBeyondTheCachesStepsTheSameOnAnyThreadCount steps a bed of this size: it
+/// must grow with the threshold.
 constexpr std::size_t kPrefetchPartnersFromParticles = 50000;
 /// The loads on particle i summed in registers while consecutive bonds share it (the tables are
 /// sorted by i), written once: no chain of read-modify-writes through one memory slot.

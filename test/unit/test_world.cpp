@@ -808,6 +808,65 @@ namespace ice_ridge_dem
 {
 namespace
 {
+TEST(Determinism, ABedBeyondTheCachesStepsTheSameOnAnyThreadCount)
+{
+  // 50 000 spheres: the size from which the contact and bond loops prefetch their partners
+  // (kPrefetchPartnersFromParticles, src/engine/step_loads.h), so that path runs here. A lattice
+  // of slightly overlapping spheres, the half at x < 0 bonded before the other half is added:
+  // the bond loop's pairs and the contact loop's touching unbonded pairs both run, across the
+  // chunks of every thread count.
+  constexpr int kNx = 50, kNy = 40, kNz = 25;
+  constexpr double kSpacingM = 0.497;
+  const auto run = [&](int threads) {
+    WorldSettings s;
+    s.time_step_s = 1e-4;
+    s.threads = threads;
+    World world(s);
+    std::mt19937_64 rng(7);
+    std::vector<ParticleSpec> later;
+    int id = 0;
+    for (int ix = 0; ix < kNx; ++ix)
+      for (int iy = 0; iy < kNy; ++iy)
+        for (int iz = 0; iz < kNz; ++iz)
+        {
+          const double r = uniformFromBits(rng(), 0.2495, 0.2505);
+          const Vec3 x((ix - kNx / 2) * kSpacingM, iy * kSpacingM, iz * kSpacingM);
+          const Vec3 v(uniformFromBits(rng(), -0.05, 0.05), uniformFromBits(rng(), -0.05, 0.05),
+                       uniformFromBits(rng(), -0.05, 0.05));
+          const ParticleSpec p = sphere(id++, r, x, v);
+          if (ix < kNx / 2)
+            world.addParticle(p);
+          else
+            later.push_back(p);
+        }
+    EXPECT_GT(world.formBonds(BondParams(), 0.0), 50000u);
+    for (const ParticleSpec& p : later)
+      world.addParticle(p);
+    for (int k = 0; k < 10; ++k)
+      world.step();
+    const ParticleStore& p = world.particles();
+    std::vector<Vec3> state(3 * p.size());
+    for (std::size_t i = 0; i < p.size(); ++i)
+    {
+      state[3 * p.id[i]] = p.x_m[i];
+      state[3 * p.id[i] + 1] = p.v_mps[i];
+      state[3 * p.id[i] + 2] = p.omega_radps[i];
+    }
+    EXPECT_GE(p.size(), 50000u);
+    EXPECT_GT(world.touchingContactCount(), world.pairBonds().size() + 50000);  // and the unbonded half's
+    return state;
+  };
+  const std::vector<Vec3> one = run(1);
+  for (int threads : { 2, 3 })
+  {
+    const std::vector<Vec3> several = run(threads);
+    std::size_t differing = 0;
+    for (std::size_t k = 0; k < one.size(); ++k)
+      differing += several[k] == one[k] ? 0 : 1;
+    EXPECT_EQ(differing, 0u) << threads << " threads";
+  }
+}
+
 TEST(Walls, RingProximityIsTheDistanceToTheAnnularSolid)
 {
   WallSpec slab;
