@@ -14,8 +14,10 @@ using step::setLane;
 
 namespace
 {
-/// How many candidates ahead the contact loop prefetches: about six particles' rows.
-constexpr std::size_t kPrefetchDistance = 24;
+/// How many candidates ahead the contact loop prefetches: about twelve particles' rows. Measured
+/// against 24, interleaved: bonded beds of 80 000 and a million stepped 2-3 % faster, unbonded
+/// ones the same.
+constexpr std::size_t kPrefetchDistance = 48;
 }  // namespace
 
 // Touching pairs go to the SIMD contact kernel (pair_bond_kernel.h) in blocks, and their loads
