@@ -26,9 +26,9 @@ namespace step
 /// Beds from this many particles on have the contact and bond loops prefetch the partners a few
 /// rows ahead (a prefetch changes no result). Measured: with the contact loop's, 80 000 blocks
 /// (38 MB unbonded) stepped faster and 5000 (2.4 MB) slower; with the bond loop's, 80 000 (70 MB
-/// bonded) and a million stepped faster (not tried below the threshold); between them untested.
-/// test_world's ABedBeyondTheCachesStepsTheSameOnAnyThreadCount steps a bed of this size: it
-/// must grow with the threshold.
+/// bonded) and a million stepped faster (not tried below the threshold); between them not
+/// measured. The path is covered by test_world's ABedBeyondTheCachesStepsTheSameOnAnyThreadCount,
+/// whose bed a static_assert keeps at least this large.
 constexpr std::size_t kPrefetchPartnersFromParticles = 50000;
 /// The loads on particle i summed in registers while consecutive bonds share it (the tables are
 /// sorted by i), written once: no chain of read-modify-writes through one memory slot.

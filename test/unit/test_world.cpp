@@ -12,6 +12,7 @@
 
 #include "ice_ridge_dem/engine/packing.h"
 #include "ice_ridge_dem/engine/world.h"
+#include "../../src/engine/step_loads.h"  // the engine's large-bed threshold
 
 namespace ice_ridge_dem
 {
@@ -810,14 +811,15 @@ namespace
 {
 TEST(Determinism, ABedBeyondTheCachesStepsTheSameOnAnyThreadCount)
 {
-  // 50 000 spheres: the size from which the contact and bond loops prefetch their partners
-  // (kPrefetchPartnersFromParticles, src/engine/step_loads.h), so that path runs here. A lattice
-  // of slightly overlapping spheres, the half at x < 0 bonded before the other half is added:
-  // the bond loop's pairs and the contact loop's touching unbonded pairs both run, across the
-  // chunks of every thread count.
+  // A bed of the size from which the contact and bond loops prefetch their partners, so that
+  // their large-bed path runs here. A lattice of slightly overlapping spheres whose half at y < 0
+  // is bonded before the other half is added; sorted again after that, so that every chunk (a
+  // slab along x) holds bonds and touching unbonded pairs, on every thread count.
   constexpr int kNx = 50, kNy = 40, kNz = 25;
+  static_assert(static_cast<std::size_t>(kNx) * kNy * kNz >= step::kPrefetchPartnersFromParticles);
   constexpr double kSpacingM = 0.497;
   const auto run = [&](int threads) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
     WorldSettings s;
     s.time_step_s = 1e-4;
     s.threads = threads;
@@ -830,11 +832,11 @@ TEST(Determinism, ABedBeyondTheCachesStepsTheSameOnAnyThreadCount)
         for (int iz = 0; iz < kNz; ++iz)
         {
           const double r = uniformFromBits(rng(), 0.2495, 0.2505);
-          const Vec3 x((ix - kNx / 2) * kSpacingM, iy * kSpacingM, iz * kSpacingM);
-          const Vec3 v(uniformFromBits(rng(), -0.05, 0.05), uniformFromBits(rng(), -0.05, 0.05),
-                       uniformFromBits(rng(), -0.05, 0.05));
-          const ParticleSpec p = sphere(id++, r, x, v);
-          if (ix < kNx / 2)
+          const double vx = uniformFromBits(rng(), -0.05, 0.05), vy = uniformFromBits(rng(), -0.05, 0.05),
+                       vz = uniformFromBits(rng(), -0.05, 0.05);
+          const ParticleSpec p = sphere(id++, r, Vec3(ix * kSpacingM, (iy - kNy / 2) * kSpacingM, iz * kSpacingM),
+                                        Vec3(vx, vy, vz));
+          if (iy < kNy / 2)
             world.addParticle(p);
           else
             later.push_back(p);
@@ -842,9 +844,28 @@ TEST(Determinism, ABedBeyondTheCachesStepsTheSameOnAnyThreadCount)
     EXPECT_GT(world.formBonds(BondParams(), 0.0), 50000u);
     for (const ParticleSpec& p : later)
       world.addParticle(p);
+    const ParticleStore& p = world.particles();
+    world.reorderParticles(orderInSlabs(p.x_m, p.radius_m, p.id));
     for (int k = 0; k < 10; ++k)
       world.step();
-    const ParticleStore& p = world.particles();
+    // Every chunk evaluated bonds and touching unbonded pairs in the last step.
+    const std::vector<std::size_t>& cuts = world.chunkCuts();
+    const PairContacts& pairs = world.contacts().pairs;
+    std::vector<std::size_t> bonds_in(cuts.size() - 1, 0), touching_in(cuts.size() - 1, 0);
+    const auto chunkOf = [&](int i) {
+      return static_cast<std::size_t>(std::upper_bound(cuts.begin(), cuts.end(), static_cast<std::size_t>(i)) -
+                                      cuts.begin() - 1);
+    };
+    for (int i : world.pairBonds().i)
+      ++bonds_in[chunkOf(i)];
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      if (pairs.touching[k] && !pairs.bonded[k])
+        ++touching_in[chunkOf(pairs.i[k])];
+    for (std::size_t c = 0; c < bonds_in.size(); ++c)
+    {
+      EXPECT_GT(bonds_in[c], 1000u) << "chunk " << c;
+      EXPECT_GT(touching_in[c], 1000u) << "chunk " << c;
+    }
     std::vector<Vec3> state(3 * p.size());
     for (std::size_t i = 0; i < p.size(); ++i)
     {
@@ -852,8 +873,6 @@ TEST(Determinism, ABedBeyondTheCachesStepsTheSameOnAnyThreadCount)
       state[3 * p.id[i] + 1] = p.v_mps[i];
       state[3 * p.id[i] + 2] = p.omega_radps[i];
     }
-    EXPECT_GE(p.size(), 50000u);
-    EXPECT_GT(world.touchingContactCount(), world.pairBonds().size() + 50000);  // and the unbonded half's
     return state;
   };
   const std::vector<Vec3> one = run(1);
