@@ -15,6 +15,7 @@
 #include <malloc.h>
 #include <unistd.h>
 
+#include "cli_options.h"
 #include "commands.h"
 #include "csv_writers.h"
 #include "ice_ridge_dem/config/limits.h"
@@ -64,6 +65,9 @@ std::string parseThreadList(const std::string& text, std::vector<int>& threads)
   std::string item;
   long value = 0;
   const CountOption one{ "--threads", &value, 1, kMaxThreads, "the most threads a step may use, as run.threads" };
+  if (!text.empty() && text.back() == ',')  // getline yields no empty last item: "1," would pass as "1"
+    return "'" + text + "' ends with a comma; allowed: a comma-separated list of integers in [1, " +
+           std::to_string(kMaxThreads) + "] or 'all', such as 1,2,all";
   while (std::getline(items, item, ','))
   {
     if (item == "all")
@@ -248,6 +252,8 @@ int runBenchCommand(const std::vector<std::string>& args)
       "allowed: --particles N, --steps N, --seed N, --threads LIST, --packing FILE, --scaling, --scaling-max N, "
       "--punch CONFIG, --punch-displacement-m D, --repeats N, --json FILE";
   std::string threads_text = "1,2,all";
+  if (const std::string option = repeatedOption(args); !option.empty())
+    return bad(option + ": given twice; give it once (the second value would replace the first)");
   for (std::size_t k = 0; k < args.size(); ++k)
   {
     const bool has_value = k + 1 < args.size();
@@ -258,6 +264,8 @@ int runBenchCommand(const std::vector<std::string>& args)
     }
     if (has_value && (args[k] == "--packing" || args[k] == "--json" || args[k] == "--punch" || args[k] == "--threads"))
     {
+      if (args[k + 1].empty() && args[k] != "--threads")
+        return bad(args[k] + ": needs a file name, found an empty string");
       (args[k] == "--packing" ? packing_file : args[k] == "--json" ? json_file : args[k] == "--punch" ? punch_file
                                                                                                       : threads_text) =
           args[k + 1];
@@ -283,6 +291,11 @@ int runBenchCommand(const std::vector<std::string>& args)
   }
   if (const std::string problem = parseThreadList(threads_text, thread_list); !problem.empty())
     return bad("--threads: " + problem);
+  const auto given = [&](const char* option) { return std::find(args.begin(), args.end(), option) != args.end(); };
+  if (punch_file.empty() && given("--punch-displacement-m"))
+    return bad("--punch-displacement-m: applies only with --punch CONFIG (the punch row's displacement)");
+  if (!scaling && given("--scaling-max"))
+    return bad("--scaling-max: applies only with --scaling (the scaling row's largest bed)");
   const int most_threads = thread_list.back();
   PunchConfig punch_config;
   KeelFile punch_keel;

@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "csv_writers.h"
 #include "dir_lock.h"
+#include "run_job.h"
 #include "ice_ridge_dem/config/punch_config.h"
 #include "ice_ridge_dem/config/yaml_reader.h"
 #include "sweep_runner.h"
@@ -36,6 +37,7 @@ struct CalibrateCommandLine
 CalibrateCommandLine parseCalibrateCommandLine(const std::vector<std::string>& args)
 {
   CalibrateCommandLine cmd;
+  refuseRepeatedOptions(args);
   for (std::size_t k = 0; k < args.size(); ++k)
   {
     if (args[k] == "--out")
@@ -66,6 +68,7 @@ CalibrateCommandLine parseCalibrateCommandLine(const std::vector<std::string>& a
 double startingValue(const CalibrateCommandLine& cmd)
 {
   const PunchConfig config = loadPunchFile(cmd.config, cmd.overrides);
+  checkReplayable(config.spec.drive, config.command_file, cmd.config);  // before any keel is packed
   const std::string text = punchConfigValue(config, cmd.parameter);
   if (text.empty())  // not a key: let the config's reader say so, with its "did you mean"
   {

@@ -1,9 +1,11 @@
 #include "cli_options.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -19,12 +21,38 @@ const std::string& optionValue(const std::vector<std::string>& args, std::size_t
   return args[++k];
 }
 
+std::string repeatedOption(const std::vector<std::string>& args)
+{
+  std::set<std::string> options, keys;
+  for (std::size_t k = 0; k < args.size(); ++k)
+  {
+    const std::string& arg = args[k];
+    if (arg == "--set" && k + 1 < args.size())
+    {
+      const std::string& item = args[++k];
+      const std::string key = item.substr(0, item.find('='));
+      if (!keys.insert(key).second)
+        return "--set " + key;
+    }
+    else if (arg.size() > 2 && arg.rfind("--", 0) == 0 && !options.insert(arg).second)
+      return arg;
+  }
+  return "";
+}
+
+void refuseRepeatedOptions(const std::vector<std::string>& args)
+{
+  if (const std::string option = repeatedOption(args); !option.empty())
+    throw ConfigError("command line", option, "given twice; give it once (the second value would replace the first)");
+}
+
 long parseIntegerOption(const std::string& option, const std::string& text, long lo, long hi)
 {
   char* end = nullptr;
   errno = 0;
   const long v = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || errno == ERANGE || v < lo || v > hi)
+  // (strtol skips leading blanks: " 0" would pass, "0 " not)
+  if (text.empty() || std::isspace(static_cast<unsigned char>(text.front())) || *end != '\0' || errno == ERANGE || v < lo || v > hi)
     throw ConfigError("command line", option,
                       "'" + text + "' is not an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   return v;
@@ -34,7 +62,7 @@ double parseNumberOption(const std::string& option, const std::string& text, dou
 {
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(v) || !(v > lo) || v > hi)
+  if (text.empty() || std::isspace(static_cast<unsigned char>(text.front())) || *end != '\0' || !std::isfinite(v) || !(v > lo) || v > hi)
   {
     std::ostringstream range;
     range << "(" << lo << ", " << hi << "]";

@@ -8,6 +8,11 @@ namespace ice_ridge_dem
 {
 /// The value after option args[k] (advancing k to it); a missing one is a ConfigError.
 const std::string& optionValue(const std::vector<std::string>& args, std::size_t& k);
+/// The first option given twice in `args` ("--set KEY" for a key set twice by --set), or "" when
+/// none is: a second value would otherwise silently win over the first.
+std::string repeatedOption(const std::vector<std::string>& args);
+/// Throws ConfigError "command line: OPTION: given twice ..." when repeatedOption finds one.
+void refuseRepeatedOptions(const std::vector<std::string>& args);
 /// Command-line values checked as the config's keys are: a bad one throws ConfigError
 /// "command line: OPTION: what is allowed".
 long parseIntegerOption(const std::string& option, const std::string& text, long lo, long hi);

@@ -75,25 +75,48 @@ std::string OutputSet::stagedPath(const std::string& name)
 
 void OutputSet::commit()
 {
+  // In three passes, so that DIR holds the older run's outputs as they were, or this run's whole:
+  // every output of the set that DIR holds goes aside (DIR/.NAME.old), then the staged ones into
+  // place; when a rename fails, what moved goes back before the error is thrown. Only once all
+  // are in place are the older ones removed.
   std::error_code ec;
-  for (const std::string& name : all_names_)
-    if (std::find(staged_.begin(), staged_.end(), name) == staged_.end())
-      std::filesystem::remove_all(dir_ + "/" + name, ec);
+  std::vector<std::string> names = all_names_;
+  for (const std::string& name : staged_)
+    if (std::find(names.begin(), names.end(), name) == names.end())
+      names.push_back(name);
+  const auto path = [&](const std::string& name) { return dir_ + "/" + name; };
+  const auto older = [&](const std::string& name) { return dir_ + "/." + name + ".old"; };
+  const auto staged = [&](const std::string& name) { return dir_ + "/." + name + ".partial"; };
+  std::vector<std::string> aside, placed;
+  const auto fail = [&](const std::string& what) {
+    const std::string reason = std::strerror(errno);
+    for (const std::string& name : placed)
+      std::rename(path(name).c_str(), staged(name).c_str());  // staged again: the destructor removes it
+    for (const std::string& name : aside)
+      std::rename(older(name).c_str(), path(name).c_str());
+    throw std::runtime_error(what + ": " + reason + "; " + dir_ + " keeps the older outputs");
+  };
+  for (const std::string& name : names)
+  {
+    std::filesystem::remove_all(older(name), ec);  // left by a process killed in a commit
+    if (!std::filesystem::exists(std::filesystem::symlink_status(path(name), ec)))
+      continue;
+    if (std::rename(path(name).c_str(), older(name).c_str()) != 0)
+      fail("cannot move the older " + path(name) + " aside");
+    aside.push_back(name);
+  }
   for (const std::string& name : staged_)
   {
-    const std::string from = dir_ + "/." + name + ".partial", to = dir_ + "/" + name;
-    // A staged output that was never written (a plot without matplotlib) is not this run's:
-    // an older run's file of that name goes too.
-    if (!std::filesystem::exists(from, ec))
-    {
-      std::filesystem::remove_all(to, ec);
+    // A staged output that was never written (a plot without matplotlib) is not this run's: the
+    // older run's file of that name goes too.
+    if (!std::filesystem::exists(staged(name), ec))
       continue;
-    }
-    if (std::filesystem::is_directory(from, ec))
-      std::filesystem::remove_all(to, ec);  // a staged directory (vtk/) replaces the older one whole
-    if (std::rename(from.c_str(), to.c_str()) != 0)
-      throw std::runtime_error("cannot rename " + from + " to " + to + ": " + std::strerror(errno));
+    if (std::rename(staged(name).c_str(), path(name).c_str()) != 0)
+      fail("cannot rename " + staged(name) + " to " + path(name));
+    placed.push_back(name);
   }
+  for (const std::string& name : aside)
+    std::filesystem::remove_all(older(name), ec);
   staged_.clear();
 }
 

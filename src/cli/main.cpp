@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,7 @@ void parseCommandLine(const std::vector<std::string>& args, ice_ridge_dem::Comma
                       bool allow_checkpoints, const std::string& usage)
 {
   using ice_ridge_dem::ConfigError;
+  ice_ridge_dem::refuseRepeatedOptions(args);
   for (std::size_t k = 0; k < args.size(); ++k)
   {
     if (args[k] == "--out")
@@ -114,6 +116,12 @@ int main(int argc, char** argv)
   {
     std::fprintf(stderr, "ridge_dem %s: %s\n", sub.c_str(), e.what());
     return ice_ridge_dem::kExitBadInput;
+  }
+  catch (const std::bad_alloc&)
+  {
+    std::fprintf(stderr, "ridge_dem %s: out of memory: the run needs more than this machine gives it (a keel takes "
+                 "about 2 KiB a block to pack and 1 KiB to step); make it smaller\n", sub.c_str());
+    return ice_ridge_dem::kExitFailure;
   }
   catch (const std::exception& e)
   {

@@ -93,6 +93,7 @@ int runPunchCommand(const CommandLine& cmd)
     loaded = readConfiguredKeel(config, cmd.input);
     job.config = RunConfig(std::move(config));
     checkReplayable(job.config, cmd.input);
+    checkKeelFitsMemory(job.config, loaded, cmd.input);
   }
   catch (const ConfigError& e)
   {

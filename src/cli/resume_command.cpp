@@ -16,6 +16,7 @@ int runResumeCommand(const std::vector<std::string>& args)
 {
   std::string dir;
   double interval_s = 0.0;
+  refuseRepeatedOptions(args);
   for (std::size_t k = 0; k < args.size(); ++k)
   {
     if (args[k] == "--checkpoint-interval-s")

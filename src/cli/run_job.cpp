@@ -3,9 +3,13 @@
 // structure_command.cpp.
 #include "run_job.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <sstream>
+
+#include <unistd.h>
 
 #include "commands.h"
 #include "csv_writers.h"
@@ -90,16 +94,42 @@ nlohmann::json driveSummary(const DrivenRun& run)
   return out;
 }
 
-void checkReplayable(const RunConfig& config, const std::string& input)
+void checkReplayable(const DriveSettings& drive, const std::string& command_file, const std::string& input)
 {
-  const DriveSettings& d = config.keel().drive;
-  const bool commanded = takesCommands(d);
-  if (commanded && config.commandFile().empty())
+  const bool commanded = takesCommands(drive);
+  if (commanded && command_file.empty())
     throw ConfigError(input, "drive.command_file",
                       "missing: ridge_dem replays the commands of this file (time_s,velocity_mps); commands over ROS "
                       "are the node's (ridge_sim_node, ~drive/command)");
-  if (commanded && d.replay.empty())
-    throw ConfigError(input, "drive.command_file", config.commandFile() + " holds no commands");
+  if (commanded && drive.replay.empty())
+    throw ConfigError(input, "drive.command_file", command_file + " holds no commands");
+}
+
+void checkReplayable(const RunConfig& config, const std::string& input)
+{
+  checkReplayable(config.keel().drive, config.commandFile(), input);
+}
+
+void checkKeelFitsMemory(const RunConfig& config, const KeelFile& loaded, const std::string& input)
+{
+  if (!loaded.empty())
+    return;  // read already, within the file's size bound
+  const PunchSpec& spec = config.keel();
+  const double spheres =
+      static_cast<double>(keelBlockCount(spec)) * (spec.slab_blocks ? spec.slab_blocks->membersPerSlab() : 1.0);
+  const long pages = sysconf(_SC_PHYS_PAGES), page_bytes = sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page_bytes <= 0)
+    return;  // the machine does not say
+  const double gib = 1024.0 * 1024.0 * 1024.0;
+  const double need_gib = spheres * kPackingBytesPerSphere / gib;
+  const double have_gib = static_cast<double>(pages) * static_cast<double>(page_bytes) / gib;
+  if (need_gib <= have_gib)
+    return;
+  std::ostringstream what;
+  what << "a keel of about " << spheres << " spheres needs about " << need_gib << " GiB to pack ("
+       << kPackingBytesPerSphere << " bytes a sphere), more than the " << have_gib
+       << " GiB of this machine's memory: make the domain or the keel smaller, or its blocks larger";
+  throw ConfigError(input, "geometry.keel", what.str());
 }
 
 void prepareKeel(RunJob& job, const KeelFile& loaded, const char* command)
@@ -179,7 +209,18 @@ int finishRun(RunJob& job, DrivenRun& run, PunchSnapshots& snapshots, OutputSet&
       vtk->write(vtk_written, run.world());
   };
   writeVtk();
+  // How far the run is: its travel, or for a replay, which may hold the body still or move it back,
+  // the run time towards the end of the file's commands (its last time_s plus the watchdog's
+  // timeout), whichever is further.
   const double travel_m = run.drive().travelM();
+  const DriveSettings& drive = run.drive().settings();
+  const double replay_end_s = drive.replay.empty() ? 0.0 : drive.replay.back().time_s + drive.command_timeout_s;
+  const auto doneFraction = [&] {
+    double done = run.drive().travelledM() / travel_m;
+    if (replay_end_s > 0.0)
+      done = std::max(done, run.world().timeS() / replay_end_s);
+    return std::clamp(done, 0.0, 1.0);
+  };
   try
   {
     while (!run.finished())
@@ -188,7 +229,7 @@ int finishRun(RunJob& job, DrivenRun& run, PunchSnapshots& snapshots, OutputSet&
       writeVtk();
       if (job.snapshots)
         snapshots.afterStep(run);
-      progress.update(run.drive().travelledM() / travel_m, [&] {
+      progress.update(doneFraction(), [&] {
         char detail[160];
         std::snprintf(detail, sizeof detail, "d = %.3f m, F = %.1f kN, peak %.1f kN, bonds broken %zu",
                       run.displacementM(), run.forceN() / 1e3, run.peakForceN() / 1e3,

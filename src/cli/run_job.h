@@ -56,6 +56,17 @@ ResumedRun resumeRun(const std::string& payload, const std::string& name);
 /// drive.command_file of `input`) when the drive takes commands and the config names no file to
 /// replay (the body would hold still to the end of time).
 void checkReplayable(const RunConfig& config, const std::string& input);
+/// The same of a drive section and its command file ("": none), for the runs a sweep or a
+/// calibration plans, checked before any of them starts.
+void checkReplayable(const DriveSettings& drive, const std::string& command_file, const std::string& input);
+
+/// The heap a packing takes per sphere, about: a million blocks packed in 1.6 GB resident
+/// (docs/benchmarks.md), stepping then takes about 0.9 KiB a block.
+constexpr double kPackingBytesPerSphere = 2048.0;
+/// Throws ConfigError (key geometry.keel of `input`) when the keel the run would pack (none when
+/// `loaded` holds it) needs more memory than the machine has, so that it is refused before
+/// anything is allocated or written, not ended by std::bad_alloc or the kernel's OOM killer.
+void checkKeelFitsMemory(const RunConfig& config, const KeelFile& loaded, const std::string& input);
 
 /// The keel of a new run: packed from the config and seed, or its packing.file's blocks
 /// (`loaded`, read and checked already). Prints what it did on stderr as `command`.

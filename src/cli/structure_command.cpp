@@ -83,6 +83,7 @@ int runStructureCommand(const CommandLine& cmd)
     loaded = readConfiguredKeel(config.spec.keel, config.packing_file, cmd.input);
     job.config = RunConfig(std::move(config));
     checkReplayable(job.config, cmd.input);
+    checkKeelFitsMemory(job.config, loaded, cmd.input);
   }
   catch (const ConfigError& e)
   {

@@ -29,6 +29,7 @@ struct SweepCommandLine
 SweepCommandLine parseSweepCommandLine(const std::vector<std::string>& args)
 {
   SweepCommandLine cmd;
+  refuseRepeatedOptions(args);
   for (std::size_t k = 0; k < args.size(); ++k)
   {
     if (args[k] == "--out")
@@ -49,6 +50,9 @@ SweepCommandLine parseSweepCommandLine(const std::vector<std::string>& args)
     else
       throw ConfigError("command line", args[k], "unknown argument");
   }
+  if (!cmd.collect_dir.empty() && (cmd.jobs != 0 || cmd.slurm || !cmd.out_dir.empty()))
+    throw ConfigError("command line", cmd.jobs != 0 ? "--jobs" : cmd.slurm ? "--slurm" : "--out",
+                      "applies to running a sweep (SWEEP.yaml --out DIR), not to --collect DIR");
   const int modes = !cmd.sweep_file.empty() + !cmd.collect_dir.empty() + !cmd.task_dir.empty();
   if (modes != 1 || (!cmd.sweep_file.empty() && cmd.out_dir.empty()))
     throw ConfigError("command line", "", "expected SWEEP.yaml --out DIR [--jobs N] [--slurm], or --collect DIR");

@@ -11,6 +11,7 @@
 #include "ice_ridge_dem/engine/checkpoint_file.h"
 #include "ice_ridge_dem/engine/file_read.h"
 #include "ice_ridge_dem/engine/parallel.h"
+#include "run_job.h"
 
 namespace ice_ridge_dem
 {
@@ -46,7 +47,9 @@ PunchConfig loadRun(const SweepGrid& grid, const std::vector<std::string>& overr
 {
   try
   {
-    return loadPunchFile(grid.base_config, overrides);
+    PunchConfig config = loadPunchFile(grid.base_config, overrides);
+    checkReplayable(config.spec.drive, config.command_file, grid.base_config);  // as ridge_dem punch would
+    return config;
   }
   catch (const ConfigError& e)
   {

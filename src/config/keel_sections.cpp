@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <limits>
 #include <sstream>
+#include <vector>
 
 #include "ice_ridge_dem/config/command_file.h"
 #include "ice_ridge_dem/config/limits.h"
@@ -92,7 +93,8 @@ bool slabBlocksRequested(const YamlMap& top)
   return packing.choice("block_shape", { "sphere", "slab" }, "sphere") == "slab";
 }
 
-void readKeelAndLayer(const YamlMap& geometry, PunchGeometry& g, double max_block_radius_m, bool slab_blocks)
+void readKeelAndLayer(const YamlMap& geometry, PunchGeometry& g, double max_block_radius_m,
+                      const std::string& max_block_radius_from, bool slab_blocks)
 {
   const YamlMap keel = geometry.map("keel");
   g.keel_thickness_m = keel.number("thickness_m", Range{ 0.0, 50.0, true, false, false });
@@ -107,8 +109,13 @@ void readKeelAndLayer(const YamlMap& geometry, PunchGeometry& g, double max_bloc
   else
   {
     g.block_radius_min_m = keel.number("radius_min_m", Range::closed(limits::kMinRadiusM, 10.0));
-    g.block_radius_max_m =
-        keel.number("radius_max_m", Range{ g.block_radius_min_m, max_block_radius_m, false, false, false });
+    g.block_radius_max_m = keel.number("radius_max_m", Range::closed(g.block_radius_min_m, 10.0));
+    // The domain bounds it too: a block larger than that is the domain's fault as much as the
+    // block's, and a domain too small for radius_min_m would otherwise read as an empty range.
+    if (g.block_radius_max_m > max_block_radius_m)
+      keel.fail("radius_max_m", shortestNumber(g.block_radius_max_m) + " is more than the " +
+                                    shortestNumber(max_block_radius_m) + " m the domain allows (" +
+                                    max_block_radius_from + "): make the domain larger or the blocks smaller");
   }
   keel.finish();
   const YamlMap layer = geometry.map("consolidated_layer");
@@ -218,15 +225,20 @@ void checkKeelRunLength(const YamlMap& top, const PunchSpec& s, const std::strin
     bond_step_s = s.time_step_bond_fraction * 2.0 / std::sqrt(bondedOmegaSqPerS2(1.0 / mass_kg, stiffness_npm));
   }
   const bool bonds_set_it = bond_step_s < rayleigh_step_s;
-  checkStepCount(top.file(), bonds_set_it ? "run.time_step_bond_fraction" : key, run_time_s,
-                 std::min(rayleigh_step_s, bond_step_s),
-                 (bonds_set_it ? std::string("at most, run.time_step_bond_fraction of the stability bound of a bond of "
-                                             "bond.disk_scale times geometry.keel.radius_min_m on a block of "
-                                             "radius_max_m; ")
-                               : std::string("at most, run.time_step_fraction of the Rayleigh step of a block of "
-                                             "geometry.keel.radius_max_m, from material.density_kgpm3, "
-                                             "youngs_modulus_pa and poisson_ratio; ")) +
-                     length_from + " is the run's length");
+  const std::string step_origin =
+      bonds_set_it ? std::string("at most, run.time_step_bond_fraction of the stability bound of a bond of "
+                                 "bond.disk_scale times geometry.keel.radius_min_m on a block of radius_max_m; ")
+                   : std::string("at most, run.time_step_fraction of the Rayleigh step of a block of "
+                                 "geometry.keel.radius_max_m, from material.density_kgpm3, youngs_modulus_pa and "
+                                 "poisson_ratio; ");
+  const double step_s = std::min(rayleigh_step_s, bond_step_s);
+  checkStepCount(top.file(), bonds_set_it ? "run.time_step_bond_fraction" : key, run_time_s, step_s,
+                 step_origin + length_from + " is the run's length");
+  // A replayed run goes on until its last command has been taken and the watchdog holds the body
+  // (or its travel ends first): the file's last time_s plus drive.command_timeout_s bounds it.
+  if (const std::vector<VelocityCommand>& replay = s.drive.replay; !replay.empty())
+    checkStepCount(top.file(), "drive.command_file", replay.back().time_s + s.drive.command_timeout_s, step_s,
+                   step_origin + "the file's last time_s plus drive.command_timeout_s bounds the run's length");
 }
 
 namespace

@@ -46,7 +46,8 @@ PunchConfig readPunchConfig(const YAML::Node& root, const std::string& file)
   const YamlMap geometry = top.map("geometry");
   PunchGeometry& g = s.geometry;
   g.domain_radius_m = geometry.number("domain_radius_m", Range{ 0.5, 100.0, false, false, false });
-  readKeelAndLayer(geometry, g, 0.25 * g.domain_radius_m, slabBlocksRequested(top));
+  readKeelAndLayer(geometry, g, 0.25 * g.domain_radius_m, "a quarter of geometry.domain_radius_m",
+                   slabBlocksRequested(top));
   const YamlMap indenter = geometry.map("indenter");
   g.indenter_diameter_m =
       indenter.number("diameter_m", Range{ 0.0, 2.0 * g.domain_radius_m - 2.0 * g.block_radius_max_m, true, true, false });

@@ -42,7 +42,8 @@ StructureConfig readStructureConfig(const YAML::Node& root, const std::string& f
   box.width_m = domain.number("width_m", Range::closed(1.0, 200.0));
   domain.finish();
   g.domain_box = box;
-  readKeelAndLayer(geometry, g, 0.125 * std::min(box.length_m, box.width_m), slabBlocksRequested(top));
+  readKeelAndLayer(geometry, g, 0.125 * std::min(box.length_m, box.width_m),
+                   "an eighth of the smaller of geometry.domain.length_m and width_m", slabBlocksRequested(top));
   geometry.finish();
 
   // The structure stays a block's diameter (4 radius_max_m across) inside the domain's sides, and

@@ -24,9 +24,10 @@ void readMaterialAndWater(const YamlMap& top, PunchSpec& spec);
 /// whose sphere radius keys a slab keel leaves out.
 bool slabBlocksRequested(const YamlMap& top);
 /// geometry.keel and geometry.consolidated_layer (both finished); the largest block radius is
-/// at most `max_block_radius_m` (a quarter of the domain's smallest half extent); with slab
-/// blocks the radius keys must be absent.
-void readKeelAndLayer(const YamlMap& geometry, PunchGeometry& g, double max_block_radius_m, bool slab_blocks);
+/// at most `max_block_radius_m` (a quarter of the domain's smallest half extent, which
+/// `max_block_radius_from` names for the message); with slab blocks the radius keys must be absent.
+void readKeelAndLayer(const YamlMap& geometry, PunchGeometry& g, double max_block_radius_m,
+                      const std::string& max_block_radius_from, bool slab_blocks);
 /// `packing` (finished), and the keel's size against packing.max_blocks (the domain and the
 /// keel read already).
 void readPackingSection(const YamlMap& top, PunchSpec& spec, std::string& packing_file, long& max_blocks);
