@@ -52,7 +52,8 @@ public:
   /// commit().
   std::string stagedPath(const std::string& name);
   /// Renames every staged output into place (one never written is skipped, and an older file of
-  /// its name removed); throws std::runtime_error when one cannot be.
+  /// its name removed). The older outputs go aside first (DIR/.NAME.old) and are removed last;
+  /// when a rename fails, every file goes back where it was and std::runtime_error names it.
   void commit();
 
 private:

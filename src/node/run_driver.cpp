@@ -312,7 +312,10 @@ void RunDriver::serveQueue(bool steps_too)
         work_ = drive_pending_.has_value();
         return;
       }
-      if (!steps_too && queue_.front().command.kind == DriverCommand::Kind::Step)
+      // Between the steps of a paced run a ~step waits for the next turn, which serves it (a
+      // step cannot run inside a step). Within a ~step one is served, and so refused at once:
+      // left at the front, it held every command behind it until the first one ended.
+      if (!steps_too && !stepping_ && queue_.front().command.kind == DriverCommand::Kind::Step)
         return;
       pending = std::move(queue_.front());
       queue_.pop_front();

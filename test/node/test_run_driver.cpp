@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <mutex>
+#include <thread>
 #include <unistd.h>
 #include <vector>
 
@@ -127,6 +128,13 @@ class CommandDriverTest : public DriverTest
 {
 protected:
   CommandDriverTest() : DriverTest({ "drive.mode=command", "drive.command_timeout_s=0.5" }) {}
+};
+
+/// The slowest indenter: 0.2 m of travel is millions of steps, more than one ~step may ask for.
+class SlowDriverTest : public DriverTest
+{
+protected:
+  SlowDriverTest() : DriverTest({ "run.indenter_velocity_mps=0.0001" }) {}
 };
 }  // namespace
 
@@ -298,6 +306,31 @@ TEST_F(DriverTest, APauseWhileRunningTakesNoStepAfterItsAnswer)
     EXPECT_EQ(driver->status().snapshot.step, stepped.step);
     ASSERT_TRUE(driver->call(command(DriverCommand::Kind::Stop)).success);
   }
+  driver->stop();
+}
+
+TEST_F(SlowDriverTest, ASecondStepWhileOneStepsIsRefusedAtOnceAndHoldsUpNoOtherCommand)
+{
+  // A ~step queued during another waited at the front of the queue until the first one ended,
+  // and every command behind it (a stop, a pause, a reset) with it; then it was carried out.
+  Recorder recorder;
+  auto driver = makeDriver(recorder);
+  DriverReply long_reply;
+  std::thread long_step([&] { long_reply = driver->call(step(kMaxLockstepSteps)); });
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (driver->status().snapshot.step == 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  const DriverReply second = driver->call(step(1));
+  EXPECT_FALSE(second.success);
+  EXPECT_EQ(second.message, "refused: another ~step is under way");
+  const DriverReply stopped = driver->call(command(DriverCommand::Kind::Stop));
+  EXPECT_TRUE(stopped.success) << stopped.message;
+  long_step.join();
+  // The stop came between two slices of the long step, which then ended early.
+  EXPECT_NE(long_reply.message.find("took "), std::string::npos) << long_reply.message;
+  EXPECT_EQ(long_reply.message.find("took " + std::to_string(kMaxLockstepSteps) + " of"), std::string::npos)
+      << long_reply.message;
+  EXPECT_NE(long_reply.message.find("phase stopped"), std::string::npos) << long_reply.message;
   driver->stop();
 }
 
