@@ -50,6 +50,12 @@ void RunDriver::setRealTimeFactor(double factor)
   wake_.notify_all();
 }
 
+void RunDriver::setMessage(const std::string& message)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  message_ = message;
+}
+
 RunDriver::~RunDriver()
 {
   stop();

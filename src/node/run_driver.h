@@ -177,6 +177,9 @@ public:
   /// (checkRealTimeFactor). Takes effect within a slice, in any phase.
   void setRealTimeFactor(double factor);
   double realTimeFactor() const { return real_time_factor_; }
+  /// The status message from now on (until a phase change or an answer sets another): what the
+  /// node decided itself, as a dynamic_reconfigure pace taken or refused.
+  void setMessage(const std::string& message);
 
   /// What the status reports, without waiting for the engine.
   struct Status

@@ -526,6 +526,7 @@ void SimNode::reconfigure(RidgeSimConfig& requested, uint32_t)
     if (const auto error = checkRealTimeFactor(requested.real_time_factor, "real_time_factor"))
     {
       ROS_WARN("ridge_sim: dynamic_reconfigure: refused: %s; nothing changed", error->c_str());
+      driver_->setMessage("dynamic_reconfigure refused: " + *error);  // as a refused bond change
       requested.real_time_factor = current.real_time_factor;
     }
     else
@@ -533,6 +534,7 @@ void SimNode::reconfigure(RidgeSimConfig& requested, uint32_t)
       driver_->setRealTimeFactor(requested.real_time_factor);
       current.real_time_factor = requested.real_time_factor;
       ROS_INFO("ridge_sim: dynamic_reconfigure: real_time_factor %g", requested.real_time_factor);
+      driver_->setMessage("dynamic_reconfigure: real_time_factor " + shortestNumber(requested.real_time_factor));
     }
   }
   const RunDriver::Status status = driver_->status();

@@ -242,6 +242,10 @@ class NodeTest(unittest.TestCase):
         self.assertEqual(self.get_bonds().strength_pa, 1.4e5)
         refused = client.update_configuration({"disk_scale": 0.05})  # outside the paper's [0.1, 1]
         self.assertEqual(refused["disk_scale"], 0.5)
+        huge = client.update_configuration({"strength_pa": 1e13})  # the .cfg's old limit clamped it to 1e12
+        self.assertEqual(huge["strength_pa"], 1.4e5)
+        wait_until(lambda: "strength_pa" in self.statuses[-1].message, 10)
+        self.assertIn("strength_pa: 1e+13 is outside", self.statuses[-1].message)
         velocity = client.get_configuration(timeout=10)["indenter_velocity_mps"]  # an earlier run's
         slow = client.update_configuration({"indenter_velocity_mps": 5e-324})  # outside [1e-4, 1]
         self.assertEqual(slow["indenter_velocity_mps"], velocity)
@@ -429,9 +433,14 @@ class NodeTest(unittest.TestCase):
         time.sleep(2.5)
         self.assertLess(self.statuses[-1].real_time_factor, 0.6)
         self.assertGreater(self.statuses[-1].real_time_factor, 0.2)
-        for bad in (-1.0, 5e-324):
+        # 1e7 and -5e6 lay beyond the .cfg's old limits: the server clamped them to 1e6 (taken
+        # without a word) and -1e6 (refused as "-1e+06"). The status names the value given.
+        for bad, shown in ((-1.0, "-1 is"), (5e-324, "5e-324"), (1e7, "1e+07"), (-5e6, "-5e+06")):
             refused = client.update_configuration({"real_time_factor": bad})
             self.assertEqual(refused["real_time_factor"], 0.5, bad)
+            self.assertTrue(wait_until(lambda: "real_time_factor" in self.statuses[-1].message
+                                       and shown in self.statuses[-1].message, 10),
+                            (bad, self.statuses[-1].message))
         self.assertEqual(rospy.ServiceProxy(NS + "get_physics_properties", GetPhysicsProperties)()
                          .target_real_time_factor, 0.5)
         client.update_configuration({"real_time_factor": 0.0})
