@@ -496,11 +496,13 @@ DriverReply RunDriver::start(const DriverCommand& c, bool paused)
   return replyOf(true, m.str());
 }
 
-// A new run of the config in force on the keel, bonds formed; the clock goes on from the last.
+// A new run of the config in force on the keel, bonds formed; the clock goes on from the last,
+// one step on: the new run's start is a new stamp, so that its body's pose there (back at the
+// start) does not share a stamp with the last run's end (tf2 drops such a second pose).
 void RunDriver::makeRun()
 {
   if (run_)
-    clock_offset_s_ += run_->world().timeS();
+    clock_offset_s_ += run_->world().timeS() + run_->world().timeStepS();
   {
     std::lock_guard<std::mutex> lock(mutex_);
     run_config_ = config_;

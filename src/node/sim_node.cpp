@@ -185,8 +185,18 @@ void SimNode::onSample(const DrivenRun& run, const DrivenSample& sample, const D
   bag_.write(bonds_pub_.getTopic(), stamp, bonds);
   tf2_msgs::TFMessage tf;
   tf.transforms.push_back(bodyTransform(run.bodyPositionM(), stamp, world_frame_, body_frame_));
+  if (broadcastBodyTf(tf, clock_s))
+    bag_.write("/tf", stamp, tf);
+}
+
+bool SimNode::broadcastBodyTf(const tf2_msgs::TFMessage& tf, double stamp_s)
+{
+  std::lock_guard<std::mutex> lock(tf_mutex_);
+  if (!(stamp_s > last_tf_stamp_s_))
+    return false;
   tf_pub_.publish(tf);
-  bag_.write("/tf", stamp, tf);
+  last_tf_stamp_s_ = stamp_s;
+  return true;
 }
 
 void SimNode::onCommandTaken(uint32_t, const VelocityCommand& command)
@@ -323,15 +333,12 @@ void SimNode::onStatusTimer()
   status_rtf_ = real_time_factor;
   publishStatus(status, real_time_factor);
   publishClock(snapshot.clock_s);
-  // A body standing still (not running): its tf once as the phase begins, at a new stamp.
+  // A body standing still (not running): its tf once as the phase begins, at a stamp later than
+  // any sent (a ~step's samples, paused meanwhile, may be ahead of this snapshot: then they said it).
   const std::pair<Phase, uint32_t> idle{ status.phase, status.run_id };
-  if (status.phase != Phase::Running && idle != idle_tf_sent_ && snapshot.clock_s != last_tf_stamp_s_)
-    if (const auto tf = idleTransform(snapshot))
-    {
-      tf_pub_.publish(*tf);
+  if (status.phase != Phase::Running && idle != idle_tf_sent_)
+    if (const auto tf = idleTransform(snapshot); tf && broadcastBodyTf(*tf, snapshot.clock_s))
       idle_tf_sent_ = idle;
-      last_tf_stamp_s_ = snapshot.clock_s;
-    }
   if (status.phase == Phase::Running)
     idle_tf_sent_ = { Phase::Running, status.run_id };
   diagnostics_->force_update();  // under use_sim_time the updater's own period stands still while idle

@@ -118,6 +118,10 @@ private:
   void publishStatus(const RunDriver::Status& status, double real_time_factor);
   void publishClock(double clock_s);
   void openBag(uint32_t run_id);
+  /// Broadcasts the body's tf at `stamp_s` if that is later than the last one's (the engine's
+  /// samples and the status timer's idle pose both send it): tf2 drops a second pose at one stamp
+  /// and warns of a stamp that goes back. True when sent.
+  bool broadcastBodyTf(const tf2_msgs::TFMessage& tf, double stamp_s);
 
   const NodeOptions options_;
   const BodyTopics topics_;
@@ -130,7 +134,8 @@ private:
   std::unique_ptr<tf2_ros::StaticTransformBroadcaster> static_tf_;
   geometry_msgs::TransformStamped section_tf_;  ///< /tf_static, also the first message of every bag
   std::pair<Phase, uint32_t> idle_tf_sent_{ Phase::Packing, ~0u };  ///< status timer only
-  double last_tf_stamp_s_ = -1.0;  ///< status timer only
+  std::mutex tf_mutex_;
+  double last_tf_stamp_s_ = -1.0;  ///< the last body /tf broadcast (samples and idle), under tf_mutex_
   BagRecorder bag_;
   std::mutex run_info_mutex_;
   std_msgs::String run_info_;

@@ -385,6 +385,41 @@ class NodeTest(unittest.TestCase):
         self.assertGreater(len(bonds[0]["state"]), 0)
         self.assertEqual(bonds[-1]["state"].count(2), samples[-1].bonds_broken)
 
+    def test_9e_tf_stamps_only_go_forward(self):
+        """The indenter's /tf never comes twice at one stamp nor goes back: a new run's start (its
+        pose back at z = 0) shared the stamp of the last run's end, and while a ~step ran (paused)
+        the status timer's idle pose, of an older snapshot, came among its samples."""
+        from tf2_msgs.msg import TFMessage
+        from ice_ridge_dem.srv import Step
+        self.wait_phase_in(("ready", "stopped", "done"), 60)
+        seen = []
+        sub = rospy.Subscriber("/tf", TFMessage, lambda m: seen.extend(
+            (t.header.stamp.to_sec(), t.transform.translation.z) for t in m.transforms if t.child_frame_id == "indenter"),
+            queue_size=100000)
+        try:
+            self.assertTrue(wait_until(lambda: seen, 5))
+            for _ in range(2):
+                started = self.start(0.002, 1.5)
+                self.assertTrue(started.success, started.message)
+                time.sleep(1.0)
+                self.stop()
+                self.wait_phase("stopped", 10)
+                time.sleep(1.5)  # the status timer's idle pose
+            stepped = rospy.ServiceProxy(NS + "step", Step)(steps=20000)  # a new run, held paused
+            self.assertTrue(stepped.success, stepped.message)
+            time.sleep(1.5)
+            self.assertTrue(self.pause(False).success)  # resumed: the rest of the run
+            time.sleep(0.5)
+            self.stop()
+            self.wait_phase("stopped", 10)
+            time.sleep(1.5)
+        finally:
+            sub.unregister()
+        stamps = [t for t, _ in seen]
+        backwards = [(a, b) for a, b in zip(stamps, stamps[1:]) if not b > a]
+        self.assertEqual(backwards, [], "stamps not strictly increasing (of %d)" % len(stamps))
+        self.assertTrue(any(z == 0.0 for _, z in seen[1:]), "no new run's start pose")
+
     def wait_phase_in(self, phases, timeout):
         self.assertTrue(wait_until(lambda: self.statuses and self.statuses[-1].phase in phases, timeout),
                         "none of %s reached" % (phases,))
