@@ -1,6 +1,7 @@
 // The motion law of a driven body: schedule, command (with its watchdog) and compliant.
 #include "ice_ridge_dem/engine/drive.h"
 
+#include <charconv>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -79,9 +80,14 @@ std::optional<std::string> checkDriveCommand(const DriveSettings& s, double velo
            ": the body follows its schedule and takes no commands";
   if (!std::isfinite(velocity_mps) || std::abs(velocity_mps) > s.max_command_speed_mps)
   {
+    // The value as given, to its last digit (1.0000001, not 1), and NaN by name.
+    char given[32] = "NaN";
+    if (!std::isnan(velocity_mps))
+      *std::to_chars(given, given + sizeof given - 1, velocity_mps).ptr = '\0';
     std::ostringstream out;
-    out << "velocity_mps: " << velocity_mps << " is outside the allowed range [" << -s.max_command_speed_mps << ", "
-        << s.max_command_speed_mps << "]; the body keeps its last valid command";
+    out << "velocity_mps: " << given << (std::isnan(velocity_mps) ? " is not allowed (allowed range [" : " is outside the allowed range [")
+        << -s.max_command_speed_mps << ", " << s.max_command_speed_mps << "]" << (std::isnan(velocity_mps) ? ")" : "")
+        << "; the body keeps its last valid command";
     return out.str();
   }
   return std::nullopt;

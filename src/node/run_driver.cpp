@@ -217,7 +217,14 @@ void RunDriver::updateSnapshot()
     s.drive_mode = run_->drive().mode();
   }
   else
+  {
+    // Packing: the physics the run will have are the config's (it said gravity 0 and no water).
     s.sim_time_s = packing_time_s_;
+    const RunConfig config = this->config();
+    s.gravity_mps2 = WorldSettings().gravity_mps2;
+    s.water = config.keel().water;
+    s.drive_mode = config.keel().drive.mode;
+  }
   std::lock_guard<std::mutex> lock(mutex_);
   snapshot_ = s;
 }
@@ -885,12 +892,14 @@ DriverReply RunDriver::stepLockstep(const DriverCommand& c)
   if (stepping_)
     return replyOf(false, "refused: another ~step is under way");
   Phase phase_before = Phase::Packing;
+  PhaseTransition transition;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     phase_before = phase_;
-    if (const PhaseTransition t = nextPhase(phase_, PhaseEvent::Step); !t.accepted)
-      return DriverReply{ false, t.reason, run_id_ };
+    transition = nextPhase(phase_, PhaseEvent::Step);
   }
+  if (!transition.accepted)
+    return replyOf(false, transition.reason);  // with the run's state, as every other answer
   const bool by_steps = c.steps > 0;
   if (by_steps == (c.duration_s != 0.0))
     return replyOf(false, "refused: give one of steps (in [1, " + std::to_string(kMaxLockstepSteps) +
@@ -916,8 +925,12 @@ DriverReply RunDriver::stepLockstep(const DriverCommand& c)
     std::optional<std::string> refused;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      refused = checkDriveCommand((phase_before == Phase::Paused ? run_config_ : config_).keel().drive,
-                                  *c.drive_velocity_mps);
+      const DriveSettings& drive = (phase_before == Phase::Paused ? run_config_ : config_).keel().drive;
+      // The mode first (a command of 0 is in range), then the value by the request's field name.
+      refused = checkDriveCommand(drive, 0.0);
+      if (!refused)
+        refused = outsideRange("command_velocity_mps", *c.drive_velocity_mps,
+                               Range::closed(-drive.max_command_speed_mps, drive.max_command_speed_mps));
     }
     if (refused)
       return replyOf(false, "refused: " + *refused);

@@ -2,6 +2,7 @@
 // lockstep's determinism, the goal replacement, the drive commands and their refusals.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <mutex>
 #include <thread>
 #include <unistd.h>
@@ -334,6 +335,53 @@ TEST_F(SlowDriverTest, ASecondStepWhileOneStepsIsRefusedAtOnceAndHoldsUpNoOtherC
   driver->stop();
 }
 
+TEST_F(SlowDriverTest, AStepRefusedWhileRunningAnswersWithTheRunsState)
+{
+  // It answered sim_time_s 0, force_n 0, step 0, as if there were no run.
+  Recorder recorder;
+  auto driver = makeDriver(recorder);
+  ASSERT_TRUE(driver->call(command(DriverCommand::Kind::Start)).success);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (driver->status().snapshot.step == 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  const DriverReply refused = driver->call(step(1));
+  EXPECT_FALSE(refused.success);
+  EXPECT_NE(refused.message.find("running"), std::string::npos) << refused.message;
+  EXPECT_GT(refused.step, 0u);
+  EXPECT_GT(refused.sim_time_s, 0.0);
+  EXPECT_EQ(refused.run_id, driver->status().run_id);
+  EXPECT_TRUE(driver->call(command(DriverCommand::Kind::Stop)).success);
+  driver->stop();
+}
+
+TEST(PackingDriver, ThePhysicsWhilePackingAreTheConfigs)
+{
+  // ~get_physics_properties gave gravity (0, 0, 0) and no water while the keel was packed.
+  const RunConfig config(loadPunchFile(RIDGE_TEST_DATA "/punch_tiny.yaml"));
+  Recorder recorder;
+  RunDriver driver(DriverOptions{}, config, KeelFile{}, nullptr, recorder);  // no keel: it packs one
+  driver.start();
+  bool seen = false;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!seen && std::chrono::steady_clock::now() < deadline)
+  {
+    const RunDriver::Status s = driver.status();
+    if (s.phase != Phase::Packing)
+      break;
+    if (s.snapshot.sim_time_s > 0.0)  // the packing's first report
+    {
+      seen = true;
+      EXPECT_EQ(s.snapshot.gravity_mps2, Vec3(0.0, 0.0, -9.81));
+      ASSERT_TRUE(s.snapshot.water.has_value());
+      EXPECT_EQ(s.snapshot.water->density_kgpm3, config.keel().water.density_kgpm3);
+      EXPECT_EQ(s.snapshot.drive_mode, DriveMode::Schedule);
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  EXPECT_TRUE(seen) << "the packing ended before a report was seen";
+  driver.stop();
+}
+
 TEST_F(DriverTest, AResetDuringARunEndsItAsStoppedByTheReset)
 {
   Recorder recorder;
@@ -353,8 +401,11 @@ TEST_F(CommandDriverTest, ARefusedStepStartsNoRunAndTheRequestsCommandWinsOverAT
   auto driver = makeDriver(recorder);
   const DriverReply refused = driver->call(step(5, 3.0));
   EXPECT_FALSE(refused.success);
-  EXPECT_NE(refused.message.find("velocity_mps: 3 is outside the allowed range [-1, 1]"), std::string::npos)
-      << refused.message;
+  // By the request's field, the value as given (it said "velocity_mps: 1" for 1.0000001).
+  EXPECT_EQ(refused.message, "refused: command_velocity_mps: 3 is outside the allowed range [-1, 1]");
+  EXPECT_EQ(driver->call(step(5, 1.0000001)).message,
+            "refused: command_velocity_mps: 1.0000001 is outside the allowed range [-1, 1]");
+  EXPECT_EQ(driver->call(step(5, std::nan(""))).message.rfind("refused: command_velocity_mps: NaN is not allowed", 0), 0u);
   EXPECT_EQ(driver->status().phase, Phase::Ready);
   EXPECT_EQ(driver->status().run_id, 0u);
   EXPECT_TRUE(recorder.started.empty());

@@ -176,7 +176,7 @@ class DriveNodeTest(unittest.TestCase):
                                (dict(duration_s=-1.0), "duration_s: -1 is outside the allowed range"),
                                (dict(duration_s=float("nan")), "duration_s: NaN is not allowed"),
                                (dict(steps=5, with_command=True, command_velocity_mps=3.0),
-                                "velocity_mps: 3 is outside the allowed range [-1, 1]")]:
+                                "command_velocity_mps: 3 is outside the allowed range [-1, 1]")]:
             res = self.step(**request)
             self.assertFalse(res.success, request)
             self.assertIn(words, res.message, request)

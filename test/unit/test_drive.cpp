@@ -216,6 +216,11 @@ TEST(CommandDrive, ARefusedCommandChangesNothingAndAScheduleTakesNone)
     EXPECT_EQ(refused->rfind("velocity_mps: ", 0), 0u) << *refused;
     EXPECT_NE(refused->find("[-1, 1]"), std::string::npos) << *refused;
   }
+  // The value as given, to its last digit (it read "1 is outside"), and NaN by name.
+  EXPECT_EQ(*drive.command(0.4, 1.0000001),
+            "velocity_mps: 1.0000001 is outside the allowed range [-1, 1]; the body keeps its last valid command");
+  EXPECT_EQ(*drive.command(0.4, std::nan("")),
+            "velocity_mps: NaN is not allowed (allowed range [-1, 1]); the body keeps its last valid command");
   EXPECT_EQ(drive.commandedVelocityMps(), 0.05);
   EXPECT_EQ(drive.commandsTaken().size(), 1u);
   // A refused command does not feed the watchdog: 0.5 s after the valid one, the body holds.
