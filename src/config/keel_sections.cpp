@@ -109,13 +109,15 @@ void readKeelAndLayer(const YamlMap& geometry, PunchGeometry& g, double max_bloc
   else
   {
     g.block_radius_min_m = keel.number("radius_min_m", Range::closed(limits::kMinRadiusM, 10.0));
-    g.block_radius_max_m = keel.number("radius_max_m", Range::closed(g.block_radius_min_m, 10.0));
-    // The domain bounds it too: a block larger than that is the domain's fault as much as the
-    // block's, and a domain too small for radius_min_m would otherwise read as an empty range.
-    if (g.block_radius_max_m > max_block_radius_m)
-      keel.fail("radius_max_m", shortestNumber(g.block_radius_max_m) + " is more than the " +
-                                    shortestNumber(max_block_radius_m) + " m the domain allows (" +
-                                    max_block_radius_from + "): make the domain larger or the blocks smaller");
+    // The domain bounds it too: a domain too small even for radius_min_m read as an empty range
+    // ([0.2275, 0.125]) naming only the block; it is the domain's to say.
+    if (max_block_radius_m < g.block_radius_min_m)
+      keel.fail("radius_max_m", "the domain allows blocks of at most " + shortestNumber(max_block_radius_m) + " m (" +
+                                    max_block_radius_from + "), less than radius_min_m " +
+                                    shortestNumber(g.block_radius_min_m) +
+                                    ": make the domain larger or the blocks smaller");
+    g.block_radius_max_m =
+        keel.number("radius_max_m", Range{ g.block_radius_min_m, max_block_radius_m, false, false, false });
   }
   keel.finish();
   const YamlMap layer = geometry.map("consolidated_layer");

@@ -232,8 +232,8 @@ TEST(SecondRetest, ADomainTooSmallForTheBlocksNamesTheDomain)
   const CliRun run = runRidgeDem({ "structure", config, "--out", freshDirectory("small_domain") + "/out", "--set",
                                    "geometry.domain.length_m=1" },
                                  "small_domain");
-  expectOneLineRefusal(run, "geometry.keel.radius_max_m: 0.4725 is more than the 0.125 m the domain allows (an eighth "
-                            "of the smaller of geometry.domain.length_m and width_m)");
+  expectOneLineRefusal(run, "geometry.keel.radius_max_m: the domain allows blocks of at most 0.125 m (an eighth of "
+                            "the smaller of geometry.domain.length_m and width_m), less than radius_min_m 0.2275");
 }
 
 TEST(SecondRetest, AKeelLargerThanTheMachinesMemoryIsRefusedBeforePacking)
