@@ -29,7 +29,7 @@ std::string quickConfig()
 }
 
 /// Exit 2, one line, every text of `expected` in it, no number of 30 digits, no output written.
-void expectOneLineRefusal(const CliRun& run, const std::vector<std::string>& expected)
+void expectRefusalHoldingAll(const CliRun& run, const std::vector<std::string>& expected)
 {
   EXPECT_EQ(run.exit_code, 2) << run.stderr_text;
   EXPECT_EQ(std::count(run.stderr_text.begin(), run.stderr_text.end(), '\n'), 1) << run.stderr_text;
@@ -54,7 +54,7 @@ TEST(BadInputSurvey, AnOverrideWithAnEmptyKeyIsRefusedNamingIt)
 {
   const std::string scene = testData("pair_collision.yaml");
   for (const std::string path : { "duration_s.", "..", ".duration_s", "material..density_kgpm3" })
-    expectOneLineRefusal(runCli("scene", scene, { path + "=1" }, "survey_empty_key"),
+    expectRefusalHoldingAll(runCli("scene", scene, { path + "=1" }, "survey_empty_key"),
                          { path + ": an empty key in the dotted path" });
 }
 
@@ -63,28 +63,28 @@ TEST(BadInputSurvey, AMisspeltRequiredKeyIsNamedBesideTheMissingOne)
 {
   const std::string punch = writeTempFile(
       "survey_misspelt_keel.yaml", replaced(readText(quickConfig()), "keel: {thickness_m:", "keel: {thcikness_m:"));
-  expectOneLineRefusal(runCli("punch", punch, {}, "survey_misspelt_punch"),
+  expectRefusalHoldingAll(runCli("punch", punch, {}, "survey_misspelt_punch"),
                        { "geometry.keel.thickness_m: missing required key (found geometry.keel.thcikness_m: a "
                          "misspelling of thickness_m?)" });
   const std::string scene = writeTempFile(
       "survey_misspelt_scene.yaml",
       replaced(readText(testData("pair_collision.yaml")), "duration_s:", "durtaion_s:"));
-  expectOneLineRefusal(runCli("scene", scene, {}, "survey_misspelt_scene"),
+  expectRefusalHoldingAll(runCli("scene", scene, {}, "survey_misspelt_scene"),
                        { "duration_s: missing required key (found durtaion_s: a misspelling of duration_s?)" });
   const std::string no_particles = writeTempFile(
       "survey_misspelt_particles.yaml", replaced(readText(testData("pair_collision.yaml")), "particles:", "partciles:"));
-  expectOneLineRefusal(runCli("scene", no_particles, {}, "survey_misspelt_particles"),
+  expectRefusalHoldingAll(runCli("scene", no_particles, {}, "survey_misspelt_particles"),
                        { "particles: a scene needs at least one particle (found partciles" });
   const std::string wall = writeTempFile(
       "survey_misspelt_wall.yaml", replaced(readText(example("kinematic_push.yaml")), "type: cylinder", "tpye: cylinder"));
-  expectOneLineRefusal(runCli("scene", wall, {}, "survey_misspelt_wall"),
+  expectRefusalHoldingAll(runCli("scene", wall, {}, "survey_misspelt_wall"),
                        { "walls.0.type: missing required key (plane | cylinder | ring) (found walls.0.tpye: a "
                          "misspelling of type?)" });
   // A key two edits away is another key, not a typo: radius_min_m removed says nothing of radius_max_m.
   const std::string removed = writeTempFile("survey_removed_min.yaml",
                                             replaced(readText(quickConfig()), "radius_min_m: 0.2275, ", ""));
   const CliRun run = runCli("punch", removed, {}, "survey_removed_min");
-  expectOneLineRefusal(run, { "geometry.keel.radius_min_m: missing required key" });
+  expectRefusalHoldingAll(run, { "geometry.keel.radius_min_m: missing required key" });
   EXPECT_EQ(run.stderr_text.find("misspelling"), std::string::npos) << run.stderr_text;
 }
 
@@ -95,10 +95,10 @@ TEST(BadInputSurvey, AMisspeltKinematicIsNamedAndTheScheduleCheckNamesTheKeyToSe
   const std::string raft = readText(example("bonded_raft.yaml"));
   const std::string misspelt =
       writeTempFile("survey_kinematic.yaml", replaced(raft, "kinematic: true", "kniematic: true"));
-  expectOneLineRefusal(runCli("scene", misspelt, { "duration_s=0.01" }, "survey_kinematic"),
+  expectRefusalHoldingAll(runCli("scene", misspelt, { "duration_s=0.01" }, "survey_kinematic"),
                        { "particles.7.kniematic: unknown key (did you mean 'kinematic'?)" });
   const std::string removed = writeTempFile("survey_no_kinematic.yaml", replaced(raft, "kinematic: true", ""));
-  expectOneLineRefusal(runCli("scene", removed, { "duration_s=0.01" }, "survey_no_kinematic"),
+  expectRefusalHoldingAll(runCli("scene", removed, { "duration_s=0.01" }, "survey_no_kinematic"),
                        { "particles.7.velocity_schedule: only a kinematic particle (particles.7.kinematic: true)" });
 }
 
@@ -158,7 +158,7 @@ TEST(BadInputSurvey, AbsurdPunchValuesAreRefusedNamingTheirKey)
     const CliRun run = runRidgeDem({ "punch", quickConfig(), "--out", out + "/out", "--set", "run.threads=1", "--set",
                                      "run.final_displacement_m=0.001", "--set", cases[k].first },
                                    "survey_absurd_punch_run_" + std::to_string(k), kTimeout);
-    expectOneLineRefusal(run, cases[k].second);
+    expectRefusalHoldingAll(run, cases[k].second);
     EXPECT_FALSE(fs::exists(out + "/out"));
   }
   // The bounds leave the shipped values and a stiff, thin-disk keel alone.
@@ -174,11 +174,11 @@ TEST(BadInputSurvey, AbsurdPunchValuesAreRefusedNamingTheirKey)
 // "the energy grew by -nan J").
 TEST(BadInputSurvey, AbsurdSceneValuesAreRefusedSayingWhy)
 {
-  expectOneLineRefusal(runCli("scene", testData("pair_collision.yaml"), { "material.youngs_modulus_pa=1e-300" },
+  expectRefusalHoldingAll(runCli("scene", testData("pair_collision.yaml"), { "material.youngs_modulus_pa=1e-300" },
                               "survey_scene_modulus"),
                        { "output_interval_s: 0.1 s: must be at least the time step, 1.17",
                          "material.density_kgpm3, youngs_modulus_pa" });
-  expectOneLineRefusal(runCli("scene", example("bonded_raft.yaml"), { "duration_s=0.01", "bond.disk_scale=1e-300" },
+  expectRefusalHoldingAll(runCli("scene", example("bonded_raft.yaml"), { "duration_s=0.01", "bond.disk_scale=1e-300" },
                               "survey_scene_disk"),
                        { "bond.disk_scale: 1e-300 is outside the allowed range [0.001, 1]" });
 }

@@ -27,25 +27,6 @@ namespace
 {
 namespace fs = std::filesystem;
 
-/// The one line a refused command prints: exit 2, a single line holding `expected`.
-void expectOneLineRefusal(const CliRun& run, const std::string& expected)
-{
-  EXPECT_EQ(run.exit_code, 2) << run.stderr_text;
-  EXPECT_EQ(run.stderr_text.find('\n'), run.stderr_text.size() - 1) << run.stderr_text;
-  EXPECT_NE(run.stderr_text.find(expected), std::string::npos) << expected << " not in " << run.stderr_text;
-}
-
-/// Every file in `dir` with its contents, to show that a refused command changed nothing.
-std::vector<std::pair<std::string, std::string>> contents(const std::string& dir)
-{
-  std::vector<std::pair<std::string, std::string>> files;
-  for (const auto& entry : fs::recursive_directory_iterator(dir))
-    if (entry.is_regular_file() && entry.path().filename() != ".ridge_dem.lock")
-      files.emplace_back(entry.path().string(), readText(entry.path().string()));
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
 /// A sweep file of one tiny run in a fresh directory beside a copy of its base.
 std::string tinySweep(const std::string& name)
 {
@@ -60,7 +41,7 @@ TEST(HostileRetest, ASecondWriterOfAnOutputDirectoryIsRefusedNamingTheFirst)
   const std::string out = freshDirectory("hostile_lock");
   ASSERT_EQ(runRidgeDem({ "punch", testData("punch_tiny.yaml"), "--out", out }, "hostile_lock_first").exit_code, 0);
   std::ofstream(out + "/checkpoint.bin") << "as if a run were cut";
-  const auto before = contents(out);
+  const auto before = directoryContents(out);
   // This test holds the directory as a running ridge_dem would.
   const DirectoryLock held(out, "the test's own run");
   const std::string holder = "in use by another ridge_dem (pid " + std::to_string(::getpid()) + ": the test's own run)";
@@ -78,7 +59,7 @@ TEST(HostileRetest, ASecondWriterOfAnOutputDirectoryIsRefusedNamingTheFirst)
     SCOPED_TRACE(writers[k][0] + " " + writers[k][1]);
     expectOneLineRefusal(runRidgeDem(writers[k], "hostile_lock_" + std::to_string(k)), out + " is " + holder);
   }
-  EXPECT_EQ(contents(out), before);
+  EXPECT_EQ(directoryContents(out), before);
 }
 
 TEST(HostileRetest, TwoPunchesStartedTogetherIntoOneDirectoryLeaveOneRunWhole)

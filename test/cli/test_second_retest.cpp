@@ -30,25 +30,6 @@ namespace
 {
 namespace fs = std::filesystem;
 
-/// The one line a refused command prints: exit 2, a single line holding `expected`.
-void expectOneLineRefusal(const CliRun& run, const std::string& expected)
-{
-  EXPECT_EQ(run.exit_code, 2) << run.stderr_text;
-  EXPECT_EQ(run.stderr_text.find('\n'), run.stderr_text.size() - 1) << run.stderr_text;
-  EXPECT_NE(run.stderr_text.find(expected), std::string::npos) << expected << " not in " << run.stderr_text;
-}
-
-/// Every regular file under `dir` with its contents.
-std::vector<std::pair<std::string, std::string>> contents(const std::string& dir)
-{
-  std::vector<std::pair<std::string, std::string>> files;
-  for (const auto& entry : fs::recursive_directory_iterator(dir))
-    if (entry.is_regular_file() && entry.path().filename() != ".ridge_dem.lock")
-      files.emplace_back(entry.path().string(), readText(entry.path().string()));
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
 /// Sets or clears the immutable attribute of `path` (which not even root may rename); false when
 /// the file system or the user cannot (the tests that need it are then skipped).
 bool setImmutable(const std::string& path, bool on)
@@ -180,7 +161,7 @@ TEST(SecondRetest, ACommitThatCannotMoveAnOlderOutputAsideLeavesTheOlderRunWhole
 {
   const std::string out = freshDirectory("commit_aside");
   ASSERT_EQ(runRidgeDem({ "punch", testData("punch_tiny.yaml"), "--out", out }, "commit_aside_1").exit_code, 0);
-  const auto before = contents(out);
+  const auto before = directoryContents(out);
   if (!setImmutable(out + "/summary.json", true))
     GTEST_SKIP() << "this file system or user cannot make a file immutable";
   const CliRun second = runRidgeDem({ "punch", testData("punch_tiny.yaml"), "--out", out, "--set", "run.seed=2" },
@@ -191,7 +172,7 @@ TEST(SecondRetest, ACommitThatCannotMoveAnOlderOutputAsideLeavesTheOlderRunWhole
       << second.stderr_text;
   EXPECT_NE(second.stderr_text.find(out + " keeps the older outputs"), std::string::npos) << second.stderr_text;
   // Before, force.csv and keel.csv were already seed 2's when the rename failed.
-  EXPECT_EQ(contents(out), before);
+  EXPECT_EQ(directoryContents(out), before);
   for (const auto& entry : fs::directory_iterator(out))
     EXPECT_EQ(entry.path().filename().string().find(".partial"), std::string::npos) << entry.path();
 }
@@ -201,7 +182,7 @@ TEST(SecondRetest, ACommitThatCannotPlaceANewOutputPutsTheOlderOnesBack)
   const std::string out = freshDirectory("commit_place");
   for (const char* name : { "a.csv", "b.csv", "c.csv" })
     std::ofstream(out + "/" + name) << "older " << name << "\n";
-  const auto before = contents(out);
+  const auto before = directoryContents(out);
   {
     OutputSet outputs(out, { "a.csv", "b.csv", "c.csv" }, "test");
     for (const char* name : { "a.csv", "b.csv", "c.csv" })
@@ -221,7 +202,7 @@ TEST(SecondRetest, ACommitThatCannotPlaceANewOutputPutsTheOlderOnesBack)
     }
     setImmutable(stuck, false);
   }  // the set removes what it staged
-  EXPECT_EQ(contents(out), before);
+  EXPECT_EQ(directoryContents(out), before);
 }
 
 TEST(SecondRetest, ADomainTooSmallForTheBlocksNamesTheDomain)

@@ -7,6 +7,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -89,6 +90,23 @@ std::string freshDirectory(const std::string& name)
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir.string();
+}
+
+void expectOneLineRefusal(const CliRun& run, const std::string& expected)
+{
+  EXPECT_EQ(run.exit_code, 2) << run.stderr_text;
+  EXPECT_EQ(run.stderr_text.find('\n'), run.stderr_text.size() - 1) << run.stderr_text;
+  EXPECT_NE(run.stderr_text.find(expected), std::string::npos) << expected << " not in " << run.stderr_text;
+}
+
+std::vector<std::pair<std::string, std::string>> directoryContents(const std::string& dir)
+{
+  std::vector<std::pair<std::string, std::string>> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir))
+    if (entry.is_regular_file() && entry.path().filename() != ".ridge_dem.lock")
+      files.emplace_back(entry.path().string(), readText(entry.path().string()));
+  std::sort(files.begin(), files.end());
+  return files;
 }
 
 std::string writeTempFile(const std::string& name, const std::string& text)

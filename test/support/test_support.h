@@ -2,6 +2,7 @@
 
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -68,6 +69,11 @@ int waitForProcess(int pid);
 /// The ridge_dem binary the CLI tests run: this build's, or $RIDGE_DEM_BINARY when set (to show
 /// that a test fails on an older build).
 std::string ridgeDemBinary();
+/// The one line a refused command prints: exit 2, a single line on stderr holding `expected`.
+void expectOneLineRefusal(const CliRun& run, const std::string& expected);
+/// Every regular file under `dir` (the lock file aside) with its contents, sorted: to show that a
+/// refused or failed command changed nothing.
+std::vector<std::pair<std::string, std::string>> directoryContents(const std::string& dir);
 /// Path of a file in test/data.
 std::string testData(const std::string& name);
 /// Path of a file in examples/.
