@@ -1,6 +1,7 @@
 // ridge_sim_node: the punch-through simulation served live over ROS.
 #include <ros/package.h>
 #include <ros/ros.h>
+#include <ros/service_manager.h>
 
 #include <atomic>
 #include <csignal>
@@ -89,6 +90,19 @@ void adoptSimulatedTime()
 }  // namespace
 }  // namespace ice_ridge_dem::node
 
+// Debian 12's rosconsole (1.14.3) against its log4cxx (1.0): one call of roscpp's ~get_loggers
+// (rosconsole list, rqt_logger_level) leaves log4cxx's logger repository freed, and the node then
+// dies at its next new log line (measured: a SIGSEGV in log4cxx::LogManager::getLoggerLS, in
+// roscpp's own onConnectionDropped, seconds after one call; ros/rosconsole#62 reports the same of
+// set_logger_level). The node withdraws both services, so that those tools are told the service is
+// not available instead of killing the simulation; log levels are set at start with
+// ROSCONSOLE_CONFIG_FILE (docs/node.md).
+static void withdrawLoggerServices()
+{
+  for (const char* service : { "/get_loggers", "/set_logger_level" })
+    ros::ServiceManager::instance()->unadvertiseService(ros::this_node::getName() + service);
+}
+
 int main(int argc, char** argv)
 {
   using namespace ice_ridge_dem::node;
@@ -97,6 +111,7 @@ int main(int argc, char** argv)
   std::signal(SIGTERM, onInterrupt);
   adoptSimulatedTime();
   ros::NodeHandle nh("~");
+  withdrawLoggerServices();
   try
   {
     const NodeOptions options =

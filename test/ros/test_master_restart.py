@@ -91,6 +91,8 @@ class MasterRestartTest(unittest.TestCase):
                             "the node's services are not registered with the new master")
             for service in ("set_bond_params", "start_punch", "stop_punch", "reset", "pause"):
                 self.assertTrue(self.service_known("/ridge_mr/" + service), service)
+            for service in ("get_loggers", "set_logger_level"):  # withdrawn (docs/node.md): not again either
+                self.assertFalse(self.service_known("/ridge_mr/" + service), service)
             called = self.tool("rosservice", "call", "/ridge_mr/get_bond_params")
             self.assertEqual(called.returncode, 0, called.stderr)
             self.assertIn("strength_pa", called.stdout)

@@ -75,6 +75,17 @@ class NodeTest(unittest.TestCase):
         self.assertTrue(good.success, good.message)
         self.assertEqual(self.get_bonds().strength_pa, 1.2e5)
 
+    def test_2b_the_logger_services_are_withdrawn_and_cannot_kill_the_node(self):
+        """roscpp's ~get_loggers crashed the node (Debian 12's rosconsole against log4cxx 1.0):
+        withdrawn, rosconsole is told so, and the node goes on."""
+        self.wait_phase("ready")
+        for service in ("get_loggers", "set_logger_level"):
+            self.assertRaises(rospy.ROSException, rospy.wait_for_service, NS + service, 1.0)
+        listed = subprocess.run(["rosconsole", "list", "/ridge_sim"], capture_output=True, text=True, timeout=30)
+        self.assertNotEqual(listed.returncode, 0)
+        time.sleep(2.0)
+        self.assertTrue(self.get_bonds().strength_pa > 0)  # alive
+
     def test_3_wrong_state_calls_say_why(self):
         self.wait_phase("ready")
         res = self.stop()

@@ -168,10 +168,13 @@ class ReadmeTest(unittest.TestCase):
             script = os.path.join(self.cwd, "my_punch_client.py")
             with open(script, "w") as f:
                 f.write("\n".join(block_after("Its core, as a script of your own:", "python")) + "\n")
-            time.sleep(PAUSE_S)
-            done = subprocess.run(["/usr/bin/python3", script], capture_output=True, text=True, timeout=120)
-            self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
-            self.assertRegex(done.stdout, r"(?m)^3 run_id: \d+")  # SUCCEEDED, then the result
+            # Twice, back to back: with a fixed node name and a goal sent before the first /clock,
+            # the second goal's id was the first's, and the server ignored it (the script hung).
+            for attempt in range(2):
+                time.sleep(PAUSE_S)
+                done = subprocess.run(["/usr/bin/python3", script], capture_output=True, text=True, timeout=120)
+                self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
+                self.assertRegex(done.stdout, r"(?m)^3 run_id: \d+", attempt)  # SUCCEEDED, then the result
             out = self.type_session(block_after("With rostopic alone, listen before the goal is sent"))
             self.assertIn('phase: "done"', out)  # the echo started first caught the result
             # The last result and the last force sample carry the same (simulated) clock.
