@@ -88,8 +88,8 @@ void OutputSet::commit()
   const auto older = [&](const std::string& name) { return dir_ + "/." + name + ".old"; };
   const auto staged = [&](const std::string& name) { return dir_ + "/." + name + ".partial"; };
   std::vector<std::string> aside, placed;
-  const auto fail = [&](const std::string& what) {
-    const std::string reason = std::strerror(errno);
+  const auto fail = [&](const std::string& what, int error) {
+    const std::string reason = std::strerror(error);
     for (const std::string& name : placed)
       std::rename(path(name).c_str(), staged(name).c_str());  // staged again: the destructor removes it
     for (const std::string& name : aside)
@@ -102,7 +102,10 @@ void OutputSet::commit()
     if (!std::filesystem::exists(std::filesystem::symlink_status(path(name), ec)))
       continue;
     if (std::rename(path(name).c_str(), older(name).c_str()) != 0)
-      fail("cannot move the older " + path(name) + " aside");
+    {
+      const int error = errno;  // before the message's strings are formed
+      fail("cannot move the older " + path(name) + " aside", error);
+    }
     aside.push_back(name);
   }
   for (const std::string& name : staged_)
@@ -112,7 +115,10 @@ void OutputSet::commit()
     if (!std::filesystem::exists(staged(name), ec))
       continue;
     if (std::rename(staged(name).c_str(), path(name).c_str()) != 0)
-      fail("cannot rename " + staged(name) + " to " + path(name));
+    {
+      const int error = errno;
+      fail("cannot rename " + staged(name) + " to " + path(name), error);
+    }
     placed.push_back(name);
   }
   for (const std::string& name : aside)

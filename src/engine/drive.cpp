@@ -81,14 +81,14 @@ std::optional<std::string> checkDriveCommand(const DriveSettings& s, double velo
   if (!std::isfinite(velocity_mps) || std::abs(velocity_mps) > s.max_command_speed_mps)
   {
     // The value as given, to its last digit (1.0000001, not 1), and NaN by name.
-    char given[32] = "NaN";
-    if (!std::isnan(velocity_mps))
-      *std::to_chars(given, given + sizeof given - 1, velocity_mps).ptr = '\0';
-    std::ostringstream out;
-    out << "velocity_mps: " << given << (std::isnan(velocity_mps) ? " is not allowed (allowed range [" : " is outside the allowed range [")
-        << -s.max_command_speed_mps << ", " << s.max_command_speed_mps << "]" << (std::isnan(velocity_mps) ? ")" : "")
-        << "; the body keeps its last valid command";
-    return out.str();
+    std::ostringstream range;
+    range << "[" << -s.max_command_speed_mps << ", " << s.max_command_speed_mps << "]";
+    const std::string keeps = "; the body keeps its last valid command";
+    if (std::isnan(velocity_mps))
+      return "velocity_mps: NaN is not allowed (allowed range " + range.str() + ")" + keeps;
+    char given[32] = {};
+    std::to_chars(given, given + sizeof given - 1, velocity_mps);
+    return "velocity_mps: " + std::string(given) + " is outside the allowed range " + range.str() + keeps;
   }
   return std::nullopt;
 }
