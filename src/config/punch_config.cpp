@@ -38,6 +38,11 @@ PunchConfig loadPunchFile(const std::string& file, const std::vector<std::string
 PunchConfig readPunchConfig(const YAML::Node& root, const std::string& file)
 {
   const YamlMap top(root, file, "");
+  // A structure config given where a punch config is taken (ridge_dem punch, a sweep's base,
+  // bench --punch) said only "geometry.domain_radius_m: missing required key".
+  if (root.IsMap() && root["structure"])
+    top.fail("structure", "this is a structure config (it has a structure: section), and this command takes a punch "
+                          "config; run it with ridge_dem structure");
   PunchConfig config;
   PunchSpec& s = config.spec;
 

@@ -28,6 +28,10 @@ StructureConfig loadStructureFile(const std::string& file, const std::vector<std
 StructureConfig readStructureConfig(const YAML::Node& root, const std::string& file)
 {
   const YamlMap top(root, file, "");
+  if (root.IsMap() && !root["structure"] && root["geometry"] && root["geometry"].IsMap() &&
+      root["geometry"]["domain_radius_m"])  // a punch config's own key
+    top.fail("structure", "missing: this is a punch config (geometry.domain_radius_m, no structure: section); run it "
+                          "with ridge_dem punch");
   StructureConfig config;
   StructureSpec& st = config.spec;
   PunchSpec& s = st.keel;

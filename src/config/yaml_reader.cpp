@@ -7,6 +7,8 @@
 #include <map>
 #include <sstream>
 
+#include <yaml-cpp/depthguard.h>
+
 #include "ice_ridge_dem/engine/file_read.h"
 
 namespace ice_ridge_dem
@@ -134,6 +136,13 @@ std::string Range::describe() const
   if (lo <= -1e308)
     return hi_open ? "< " + formatNumber(hi) : "<= " + formatNumber(hi);
   return std::string(lo_open ? "(" : "[") + formatNumber(lo) + ", " + formatNumber(hi) + (hi_open ? ")" : "]");
+}
+
+std::string yamlParseError(const YAML::Exception& e)
+{
+  if (const auto* deep = dynamic_cast<const YAML::DeepRecursion*>(&e))
+    return "nested more than " + std::to_string(deep->depth()) + " levels deep, more than a config may be";
+  return e.msg;
 }
 
 std::string shortestNumber(double value)
@@ -474,7 +483,7 @@ void applyOverrides(YAML::Node& root, const std::vector<std::string>& overrides,
     }
     catch (const YAML::Exception& e)
     {
-      throw ConfigError(file, path, "cannot parse the override value: " + e.msg);
+      throw ConfigError(file, path, "cannot parse the override value: " + yamlParseError(e));
     }
     checkKeys(value, file, path);
     std::vector<std::string> keys;
@@ -548,7 +557,7 @@ YAML::Node loadYamlFile(const std::string& file)
   }
   catch (const YAML::Exception& e)
   {
-    throw ConfigError(file, "", "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+    throw ConfigError(file, "", "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + yamlParseError(e));
   }
   catch (const std::exception& e)  // a read error of the stream (a device, a vanished file)
   {

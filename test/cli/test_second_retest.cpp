@@ -5,7 +5,8 @@
 // `--scaling-max` without `--scaling`) and an empty bench path were taken without a word; a sweep
 // or a calibration whose runs could not start packed keels and wrote tables before failing; a
 // commit that failed half-way left the new run's files among the old; a keel larger than the
-// machine's memory ended in std::bad_alloc; a domain too small for the blocks gave an empty range.
+// machine's memory ended in std::bad_alloc; a domain too small for the blocks gave an empty range;
+// a config of the other scenario and a deeply nested override were not named as such.
 #include <fcntl.h>
 #include <linux/fs.h>
 #include <sys/ioctl.h>
@@ -215,6 +216,31 @@ TEST(SecondRetest, ADomainTooSmallForTheBlocksNamesTheDomain)
                                  "small_domain");
   expectOneLineRefusal(run, "geometry.keel.radius_max_m: the domain allows blocks of at most 0.125 m (an eighth of "
                             "the smaller of geometry.domain.length_m and width_m), less than radius_min_m 0.2275");
+}
+
+TEST(SecondRetest, AConfigOfTheOtherScenarioAndADeeplyNestedOverrideSayWhatTheyAre)
+{
+  // Both said "geometry.domain_radius_m: missing required key" (a structure config where a punch
+  // config goes) and "cannot parse the override value: bad file" (yaml-cpp's depth guard).
+  const std::string structure = std::string(RIDGE_CONFIG_DIR) + "/structure_quick.yaml";
+  const std::string punch = std::string(RIDGE_CONFIG_DIR) + "/punch_quick.yaml";
+  const std::string dir = freshDirectory("other_scenario");
+  std::ofstream(dir + "/sweep.yaml") << "base: " << structure << "\nset: {bond.strength_pa: [1e5]}\nseeds: [1]\n";
+  const std::string is_structure = "structure: this is a structure config (it has a structure: section)";
+  expectOneLineRefusal(runRidgeDem({ "punch", structure, "--out", dir + "/punch" }, "other_punch"), is_structure);
+  expectOneLineRefusal(runRidgeDem({ "sweep", dir + "/sweep.yaml", "--out", dir + "/sweep" }, "other_sweep"),
+                       "base: " + structure + ": " + is_structure);
+  expectOneLineRefusal(runRidgeDem({ "bench", "--particles", "10", "--steps", "10", "--punch", structure }, "other_bench"),
+                       is_structure);
+  expectOneLineRefusal(runRidgeDem({ "structure", punch, "--out", dir + "/structure" }, "other_structure"),
+                       "structure: missing: this is a punch config");
+  const std::string nested = std::string(60000, '[') + std::string(60000, ']');
+  expectOneLineRefusal(runRidgeDem({ "scene", testData("pair_collision.yaml"), "--out", dir + "/scene", "--set",
+                                     "duration_s=" + nested },
+                                   "nested"),
+                       "duration_s: cannot parse the override value: nested more than ");
+  for (const char* out : { "punch", "sweep", "structure", "scene" })
+    EXPECT_FALSE(fs::exists(dir + "/" + out)) << out;
 }
 
 TEST(SecondRetest, AKeelLargerThanTheMachinesMemoryIsRefusedBeforePacking)

@@ -41,6 +41,10 @@ struct Range
 /// message quotes the number a user gave.
 std::string shortestNumber(double value);
 
+/// What went wrong in yaml-cpp's words, or, for a text nested deeper than yaml-cpp reads (its
+/// DeepRecursion says only "bad file"), that.
+std::string yamlParseError(const YAML::Exception& e);
+
 /// "NAME: VALUE is outside the allowed range RANGE" (or "NAME: NaN is not allowed (allowed range
 /// RANGE)") when `value` is outside `range`, else nothing: the one line of a service or a request
 /// field checked against a config key's range.
