@@ -252,8 +252,8 @@ int runBenchCommand(const std::vector<std::string>& args)
       "allowed: --particles N, --steps N, --seed N, --threads LIST, --packing FILE, --scaling, --scaling-max N, "
       "--punch CONFIG, --punch-displacement-m D, --repeats N, --json FILE";
   std::string threads_text = "1,2,all";
-  if (const std::string option = repeatedOption(args); !option.empty())
-    return bad(option + ": given twice; give it once (the second value would replace the first)");
+  if (const std::string twice = repeatedOptionError(args); !twice.empty())
+    return bad(twice);
   for (std::size_t k = 0; k < args.size(); ++k)
   {
     const bool has_value = k + 1 < args.size();

@@ -21,6 +21,11 @@ const std::string& optionValue(const std::vector<std::string>& args, std::size_t
   return args[++k];
 }
 
+namespace
+{
+const char* const kGivenTwice = "given twice; give it once (the second value would replace the first)";
+}  // namespace
+
 std::string repeatedOption(const std::vector<std::string>& args)
 {
   std::set<std::string> options, keys;
@@ -40,10 +45,16 @@ std::string repeatedOption(const std::vector<std::string>& args)
   return "";
 }
 
+std::string repeatedOptionError(const std::vector<std::string>& args)
+{
+  const std::string option = repeatedOption(args);
+  return option.empty() ? "" : option + ": " + kGivenTwice;
+}
+
 void refuseRepeatedOptions(const std::vector<std::string>& args)
 {
   if (const std::string option = repeatedOption(args); !option.empty())
-    throw ConfigError("command line", option, "given twice; give it once (the second value would replace the first)");
+    throw ConfigError("command line", option, kGivenTwice);
 }
 
 long parseIntegerOption(const std::string& option, const std::string& text, long lo, long hi)
@@ -52,7 +63,8 @@ long parseIntegerOption(const std::string& option, const std::string& text, long
   errno = 0;
   const long v = std::strtol(text.c_str(), &end, 10);
   // (strtol skips leading blanks: " 0" would pass, "0 " not)
-  if (text.empty() || std::isspace(static_cast<unsigned char>(text.front())) || *end != '\0' || errno == ERANGE || v < lo || v > hi)
+  const bool blank_first = !text.empty() && std::isspace(static_cast<unsigned char>(text.front()));
+  if (text.empty() || blank_first || *end != '\0' || errno == ERANGE || v < lo || v > hi)
     throw ConfigError("command line", option,
                       "'" + text + "' is not an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   return v;
@@ -62,7 +74,8 @@ double parseNumberOption(const std::string& option, const std::string& text, dou
 {
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || std::isspace(static_cast<unsigned char>(text.front())) || *end != '\0' || !std::isfinite(v) || !(v > lo) || v > hi)
+  const bool blank_first = !text.empty() && std::isspace(static_cast<unsigned char>(text.front()));
+  if (text.empty() || blank_first || *end != '\0' || !std::isfinite(v) || !(v > lo) || v > hi)
   {
     std::ostringstream range;
     range << "(" << lo << ", " << hi << "]";

@@ -11,6 +11,8 @@ const std::string& optionValue(const std::vector<std::string>& args, std::size_t
 /// The first option given twice in `args` ("--set KEY" for a key set twice by --set), or "" when
 /// none is: a second value would otherwise silently win over the first.
 std::string repeatedOption(const std::vector<std::string>& args);
+/// "OPTION: given twice ..." for repeatedOption's answer, or "" when there is none.
+std::string repeatedOptionError(const std::vector<std::string>& args);
 /// Throws ConfigError "command line: OPTION: given twice ..." when repeatedOption finds one.
 void refuseRepeatedOptions(const std::vector<std::string>& args);
 /// Command-line values checked as the config's keys are: a bad one throws ConfigError

@@ -108,7 +108,8 @@ RunConfig loadRunText(const std::string& text, Scenario scenario, const std::str
   }
   catch (const YAML::Exception& e)
   {
-    throw ConfigError(name, "", "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + yamlParseError(e));
+    throw ConfigError(name, "", "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " +
+                                    yamlParseError(e));
   }
   if (scenario == Scenario::Structure)
     return RunConfig(readStructureConfig(root, name));

@@ -557,7 +557,8 @@ YAML::Node loadYamlFile(const std::string& file)
   }
   catch (const YAML::Exception& e)
   {
-    throw ConfigError(file, "", "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + yamlParseError(e));
+    throw ConfigError(file, "", "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " +
+                                    yamlParseError(e));
   }
   catch (const std::exception& e)  // a read error of the stream (a device, a vanished file)
   {
