@@ -218,14 +218,17 @@ void RunDriver::updateSnapshot()
   }
   else
   {
-    // Packing: the physics the run will have are the config's (it said gravity 0 and no water).
     s.sim_time_s = packing_time_s_;
-    const RunConfig config = this->config();
     s.gravity_mps2 = WorldSettings().gravity_mps2;
-    s.water = config.keel().water;
-    s.drive_mode = config.keel().drive.mode;
   }
   std::lock_guard<std::mutex> lock(mutex_);
+  if (!run_)
+  {
+    // Packing: the physics the run will have are the config's (it said gravity 0 and no water),
+    // read here under the lock rather than from a copy of the whole config at every report.
+    s.water = config_.keel().water;
+    s.drive_mode = config_.keel().drive.mode;
+  }
   snapshot_ = s;
 }
 
