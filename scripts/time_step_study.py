@@ -13,6 +13,13 @@ unless --displacement-m is given) and compares the peak and the steady mean of t
 --bond-fraction sets run.time_step_bond_fraction for every punch run (default: the config's); its
 runs are named seedS_fF_bB.
 
+       scripts/time_step_study.py --from-sweep SWEEP_DIR [--markdown FILE]
+
+--from-sweep tabulates a finished `ridge_dem sweep` of the structure scenario over
+run.time_step_fraction and seeds instead of running anything (config/studies/structure_time_step.yaml:
+the hundred seeds and more a step that a chaotic run needs, on a cluster through --slurm). A seed
+without a finished run at every fraction is left out, and said.
+
 Each seed's keel is packed once (in its run at the first fraction) and reused by the other
 fractions through packing.file: the packing does not depend on the run's time step. Runs whose
 summary.json exists are not run again, so the study resumes where it stopped. Every run is
@@ -106,9 +113,40 @@ def bonded_pair_peak_n(out_dir, dt_s):
         return max(abs(float(r["normal_force_n"])) for r in csv.DictReader(f))
 
 
+def sweep_rows(sweep_dir):
+    """The seeds, the fractions and the rows of a finished structure sweep over run.time_step_fraction."""
+    try:
+        with open(os.path.join(sweep_dir, "sweep.json")) as f:
+            plan = json.load(f)
+    except (OSError, ValueError) as e:
+        sys.exit("error: --from-sweep: %s is not a sweep directory (%s)" % (sweep_dir, e))
+    if plan.get("scenario") != "structure":
+        sys.exit("error: --from-sweep: %s is a sweep of the %s scenario; this table is the structure's"
+                 % (sweep_dir, plan.get("scenario", "punch")))
+    if "run.time_step_fraction" not in plan["keys"]:
+        sys.exit("error: --from-sweep: %s does not sweep run.time_step_fraction (its keys: %s)"
+                 % (sweep_dir, ", ".join(plan["keys"])))
+    column = plan["keys"].index("run.time_step_fraction")
+    found = {}
+    for entry in plan["runs"]:
+        summary = os.path.join(sweep_dir, "runs", "%04d" % entry["index"], "summary.json")
+        if os.path.exists(summary):
+            with open(summary) as f:
+                found[(entry["seed"], float(entry["values"][column]))] = structure_row(json.load(f))
+    fractions = sorted({float(entry["values"][column]) for entry in plan["runs"]})
+    all_seeds = sorted({entry["seed"] for entry in plan["runs"]})
+    seeds = [s for s in all_seeds if all((s, x) in found for x in fractions)]
+    if len(seeds) < len(all_seeds):
+        print("%d of %d seeds left out: not finished at every fraction" % (len(all_seeds) - len(seeds), len(all_seeds)))
+    if not seeds:
+        sys.exit("error: --from-sweep: no seed of %s has finished at every fraction" % sweep_dir)
+    return seeds, fractions, found
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("out_dir")
+    parser.add_argument("out_dir", nargs="?")
+    parser.add_argument("--from-sweep", metavar="SWEEP_DIR", help="tabulate a finished structure sweep instead")
     parser.add_argument("--config", help="default config/punch_paper.yaml, or structure_paper.yaml with --structure")
     parser.add_argument("--seeds", default="1,2,3,4,5")
     parser.add_argument("--fractions", default="0.1,0.2,0.3,0.4,0.5,0.6")
@@ -119,6 +157,13 @@ def main():
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--markdown", help="write the tables to this file")
     a = parser.parse_args()
+    if a.from_sweep:
+        if a.out_dir:
+            sys.exit("error: --from-sweep runs nothing: give no OUT_DIR")
+        structure_tables(a, *sweep_rows(a.from_sweep))
+        return
+    if not a.out_dir:
+        sys.exit("error: give OUT_DIR (or --from-sweep SWEEP_DIR)")
     a.config = a.config or os.path.join(ROOT, "config", "structure_paper.yaml" if a.structure else "punch_paper.yaml")
     if a.displacement_m is None and not a.structure:
         a.displacement_m = 0.1
@@ -193,31 +238,44 @@ def main():
             f.write(text)
 
 
+def paired_change(rows, seeds, fraction, reference, field):
+    """The change of the seeds' mean of `field` from the reference fraction to `fraction`, and twice
+    its standard error (from the seeds' paired differences), both relative to the reference mean."""
+    ref = statistics.mean(rows[(s, reference)][field] for s in seeds)
+    diffs = [rows[(s, fraction)][field] - rows[(s, reference)][field] for s in seeds]
+    two_se = 2.0 * statistics.stdev(diffs) / math.sqrt(len(diffs)) if len(diffs) > 1 else math.nan
+    return statistics.mean(diffs) / ref, two_se / ref
+
+
 def structure_tables(a, seeds, fractions, rows):
-    """The structure's table: peak and steady mean against the smallest fraction's, seed by seed."""
-    lines = ["| fraction | dt (s) | mean peak (kN) | vs %g | largest seed change | mean steady load (kN) | vs %g | "
-             "largest seed change | broken (mean) | ledger drift / work | wall (s, mean) | real-time factor |"
-             % (fractions[0], fractions[0]),
+    """The structure's table: peak and steady mean against the smallest fraction's, with twice the
+    standard error of each change (a chaotic run: the seeds' mean is what a step can be judged on),
+    and seed by seed for up to ten seeds."""
+    lines = ["| fraction | dt (s) | mean peak (kN) | vs %g (+- 2 SE) | largest seed change | mean steady load (kN) | "
+             "vs %g (+- 2 SE) | largest seed change | broken (mean) | ledger drift / work | wall (s, mean) | "
+             "real-time factor |" % (fractions[0], fractions[0]),
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    ref_peak = statistics.mean(rows[(s, fractions[0])]["peak_kn"] for s in seeds)
-    ref_mean = statistics.mean(rows[(s, fractions[0])]["mean_kn"] for s in seeds)
     for fraction in fractions:
         group = [rows[(s, fraction)] for s in seeds]
         peak = statistics.mean(r["peak_kn"] for r in group)
         mean = statistics.mean(r["mean_kn"] for r in group)
+        peak_change, peak_se = paired_change(rows, seeds, fraction, fractions[0], "peak_kn")
+        mean_change, mean_se = paired_change(rows, seeds, fraction, fractions[0], "mean_kn")
         seed_peak = max(abs(rows[(s, fraction)]["peak_kn"] / rows[(s, fractions[0])]["peak_kn"] - 1.0) for s in seeds)
         seed_mean = max(abs(rows[(s, fraction)]["mean_kn"] / rows[(s, fractions[0])]["mean_kn"] - 1.0) for s in seeds)
-        lines.append("| %.2g | %.3g | %.1f | %+.1f %% | %.1f %% | %.1f | %+.1f %% | %.1f %% | %.0f | %.2g | %.1f | %.2f |" % (
-            fraction, group[0]["dt_s"], peak, 100.0 * (peak / ref_peak - 1.0), 100.0 * seed_peak, mean,
-            100.0 * (mean / ref_mean - 1.0), 100.0 * seed_mean, statistics.mean(r["broken"] for r in group),
-            statistics.mean(r["ledger"] for r in group), statistics.mean(r["wall_s"] for r in group),
-            statistics.mean(r["rtf"] for r in group)))
-    lines.append("")
-    lines.append("| seed | " + " | ".join("%g: peak / steady (kN)" % f for f in fractions) + " |")
-    lines.append("|---|" + "---|" * len(fractions))
-    for seed in seeds:
-        lines.append("| %d | " % seed + " | ".join("%.1f / %.1f" % (rows[(seed, f)]["peak_kn"], rows[(seed, f)]["mean_kn"])
-                                                for f in fractions) + " |")
+        lines.append("| %.2g | %.3g | %.1f | %+.1f %% +- %.1f %% | %.1f %% | %.1f | %+.1f %% +- %.1f %% | %.1f %% | %.0f | "
+                     "%.2g | %.1f | %.2f |" % (
+                         fraction, group[0]["dt_s"], peak, 100.0 * peak_change, 100.0 * peak_se, 100.0 * seed_peak,
+                         mean, 100.0 * mean_change, 100.0 * mean_se, 100.0 * seed_mean,
+                         statistics.mean(r["broken"] for r in group), statistics.mean(r["ledger"] for r in group),
+                         statistics.mean(r["wall_s"] for r in group), statistics.mean(r["rtf"] for r in group)))
+    if len(seeds) <= 10:
+        lines.append("")
+        lines.append("| seed | " + " | ".join("%g: peak / steady (kN)" % f for f in fractions) + " |")
+        lines.append("|---|" + "---|" * len(fractions))
+        for seed in seeds:
+            lines.append("| %d | " % seed + " | ".join("%.1f / %.1f" % (rows[(seed, f)]["peak_kn"],
+                                                                     rows[(seed, f)]["mean_kn"]) for f in fractions) + " |")
     text = "\n".join(lines) + "\n"
     print(text)
     if a.markdown:

@@ -49,9 +49,19 @@ int collectSweep(const std::string& out_dir, const SweepPlan& plan)
   const std::string path = out_dir + "/runs.csv";
   // Written whole or not at all: a full disk is an error (exit 1), never a short table.
   std::ostringstream out;
+  // The scenario's own results from its summary.json, named as there.
+  const std::vector<const char*> results =
+      plan.scenario == Scenario::Structure
+          ? std::vector<const char*>{ "peak_horizontal_force_n", "displacement_at_peak_m", "mean_horizontal_force_n",
+                                      "peak_to_iso19906", "mean_to_iso19906", "bonds_broken", "wall_s" }
+          : std::vector<const char*>{ "peak_force_n", "displacement_at_peak_m", "failure_mode", "bonds_broken",
+                                      "plug_shear_stress_pa", "wall_s" };
   for (const std::string& key : plan.keys)
     out << csvField(key) << ",";
-  out << "seed,peak_force_n,displacement_at_peak_m,failure_mode,bonds_broken,plug_shear_stress_pa,wall_s,status\n";
+  out << "seed";
+  for (const char* key : results)
+    out << "," << key;
+  out << ",status\n";
   int missing = 0;
   for (const SweepRun& run : plan.runs)
   {
@@ -59,8 +69,7 @@ int collectSweep(const std::string& out_dir, const SweepPlan& plan)
     for (const std::string& value : run.values)
       out << csvField(value) << ",";
     out << run.seed;
-    for (const char* key : { "peak_force_n", "displacement_at_peak_m", "failure_mode", "bonds_broken",
-                             "plug_shear_stress_pa", "wall_s" })
+    for (const char* key : results)
       out << "," << csvField(jsonField(s, key));
     std::string status = jsonField(s, "status");
     if (s.is_null())

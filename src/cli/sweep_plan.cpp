@@ -41,14 +41,15 @@ std::string resolvedValue(const YAML::Node& node, const std::vector<std::string>
   return resolvedValue(node[parts[depth]], parts, depth + 1);
 }
 
-/// Loads the base with the overrides; a ConfigError is re-thrown naming the sweep file and `key`.
-PunchConfig loadRun(const SweepGrid& grid, const std::vector<std::string>& overrides, const std::string& error_file,
-                    const std::string& key)
+/// Loads the base (a punch or a structure config) with the overrides; a ConfigError is re-thrown
+/// naming the sweep file and `key`.
+RunConfig loadRun(const SweepGrid& grid, const std::vector<std::string>& overrides, const std::string& error_file,
+                  const std::string& key)
 {
   try
   {
-    PunchConfig config = loadPunchFile(grid.base_config, overrides);
-    checkReplayable(config.spec.drive, config.command_file, grid.base_config);  // as ridge_dem punch would
+    RunConfig config = loadRunFile(grid.base_config, overrides);
+    checkReplayable(config, grid.base_config);  // as ridge_dem punch or structure would
     return config;
   }
   catch (const ConfigError& e)
@@ -95,6 +96,11 @@ std::vector<std::vector<int>> combinations(const SweepGrid& grid)
 }
 }  // namespace
 
+std::string configValue(const RunConfig& config, const std::string& dotted_key)
+{
+  return resolvedValue(config.toYaml(), splitDotted(dotted_key));
+}
+
 std::string punchConfigValue(const PunchConfig& config, const std::string& dotted_key)
 {
   return resolvedValue(punchConfigToYaml(config), splitDotted(dotted_key));
@@ -117,7 +123,7 @@ SweepGrid readSweepFile(const std::string& file)
   top.finish();  // a misspelt key first, with its "did you mean", before it is missed as required
   SweepGrid grid;
   if (!top.has("base"))
-    top.fail("base", "missing required key: the punch config the sweep starts from");
+    top.fail("base", "missing required key: the punch or structure config the sweep starts from");
   const fs::path base = top.text("base", "");
   grid.base_config = (base.is_absolute() ? base : fs::absolute(file).parent_path() / base).lexically_normal().string();
   if (!fs::is_regular_file(grid.base_config))
@@ -196,17 +202,18 @@ SweepPlan makeSweepPlan(const SweepGrid& grid, const std::string& error_file, co
     throw ConfigError(error_file, "base", e.what());
   }
   plan.keys = grid.keys;
-  const PunchConfig base = loadRun(grid, grid.base_overrides, error_file, "base");
+  const RunConfig base = loadRun(grid, grid.base_overrides, error_file, "base");
+  plan.scenario = base.scenario();
   try
   {
-    readConfiguredKeel(base, grid.base_config);  // the base's own keel file, checked now too
+    readConfiguredKeel(base.keel(), base.packingFile(), grid.base_config);  // the base's own keel file, checked now too
   }
   catch (const ConfigError& e)
   {
     throw ConfigError(error_file, "base", e.what());
   }
   const bool keel_changes = std::any_of(grid.keys.begin(), grid.keys.end(), keyChangesTheKeel);
-  plan.keel_dir = keel_changes || !base.packing_file.empty() ? std::string() : keel_dir;
+  plan.keel_dir = keel_changes || !base.packingFile().empty() ? std::string() : keel_dir;
 
   // Each value alone first, so that a bad value is reported with its own key.
   for (std::size_t k = 0; k < grid.keys.size(); ++k)
@@ -216,19 +223,20 @@ SweepPlan makeSweepPlan(const SweepGrid& grid, const std::string& error_file, co
     {
       std::vector<std::string> overrides = grid.base_overrides;
       overrides.push_back(grid.keys[k] + "=" + value);
-      const PunchConfig config = loadRun(grid, overrides, error_file, "set." + grid.keys[k]);
+      const RunConfig config = loadRun(grid, overrides, error_file, "set." + grid.keys[k]);
       if (grid.keys[k] == "packing.file")  // read and checked now, not when its run starts
         try
         {
-          readConfiguredKeel(config, error_file);
+          readConfiguredKeel(config.keel(), config.packingFile(), error_file);
         }
         catch (const ConfigError& e)
         {
           throw ConfigError(error_file, "set.packing.file", e.what());
         }
-      const std::string resolved = punchConfigValue(config, grid.keys[k]);
+      const std::string resolved = configValue(config, grid.keys[k]);
       if (resolved.empty())
-        throw ConfigError(error_file, "set." + grid.keys[k], "not a single value of the punch config");
+        throw ConfigError(error_file, "set." + grid.keys[k],
+                          std::string("not a single value of the ") + config.name() + " config");
       if (!seen.insert(resolved).second)
         throw ConfigError(error_file, "set." + grid.keys[k], "the value " + value + " is listed twice");
     }
@@ -244,9 +252,9 @@ SweepPlan makeSweepPlan(const SweepGrid& grid, const std::string& error_file, co
     for (std::size_t k = 0; k < grid.keys.size(); ++k)
       if (combo[k] >= 0)
         overrides.push_back(grid.keys[k] + "=" + grid.values[k][static_cast<std::size_t>(combo[k])]);
-    const PunchConfig config = loadRun(grid, overrides, error_file, "set");
-    plan.threads_per_run = std::max(plan.threads_per_run, config.spec.threads);
-    const YAML::Node resolved = punchConfigToYaml(config);
+    const RunConfig config = loadRun(grid, overrides, error_file, "set");
+    plan.threads_per_run = std::max(plan.threads_per_run, config.keel().threads);
+    const YAML::Node resolved = config.toYaml();
     if (!resolved_configs.insert(YAML::Dump(resolved)).second)
       continue;
     std::vector<std::string> values;
@@ -272,7 +280,8 @@ nlohmann::json sweepPlanToJson(const SweepPlan& plan)
   for (const SweepRun& run : plan.runs)
     runs.push_back({ { "index", run.index }, { "seed", run.seed }, { "values", run.values },
                      { "overrides", run.overrides } });
-  return { { "base_config", plan.base_config }, { "base_config_hash", plan.base_config_hash },
+  return { { "base_config", plan.base_config },     { "scenario", scenarioName(plan.scenario) },
+           { "base_config_hash", plan.base_config_hash },
            { "keys", plan.keys },               { "keel_dir", plan.keel_dir },
            { "threads_per_run", plan.threads_per_run }, { "runs", runs } };
 }
@@ -287,6 +296,11 @@ SweepPlan sweepPlanFromJson(const nlohmann::json& json, const std::string& file)
       throw corrupt("not a JSON object");
     plan.base_config = json.at("base_config").get<std::string>();
     plan.base_config_hash = json.at("base_config_hash").get<std::string>();
+    // A plan written before sweeps took structure configs has no scenario: a punch sweep.
+    const std::string scenario = json.value("scenario", std::string("punch"));
+    if (scenario != "punch" && scenario != "structure")
+      throw corrupt("its scenario '" + scenario + "' is neither punch nor structure");
+    plan.scenario = scenario == "structure" ? Scenario::Structure : Scenario::Punch;
     plan.keys = json.at("keys").get<std::vector<std::string>>();
     plan.keel_dir = json.at("keel_dir").get<std::string>();
     plan.threads_per_run = json.at("threads_per_run").get<int>();

@@ -7,23 +7,25 @@
 #include <nlohmann/json.hpp>
 
 #include "ice_ridge_dem/config/punch_config.h"
+#include "ice_ridge_dem/config/run_config.h"
 
 namespace ice_ridge_dem
 {
 /// Upper bounds of what a sweep file may ask for (a 1000-run study of the paper keel takes about
-/// seven hours on two cores; Slurm's default MaxArraySize is 1001).
+/// seven hours on two cores; Slurm's default MaxArraySize is 1001). The seeds may use every run:
+/// a chaotic scenario is judged on the mean of a hundred seeds or more (docs/time_step_study.md).
 constexpr int kMaxSweepRuns = 1000;
 constexpr int kMaxSweepKeys = 8;
 constexpr int kMaxSweepValues = 100;
-constexpr int kMaxSweepSeeds = 100;
+constexpr int kMaxSweepSeeds = kMaxSweepRuns;
 constexpr long kMaxSeed = 2147483647L;
 
-/// What to run: a base punch config, the values per dotted key and the seeds.
+/// What to run: a base punch or structure config, the values per dotted key and the seeds.
 struct SweepGrid
 {
-  std::string base_config;                  ///< absolute path of the punch config
+  std::string base_config;                  ///< absolute path of the punch or structure config
   std::vector<std::string> base_overrides;  ///< applied first ("key=value", as --set)
-  std::vector<std::string> keys;            ///< dotted keys of the punch config
+  std::vector<std::string> keys;            ///< dotted keys of the base config
   std::vector<std::vector<std::string>> values;  ///< per key, its values as YAML scalars
   std::vector<std::uint64_t> seeds;
   /// Vary one key at a time, the others at the base's value (keys with a single value set every run);
@@ -40,11 +42,12 @@ struct SweepRun
   std::vector<std::string> overrides;  ///< base overrides, swept keys and run.seed, as --set
 };
 
-/// The runs of a sweep, each validated against the punch config. Seeds vary fastest, so the first
+/// The runs of a sweep, each validated against the base config. Seeds vary fastest, so the first
 /// jobs of a sweep are its distinct seeds (each packs its keel once when keels are shared).
 struct SweepPlan
 {
   std::string base_config;
+  Scenario scenario = Scenario::Punch;  ///< the base's: every run is a `ridge_dem punch` or `structure` run
   /// FNV-1a of the base config's bytes when the sweep was planned: a sweep resumed after the
   /// base was edited would mix two configs in one table, and is refused instead.
   std::string base_config_hash;
@@ -54,8 +57,9 @@ struct SweepPlan
   int threads_per_run = 1;
 };
 
-/// The value of a dotted key in a resolved punch config, as summary.json's config has it; "" when
-/// the key is not a single value of it.
+/// The value of a dotted key in a resolved config, as summary.json's config has it; "" when the
+/// key is not a single value of it.
+std::string configValue(const RunConfig& config, const std::string& dotted_key);
 std::string punchConfigValue(const PunchConfig& config, const std::string& dotted_key);
 
 /// Whether runs that differ only in `key` can share one packed keel per seed: the packing reads

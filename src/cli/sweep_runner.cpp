@@ -52,10 +52,10 @@ std::string sharedKeel(const SweepPlan& plan, const SweepRun& run)
   const FileLock lock(keel + ".lock");
   if (fs::exists(keel))
     return keel;
-  const PunchConfig config = loadPunchFile(plan.base_config, run.overrides);
+  const RunConfig config = loadRunFile(plan.base_config, run.overrides);
   std::fprintf(stderr, "ridge_dem sweep: packing the keel of seed %llu for every run of that seed...\n",
                static_cast<unsigned long long>(run.seed));
-  const Keel packed = packKeel(config.spec);
+  const Keel packed = packKeel(config.keel());
   std::fprintf(stderr, "ridge_dem sweep: keel of seed %llu: %zu blocks, thickness %.2f m, porosity %.3f%s\n",
                static_cast<unsigned long long>(run.seed), packed.blockCount(), packed.thickness_m, packed.porosity,
                packed.settled ? "" : " (NOT settled)");
@@ -160,7 +160,7 @@ int runSweepTask(const std::string& out_dir, int index)
   {
     if (!plan.keel_dir.empty())
       cmd.overrides.push_back(quotedOverride("packing.file", sharedKeel(plan, run)));
-    code = runPunchCommand(cmd);
+    code = plan.scenario == Scenario::Structure ? runStructureCommand(cmd) : runPunchCommand(cmd);
   }
   catch (const std::exception& e)
   {
@@ -176,10 +176,16 @@ int runSweepTask(const std::string& out_dir, int index)
     std::fprintf(stderr, "ridge_dem sweep: %s failed (exit %d), see %s/run.log\n", label, code, dir.c_str());
     return code == kExitOk ? kExitFailure : code;
   }
-  std::fprintf(stderr, "ridge_dem sweep: %s %s: peak %.1f kN at %.3f m, %s, %.1f s\n", label,
-               summary.value("status", "").c_str(), summary.value("peak_force_n", 0.0) / 1e3,
-               summary.value("displacement_at_peak_m", 0.0), summary.value("failure_mode", "").c_str(),
-               summary.value("wall_s", 0.0));
+  if (plan.scenario == Scenario::Structure)
+    std::fprintf(stderr, "ridge_dem sweep: %s %s: peak %.1f kN at %.3f m, steady mean %.1f kN, %.1f s\n", label,
+                 summary.value("status", "").c_str(), summary.value("peak_horizontal_force_n", 0.0) / 1e3,
+                 summary.value("displacement_at_peak_m", 0.0), summary.value("mean_horizontal_force_n", 0.0) / 1e3,
+                 summary.value("wall_s", 0.0));
+  else
+    std::fprintf(stderr, "ridge_dem sweep: %s %s: peak %.1f kN at %.3f m, %s, %.1f s\n", label,
+                 summary.value("status", "").c_str(), summary.value("peak_force_n", 0.0) / 1e3,
+                 summary.value("displacement_at_peak_m", 0.0), summary.value("failure_mode", "").c_str(),
+                 summary.value("wall_s", 0.0));
   return kExitOk;
 }
 
@@ -228,7 +234,7 @@ std::string writeSlurmScript(const std::string& out_dir, const SweepPlan& plan, 
   const std::string path = out_dir + "/sweep.sbatch";
   std::ofstream out(path);
   out << "#!/bin/bash\n"
-      << "# A Slurm job array written by `ridge_dem sweep --slurm`: one punch run per task, into the\n"
+      << "# A Slurm job array written by `ridge_dem sweep --slurm`: one run per task, into the\n"
       << "# sweep directory's runs/NNNN. Submit with `sbatch sweep.sbatch` (resubmitting skips finished\n"
       << "# runs) and build runs.csv afterwards with `ridge_dem sweep --collect DIR`.\n"
       << "#SBATCH --job-name=ridge_dem_sweep\n"

@@ -224,12 +224,10 @@ TEST(SecondRetest, AConfigOfTheOtherScenarioAndADeeplyNestedOverrideSayWhatTheyA
   // config goes) and "cannot parse the override value: bad file" (yaml-cpp's depth guard).
   const std::string structure = std::string(RIDGE_CONFIG_DIR) + "/structure_quick.yaml";
   const std::string punch = std::string(RIDGE_CONFIG_DIR) + "/punch_quick.yaml";
+  // (A sweep takes either: Sweep.AStructureBaseRunsTheStructureOverSeedsWithItsOwnColumns.)
   const std::string dir = freshDirectory("other_scenario");
-  std::ofstream(dir + "/sweep.yaml") << "base: " << structure << "\nset: {bond.strength_pa: [1e5]}\nseeds: [1]\n";
   const std::string is_structure = "structure: this is a structure config (it has a structure: section)";
   expectOneLineRefusal(runRidgeDem({ "punch", structure, "--out", dir + "/punch" }, "other_punch"), is_structure);
-  expectOneLineRefusal(runRidgeDem({ "sweep", dir + "/sweep.yaml", "--out", dir + "/sweep" }, "other_sweep"),
-                       "base: " + structure + ": " + is_structure);
   expectOneLineRefusal(runRidgeDem({ "bench", "--particles", "10", "--steps", "10", "--punch", structure }, "other_bench"),
                        is_structure);
   expectOneLineRefusal(runRidgeDem({ "structure", punch, "--out", dir + "/structure" }, "other_structure"),
@@ -239,7 +237,7 @@ TEST(SecondRetest, AConfigOfTheOtherScenarioAndADeeplyNestedOverrideSayWhatTheyA
                                      "duration_s=" + nested },
                                    "nested"),
                        "duration_s: cannot parse the override value: nested more than ");
-  for (const char* out : { "punch", "sweep", "structure", "scene" })
+  for (const char* out : { "punch", "structure", "scene" })
     EXPECT_FALSE(fs::exists(dir + "/" + out)) << out;
 }
 

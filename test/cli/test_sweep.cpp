@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -129,6 +131,75 @@ TEST(Sweep, RunsTheGridOverSeedsIntoRunsCsvWithOneKeelPerSeed)
   const std::string joblog = readText(out + "/parallel.joblog");
   for (int k = 0; k < 4; ++k)
     EXPECT_NE(joblog.find("--run-one " + out + " " + std::to_string(k)), std::string::npos) << joblog;
+}
+
+TEST(Sweep, AStructureBaseRunsTheStructureOverSeedsWithItsOwnColumns)
+{
+  // A time-step study of the keel against the structure, as docs/time_step_study.md asks of a
+  // cluster (there: a hundred seeds or more a step), at the size of a test: two steps, one seed.
+  const std::string base = std::string(RIDGE_CONFIG_DIR) + "/structure_quick.yaml";
+  const std::string sweep = writeTempFile("sweep_structure.yaml", "base: " + base +
+                                                                      "\nset:\n  run.time_step_fraction: [0.3, 0.4]\n"
+                                                                      "  structure.travel_m: [0.35]\nseeds: [1]\n");
+  const std::string dir = freshDirectory("sweep_structure"), out = dir + "/out", err = out + ".stderr";
+  ASSERT_EQ(runBinary({ "sweep", sweep, "--out", out, "--jobs", "1" }, err), 0) << readText(err);
+  const CsvTable table = readCsv(out + "/runs.csv");
+  EXPECT_EQ(table.header,
+            (std::vector<std::string>{ "run.time_step_fraction", "structure.travel_m", "seed", "peak_horizontal_force_n", "displacement_at_peak_m",
+                                       "mean_horizontal_force_n", "peak_to_iso19906", "mean_to_iso19906",
+                                       "bonds_broken", "wall_s", "status" }));
+  ASSERT_EQ(table.rows.size(), 2u);
+  for (std::size_t r = 0; r < 2; ++r)
+  {
+    EXPECT_EQ(table.text[r][table.column("status")], "ok");
+    const nlohmann::json s = nlohmann::json::parse(std::ifstream(out + "/runs/000" + std::to_string(r) + "/summary.json"));
+    EXPECT_EQ(table.at(r, "peak_horizontal_force_n"), s["peak_horizontal_force_n"].get<double>());
+    EXPECT_EQ(table.at(r, "mean_horizontal_force_n"), s["mean_horizontal_force_n"].get<double>());
+    EXPECT_GT(table.at(r, "peak_horizontal_force_n"), table.at(r, "mean_horizontal_force_n"));
+    EXPECT_GT(table.at(r, "mean_horizontal_force_n"), 0.0);  // the cylinder is pushing through the keel
+    EXPECT_EQ(s["config"]["run"]["time_step_fraction"].get<double>(), r == 0 ? 0.3 : 0.4);
+  }
+  EXPECT_NE(table.at(0, "peak_horizontal_force_n"), table.at(1, "peak_horizontal_force_n"));
+  // One keel for the seed, and a run of the sweep is `ridge_dem structure` with its settings, to the bit.
+  EXPECT_EQ(readText(out + "/runs/0001/keel.csv"), readText(out + "/keels/seed_1.csv"));
+  const std::string direct = dir + "/direct";
+  ASSERT_EQ(runBinary({ "structure", base, "--out", direct, "--set", "run.time_step_fraction=0.4", "--set",
+                        "structure.travel_m=0.35" },
+                      direct + ".stderr"),
+            0)
+      << readText(direct + ".stderr");
+  EXPECT_EQ(readText(direct + "/force.csv"), readText(out + "/runs/0001/force.csv"));
+  EXPECT_EQ(nlohmann::json::parse(readText(out + "/sweep.json"))["scenario"], "structure");
+
+  // The study's table from the sweep: each fraction's mean against the first one's.
+  const std::string table_md = dir + "/table.md";
+  const std::string study = "/usr/bin/python3 " + std::string(RIDGE_TEST_DATA) +
+                            "/../../scripts/time_step_study.py --from-sweep " + out + " --markdown " + table_md +
+                            " >" + table_md + ".log 2>&1";
+  ASSERT_EQ(std::system(study.c_str()), 0) << readText(table_md + ".log");
+  const std::string text = readText(table_md);
+  char row[64];
+  std::snprintf(row, sizeof row, "| 0.4 | 0.000294 | %.1f | ", table.at(1, "peak_horizontal_force_n") / 1e3);
+  EXPECT_NE(text.find(row), std::string::npos) << text;
+  EXPECT_NE(text.find("| 0.3 | 0.00022 | "), std::string::npos) << text;
+}
+
+TEST(Sweep, TheStructuresTimeStepStudyPlansAsASlurmArrayOfItsRuns)
+{
+  // config/studies/structure_time_step.yaml: four fractions x 130 keels, one thread a task.
+  const std::string out = freshDirectory("sweep_structure_study") + "/out";
+  ASSERT_EQ(runBinary({ "sweep", std::string(RIDGE_CONFIG_DIR) + "/studies/structure_time_step.yaml", "--out", out,
+                        "--slurm" },
+                      out + ".stderr"),
+            0)
+      << readText(out + ".stderr");
+  const std::string script = readText(out + "/sweep.sbatch");
+  EXPECT_NE(script.find("#SBATCH --array=0-519\n"), std::string::npos) << script;
+  EXPECT_NE(script.find("#SBATCH --cpus-per-task=1\n"), std::string::npos) << script;
+  const nlohmann::json plan = nlohmann::json::parse(readText(out + "/sweep.json"));
+  EXPECT_EQ(plan["scenario"], "structure");
+  EXPECT_EQ(plan["keel_dir"], out + "/keels");  // one keel a seed, shared by its four runs
+  EXPECT_TRUE(fs::is_empty(out + "/runs"));     // planned, nothing run
 }
 
 TEST(Sweep, OneAtATimeVariesEachKeyAroundTheBaseAndRunsTheBasePointOnce)
