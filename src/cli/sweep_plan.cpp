@@ -215,13 +215,43 @@ SweepPlan makeSweepPlan(const SweepGrid& grid, const std::string& error_file, co
   const bool keel_changes = std::any_of(grid.keys.begin(), grid.keys.end(), keyChangesTheKeel);
   plan.keel_dir = keel_changes || !base.packingFile().empty() ? std::string() : keel_dir;
 
-  // Each value alone first, so that a bad value is reported with its own key.
+  // The sweep's settings (its one-value keys, set in every run) together on the base, so that a
+  // key whose range depends on another (structure.steady_from_m below structure.travel_m) is
+  // checked against the value its runs have; when they fail, the one without which the others
+  // load is named.
+  const auto settingsWithout = [&](std::size_t skip) {
+    std::vector<std::string> settings = grid.base_overrides;
+    for (std::size_t j = 0; j < grid.keys.size(); ++j)
+      if (j != skip && grid.values[j].size() == 1)
+        settings.push_back(grid.keys[j] + "=" + grid.values[j][0]);
+    return settings;
+  };
+  const auto loads = [&](const std::vector<std::string>& overrides) {
+    try
+    {
+      loadRun(grid, overrides, error_file, "set");
+      return true;
+    }
+    catch (const ConfigError&)
+    {
+      return false;
+    }
+  };
+  const std::vector<std::string> settings = settingsWithout(grid.keys.size());
+  if (!loads(settings))
+  {
+    for (std::size_t j = 0; j < grid.keys.size(); ++j)
+      if (grid.values[j].size() == 1 && loads(settingsWithout(j)))
+        loadRun(grid, settings, error_file, "set." + grid.keys[j]);  // throws, naming the setting
+    loadRun(grid, settings, error_file, "set");  // throws: the settings do not load together
+  }
+  // Then each value on them, so that a bad value is reported with its own key.
   for (std::size_t k = 0; k < grid.keys.size(); ++k)
   {
     std::set<std::string> seen;
     for (const std::string& value : grid.values[k])
     {
-      std::vector<std::string> overrides = grid.base_overrides;
+      std::vector<std::string> overrides = settings;
       overrides.push_back(grid.keys[k] + "=" + value);
       const RunConfig config = loadRun(grid, overrides, error_file, "set." + grid.keys[k]);
       if (grid.keys[k] == "packing.file")  // read and checked now, not when its run starts

@@ -136,16 +136,23 @@ TEST(Sweep, RunsTheGridOverSeedsIntoRunsCsvWithOneKeelPerSeed)
 TEST(Sweep, AStructureBaseRunsTheStructureOverSeedsWithItsOwnColumns)
 {
   // A time-step study of the keel against the structure, as docs/time_step_study.md asks of a
-  // cluster (there: a hundred seeds or more a step), at the size of a test: two steps, one seed.
+  // cluster (there: a hundred seeds or more a step), at the size of a test: two steps, one seed,
+  // 0.1 m of travel with the steady mean from 0.05 m (the base's 0.3 m lies beyond that travel,
+  // so each value is checked with the other settings, not with the base's alone).
   const std::string base = std::string(RIDGE_CONFIG_DIR) + "/structure_quick.yaml";
-  const std::string sweep = writeTempFile("sweep_structure.yaml", "base: " + base +
-                                                                      "\nset:\n  run.time_step_fraction: [0.3, 0.4]\n"
-                                                                      "  structure.travel_m: [0.35]\nseeds: [1]\n");
+  const std::string head = "base: " + base + "\nset:\n  run.time_step_fraction: [0.3, 0.4]\n  structure.travel_m: [0.1]\n";
+  const std::string sweep = writeTempFile("sweep_structure.yaml", head + "  structure.steady_from_m: [0.05]\nseeds: [1]\n");
   const std::string dir = freshDirectory("sweep_structure"), out = dir + "/out", err = out + ".stderr";
+  // Without the steady start the travel is refused, naming both, before anything is written.
+  expectOneLineRefusal(runRidgeDem({ "sweep", writeTempFile("sweep_structure_bad.yaml", head + "seeds: [1]\n"), "--out",
+                                     dir + "/bad" },
+                                   "sweep_structure_bad"),
+                       "set.structure.travel_m: " + base + ": structure.steady_from_m: 0.3 is outside");
+  EXPECT_FALSE(fs::exists(dir + "/bad"));
   ASSERT_EQ(runBinary({ "sweep", sweep, "--out", out, "--jobs", "1" }, err), 0) << readText(err);
   const CsvTable table = readCsv(out + "/runs.csv");
   EXPECT_EQ(table.header,
-            (std::vector<std::string>{ "run.time_step_fraction", "structure.travel_m", "seed", "peak_horizontal_force_n", "displacement_at_peak_m",
+            (std::vector<std::string>{ "run.time_step_fraction", "structure.travel_m", "structure.steady_from_m", "seed", "peak_horizontal_force_n", "displacement_at_peak_m",
                                        "mean_horizontal_force_n", "peak_to_iso19906", "mean_to_iso19906",
                                        "bonds_broken", "wall_s", "status" }));
   ASSERT_EQ(table.rows.size(), 2u);
@@ -164,7 +171,7 @@ TEST(Sweep, AStructureBaseRunsTheStructureOverSeedsWithItsOwnColumns)
   EXPECT_EQ(readText(out + "/runs/0001/keel.csv"), readText(out + "/keels/seed_1.csv"));
   const std::string direct = dir + "/direct";
   ASSERT_EQ(runBinary({ "structure", base, "--out", direct, "--set", "run.time_step_fraction=0.4", "--set",
-                        "structure.travel_m=0.35" },
+                        "structure.travel_m=0.1", "--set", "structure.steady_from_m=0.05" },
                       direct + ".stderr"),
             0)
       << readText(direct + ".stderr");
