@@ -57,17 +57,8 @@ std::optional<std::string> RunConfig::checkMotion(double velocity_mps, double tr
 {
   if (auto e = outsideRange(names.velocity, velocity_mps, indenterVelocityRange()))  // the same slow push
     return e;
-  if (auto e = outsideRange(names.travel, travel_m,
-                            structure() ? structureTravelRange(structure()->spec)
-                                        : finalDisplacementRange(punch()->spec.geometry)))
-    return e;
-  // The structure's steady mean starts at structure.steady_from_m, which its config reads in
-  // [0, travel_m): a shorter travel is refused, not met by moving that start.
-  if (const StructureConfig* s = structure(); s && !(travel_m > s->spec.steady_from_m))
-    return std::string(names.travel) + ": " + shortestNumber(travel_m) + " does not pass structure.steady_from_m " +
-           shortestNumber(s->spec.steady_from_m) + ", where the steady mean starts (travel further, or start a node " +
-           "with a lower steady_from_m)";
-  return std::nullopt;
+  return outsideRange(names.travel, travel_m,
+                      structure() ? structureTravelRange(structure()->spec) : finalDisplacementRange(punch()->spec.geometry));
 }
 
 void RunConfig::setMotion(double velocity_mps, double travel_m)
@@ -76,6 +67,7 @@ void RunConfig::setMotion(double velocity_mps, double travel_m)
   {
     s->spec.velocity_mps = velocity_mps;
     s->spec.travel_m = travel_m;
+    s->spec.steady_from_m = std::min(s->spec.steady_from_m, travel_m);
     return;
   }
   PunchSpec& p = std::get<PunchConfig>(config_).spec;

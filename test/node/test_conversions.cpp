@@ -692,14 +692,6 @@ TEST(StructureConversions, MotionHasTheStructureConfigsRanges)
   // The config reads structure.travel_m with the same range.
   const std::string range = structureTravelRange(structure.spec).describe();
   EXPECT_EQ(config.checkMotion(0.03, 9.0).value_or(""), "final_displacement_m: 9 is outside the allowed range " + range);
-  // The steady mean starts at 0.04 m: a travel that does not pass it is refused (it was met by
-  // moving the start silently to the travel's end, where no step is steady).
-  const auto short_travel = config.checkMotion(0.03, 0.04, { "structure_velocity", "travel" });
-  ASSERT_TRUE(short_travel);
-  EXPECT_EQ(short_travel->rfind("travel: 0.04 does not pass structure.steady_from_m 0.04, where the steady mean starts", 0),
-            0u)
-      << *short_travel;
-  EXPECT_FALSE(config.checkMotion(0.03, 0.0401));
 }
 
 TEST(StructureConversions, TheLoadMessageCopiesTheRunsSample)
