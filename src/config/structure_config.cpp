@@ -61,7 +61,9 @@ StructureConfig readStructureConfig(const YAML::Node& root, const std::string& f
   st.start_x_m = structure.number(
       "start_x_m", Range{ -half_length_m + radius_m, half_length_m - radius_m - block_m, false, true, false });
   st.travel_m = structure.number("travel_m", structureTravelRange(st));
-  st.steady_from_m = structure.number("steady_from_m", Range{ 0.0, st.travel_m, false, true, false });
+  // Up to the travel itself (the mean of the last sample): a node's run of a shorter travel than
+  // the config's has its steady start moved to that travel's end, and its checkpoint must read back.
+  st.steady_from_m = structure.number("steady_from_m", Range::closed(0.0, st.travel_m));
   structure.finish();
 
   readPackingSection(top, s, config.packing_file, config.max_blocks);

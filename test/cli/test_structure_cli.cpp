@@ -115,7 +115,7 @@ TEST(StructureConfig, BadKeysAndValuesAreOneLineNamingTheKeyAndItsRange)
     { "structure.diameter_m=6", "(0, 4.11]" },                // the domain is 6 m wide
     { "structure.travel_m=10", "(0, 5.455]" },                // the front stays a block short of the far wall
     { "structure.start_x_m=-5", "[-4.4, 3.455)" },
-    { "structure.steady_from_m=0.7", "[0, 0.6)" },
+    { "structure.steady_from_m=0.7", "[0, 0.6]" },
     { "geometry.domain.length_m=0.5", "[1, 200]" },
     { "geometry.domain.width_m=.inf", "[1, 200]" },
     { "iso19906.cohesion_pa=-1", "[0, 1e+07]" },

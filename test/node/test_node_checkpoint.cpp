@@ -125,6 +125,32 @@ TEST(NodeCheckpoint, AStructureRunIsSavedAndGoesOnBitwiseToo)
   EXPECT_EQ(cp.run->meanForceN(), original.meanForceN());
 }
 
+TEST(NodeCheckpoint, AShortStructureRunsCheckpointReadsBack)
+{
+  // A run of 0.02 m, short of structure_quick.yaml's steady start (0.3 m): the node moves that start
+  // to the travel's end and saves the config so; the config's reader refused it ("0.02 is outside
+  // the allowed range [0, 0.02)"), so the checkpoint could not be loaded.
+  RunConfig config(loadStructureFile(RIDGE_CONFIG_DIR "/structure_quick.yaml", { "run.threads=1" }));
+  config.setMotion(0.03, 0.02);
+  const Keel keel = describeKeel(config.keel(), ringOfBlocks(config.keel(), 6, 0.6, 0.25));
+  DrivenRun original = config.makeRun(keel);
+  for (int s = 0; s < 20; ++s)
+    original.step();
+  NodeRunState state;
+  state.phase = Phase::Running;
+  state.run_active = true;
+  state.run_velocity_mps = config.velocityMps();
+  state.run_travel_m = config.travelM();
+  const std::string path = "/tmp/ridge_node_checkpoint_short_" + std::to_string(getpid()) + ".bin";
+  writeCheckpointFile(path, nodeCheckpointPayload(config, keel, original, state));
+  const NodeCheckpoint cp = readNodeCheckpoint(path);
+  std::remove(path.c_str());
+  EXPECT_EQ(cp.runConfig().travelM(), 0.02);
+  EXPECT_EQ(cp.runConfig().structure()->spec.steady_from_m, 0.02);
+  ASSERT_TRUE(cp.run);
+  EXPECT_EQ(cp.run->world().stepCount(), original.world().stepCount());
+}
+
 TEST_F(NodeCheckpointTest, OtherCheckpointsAndBadFilesAreRefusedWithTheReason)
 {
   const DrivenRun run = config_.makeRun(keel_);
