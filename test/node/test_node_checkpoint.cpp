@@ -39,6 +39,24 @@ protected:
   Keel keel_;
   std::string path_;
 };
+
+/// A running run of `config` saved as the node saves it (its velocity and travel in the state)
+/// and read back.
+NodeCheckpoint savedAndReadBack(const RunConfig& config, const Keel& keel, const DrivenRun& run,
+                                const std::string& name)
+{
+  NodeRunState state;
+  state.phase = Phase::Running;
+  state.run_id = 2;
+  state.run_active = true;
+  state.run_velocity_mps = config.velocityMps();
+  state.run_travel_m = config.travelM();
+  const std::string path = "/tmp/ridge_node_checkpoint_" + name + "_" + std::to_string(getpid()) + ".bin";
+  writeCheckpointFile(path, nodeCheckpointPayload(config, keel, run, state));
+  NodeCheckpoint cp = readNodeCheckpoint(path);
+  std::remove(path.c_str());
+  return cp;
+}
 }  // namespace
 
 TEST_F(NodeCheckpointTest, ASavedRunGoesOnBitwiseWithTheNodesState)
@@ -103,16 +121,7 @@ TEST(NodeCheckpoint, AStructureRunIsSavedAndGoesOnBitwiseToo)
   DrivenRun original = config.makeRun(keel);
   for (int s = 0; s < 200; ++s)
     original.step();
-  NodeRunState state;
-  state.phase = Phase::Running;
-  state.run_id = 2;
-  state.run_active = true;
-  state.run_velocity_mps = config.velocityMps();
-  state.run_travel_m = config.travelM();
-  const std::string path = "/tmp/ridge_node_checkpoint_structure_" + std::to_string(getpid()) + ".bin";
-  writeCheckpointFile(path, nodeCheckpointPayload(config, keel, original, state));
-  const NodeCheckpoint cp = readNodeCheckpoint(path);
-  std::remove(path.c_str());
+  const NodeCheckpoint cp = savedAndReadBack(config, keel, original, "structure");
   EXPECT_EQ(cp.config.scenario(), Scenario::Structure);
   ASSERT_TRUE(cp.run);
   for (int s = 0; s < 300; ++s)
@@ -136,15 +145,7 @@ TEST(NodeCheckpoint, AShortStructureRunsCheckpointReadsBack)
   DrivenRun original = config.makeRun(keel);
   for (int s = 0; s < 20; ++s)
     original.step();
-  NodeRunState state;
-  state.phase = Phase::Running;
-  state.run_active = true;
-  state.run_velocity_mps = config.velocityMps();
-  state.run_travel_m = config.travelM();
-  const std::string path = "/tmp/ridge_node_checkpoint_short_" + std::to_string(getpid()) + ".bin";
-  writeCheckpointFile(path, nodeCheckpointPayload(config, keel, original, state));
-  const NodeCheckpoint cp = readNodeCheckpoint(path);
-  std::remove(path.c_str());
+  const NodeCheckpoint cp = savedAndReadBack(config, keel, original, "short");
   EXPECT_EQ(cp.runConfig().travelM(), 0.02);
   EXPECT_EQ(cp.runConfig().structure()->spec.steady_from_m, 0.02);
   ASSERT_TRUE(cp.run);
