@@ -77,6 +77,19 @@ TEST(StudyFigures, Figures4And3FromASweepAndFigure2FromSnapshots)
   // Without finished runs there is nothing to draw: an error, not an empty figure.
   EXPECT_NE(runFigure("figure4", dir + "/punch_is_not_a_sweep", dir + "/none.png"), 0);
   EXPECT_FALSE(fs::exists(dir + "/none.png"));
+  // A sweep of the structure has no punch peaks: said in one line (it was a KeyError's traceback).
+  fs::create_directories(dir + "/structure_sweep");
+  std::ofstream(dir + "/structure_sweep/runs.csv")
+      << "run.time_step_fraction,seed,peak_horizontal_force_n,displacement_at_peak_m,mean_horizontal_force_n,"
+         "peak_to_iso19906,mean_to_iso19906,bonds_broken,wall_s,status\n0.4,1,9e4,0.03,2e3,1.6,0.04,137,3.9,ok\n";
+  for (const char* figure : { "figure4", "figure3" })
+  {
+    EXPECT_NE(runFigure(figure, dir + "/structure_sweep", dir + "/structure.png"), 0) << figure;
+    const std::string log = readText(dir + "/structure.png.log");
+    EXPECT_NE(log.find("is a sweep of the structure scenario; Figures 3 and 4 are the punch's"), std::string::npos) << log;
+    EXPECT_EQ(log.find("Traceback"), std::string::npos) << log;
+    EXPECT_FALSE(fs::exists(dir + "/structure.png"));
+  }
 }
 }  // namespace
 }  // namespace ice_ridge_dem::test
