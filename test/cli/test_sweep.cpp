@@ -193,7 +193,7 @@ TEST(Sweep, AStructureBaseRunsTheStructureOverSeedsWithItsOwnColumns)
 
 TEST(Sweep, TheStructuresTimeStepStudyPlansAsASlurmArrayOfItsRuns)
 {
-  // config/studies/structure_time_step.yaml: four fractions x 130 keels, one thread a task.
+  // config/studies/structure_time_step.yaml: four fractions x 250 keels, one thread a task.
   const std::string out = freshDirectory("sweep_structure_study") + "/out";
   ASSERT_EQ(runBinary({ "sweep", std::string(RIDGE_CONFIG_DIR) + "/studies/structure_time_step.yaml", "--out", out,
                         "--slurm" },
@@ -201,7 +201,7 @@ TEST(Sweep, TheStructuresTimeStepStudyPlansAsASlurmArrayOfItsRuns)
             0)
       << readText(out + ".stderr");
   const std::string script = readText(out + "/sweep.sbatch");
-  EXPECT_NE(script.find("#SBATCH --array=0-519\n"), std::string::npos) << script;
+  EXPECT_NE(script.find("#SBATCH --array=0-999\n"), std::string::npos) << script;
   EXPECT_NE(script.find("#SBATCH --cpus-per-task=1\n"), std::string::npos) << script;
   const nlohmann::json plan = nlohmann::json::parse(readText(out + "/sweep.json"));
   EXPECT_EQ(plan["scenario"], "structure");
