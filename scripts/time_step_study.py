@@ -17,7 +17,7 @@ runs are named seedS_fF_bB.
 
 --from-sweep tabulates a finished `ridge_dem sweep` of the structure scenario over
 run.time_step_fraction and seeds instead of running anything (config/studies/structure_time_step.yaml:
-the hundred seeds and more a step that a chaotic run needs, on a cluster through --slurm). A seed
+the 250 seeds a step that a chaotic run needs, on a cluster through --slurm). A seed
 without a finished run at every fraction is left out, and said.
 
 Each seed's keel is packed once (in its run at the first fraction) and reused by the other

@@ -69,7 +69,7 @@ double startingValue(const CalibrateCommandLine& cmd)
 {
   const PunchConfig config = loadPunchFile(cmd.config, cmd.overrides);
   checkReplayable(config.spec.drive, config.command_file, cmd.config);  // before any keel is packed
-  const std::string text = punchConfigValue(config, cmd.parameter);
+  const std::string text = configValue(RunConfig(config), cmd.parameter);
   if (text.empty())  // not a key: let the config's reader say so, with its "did you mean"
   {
     std::vector<std::string> probe = cmd.overrides;

@@ -101,11 +101,6 @@ std::string configValue(const RunConfig& config, const std::string& dotted_key)
   return resolvedValue(config.toYaml(), splitDotted(dotted_key));
 }
 
-std::string punchConfigValue(const PunchConfig& config, const std::string& dotted_key)
-{
-  return resolvedValue(punchConfigToYaml(config), splitDotted(dotted_key));
-}
-
 bool keyChangesTheKeel(const std::string& key)
 {
   for (const char* prefix : { "material.", "water.", "geometry.", "packing." })

@@ -60,7 +60,6 @@ struct SweepPlan
 /// The value of a dotted key in a resolved config, as summary.json's config has it; "" when the
 /// key is not a single value of it.
 std::string configValue(const RunConfig& config, const std::string& dotted_key);
-std::string punchConfigValue(const PunchConfig& config, const std::string& dotted_key);
 
 /// Whether runs that differ only in `key` can share one packed keel per seed: the packing reads
 /// the material, the water, the geometry, the packing keys and the seed, nothing else.
