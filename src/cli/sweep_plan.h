@@ -13,7 +13,7 @@ namespace ice_ridge_dem
 {
 /// Upper bounds of what a sweep file may ask for (a 1000-run study of the paper keel takes about
 /// seven hours on two cores; Slurm's default MaxArraySize is 1001). The seeds may use every run:
-/// a chaotic scenario is judged on the mean of a hundred seeds or more (docs/time_step_study.md).
+/// a chaotic scenario is judged on the means of 250 seeds a point (docs/time_step_study.md).
 constexpr int kMaxSweepRuns = 1000;
 constexpr int kMaxSweepKeys = 8;
 constexpr int kMaxSweepValues = 100;

@@ -136,7 +136,7 @@ TEST(Sweep, RunsTheGridOverSeedsIntoRunsCsvWithOneKeelPerSeed)
 TEST(Sweep, AStructureBaseRunsTheStructureOverSeedsWithItsOwnColumns)
 {
   // A time-step study of the keel against the structure, as docs/time_step_study.md asks of a
-  // cluster (there: a hundred seeds or more a step), at the size of a test: two steps, one seed,
+  // cluster (there: 250 seeds a step), at the size of a test: two steps, one seed,
   // 0.1 m of travel with the steady mean from 0.05 m (the base's 0.3 m lies beyond that travel,
   // so each value is checked with the other settings, not with the base's alone).
   const std::string base = std::string(RIDGE_CONFIG_DIR) + "/structure_quick.yaml";
@@ -152,7 +152,8 @@ TEST(Sweep, AStructureBaseRunsTheStructureOverSeedsWithItsOwnColumns)
   ASSERT_EQ(runBinary({ "sweep", sweep, "--out", out, "--jobs", "1" }, err), 0) << readText(err);
   const CsvTable table = readCsv(out + "/runs.csv");
   EXPECT_EQ(table.header,
-            (std::vector<std::string>{ "run.time_step_fraction", "structure.travel_m", "structure.steady_from_m", "seed", "peak_horizontal_force_n", "displacement_at_peak_m",
+            (std::vector<std::string>{ "run.time_step_fraction", "structure.travel_m", "structure.steady_from_m",
+                                       "seed", "peak_horizontal_force_n", "displacement_at_peak_m",
                                        "mean_horizontal_force_n", "peak_to_iso19906", "mean_to_iso19906",
                                        "bonds_broken", "wall_s", "status" }));
   ASSERT_EQ(table.rows.size(), 2u);
