@@ -176,16 +176,18 @@ int runSweepTask(const std::string& out_dir, int index)
     std::fprintf(stderr, "ridge_dem sweep: %s failed (exit %d), see %s/run.log\n", label, code, dir.c_str());
     return code == kExitOk ? kExitFailure : code;
   }
-  if (plan.scenario == Scenario::Structure)
-    std::fprintf(stderr, "ridge_dem sweep: %s %s: peak %.1f kN at %.3f m, steady mean %.1f kN, %.1f s\n", label,
-                 summary.value("status", "").c_str(), summary.value("peak_horizontal_force_n", 0.0) / 1e3,
-                 summary.value("displacement_at_peak_m", 0.0), summary.value("mean_horizontal_force_n", 0.0) / 1e3,
-                 summary.value("wall_s", 0.0));
+  // The scenario's peak, then what tells its runs apart: the punch's failure mode, the structure's
+  // steady mean.
+  const bool structure = plan.scenario == Scenario::Structure;
+  char detail[64];
+  if (structure)
+    std::snprintf(detail, sizeof detail, "steady mean %.1f kN", summary.value("mean_horizontal_force_n", 0.0) / 1e3);
   else
-    std::fprintf(stderr, "ridge_dem sweep: %s %s: peak %.1f kN at %.3f m, %s, %.1f s\n", label,
-                 summary.value("status", "").c_str(), summary.value("peak_force_n", 0.0) / 1e3,
-                 summary.value("displacement_at_peak_m", 0.0), summary.value("failure_mode", "").c_str(),
-                 summary.value("wall_s", 0.0));
+    std::snprintf(detail, sizeof detail, "%s", summary.value("failure_mode", "").c_str());
+  std::fprintf(stderr, "ridge_dem sweep: %s %s: peak %.1f kN at %.3f m, %s, %.1f s\n", label,
+               summary.value("status", "").c_str(),
+               summary.value(structure ? "peak_horizontal_force_n" : "peak_force_n", 0.0) / 1e3,
+               summary.value("displacement_at_peak_m", 0.0), detail, summary.value("wall_s", 0.0));
   return kExitOk;
 }
 
