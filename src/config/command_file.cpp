@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ice_ridge_dem/config/yaml_reader.h"
 #include "ice_ridge_dem/engine/file_read.h"
 
 namespace ice_ridge_dem
@@ -58,13 +59,8 @@ std::vector<VelocityCommand> readCommandCsv(const std::string& path, double max_
       fail(number, "time_s must be a finite number >= 0");
     if (!commands.empty() && c.time_s < commands.back().time_s)
       fail(number, "time_s goes back (the rows must be in order of time)");
-    if (!std::isfinite(c.velocity_mps) || std::abs(c.velocity_mps) > max_speed_mps)
-    {
-      std::ostringstream what;
-      what << "velocity_mps " << c.velocity_mps << " is outside the allowed range [" << -max_speed_mps << ", "
-           << max_speed_mps << "]";
-      fail(number, what.str());
-    }
+    if (auto what = outsideRange("velocity_mps", c.velocity_mps, Range::closed(-max_speed_mps, max_speed_mps)))
+      fail(number, *what);
     commands.push_back(c);
   }
   return commands;

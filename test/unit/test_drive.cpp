@@ -470,8 +470,9 @@ TEST(DriveConfig, ACommandFileIsCheckedLineByLineAndReadsBackToTheBit)
   EXPECT_EQ(error("time_s,velocity_mps\n0,0.1,2\n"), "line 2: expected two numbers time_s,velocity_mps, found '0,0.1,2'");
   EXPECT_EQ(error("time_s,velocity_mps\n1,0.1\n0.5,0.1\n"), "line 3: time_s goes back (the rows must be in order of time)");
   EXPECT_EQ(error("time_s,velocity_mps\n-1,0.1\n"), "line 2: time_s must be a finite number >= 0");
-  EXPECT_EQ(error("time_s,velocity_mps\n0,1.5\n"), "line 2: velocity_mps 1.5 is outside the allowed range [-1, 1]");
-  EXPECT_EQ(error("time_s,velocity_mps\n0,nan\n"), "line 2: velocity_mps nan is outside the allowed range [-1, 1]");
+  EXPECT_EQ(error("time_s,velocity_mps\n0,1.5\n"), "line 2: velocity_mps: 1.5 is outside the allowed range [-1, 1]");
+  EXPECT_EQ(error("time_s,velocity_mps\n0,nan\n"), "line 2: velocity_mps: NaN is not allowed (allowed range [-1, 1])");
+  EXPECT_EQ(error("time_s,velocity_mps\n0,-inf\n"), "line 2: velocity_mps: -inf is outside the allowed range [-1, 1]");
   // What the node logs reads back to the same doubles.
   const std::vector<VelocityCommand> commands{ { 5.14e-4 * 7, 1.0 / 3.0 }, { 0.1 + 0.2, -2.0 / 7.0 } };
   const std::string path = test::writeTempFile("roundtrip.csv", "");
