@@ -11,7 +11,10 @@ const char* scenarioName(Scenario scenario)
 
 RunConfig::RunConfig(PunchConfig punch) : config_(std::move(punch)) {}
 
-RunConfig::RunConfig(StructureConfig structure) : config_(std::move(structure)) {}
+RunConfig::RunConfig(StructureConfig structure)
+  : config_(std::move(structure)), steady_from_given_m_(std::get<StructureConfig>(config_).spec.steady_from_m)
+{
+}
 
 Scenario RunConfig::scenario() const
 {
@@ -67,7 +70,7 @@ void RunConfig::setMotion(double velocity_mps, double travel_m)
   {
     s->spec.velocity_mps = velocity_mps;
     s->spec.travel_m = travel_m;
-    s->spec.steady_from_m = std::min(s->spec.steady_from_m, travel_m);
+    s->spec.steady_from_m = std::min(steady_from_given_m_, travel_m);
     return;
   }
   PunchSpec& p = std::get<PunchConfig>(config_).spec;

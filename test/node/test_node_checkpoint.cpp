@@ -152,6 +152,21 @@ TEST(NodeCheckpoint, AShortStructureRunsCheckpointReadsBack)
   EXPECT_EQ(cp.run->world().stepCount(), original.world().stepCount());
 }
 
+TEST(NodeCheckpoint, ARunAfterAShortStructureRunMeasuresFromTheConfigsSteadyStart)
+{
+  // The short run's steady start at its travel's end did not stay: a longer run after it kept
+  // 0.02 m instead of the config's 0.3 m, and a checkpoint of that run saved the config so.
+  RunConfig config(loadStructureFile(RIDGE_CONFIG_DIR "/structure_quick.yaml", { "run.threads=1" }));
+  const double given_m = config.structure()->spec.steady_from_m;
+  ASSERT_GT(given_m, 0.02);
+  config.setMotion(0.03, 0.02);
+  EXPECT_EQ(config.structure()->spec.steady_from_m, 0.02);
+  config.setMotion(0.03, given_m + 0.5);
+  EXPECT_EQ(config.structure()->spec.steady_from_m, given_m);
+  EXPECT_EQ(loadRunText(YAML::Dump(config.toYaml()), Scenario::Structure, "copy").structure()->spec.steady_from_m,
+            given_m);
+}
+
 TEST_F(NodeCheckpointTest, OtherCheckpointsAndBadFilesAreRefusedWithTheReason)
 {
   const DrivenRun run = config_.makeRun(keel_);

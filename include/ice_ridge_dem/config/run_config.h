@@ -60,7 +60,9 @@ public:
   /// Why `velocity_mps` and `travel_m` cannot be this run's (the one line names the field as
   /// `names` says, and the config's range), or nothing.
   std::optional<std::string> checkMotion(double velocity_mps, double travel_m, const MotionNames& names = {}) const;
-  /// Sets the velocity and travel (checked with checkMotion first).
+  /// Sets the velocity and travel (checked with checkMotion first). A structure's steady part
+  /// then starts at the config's structure.steady_from_m, or at the travel's end when that lies
+  /// beyond it (the mean of the last sample): every run measures from the config's own start.
   void setMotion(double velocity_mps, double travel_m);
 
   /// A run of this config on `keel`, bonds formed.
@@ -73,6 +75,7 @@ public:
 
 private:
   std::variant<PunchConfig, StructureConfig> config_;
+  double steady_from_given_m_ = 0.0;  ///< a structure's structure.steady_from_m as read
 };
 
 /// Whether a YAML tree is a structure config: it has a `structure` section.
