@@ -6,7 +6,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ice_ridge_dem/config/punch_config.h"
 #include "ice_ridge_dem/config/run_config.h"
 
 namespace ice_ridge_dem
